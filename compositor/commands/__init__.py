@@ -1,0 +1,1 @@
+"""Subcommands of the ``compositor`` CLI, one module each (see ``compositor.cli``)."""

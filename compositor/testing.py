@@ -1,0 +1,1 @@
+"""pytest plugin for golden-image tests of compositor chains (see README)."""
