@@ -1,0 +1,49 @@
+"""Scene data: meshes in world space with the material each is drawn with.
+
+Plain numpy data, no GL: the executor uploads it, the reference baker builds
+its Embree scene from it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from compositor.scene.camera import Camera
+
+
+@dataclass
+class Mesh:
+    name: str
+    vertices: np.ndarray          # (N, 3) float32, world space
+    normals: np.ndarray           # (N, 3) float32, unit
+    faces: np.ndarray             # (M, 3) uint32, counter-clockwise = front
+    uvs: np.ndarray | None = None  # (N, 2) float32
+    material: str = "BaseWhite"   # the material script name it is drawn with
+
+
+@dataclass
+class Scene:
+    name: str
+    meshes: list[Mesh] = field(default_factory=list)
+    camera: Camera = field(default_factory=Camera)
+    background: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+    source: str = ""              # file it came from, for messages and cache keys
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        if not self.meshes:
+            z = np.zeros(3)
+            return z, z
+        lo = np.min([m.vertices.min(axis=0) for m in self.meshes], axis=0)
+        hi = np.max([m.vertices.max(axis=0) for m in self.meshes], axis=0)
+        return lo.astype(np.float64), hi.astype(np.float64)
+
+    @property
+    def extent(self) -> float:
+        """Length of the bounding-box diagonal: the scene's scale."""
+        lo, hi = self.bounds()
+        return float(np.linalg.norm(hi - lo))
+
+    @property
+    def triangle_count(self) -> int:
+        return int(sum(len(m.faces) for m in self.meshes))
