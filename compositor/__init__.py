@@ -1,0 +1,57 @@
+"""OGRE-style compositor scripts rendered with moderngl, and an SSAO workbench.
+
+The public API is imported lazily, so ``import compositor`` stays cheap for
+commands that never render::
+
+    from compositor import Resources, Scene, Camera
+    res = Resources.from_cfg()
+    with res.compile("B&W", (640, 480)) as graph:
+        frame = graph.render(scene)
+        frame.save("out.png")
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+_EXPORTS = {
+    "Resources": "compositor.api",
+    "Graph": "compositor.api",
+    "Frame": "compositor.gl.frame",
+    "GLContext": "compositor.gl.context",
+    "shared_context": "compositor.gl.context",
+    "Camera": "compositor.scene.camera",
+    "Scene": "compositor.scene.model",
+    "Mesh": "compositor.scene.model",
+    "Light": "compositor.scene.model",
+    "ChainSpec": "compositor.graph.chain",
+    "RenderGraph": "compositor.graph.model",
+    "CompositorError": "compositor.errors",
+    "GraphError": "compositor.errors",
+    "ShaderError": "compositor.errors",
+    "ScriptError": "compositor.errors",
+    "ResourceNotFound": "compositor.errors",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'compositor' has no attribute '{name}'")
+    import importlib
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+if TYPE_CHECKING:   # for type checkers and IDEs
+    from compositor.api import Graph, Resources
+    from compositor.errors import (CompositorError, GraphError, ResourceNotFound, ScriptError,
+                                   ShaderError)
+    from compositor.gl.context import GLContext, shared_context
+    from compositor.gl.frame import Frame
+    from compositor.graph.chain import ChainSpec
+    from compositor.graph.model import RenderGraph
+    from compositor.scene.camera import Camera
+    from compositor.scene.model import Light, Mesh, Scene

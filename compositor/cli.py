@@ -17,7 +17,10 @@ from compositor.errors import CompositorError, ScriptErrors, UsageError
 COMMANDS = (
     "check",
     "dump",
-    "bench",
+    "reference",
+    "scenes",
+    "render",
+    "graph",
 )
 
 

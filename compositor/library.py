@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from compositor.defs.model import (ChainDef, CompositorDef, GpuProgramDef, MaterialDef,
-                                   SharedParamsDef, UnknownObjectDef)
+                                   SamplerDef, SharedParamsDef, UnknownObjectDef)
 from compositor.errors import ScriptError
 
 
@@ -25,6 +25,8 @@ class Library:
     diagnostics: list[ScriptError] = field(default_factory=list)
     #: Script file display names, in load order.
     files: list[str] = field(default_factory=list)
+    #: ``sampler NAME { ... }`` objects (OGRE 1.12), used through ``sampler_ref``.
+    samplers: dict[str, SamplerDef] = field(default_factory=dict)
 
     @property
     def errors(self) -> list[ScriptError]:
@@ -40,7 +42,8 @@ class Library:
                              (self.compositors, other.compositors),
                              (self.programs, other.programs),
                              (self.shared_params, other.shared_params),
-                             (self.chains, other.chains)):
+                             (self.chains, other.chains),
+                             (self.samplers, other.samplers)):
             for k, v in theirs.items():
                 mine.setdefault(k, v)
         self.unknown.extend(other.unknown)

@@ -76,6 +76,23 @@ class GpuProgramDef:
 
 
 @dataclass
+class SamplerDef:
+    """``sampler NAME { tex_address_mode ...  filtering ... }`` (OGRE 1.12),
+    shared by texture units through ``sampler_ref NAME``."""
+
+    name: str
+    address_mode: tuple[str, str, str] = ("wrap", "wrap", "wrap")
+    border_colour: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+    filtering: tuple[str, str, str] = ("linear", "linear", "point")
+    max_anisotropy: int = 1
+    mipmap_bias: float = 0.0
+    compare: bool = False
+    comp_func: str = "less_equal"
+    origin: str = ""
+    loc: SourceLoc = _NOWHERE
+
+
+@dataclass
 class SharedParamsDef:
     """``shared_params NAME { shared_param_named NAME TYPE [N] [V...] }``."""
 
@@ -126,6 +143,16 @@ class TextureUnitDef:
     tex_coord_set: int = 0
     binding_type: Literal["fragment", "vertex"] = "fragment"
     sampler_ref: str | None = None
+    #: ``texture NAME ... gamma``: sample as sRGB.
+    hw_gamma: bool = False
+    #: ``texture NAME ... PF_FORMAT``: the desired format, as written.
+    pixel_format: str | None = None
+    #: ``texture NAME ... N|unlimited``: mipmap count; None = OGRE's default,
+    #: -1 = unlimited.
+    mipmaps: int | None = None
+    #: ``compare_test on`` / ``comp_func F``: depth-compare sampling.
+    compare: bool = False
+    comp_func: str = "less_equal"
     #: Properties with no effect on a programmable pipeline (colour_op, env_map,
     #: scroll_anim, ...) are validated and kept here verbatim.
     attributes: dict[str, tuple[str, ...]] = field(default_factory=dict)
@@ -141,6 +168,8 @@ class BlendDef:
     op: str = "add"           # add|subtract|reverse_subtract|min|max
     src_alpha: str | None = None
     dst_alpha: str | None = None
+    #: ``separate_scene_blend_op OP ALPHA_OP``: the alpha operation.
+    op_alpha: str | None = None
 
     @property
     def enabled(self) -> bool:
@@ -165,8 +194,9 @@ class PassDef:
     alpha_rejection: tuple[str, float] = ("always_pass", 0.0)
     ambient: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
     diffuse: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
-    specular: tuple[float, float, float, float, float] = (0.0, 0.0, 0.0, 0.0, 0.0)
-    emissive: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    #: (r, g, b, a, shininess); OGRE's default is black (alpha 1), shininess 0.
+    specular: tuple[float, float, float, float, float] = (0.0, 0.0, 0.0, 1.0, 0.0)
+    emissive: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
     #: stage -> program reference (at most one per stage).
     programs: dict[str, ProgramRefDef] = field(default_factory=dict)
     texture_units: list[TextureUnitDef] = field(default_factory=list)
@@ -242,6 +272,9 @@ class CompositorTextureDef:
     hw_gamma: bool = False
     fsaa: bool = True
     depth_pool: int = 1
+    #: Position among the technique's ``texture`` and ``texture_ref`` lines
+    #: (OGRE keeps both in one list, in script order).
+    order: int = 0
     loc: SourceLoc = _NOWHERE
 
     @property
@@ -256,6 +289,8 @@ class TextureRefDef:
     name: str
     compositor: str
     texture: str
+    #: Position among the technique's ``texture`` and ``texture_ref`` lines.
+    order: int = 0
     loc: SourceLoc = _NOWHERE
 
 
@@ -277,6 +312,8 @@ class ClearPassDef:
     depth: float = 1.0
     stencil: int = 0
     identifier: int = 0
+    #: ``colour_value auto``: clear to the viewport's background colour.
+    automatic_colour: bool = False
     loc: SourceLoc = _NOWHERE
 
 
@@ -414,3 +451,5 @@ class UnknownObjectDef:
     name: str = ""
     origin: str = ""
     loc: SourceLoc = _NOWHERE
+    #: Where it was found: "" at the top level, else e.g. "pass of material 'X'".
+    parent: str = ""

@@ -1,0 +1,17 @@
+"""Ground truth and evaluation: the ray-traced reference AO, metrics and the report.
+
+- :mod:`~compositor.eval.reference`: the AO definition, :func:`bake_reference`
+  (images, cached) and :func:`ambient_occlusion` (points); built on
+  :mod:`~compositor.eval.sampling` (directions), :mod:`~compositor.eval.raycast`
+  (Embree scene), :mod:`~compositor.eval.primary` (pixels as the G-buffer sees
+  them), :mod:`~compositor.eval.cache` and :mod:`~compositor.eval.progress`.
+- :mod:`~compositor.eval.metrics`: RMSE, MAE, PSNR, SSIM, FLIP on the pixels with geometry.
+- :mod:`~compositor.eval.records`, :mod:`~compositor.eval.pareto`,
+  :mod:`~compositor.eval.plots`, :mod:`~compositor.eval.report`: report.json,
+  report.md, pareto.png, sheet.png; :mod:`~compositor.eval.evaluate` turns
+  rendered images into records.
+- :mod:`~compositor.eval.shapes`: meshes with known AO (validation, benchmark).
+
+Nothing is imported here, so that ``import compositor.eval.metrics`` does not
+load Embree, and the reference baker does not load matplotlib.
+"""

@@ -6,6 +6,7 @@ its Embree scene from it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -22,6 +23,24 @@ class Mesh:
     material: str = "BaseWhite"   # the material script name it is drawn with
 
 
+@dataclass(frozen=True)
+class Light:
+    """The scene's one light, read by the auto constants ``light_*``.
+
+    A ``directional`` light shines along ``direction``; a ``point`` light sits
+    at ``position``. ``space`` "view" fixes the light to the camera (it moves
+    with it, a light over the viewer's shoulder by default); "world" fixes it
+    in the scene.
+    """
+
+    type: Literal["directional", "point"] = "directional"
+    direction: tuple[float, float, float] = (0.3, -0.5, -1.0)
+    position: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    space: Literal["view", "world"] = "view"
+    diffuse: tuple[float, float, float] = (0.8, 0.8, 0.8)
+    specular: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
 @dataclass
 class Scene:
     name: str
@@ -29,6 +48,8 @@ class Scene:
     camera: Camera = field(default_factory=Camera)
     background: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
     source: str = ""              # file it came from, for messages and cache keys
+    light: Light = field(default_factory=Light)
+    ambient: tuple[float, float, float] = (0.2, 0.2, 0.2)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         if not self.meshes:

@@ -1,0 +1,53 @@
+"""``compositor check [PATHS | --resources CFG]``: compile scripts, report.
+
+Prints every error and warning as ``FILE:LINE:COL: error: MESSAGE`` with the
+source line and a caret, then a summary; exit status 1 if there was any
+error. Naming script files checks those files (their folder is the group, so
+that imports and references resolve) and reports only their diagnostics.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from compositor.commands import _scripts
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "check", help="compile scripts and report errors (exit status 1 on any error)",
+        description="Compile .material, .compositor, .program and .chain scripts and print "
+                    "every error and warning as FILE:LINE:COL: error: MESSAGE.")
+    _scripts.add_arguments(p)
+    p.add_argument("-q", "--quiet", action="store_true", help="print errors only, no warnings")
+    p.add_argument("--no-excerpt", action="store_true",
+                   help="one line per diagnostic, without the source line and caret")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    libs = _scripts.load(args)
+    only = _scripts.selected_files(args)
+    errors = warnings = scripts = 0
+    out = sys.stdout
+    for lib in libs.values():
+        scripts += len(lib.files) if only is None else len(only & set(lib.files))
+        for d in lib.diagnostics:
+            if only is not None and d.loc.file not in only:
+                continue
+            if d.severity == "error":
+                errors += 1
+            else:
+                warnings += 1
+                if args.quiet:
+                    continue
+            print(d.format(excerpt=not args.no_excerpt), file=out)
+    counts = {k: sum(len(getattr(lib, k)) for lib in libs.values())
+              for k in ("materials", "compositors", "programs", "chains")}
+    groups = len(libs)
+    print(f"checked {scripts} script{'s' if scripts != 1 else ''} in {groups} resource "
+          f"group{'s' if groups != 1 else ''}: "
+          + ", ".join(f"{n} {k}" for k, n in counts.items())
+          + f"; {errors} error{'s' if errors != 1 else ''}, "
+            f"{warnings} warning{'s' if warnings != 1 else ''}", file=out)
+    return 1 if errors else 0

@@ -1,0 +1,92 @@
+"""``compositor reference``: bake the ray-traced ground-truth AO of a scene.
+
+    compositor reference [--sample NAME | --mesh FILE] [--camera ...] [--size WxH]
+        --radius R [--rays N] [--falloff none|linear|quadratic] -o ref.npy|ref.png
+
+The scene options are the shared ones of :mod:`compositor.scene.args`
+(default ``--sample cornell``; ``--camera`` replaces the scene's camera).
+Writes the reference as float32 H x W (``.npy``, NaN where no geometry).
+With ``-o NAME.png`` it writes an 8-bit preview there and the float32 data
+beside it as ``NAME.npy``. Bakes are cached (see :mod:`compositor.eval.cache`);
+``--no-cache`` bakes afresh and stores nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from compositor.errors import UsageError
+from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference, parse_size
+from compositor.scene.args import add_scene_arguments, scene_from_args
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "reference", help="bake ray-traced reference AO (float32 .npy, NaN = background)",
+        description=__doc__.split("\n\n")[0] + " AO(p) = 1/pi * integral of V(p,w) "
+        "max(n.w,0) dw over the hemisphere, V = 1 when nothing is hit within the radius.")
+    add_scene_arguments(p, default_sample="cornell")
+    p.add_argument("--size", metavar="WxH", type=_size, default=(800, 600),
+                   help="image size (default 800x600)")
+    p.add_argument("--radius", metavar="R", type=float, required=True,
+                   help="radius of influence, scene units (inf: unlimited)")
+    p.add_argument("--rays", metavar="N", type=int, default=DEFAULT_RAYS,
+                   help=f"rays per pixel (default {DEFAULT_RAYS})")
+    p.add_argument("--falloff", choices=FALLOFFS, default="none",
+                   help="distance falloff of occlusion (default none)")
+    p.add_argument("--seed", type=int, default=0, help="sampling seed (default 0)")
+    p.add_argument("--threads", type=int, default=None, help="threads (default: all cores)")
+    p.add_argument("--no-cache", action="store_true", help="bake afresh, store nothing")
+    prog = p.add_mutually_exclusive_group()
+    prog.add_argument("--progress", dest="progress", action="store_true", default=None,
+                      help="progress bar on stderr (default: when stderr is a terminal)")
+    prog.add_argument("--no-progress", dest="progress", action="store_false")
+    p.add_argument("-o", "--output", metavar="FILE", required=True,
+                   help="output .npy (float32) or .png (preview, plus the .npy beside it)")
+    p.set_defaults(func=run)
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        return parse_size(text)
+    except UsageError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def run(args: argparse.Namespace) -> int:
+    out = Path(args.output)
+    suffix = out.suffix.lower()
+    if suffix not in (".npy", ".png"):
+        raise UsageError(f"-o must end in .npy or .png, got '{args.output}'")
+    npy = out.with_suffix(".npy")
+    for target in {out, npy}:
+        if not target.parent.is_dir():
+            raise UsageError(f"-o: folder '{target.parent}' does not exist")
+    scene = scene_from_args(args)
+    result = bake_reference(scene, args.size, args.radius, args.rays,
+                            falloff=args.falloff, seed=args.seed,
+                            threads=args.threads, progress=args.progress,
+                            cache=not args.no_cache)
+    try:
+        np.save(npy, result.ao, allow_pickle=False)
+    except OSError as exc:
+        raise UsageError(f"cannot write '{npy}': {exc.strerror or exc}") from None
+    written = [npy]
+    if suffix == ".png":
+        from compositor.eval.images import save_preview
+
+        written.insert(0, save_preview(out, result.ao, scene.background))
+    w, h = result.size
+    pixels = int(result.mask.sum())
+    how = ("from the cache" if result.cached else
+           f"{result.rays_cast / 1e6:.1f} Mrays in {result.seconds:.2f} s")
+    print(f"reference AO of '{scene.name}': {w}x{h}, {args.rays} rays/px, radius "
+          f"{args.radius:g}, falloff {args.falloff}: {pixels} pixels with geometry, {how}")
+    if result.cache_error:
+        print(f"note: {result.cache_error}", file=sys.stderr)
+    for path in written:
+        print(f"wrote {path}")
+    return 0

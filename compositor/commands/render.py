@@ -1,0 +1,182 @@
+"""``compositor render``: render a chain to a PNG or a float32 .npy.
+
+    compositor render --chain SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter \\
+        --sample cornell --size 800x600 -o out.png --stats
+    compositor render --chain "B&W" --mesh model.glb --camera 0,1,5,0,1,0,45 -o out.npy --json
+
+``--resources`` defaults to the project's own ``resources.cfg``; a chain is
+compositor names separated by commas, or the name of a script ``chain``;
+without ``--chain`` the plain scene is rendered. ``.npy`` writes the output
+as float32 H x W x C (top row first) for exact checks; ``--texture NAME[:MRT]``
+writes a texture of the graph instead of the output. ``--json`` prints the
+frame stats (per-pass GPU and CPU ms with the timing mode, culled passes,
+texture bytes allocated against declared); ``--stats`` prints them as a
+table. ``--set NAME=VALUE`` overrides a material parameter (``NAME`` or
+``material:NAME``; ``VALUE`` one number or several separated by commas).
+
+The helpers here (:func:`add_chain_arguments`, :func:`chain_from_args`,
+:func:`scene_or_empty`, :func:`parse_sets`) are shared with other commands.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from compositor.errors import UsageError
+
+
+def add_chain_arguments(p: argparse.ArgumentParser, required: bool = False) -> None:
+    p.add_argument("--resources", metavar="CFG", type=Path, default=None,
+                   help="a resources.cfg (default: the project's own)")
+    p.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
+                   help="add a folder of your own scripts and shaders to the General group "
+                        "(repeatable)")
+    p.add_argument("--chain", metavar="A,B,C", default=None if required else "",
+                   required=required,
+                   help="compositors separated by commas, or a script chain's name "
+                        "(default: no compositor, the plain scene)")
+    p.add_argument("--size", metavar="WxH", default="800x600", help="viewport size (800x600)")
+    p.add_argument("--set", metavar="NAME=VALUE", action="append", default=[], dest="sets",
+                   help="override a material parameter (repeatable)")
+    p.add_argument("--timing", choices=("auto", "query", "fenced", "off"), default="auto",
+                   help="how passes are timed (auto: fenced on software GL, query elsewhere)")
+
+
+def resources_from_args(args: argparse.Namespace):
+    from compositor.api import Resources
+    from compositor.resources import default_resources_cfg
+    cfg = args.resources if args.resources is not None else default_resources_cfg()
+    if not Path(cfg).is_file():
+        raise UsageError(f"resource config '{cfg}' does not exist")
+    res = Resources.from_cfg(cfg)
+    for loc in getattr(args, "location", []) or []:
+        res.add_location(loc)
+    return res
+
+
+def chain_from_args(args: argparse.Namespace) -> str:
+    return args.chain or ""
+
+
+def size_from_args(args: argparse.Namespace) -> tuple[int, int]:
+    from compositor.gl.context import parse_size
+    return parse_size(args.size)
+
+
+def parse_value(text: str) -> Any:
+    parts = [t.strip() for t in text.split(",")]
+    try:
+        values = [float(t) for t in parts]
+    except ValueError:
+        raise UsageError(f"--set value must be numbers separated by commas, got '{text}'") \
+            from None
+    return values[0] if len(values) == 1 else tuple(values)
+
+
+def parse_sets(items: list[str]) -> list[tuple[str, Any]]:
+    out = []
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise UsageError(f"--set expects NAME=VALUE, got '{item}'")
+        out.append((name.strip(), parse_value(value)))
+    return out
+
+
+def scene_or_empty(args: argparse.Namespace):
+    """The scene of --sample/--mesh; without either an empty scene (with
+    --camera if given), which is what quad-only chains need."""
+    from compositor.scene.model import Scene
+    if getattr(args, "mesh", None) is not None or getattr(args, "sample", None):
+        from compositor.scene.args import scene_from_args
+        return scene_from_args(args)
+    scene = Scene("empty")
+    if getattr(args, "camera", None) is not None:
+        scene.camera = args.camera
+    return scene
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    from compositor.scene.args import add_scene_arguments
+    p = subparsers.add_parser(
+        "render", help="render a chain to PNG or float32 .npy",
+        description="Render a chain of compositors on a scene and write the output.")
+    add_chain_arguments(p)
+    add_scene_arguments(p, default_sample=None)
+    p.add_argument("-o", "--output", metavar="FILE", type=Path, required=True,
+                   help="out.png (8-bit) or out.npy (float32 H x W x C)")
+    p.add_argument("--texture", metavar="NAME[:MRT]", default=None,
+                   help="write this texture of the graph (Compositor:tex or a unique name; "
+                        "MRT index or 'depth') instead of the output")
+    p.add_argument("--frames", type=int, default=1, metavar="N",
+                   help="render N frames, write and report the last (default 1)")
+    p.add_argument("--stats", action="store_true", help="print per-pass times and memory")
+    p.add_argument("--json", action="store_true", help="print the frame stats as JSON")
+    p.add_argument("--output-format", default="PF_FLOAT32_RGBA", metavar="PF",
+                   help="pixel format of the output (default PF_FLOAT32_RGBA)")
+    p.set_defaults(func=run)
+
+
+def _texture_arg(text: str) -> tuple[str, int | str]:
+    name, sep, mrt = text.rpartition(":")
+    if sep and (mrt.isdigit() or mrt == "depth"):
+        return name, int(mrt) if mrt.isdigit() else "depth"
+    return text, 0
+
+
+def run(args: argparse.Namespace) -> int:
+    from compositor.gl.readback import save_image
+    if args.frames < 1:
+        raise UsageError("--frames must be at least 1")
+    if args.output.suffix.lower() not in (".png", ".npy"):
+        raise UsageError(f"output '{args.output}' must end in .png or .npy")
+    res = resources_from_args(args)
+    scene = scene_or_empty(args)
+    sets = parse_sets(args.sets)
+    keep = []
+    tex = None
+    if args.texture:
+        tex = _texture_arg(args.texture)
+        keep.append(tex[0])
+    with res:
+        graph = res.compile(chain_from_args(args), size_from_args(args), keep=keep,
+                            timing=args.timing, output_format=args.output_format)
+        for name, value in sets:
+            graph.set_param(name, value)
+        for w in graph.plan.warnings:
+            print(str(w), file=sys.stderr)
+        frame = None
+        for _ in range(args.frames):
+            frame = graph.render(scene)
+        assert frame is not None
+        image = frame.texture(*tex) if tex else frame.image
+        save_image(image, args.output)
+        stats = frame.stats
+    if args.json:
+        json.dump(stats, sys.stdout, indent=2)
+        print()
+    elif args.stats:
+        print(format_stats(stats))
+    return 0
+
+
+def format_stats(stats: dict) -> str:
+    """The frame stats as a table for people."""
+    lines = [f"{'pass':<60} {'gpu ms':>8} {'cpu ms':>8}"]
+    for name, p in stats["passes"].items():
+        gpu = "-" if p["gpu_ms"] is None else f"{p['gpu_ms']:.2f}"
+        lines.append(f"{name:<60} {gpu:>8} {p['cpu_ms']:>8.2f}")
+    total = "-" if stats["gpu_ms"] is None else f"{stats['gpu_ms']:.2f}"
+    lines.append(f"{'total (' + stats['timing'] + ')':<60} {total:>8} {stats['cpu_ms']:>8.2f}")
+    lines.append(f"frame: {stats['frame_ms']:.2f} ms wall clock on {stats['renderer']}")
+    for c in stats["culled"]:
+        lines.append(f"culled: {c['name']}: {c['reason']}")
+    t = stats["textures"]
+    lines.append(f"textures: {t['allocated_bytes']} bytes allocated in "
+                 f"{t['physical_textures']} textures, {t['declared_bytes']} declared "
+                 f"({t['allocated_surfaces']} of {t['declared_surfaces']} surfaces); "
+                 f"output {t['output_bytes']} bytes")
+    return "\n".join(lines)

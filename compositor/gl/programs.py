@@ -1,0 +1,216 @@
+"""GLSL programs with OGRE's conventions: sources by name, defines, errors.
+
+- Sources are found by ``source`` file name in the program's resource group;
+  ``#include "file"`` (or ``<file>``) lines are replaced by that file, found
+  the same way, as OGRE's GLSL preprocessing does.
+- ``preprocessor_defines`` of the program and the executor's own defines
+  (``COMPOSITOR_MRT_MASK`` for specialised G-buffer programs, see
+  :mod:`compositor.gl.executor`) are inserted as ``#define`` lines right
+  after the ``#version`` line (at the top when there is none), so a shader
+  that tests them can skip work and one that does not still compiles.
+- Any ``#version`` the driver accepts works; Mesa compiles ``#version 120``
+  sources (``attribute``/``varying``/``gl_FragColor``) in its core context.
+- Vertex attributes are bound by OGRE's names, by moderngl when a vertex
+  array is made: ``vertex``, ``normal``, ``tangent``, ``colour``,
+  ``uv0``..``uv7``.
+- A compile or link error is a :class:`~compositor.errors.ShaderError` naming
+  the program, the GLSL file and line (mapped back through includes and
+  inserted defines) and the material that uses it.
+
+Compiled programs are cached by their final source text and shared by every
+pass and graph that uses the same text, with reference counts so released
+graphs give them back.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import moderngl
+
+from compositor.errors import ShaderError, SourceLoc
+from compositor.gl.tracker import ObjectTracker
+from compositor.graph.catalog import Catalog
+from compositor.graph.model import ResolvedProgram
+
+_INCLUDE = re.compile(r'^\s*#\s*include\s+["<]([^">]+)[">]')
+_VERSION = re.compile(r"^\s*#\s*version\b")
+_STAGE_ARG = {"vertex": "vertex_shader", "fragment": "fragment_shader",
+              "geometry": "geometry_shader", "tessellation_hull": "tess_control_shader",
+              "tessellation_domain": "tess_evaluation_shader"}
+_SECTION = {v: k for k, v in _STAGE_ARG.items()}
+# Mesa "0:12(5): error: ...", AMD/Intel "ERROR: 0:12: ...", NVIDIA "0(12) : error ..."
+_ERROR_LINE = (re.compile(r"^\s*\d+:(\d+)\(\d+\):\s*(?:error|warning)?:?\s*(.*)$"),
+               re.compile(r"^\s*ERROR:\s*\d+:(\d+):\s*(.*)$"),
+               re.compile(r"^\s*\d+\((\d+)\)\s*:\s*(?:error|warning)?\s*\w*:?\s*(.*)$"))
+_MAX_INCLUDE_DEPTH = 16
+
+
+@dataclass
+class StageSource:
+    """The final text of one stage and where each of its lines came from."""
+
+    stage: str
+    text: str
+    origin: list[tuple[str, int]]       # line i (0-based) -> (file, line)
+    program: str                        # script name of the program
+    file: str                           # its main source file (display path)
+    #: Names declared with ``uniform`` in the text (active or not).
+    declared_uniforms: frozenset[str] = frozenset()
+
+    def where(self, line: int) -> tuple[str, int]:
+        if 1 <= line <= len(self.origin):
+            return self.origin[line - 1]
+        return self.file, line
+
+
+_UNIFORM_DECL = re.compile(r"\buniform\s+(?:(?:lowp|mediump|highp|layout\s*\([^)]*\))\s+)*"
+                           r"\w+\s+([^;]+);")
+
+
+def _declared_uniforms(text: str) -> frozenset[str]:
+    names = set()
+    for m in _UNIFORM_DECL.finditer(text):
+        for part in m.group(1).split(","):
+            name = part.strip().split("[")[0].split("=")[0].strip()
+            if name:
+                names.add(name)
+    return frozenset(names)
+
+
+def load_source(catalog: Catalog, rp: ResolvedProgram,
+                defines: dict[str, str] | None = None) -> StageSource:
+    """The text of ``rp``'s source with includes expanded and defines inserted."""
+    rf = catalog.find_file(rp.source, rp.group, rp.defn.loc, what="program source")
+    lines: list[tuple[str, str, int]] = []          # (text, file, line)
+    _expand(catalog, rp, rf.display, rf.read_text(), lines, depth=0, stack=(rf.name,))
+    all_defines = dict(rp.defn.defines)
+    all_defines.update(defines or {})
+    define_lines = [(f"#define {k} {v}".rstrip(), "<defines>", 0)
+                    for k, v in sorted(all_defines.items())]
+    at = 0
+    for i, (text, _, _) in enumerate(lines):
+        if _VERSION.match(text):
+            at = i + 1
+            break
+        if text.strip() and not text.strip().startswith("//"):
+            break
+    lines[at:at] = define_lines
+    text = "\n".join(t for t, _, _ in lines) + "\n"
+    return StageSource(rp.stage, text, [(f, n) for _, f, n in lines], rp.defn.name,
+                       rf.display, _declared_uniforms(text))
+
+
+def _expand(catalog: Catalog, rp: ResolvedProgram, display: str, text: str,
+            out: list[tuple[str, str, int]], depth: int, stack: tuple[str, ...]) -> None:
+    for n, line in enumerate(text.splitlines(), 1):
+        m = _INCLUDE.match(line)
+        if m is None:
+            out.append((line, display, n))
+            continue
+        name = m.group(1)
+        loc = SourceLoc(display, n, line.find("#") + 1, line)
+        if depth >= _MAX_INCLUDE_DEPTH or name in stack:
+            raise ShaderError(f"#include '{name}' nests too deep or includes itself",
+                              program=rp.defn.name, source_file=display, source_line=n,
+                              loc=loc)
+        inc = catalog.find_file(name, rp.group, loc, what="GLSL include")
+        _expand(catalog, rp, inc.display, inc.read_text(), out, depth + 1, stack + (inc.name,))
+
+
+@dataclass(eq=False)
+class CachedProgram:
+    key: tuple
+    program: moderngl.Program
+    stages: dict[str, StageSource]
+    refs: int = 0
+    #: Active uniforms: name -> moderngl Uniform.
+    uniforms: dict[str, object] = field(default_factory=dict)
+    attributes: set[str] = field(default_factory=set)
+    #: The constants token of the pass whose uniforms the program holds now
+    #: (see PreparedPass.token): equal constants are not written again.
+    owner: object = None
+    tokens: dict = field(default_factory=dict)
+
+    def declares(self, name: str) -> bool:
+        return any(name in s.declared_uniforms for s in self.stages.values())
+
+
+class ProgramCache:
+    def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker) -> None:
+        self.ctx = ctx
+        self.tracker = tracker
+        self._cache: dict[tuple, CachedProgram] = {}
+
+    def get(self, stages: dict[str, StageSource], material: str = "",
+            loc: SourceLoc | None = None) -> CachedProgram:
+        key = tuple(sorted((s, src.text) for s, src in stages.items()))
+        cp = self._cache.get(key)
+        if cp is None:
+            cp = self._compile(key, stages, material, loc)
+            self._cache[key] = cp
+        cp.refs += 1
+        return cp
+
+    def release(self, cp: CachedProgram) -> None:
+        cp.refs -= 1
+        if cp.refs <= 0 and self._cache.get(cp.key) is cp:
+            del self._cache[cp.key]
+            self.tracker.release(cp.program)
+
+    def clear(self) -> None:
+        for cp in list(self._cache.values()):
+            self.tracker.release(cp.program)
+        self._cache.clear()
+
+    def __len__(self) -> int:
+        return len(self._cache)
+
+    def _compile(self, key: tuple, stages: dict[str, StageSource], material: str,
+                 loc: SourceLoc | None) -> CachedProgram:
+        kwargs = {_STAGE_ARG[s]: src.text for s, src in stages.items()}
+        try:
+            prog = self.ctx.program(**kwargs)
+        except moderngl.Error as exc:
+            raise _shader_error(str(exc), stages, material, loc) from None
+        self.tracker.add("program", prog)
+        cp = CachedProgram(key, prog, dict(stages))
+        for name in prog:
+            member = prog[name]
+            if isinstance(member, moderngl.Attribute):
+                cp.attributes.add(name)
+            elif isinstance(member, moderngl.Uniform):
+                cp.uniforms[name] = member
+        return cp
+
+
+def _shader_error(log: str, stages: dict[str, StageSource], material: str,
+                  loc: SourceLoc | None) -> ShaderError:
+    """The first error of a GLSL log, mapped to the file and line it came from."""
+    stage = None
+    linking = log.startswith("GLSL Linker")
+    for raw in log.splitlines():
+        line = raw.strip()
+        if line in _SECTION:
+            stage = _SECTION[line]
+            continue
+        for pat in _ERROR_LINE:
+            m = pat.match(line)
+            if m and stage in stages:
+                src = stages[stage]
+                file, lineno = src.where(int(m.group(1)))
+                more = sum(1 for x in log.splitlines() if "error" in x.lower()) - 1
+                msg = m.group(2).strip() or line
+                if more > 0:
+                    msg += f" (and {more} more error{'s' if more > 1 else ''})"
+                return ShaderError(f"{stage} shader: {msg}", program=src.program,
+                                   source_file=file, source_line=lineno, material=material,
+                                   loc=loc)
+    # No line to point at (a link error, or a driver's unusual log format).
+    body = " ".join(x.strip() for x in log.splitlines()[1:] if x.strip() and "===" not in x)
+    first = next(iter(stages.values()))
+    names = "+".join(sorted({s.program for s in stages.values()}))
+    what = "link error" if linking else "compile error"
+    return ShaderError(f"{what}: {body or log.strip()}", program=names,
+                       source_file=first.file if not linking else "", material=material,
+                       loc=loc)

@@ -1,0 +1,118 @@
+"""The few raw GL entry points moderngl does not wrap.
+
+moderngl keeps no list of live objects and has no call to detach one
+attachment of a framebuffer; both are needed here: ``glIs*`` to cross-check
+the executor's object accounting against the driver (the leak test), and
+``glFramebufferTexture2D`` to leave an MRT slot empty when that surface is
+not allocated. Function pointers come from the loader moderngl's context was
+made with (glcontext's ``load``), else from glfw or EGL.
+"""
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+from typing import Callable
+
+GL_FRAMEBUFFER = 0x8D40
+GL_COLOR_ATTACHMENT0 = 0x8CE0
+GL_TEXTURE_2D = 0x0DE1
+GL_FRAMEBUFFER_BINDING = 0x8CA6
+GL_FRAMEBUFFER_COMPLETE = 0x8CD5
+GL_TEXTURE_WRAP_S = 0x2802
+GL_TEXTURE_WRAP_T = 0x2803
+GL_MIRRORED_REPEAT = 0x8370
+
+_u = ctypes.c_uint
+_i = ctypes.c_int
+_IS = ctypes.CFUNCTYPE(ctypes.c_ubyte, _u)
+
+
+def _loader(ctx) -> Callable[[str], int] | None:
+    inner = getattr(getattr(ctx, "mglo", None), "_context", None)
+    if inner is not None and hasattr(inner, "load"):
+        return inner.load
+    try:
+        import glfw
+        if glfw.get_current_context():
+            return lambda name: ctypes.cast(glfw.get_proc_address(name), ctypes.c_void_p).value or 0
+    except Exception:   # noqa: BLE001 - glfw missing or not initialised: try EGL
+        pass
+    lib = ctypes.util.find_library("EGL")
+    if lib:
+        egl = ctypes.CDLL(lib)
+        egl.eglGetProcAddress.restype = ctypes.c_void_p
+        egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+        return lambda name: egl.eglGetProcAddress(name.encode()) or 0
+    return None
+
+
+class RawGL:
+    """Typed raw GL functions for one context; ``available`` is False when
+    no loader could be found (then callers fall back to safe behaviour)."""
+
+    def __init__(self, ctx) -> None:
+        load = _loader(ctx)
+        self.available = False
+        if load is None:
+            return
+
+        def fn(proto, name):
+            addr = load(name)
+            if not addr:
+                raise OSError(name)
+            return proto(addr)
+
+        try:
+            self.is_texture = fn(_IS, "glIsTexture")
+            self.is_framebuffer = fn(_IS, "glIsFramebuffer")
+            self.is_buffer = fn(_IS, "glIsBuffer")
+            self.is_vertex_array = fn(_IS, "glIsVertexArray")
+            self.is_program = fn(_IS, "glIsProgram")
+            self.is_sampler = fn(_IS, "glIsSampler")
+            self.is_query = fn(_IS, "glIsQuery")
+            self.framebuffer_texture_2d = fn(ctypes.CFUNCTYPE(None, _u, _u, _u, _u, _i),
+                                             "glFramebufferTexture2D")
+            self.check_framebuffer_status = fn(ctypes.CFUNCTYPE(_u, _u),
+                                               "glCheckFramebufferStatus")
+            self._get_integerv = fn(ctypes.CFUNCTYPE(None, _u, ctypes.POINTER(_i)),
+                                    "glGetIntegerv")
+            self._bind_framebuffer = fn(ctypes.CFUNCTYPE(None, _u, _u), "glBindFramebuffer")
+            self.use_program = fn(ctypes.CFUNCTYPE(None, _u), "glUseProgram")
+            self.sampler_parameteri = fn(ctypes.CFUNCTYPE(None, _u, _u, _i),
+                                         "glSamplerParameteri")
+        except OSError:
+            return
+        self.available = True
+
+    def get_integer(self, pname: int) -> int:
+        out = _i(0)
+        self._get_integerv(pname, ctypes.byref(out))
+        return out.value
+
+    def detach_colour(self, fbo_glo: int, index: int) -> bool:
+        """Leave colour attachment ``index`` of a framebuffer empty; returns
+        whether the framebuffer is still complete. Writes of the fragment
+        output at that location are then discarded (GL 4.1+ / ES 3.0 no
+        longer require every draw buffer to have an image)."""
+        previous = self.get_integer(GL_FRAMEBUFFER_BINDING)
+        self._bind_framebuffer(GL_FRAMEBUFFER, fbo_glo)
+        self.framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + index,
+                                    GL_TEXTURE_2D, 0, 0)
+        ok = self.check_framebuffer_status(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE
+        self._bind_framebuffer(GL_FRAMEBUFFER, previous)
+        return ok
+
+    def mirror(self, sampler_glo: int, axes: tuple[bool, bool]) -> None:
+        """Mirrored-repeat addressing, which moderngl's Sampler cannot set."""
+        if axes[0]:
+            self.sampler_parameteri(sampler_glo, GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT)
+        if axes[1]:
+            self.sampler_parameteri(sampler_glo, GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT)
+
+    def count_names(self, kind: str, upto: int) -> int:
+        """How many names in 1..upto are live objects of ``kind`` for the driver."""
+        test = {"texture": self.is_texture, "framebuffer": self.is_framebuffer,
+                "buffer": self.is_buffer, "vertex_array": self.is_vertex_array,
+                "program": self.is_program, "sampler": self.is_sampler,
+                "query": self.is_query}[kind]
+        return sum(1 for n in range(1, upto + 1) if test(n))

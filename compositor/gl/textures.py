@@ -1,0 +1,163 @@
+"""Textures from image files (Pillow) and the sampler state of texture units.
+
+Image files are found by name in the material's resource group, decoded with
+Pillow and uploaded with a full mipmap chain (OGRE's default). Rows are
+uploaded in file order, so texture coordinate v = 0 samples the top row of
+the file, as in OGRE. 8-bit images upload as 8-bit, 16-bit greyscale as
+16-bit, floating-point (mode ``F``) as 32-bit float; palette, bilevel and
+CMYK images are converted to RGBA/RGB first. Uploaded images are cached by
+file and content and shared, with reference counts.
+
+Each texture unit gets its own moderngl Sampler with the unit's filtering
+(``filtering none|bilinear|trilinear|anisotropic`` or min/mag/mip triples)
+and addressing (``wrap|clamp|mirror|border``), so one compositor texture
+can be read point-sampled by one material and filtered by another. Textures
+without mipmaps (render targets) ignore the mip part of the filter, which
+would otherwise make them incomplete in GL.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from compositor.defs.model import TextureUnitDef
+from compositor.errors import CompositorError, SourceLoc
+from compositor.gl.rawgl import RawGL
+from compositor.gl.tracker import ObjectTracker
+from compositor.resources import ResourceFile
+
+
+class ImageError(CompositorError):
+    """An image file that Pillow cannot read."""
+
+
+def decode_image(rf: ResourceFile, loc: SourceLoc | None = None) -> np.ndarray:
+    """Pixels as H x W x C (uint8, uint16 or float32), top row first."""
+    import io
+
+    from PIL import Image, UnidentifiedImageError
+    try:
+        img = Image.open(io.BytesIO(rf.read_bytes()))
+        img.load()
+    except (UnidentifiedImageError, OSError, ValueError) as exc:
+        raise ImageError(f"cannot read image '{rf.display}': {exc}", loc) from None
+    mode = img.mode
+    if mode in ("P", "PA", "1", "RGBX", "RGBa", "La"):
+        img = img.convert("RGBA" if "A" in img.getbands() or mode in ("P", "PA") else "L")
+    elif mode == "CMYK" or mode == "YCbCr" or mode == "LAB" or mode == "HSV":
+        img = img.convert("RGB")
+    elif mode in ("I;16", "I;16B", "I;16L", "I;16N"):
+        return np.asarray(img, dtype=np.uint16)[..., None]
+    elif mode == "I":
+        return np.asarray(img, dtype=np.float32)[..., None]
+    elif mode == "F":
+        return np.asarray(img, dtype=np.float32)[..., None]
+    arr = np.asarray(img)
+    if arr.ndim == 2:
+        arr = arr[..., None]
+    return np.ascontiguousarray(arr)
+
+
+def upload_image(ctx: moderngl.Context, pixels: np.ndarray, mipmaps: bool = True
+                 ) -> moderngl.Texture:
+    h, w, c = pixels.shape
+    dtype = {np.dtype(np.uint8): "f1", np.dtype(np.uint16): "nu2",
+             np.dtype(np.float32): "f4"}[pixels.dtype]
+    tex = ctx.texture((w, h), c, data=pixels.tobytes(), dtype=dtype, alignment=1)
+    if c == 1:
+        # OGRE reads a one-channel image as luminance: (L, L, L, 1).
+        tex.swizzle = "RRR1"
+    elif c == 2:
+        tex.swizzle = "RRRG"
+    if mipmaps:
+        tex.build_mipmaps()
+    return tex
+
+
+@dataclass(eq=False)
+class CachedImage:
+    key: tuple
+    texture: moderngl.Texture
+    size: tuple[int, int]
+    nbytes: int
+    refs: int = 0
+
+
+class ImageCache:
+    def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker) -> None:
+        self.ctx = ctx
+        self.tracker = tracker
+        self._cache: dict[tuple, CachedImage] = {}
+
+    def get(self, rf: ResourceFile, loc: SourceLoc | None = None) -> CachedImage:
+        key = (rf.display, rf.digest())
+        ci = self._cache.get(key)
+        if ci is None:
+            pixels = decode_image(rf, loc)
+            tex = upload_image(self.ctx, pixels)
+            h, w, c = pixels.shape
+            # With mipmaps a texture takes about 4/3 of its top level.
+            nbytes = int(w * h * c * pixels.dtype.itemsize * 4 / 3)
+            self.tracker.add("texture", tex, nbytes)
+            ci = CachedImage(key, tex, (w, h), nbytes)
+            self._cache[key] = ci
+        ci.refs += 1
+        return ci
+
+    def release(self, ci: CachedImage) -> None:
+        ci.refs -= 1
+        if ci.refs <= 0 and self._cache.get(ci.key) is ci:
+            del self._cache[ci.key]
+            self.tracker.release(ci.texture)
+
+    def clear(self) -> None:
+        for ci in list(self._cache.values()):
+            self.tracker.release(ci.texture)
+        self._cache.clear()
+
+    def __len__(self) -> int:
+        return len(self._cache)
+
+
+_MIN = {("point", "none"): moderngl.NEAREST, ("linear", "none"): moderngl.LINEAR,
+        ("point", "point"): moderngl.NEAREST_MIPMAP_NEAREST,
+        ("linear", "point"): moderngl.LINEAR_MIPMAP_NEAREST,
+        ("point", "linear"): moderngl.NEAREST_MIPMAP_LINEAR,
+        ("linear", "linear"): moderngl.LINEAR_MIPMAP_LINEAR}
+
+
+def _axis(f: str) -> str:
+    return {"none": "point", "point": "point", "linear": "linear",
+            "anisotropic": "linear"}.get(f, "linear")
+
+
+def sampler_filter(tu: TextureUnitDef | None, mipmapped: bool, integer: bool = False
+                   ) -> tuple[int, int]:
+    """(min, mag) GL filters of a unit's ``filtering``."""
+    if tu is None or integer:
+        return moderngl.NEAREST, moderngl.NEAREST
+    fmin, fmag, fmip = tu.filtering
+    mip = fmip if mipmapped and fmip in ("point", "linear") else "none"
+    return (_MIN[(_axis(fmin), mip)],
+            moderngl.NEAREST if _axis(fmag) == "point" else moderngl.LINEAR)
+
+
+def make_sampler(ctx: moderngl.Context, raw: RawGL | None, tu: TextureUnitDef | None,
+                 texture: moderngl.Texture, mipmapped: bool, integer: bool = False
+                 ) -> moderngl.Sampler:
+    """A sampler with a unit's state, bound to ``texture``."""
+    modes = tu.address_mode if tu is not None else ("clamp", "clamp", "clamp")
+    sampler = ctx.sampler(repeat_x=modes[0] in ("wrap", "mirror"),
+                          repeat_y=modes[1] in ("wrap", "mirror"),
+                          filter=sampler_filter(tu, mipmapped, integer),
+                          compare_func="", texture=texture)
+    if tu is not None:
+        if tu.filtering[0] == "anisotropic" and tu.max_anisotropy > 1:
+            sampler.anisotropy = float(tu.max_anisotropy)
+        if "border" in modes[:2]:
+            sampler.border_color = tuple(tu.border_colour)
+        if "mirror" in modes[:2] and raw is not None and raw.available:
+            raw.mirror(sampler.glo, (modes[0] == "mirror", modes[1] == "mirror"))
+    return sampler

@@ -1,0 +1,417 @@
+"""Compiling a chain into a render graph.
+
+:func:`build_graph` is the one entry point: chain + viewport size ->
+:class:`~compositor.graph.model.RenderGraph`, validated, culled and with
+physical texture slots assigned. It runs in four steps, each its own module:
+
+1. *emit* (here): walk the chain as OGRE compiles it and emit pass nodes.
+   Targets of every enabled compositor run in chain order; a target with
+   ``input previous`` first receives the previous compositor's output passes
+   (OGRE inlines them into that target; the first compositor's previous is
+   the plain scene: a clear to the background and a scene render); the last
+   compositor's ``target_output`` goes to the chain's output. Every name is
+   resolved and checked here, so errors name the offending declaration.
+2. *wire* (:mod:`.wire`): give every read and write a surface version.
+3. *cull* (:mod:`.cull`): from the output backwards, keep what is needed.
+4. *lifetimes* (:mod:`.lifetimes`): segments, first/last use, slot sharing.
+"""
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Sequence
+
+from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechniqueDef,
+                                   CompositorTextureDef, RenderQuadPassDef, RenderScenePassDef,
+                                   TargetDef, TextureUnitDef)
+from compositor.errors import GraphError, SourceLoc
+from compositor.graph.catalog import Catalog
+from compositor.graph.chain import ChainLike, chain_spec
+from compositor.graph.lookup import suggest
+from compositor.graph.materials import resolve_material
+from compositor.graph.model import (OUTPUT, SCENE_COMPOSITOR, CulledDeclaration, GraphWarning,
+                                    Instance, LogicalTexture, PassNode, RenderGraph, Surface,
+                                    UnitBinding)
+from compositor.graph.pixelformat import UnknownFormat, lookup
+from compositor.graph.textures import Limits, SurfaceFactory, declare
+
+
+@dataclass
+class BuildOptions:
+    #: Pixel format of the chain's output when it is an offscreen texture.
+    output_format: str = "PF_FLOAT32_RGBA"
+    #: Names of textures whose final content must survive the frame, for
+    #: readback (``Comp:tex`` or a unique local name).
+    keep: Sequence[str] = ()
+    limits: Limits = field(default_factory=Limits)
+
+
+def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
+                options: BuildOptions | None = None) -> RenderGraph:
+    """Compile ``chain`` for a viewport of ``size`` (width, height)."""
+    from compositor.graph.cull import cull
+    from compositor.graph.lifetimes import assign_lifetimes
+    from compositor.graph.wire import wire
+
+    options = options or BuildOptions()
+    w, h = (int(size[0]), int(size[1]))
+    if w <= 0 or h <= 0:
+        raise GraphError(f"viewport size must be positive, got {w}x{h}")
+    lim = options.limits.max_texture_size
+    if w > lim or h > lim:
+        raise GraphError(f"viewport {w}x{h} is larger than this GL's maximum size {lim}")
+    graph = _Emitter(catalog, chain, (w, h), options).run()
+    wire(graph)
+    _apply_keep(graph, options.keep)
+    cull(graph)
+    assign_lifetimes(graph)
+    return graph
+
+
+def _apply_keep(graph: RenderGraph, keep: Sequence[str]) -> None:
+    for name in keep:
+        tex = graph.texture(name)
+        graph.kept.add(tex.key)
+        for s in tex.surfaces:
+            s.persistent = True
+            s.persistent_reason = "kept for readback"
+
+
+class _Emitter:
+    def __init__(self, catalog: Catalog, chain: ChainLike, size: tuple[int, int],
+                 options: BuildOptions) -> None:
+        self.catalog = catalog
+        self.spec = chain_spec(chain, catalog)
+        self.size = size
+        self.options = options
+        self.limits = options.limits
+        self.factory = SurfaceFactory()
+        self.textures: list[LogicalTexture] = []
+        self.passes: list[PassNode] = []
+        self.warnings: list[GraphWarning] = []
+        self.instances: list[Instance] = []
+        self.globals: dict[tuple[str, str], LogicalTexture] = {}
+        self._names: Counter[str] = Counter()
+        self._emitted_outputs: set[int] = set()
+
+    # ------------------------------------------------------------------
+    def run(self) -> RenderGraph:
+        scene = Instance(-1, SCENE_COMPOSITOR, None, None)
+        prev = scene
+        seen: Counter[str] = Counter()
+        enabled = [e for e in self.spec.entries if e.enabled]
+        for pos, entry in enumerate(enabled):
+            cdef = self.catalog.compositors[entry.compositor]
+            seen[cdef.name] += 1
+            display = cdef.name if seen[cdef.name] == 1 else f"{cdef.name}#{seen[cdef.name]}"
+            tech = self._technique(cdef)
+            inst = Instance(pos, display, cdef, tech, previous=prev,
+                            loc=entry.loc if entry.loc.line else cdef.loc)
+            self.instances.append(inst)
+            prev = inst
+        self.output = self._make_output()
+        for inst in self.instances:
+            self._declare_textures(inst)
+        for inst in self.instances:
+            self._resolve_texture_refs(inst)
+        for inst in self.instances:
+            for t in inst.technique.targets:
+                if not t.is_output:
+                    self._emit_texture_target(inst, t)
+            if inst.technique.compositor_logic:
+                self.warnings.append(GraphWarning(
+                    f"compositor '{inst.name}': compositor_logic "
+                    f"'{inst.technique.compositor_logic}' is C++ code in OGRE and is ignored "
+                    f"here (set its parameters with set_param)", inst.technique.loc))
+        last = self.instances[-1] if self.instances else scene
+        self._emit_output_of(last, self.output, scheme="", mask=0xFFFFFFFF, only_initial=False,
+                             into_label=OUTPUT)
+        graph = RenderGraph(chain=[i.name for i in self.instances], chain_name=self.spec.name,
+                            size=self.size, instances=self.instances, textures=self.textures,
+                            surfaces=self.factory.surfaces, passes=self.passes,
+                            output=self.output, warnings=self.warnings)
+        graph.never_emitted = self._never_emitted()
+        return graph
+
+    # ------------------------------------------------------------------
+    def _technique(self, cdef: CompositorDef) -> CompositorTechniqueDef:
+        """OGRE's choice: the first technique (of the default scheme) whose
+        texture formats this renderer supports."""
+        if not cdef.techniques:
+            raise GraphError(f"compositor '{cdef.name}' has no technique", cdef.loc)
+        candidates = [t for t in cdef.techniques if not t.scheme] or cdef.techniques
+        first_problem: GraphError | None = None
+        for tech in candidates:
+            problem = self._format_problem(tech)
+            if problem is None:
+                return tech
+            first_problem = first_problem or problem
+        assert first_problem is not None
+        raise first_problem
+
+    @staticmethod
+    def _format_problem(tech: CompositorTechniqueDef) -> GraphError | None:
+        for tdef in tech.textures:
+            for name in list(tdef.formats) + ([tdef.depth_format] if tdef.depth_format else []):
+                try:
+                    lookup(name)
+                except UnknownFormat as exc:
+                    return GraphError(f"texture '{tdef.name}': {exc}", tdef.loc)
+        return None
+
+    def _make_output(self) -> LogicalTexture:
+        try:
+            fmt = lookup(self.options.output_format)
+        except UnknownFormat as exc:
+            raise GraphError(f"output format: {exc}") from None
+        w, h = self.size
+        tex = LogicalTexture(OUTPUT, "output", "", "output", w, h)
+        tex.surfaces.append(self.factory.make(tex, 0, fmt))
+        self.textures.append(tex)
+        return tex
+
+    # -- textures --------------------------------------------------------
+    def _declare_textures(self, inst: Instance) -> None:
+        for tdef in inst.technique.textures:
+            if tdef.name in inst.textures:
+                first = inst.textures[tdef.name]
+                raise GraphError(f"compositor '{inst.name}' declares texture '{tdef.name}' twice "
+                                 f"(first at {first.loc})", tdef.loc)
+            if tdef.scope == "global":
+                tex = self._global_texture(inst.defn.name, tdef)
+            else:
+                tex = declare(tdef, f"{inst.name}:{tdef.name}", inst.name, self.size,
+                              self.limits, self.factory)
+                self.textures.append(tex)
+            inst.textures[tdef.name] = tex
+
+    def _global_texture(self, compositor: str, tdef: CompositorTextureDef) -> LogicalTexture:
+        key = (compositor, tdef.name)
+        tex = self.globals.get(key)
+        if tex is None:
+            tex = declare(tdef, f"{compositor}:{tdef.name}", compositor, self.size, self.limits,
+                          self.factory)
+            for s in tex.all_surfaces():
+                s.persistent = True
+                s.persistent_reason = "global_scope: shared by every chain"
+            self.globals[key] = tex
+            self.textures.append(tex)
+        return tex
+
+    def _resolve_texture_refs(self, inst: Instance) -> None:
+        for ref in inst.technique.texture_refs:
+            if ref.name in inst.textures:
+                raise GraphError(f"texture_ref '{ref.name}' clashes with a texture of the same "
+                                 f"name in compositor '{inst.name}'", ref.loc)
+            inst.textures[ref.name] = self._referenced(inst, ref.compositor, ref.texture, ref.loc,
+                                                       what="texture_ref", allow_local=False)
+
+    def _referenced(self, inst: Instance, compositor: str, texture: str, loc: SourceLoc | None,
+                    what: str, allow_local: bool) -> LogicalTexture:
+        """A texture of another compositor, by OGRE's rules: chain_scope ones
+        of a compositor earlier in this chain; global_scope ones of any
+        compositor; local ones only for ``content_type compositor``."""
+        cdef = self.catalog.compositors.get(compositor)
+        if cdef is None:
+            raise GraphError(f"{what} to unknown compositor '{compositor}'"
+                             f"{suggest(compositor, self.catalog.compositors)}", loc)
+        earlier = [i for i in self.instances
+                   if i.defn.name == compositor and i.position <= inst.position
+                   and (i.position < inst.position or allow_local)]
+        if earlier:
+            src = earlier[-1]
+            tex = src.textures.get(texture)
+            if tex is None:
+                raise GraphError(f"{what}: compositor '{compositor}' has no texture '{texture}'"
+                                 f"{suggest(texture, src.textures)}", loc)
+            if tex.scope == "local" and not allow_local and src is not inst:
+                raise GraphError(f"{what}: texture '{texture}' of compositor '{compositor}' is "
+                                 f"local_scope; only chain_scope or global_scope textures can be "
+                                 f"referenced (declare it with chain_scope)", loc)
+            return tex
+        tdef = self._declared_in(cdef, texture)
+        if tdef is not None and tdef.scope == "global":
+            return self._global_texture(compositor, tdef)
+        chain = ", ".join(i.name for i in self.instances)
+        if tdef is None:
+            raise GraphError(f"{what}: compositor '{compositor}' has no texture '{texture}'", loc)
+        later = any(i.defn.name == compositor for i in self.instances)
+        why = "comes later in the chain" if later else "is not in the chain"
+        raise GraphError(f"{what} to '{compositor}' {texture}: the compositor {why} "
+                         f"({chain}); a texture_ref can only reach compositors before it",
+                         loc)
+
+    def _declared_in(self, cdef: CompositorDef, name: str) -> CompositorTextureDef | None:
+        try:
+            tech = self._technique(cdef)
+        except GraphError:
+            return None
+        return next((t for t in tech.textures if t.name == name), None)
+
+    def _texture(self, inst: Instance, name: str, loc: SourceLoc | None,
+                 what: str) -> LogicalTexture:
+        tex = inst.textures.get(name)
+        if tex is None:
+            known = ", ".join(sorted(inst.textures)) or "none"
+            raise GraphError(f"{what} '{name}' is not a texture of compositor '{inst.name}'"
+                             f"{suggest(name, inst.textures)}; its textures: {known}", loc)
+        return tex
+
+    # -- targets ---------------------------------------------------------
+    def _emit_texture_target(self, inst: Instance, t: TargetDef) -> None:
+        tex = self._texture(inst, t.output or "", t.loc, "target")
+        self._emit_target(inst, t, tex, scheme="", mask=0xFFFFFFFF, only_initial=False,
+                          into_label=tex.key)
+
+    def _emit_target(self, inst: Instance, t: TargetDef, into: LogicalTexture, scheme: str,
+                     mask: int, only_initial: bool, into_label: str) -> None:
+        scheme = t.material_scheme or scheme
+        mask &= t.visibility_mask
+        only_initial = only_initial or t.only_initial
+        if t.input == "previous":
+            self._emit_output_of(inst.previous, into, scheme, mask, only_initial, into_label)
+        label = t.output if t.output is not None else "output"
+        natural = inst.textures[t.output].key if t.output is not None else OUTPUT
+        for i, p in enumerate(t.passes):
+            name = f"{inst.name}:{label}#{i}:{p.type}"
+            if into.key != natural:
+                name += f"->{into.key}"
+            self._emit_pass(inst, t, p, into, scheme, mask, only_initial, self._unique(name))
+
+    def _emit_output_of(self, inst: Instance | None, into: LogicalTexture, scheme: str,
+                        mask: int, only_initial: bool, into_label: str) -> None:
+        if inst is None or inst.position < 0:
+            self._emit_scene(into, scheme, mask, only_initial, into_label)
+            return
+        self._emitted_outputs.add(inst.position)
+        out = inst.technique.output_target
+        if out is None:
+            return   # OGRE's default output target: input none, no passes
+        self._emit_target(inst, out, into, scheme, mask, only_initial, into_label)
+
+    def _emit_scene(self, into: LogicalTexture, scheme: str, mask: int, only_initial: bool,
+                    into_label: str) -> None:
+        suffix = "" if into_label == OUTPUT else f"->{into_label}"
+        clear = PassNode(len(self.passes), self._unique(f"{SCENE_COMPOSITOR}:output#0:clear{suffix}"),
+                         "clear", SCENE_COMPOSITOR, into.key, None, None, into,
+                         only_initial=only_initial, clear_colour=None, clear_depth=1.0,
+                         clear_buffers=frozenset({"colour", "depth"}))
+        self.passes.append(clear)
+        scene = PassNode(len(self.passes),
+                         self._unique(f"{SCENE_COMPOSITOR}:output#1:render_scene{suffix}"),
+                         "render_scene", SCENE_COMPOSITOR, into.key, None, None, into,
+                         only_initial=only_initial, scheme=scheme, visibility_mask=mask)
+        self._scene_fallback(scene, None)
+        self.passes.append(scene)
+
+    def _unique(self, name: str) -> str:
+        self._names[name] += 1
+        n = self._names[name]
+        return name if n == 1 else f"{name}~{n}"
+
+    # -- passes ----------------------------------------------------------
+    def _emit_pass(self, inst: Instance, t: TargetDef, p, into: LogicalTexture, scheme: str,
+                   mask: int, only_initial: bool, name: str) -> None:
+        node = PassNode(len(self.passes), name, p.type, inst.name, into.key, p, t, into,
+                        loc=p.loc, only_initial=only_initial, identifier=p.identifier)
+        if isinstance(p, ClearPassDef):
+            node.clear_buffers = frozenset(p.buffers)
+            # ``colour_value auto``: the viewport's (scene's) background.
+            node.clear_colour = None if getattr(p, "automatic_colour", False) else tuple(p.colour)
+            node.clear_depth = p.depth
+            node.clear_stencil = p.stencil
+        elif isinstance(p, RenderScenePassDef):
+            if p.camera:
+                raise GraphError(f"render_scene camera '{p.camera}': named cameras are not "
+                                 f"supported (a scene has one camera)", p.loc)
+            node.scheme = p.material_scheme or scheme
+            node.visibility_mask = mask
+            node.first_render_queue = p.first_render_queue
+            node.last_render_queue = p.last_render_queue
+            self._scene_fallback(node, p.loc)
+        elif isinstance(p, RenderQuadPassDef):
+            self._quad(inst, node, p, scheme)
+        else:
+            raise GraphError(f"pass {p.type} is not supported by this renderer (supported: "
+                             f"clear, render_scene, render_quad)", p.loc)
+        self.passes.append(node)
+
+    def _scene_fallback(self, node: PassNode, loc: SourceLoc | None) -> None:
+        fallback = self.catalog.scheme_fallback(node.scheme)
+        if fallback is not None:
+            # Validate now, so a broken G-buffer material is a build error.
+            resolve_material(self.catalog, fallback, node.scheme, loc,
+                             what=f"material for scheme '{node.scheme}'")
+            node.scheme_fallback = fallback
+
+    def _quad(self, inst: Instance, node: PassNode, p: RenderQuadPassDef, scheme: str) -> None:
+        if not p.material:
+            raise GraphError("render_quad pass has no material", p.loc)
+        if p.quad_normals not in ("", "camera_far_corners_view_space",
+                                  "camera_far_corners_world_space"):
+            raise GraphError(f"unknown quad_normals '{p.quad_normals}'", p.loc)
+        node.material = p.material
+        node.quad_normals = p.quad_normals
+
+        def resolve_ref(tu: TextureUnitDef) -> Surface | None:
+            ref = tu.compositor_ref
+            if ref is None:
+                raise GraphError("content_type compositor without a compositor and texture",
+                                 tu.loc)
+            tex = self._referenced(inst, ref.compositor, ref.texture, ref.loc if ref.loc.line
+                                   else tu.loc, what="content_type compositor",
+                                   allow_local=True)
+            return self._surface(tex, ref.mrt, ref.loc if ref.loc.line else tu.loc)
+
+        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
+                                  resolve_ref=resolve_ref)
+        for inp in p.inputs:
+            tex = self._texture(inst, inp.name, inp.loc, f"input {inp.index}")
+            surface = self._surface(tex, inp.mrt, inp.loc)
+            used = False
+            for rp in passes:
+                if inp.index < len(rp.units):
+                    rp.units[inp.index] = UnitBinding(inp.index, rp.units[inp.index].defn,
+                                                      "surface", surface=surface, loc=inp.loc)
+                    used = True
+            if not used:
+                counts = ", ".join(str(len(rp.units)) for rp in passes)
+                raise GraphError(f"input {inp.index} '{inp.name}': material '{p.material}' has no "
+                                 f"texture unit {inp.index} (its pass has {counts} texture "
+                                 f"unit{'s' if counts != '1' else ''})", inp.loc)
+        for rp in passes:
+            if len(rp.units) > self.limits.max_texture_units:
+                raise GraphError(f"material '{p.material}' uses {len(rp.units)} texture units; "
+                                 f"this GL has {self.limits.max_texture_units}", rp.defn.loc)
+            for u in rp.units:
+                if u.kind == "none":
+                    self.warnings.append(GraphWarning(
+                        f"material '{p.material}': texture unit {u.unit} has no texture",
+                        u.loc))
+        node.material_passes = passes
+
+    def _surface(self, tex: LogicalTexture, mrt: int, loc: SourceLoc | None) -> Surface:
+        if not tex.surfaces and tex.depth is not None and mrt == 0:
+            return tex.depth
+        if not 0 <= mrt < len(tex.surfaces):
+            n = len(tex.surfaces)
+            raise GraphError(f"texture '{tex.name}' has {n} surface{'s' if n != 1 else ''}; MRT "
+                             f"index {mrt} is out of range (0..{n - 1})", loc)
+        return tex.surfaces[mrt]
+
+    # -- what never ran ----------------------------------------------------
+    def _never_emitted(self) -> list[CulledDeclaration]:
+        out = []
+        for inst in self.instances[:-1]:
+            if inst.position in self._emitted_outputs:
+                continue
+            t = inst.technique.output_target
+            if t is None:
+                continue
+            nxt = self.instances[inst.position + 1]
+            for i, p in enumerate(t.passes):
+                out.append(CulledDeclaration(
+                    f"{inst.name}:output#{i}:{p.type}", p.type, inst.name, OUTPUT,
+                    f"the output of '{inst.name}' is not used: no target of '{nxt.name}' has "
+                    f"'input previous'", p.loc))
+        return out

@@ -1,0 +1,185 @@
+"""Choosing what a material draws with: technique, passes, GLSL programs, units.
+
+As OGRE does it: a material's technique is picked by material scheme (the
+target's ``material_scheme``; ``Default`` otherwise), and among a scheme's
+techniques the first *supported* one wins; here supported means that every
+pass has GLSL vertex and fragment programs (a ``unified`` program delegates
+to its first GLSL delegate). Fixed-function passes are not emulated.
+
+All of it is data and file-name lookups; the executor compiles the GLSL.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Callable
+
+from compositor.defs.model import (GpuProgramDef, MaterialDef, PassDef, ProgramRefDef,
+                                   TechniqueDef, TextureUnitDef)
+from compositor.errors import GraphError, SourceLoc
+from compositor.graph.catalog import Catalog
+from compositor.graph.lookup import suggest
+from compositor.graph.model import ResolvedPass, ResolvedProgram, Surface, UnitBinding
+
+#: Program languages this executor runs, in order of preference.
+GLSL_LANGUAGES = ("glsl", "glsl330", "glsl400", "glsl150", "glsl140", "glsl130", "glsl120",
+                  "glsles")
+
+_DEFAULT_SCHEME = "Default"
+
+#: Resolves ``content_type compositor`` of a texture unit to the surface it reads.
+CompositorRefResolver = Callable[[TextureUnitDef], "Surface | None"]
+
+
+class Unsupported(Exception):
+    """A technique this executor cannot run, with the reason and location."""
+
+    def __init__(self, message: str, loc: SourceLoc | None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.loc = loc
+
+
+def _is_glsl(defn: GpuProgramDef) -> bool:
+    return any(lang.lower() in GLSL_LANGUAGES for lang in defn.languages)
+
+
+def resolve_program(catalog: Catalog, ref: ProgramRefDef, material: str,
+                    _depth: int = 0) -> ResolvedProgram:
+    """The GLSL program a ``*_program_ref`` runs. Raises :class:`Unsupported`
+    (no GLSL variant) or :class:`GraphError` (unknown name, wrong stage)."""
+    defn = catalog.programs.get(ref.name)
+    if defn is None:
+        raise GraphError(f"{ref.stage} program '{ref.name}' used by material '{material}' "
+                         f"is not defined{suggest(ref.name, catalog.programs)}", ref.loc)
+    chosen, params = _glsl_variant(catalog, defn, ref, material)
+    if chosen.stage != ref.stage:
+        raise GraphError(f"material '{material}' uses '{ref.name}' as a {ref.stage} program, "
+                         f"but it is declared as a {chosen.stage}_program", ref.loc)
+    if not chosen.source:
+        raise GraphError(f"program '{chosen.name}' has no 'source' file", chosen.loc)
+    group = catalog.group_of_program(chosen.name)
+    catalog.find_file(chosen.source, group, chosen.loc, what="program source")
+    return ResolvedProgram(stage=ref.stage, defn=chosen, ref_name=ref.name,
+                           source=chosen.source, group=group,
+                           params=params + list(ref.params), ref_loc=ref.loc)
+
+
+def _glsl_variant(catalog: Catalog, defn: GpuProgramDef, ref: ProgramRefDef, material: str,
+                  depth: int = 0) -> tuple[GpuProgramDef, list]:
+    if depth > 8:
+        raise GraphError(f"unified program '{defn.name}' delegates in a cycle", defn.loc)
+    if not defn.is_unified:
+        if not _is_glsl(defn):
+            raise Unsupported(f"program '{defn.name}' is {'/'.join(defn.languages)}, "
+                              f"not GLSL", defn.loc)
+        return defn, list(defn.default_params)
+    reasons = []
+    for name in defn.delegates:
+        sub = catalog.programs.get(name)
+        if sub is None:
+            reasons.append(f"'{name}' is not defined")
+            continue
+        try:
+            chosen, params = _glsl_variant(catalog, sub, ref, material, depth + 1)
+        except Unsupported as exc:
+            reasons.append(exc.message)
+            continue
+        return chosen, params + list(defn.default_params)
+    raise Unsupported(f"unified program '{defn.name}' has no GLSL delegate "
+                      f"({'; '.join(reasons) or 'no delegates'})", defn.loc)
+
+
+def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef) -> dict[str, ResolvedProgram]:
+    if "vertex" not in p.programs or "fragment" not in p.programs:
+        missing = [s for s in ("vertex", "fragment") if s not in p.programs]
+        raise Unsupported(f"material '{material.name}' has a pass without a "
+                          f"{' and '.join(missing)} program; fixed-function passes are not "
+                          f"supported (give it GLSL programs)", p.loc)
+    out = {}
+    for stage, ref in p.programs.items():
+        if stage not in ("vertex", "fragment", "geometry", "tessellation_hull",
+                         "tessellation_domain"):
+            raise Unsupported(f"{stage} programs are not supported in a draw pass", ref.loc)
+        out[stage] = resolve_program(catalog, ref, material.name)
+    return out
+
+
+def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
+                     ) -> tuple[TechniqueDef, list[dict[str, ResolvedProgram]]]:
+    """The technique OGRE would draw ``material`` with in ``scheme``, with the
+    programs of each of its passes. Raises GraphError naming why none fits."""
+    scheme = scheme or _DEFAULT_SCHEME
+    in_scheme = [t for t in material.techniques if t.scheme == scheme]
+    if not in_scheme:
+        # OGRE: no technique of the active scheme -> the first scheme's.
+        first = material.techniques[0].scheme if material.techniques else _DEFAULT_SCHEME
+        in_scheme = [t for t in material.techniques if t.scheme == first]
+    reasons: list[Unsupported] = []
+    for tech in in_scheme:
+        try:
+            return tech, [_check_pass(catalog, material, p) for p in tech.passes]
+        except Unsupported as exc:
+            reasons.append(exc)
+    if not material.techniques:
+        raise GraphError(f"material '{material.name}' has no technique", material.loc)
+    first = reasons[0]
+    raise GraphError(f"material '{material.name}' has no technique this renderer supports: "
+                     f"{first.message}", first.loc or material.loc)
+
+
+def resolve_material(catalog: Catalog, name: str, scheme: str, loc: SourceLoc | None,
+                     resolve_ref: CompositorRefResolver | None = None,
+                     what: str = "material") -> list[ResolvedPass]:
+    """The passes ``name`` draws with in ``scheme``, texture units resolved.
+
+    ``resolve_ref`` turns a ``content_type compositor`` unit into the surface
+    it reads (the graph builder knows the chain); without one such a unit is
+    an error.
+    """
+    material = catalog.materials.get(name)
+    if material is None:
+        raise GraphError(f"{what} '{name}' is not defined{suggest(name, catalog.materials)}",
+                         loc)
+    tech, programs = choose_technique(catalog, material, scheme)
+    group = catalog.group_of_material(name)
+    out = []
+    for i, (p, progs) in enumerate(zip(tech.passes, programs)):
+        rp = ResolvedPass(material, tech, i, p, progs)
+        for unit, tu in enumerate(p.texture_units):
+            rp.units.append(_resolve_unit(catalog, material, unit, tu, group, resolve_ref))
+        out.append(rp)
+    return out
+
+
+def _with_sampler(catalog: Catalog, material: MaterialDef, tu: TextureUnitDef) -> TextureUnitDef:
+    """A unit with its ``sampler_ref``'s state (OGRE 1.12 shared samplers)."""
+    s = catalog.samplers.get(tu.sampler_ref or "")
+    if s is None:
+        raise GraphError(f"material '{material.name}': sampler_ref '{tu.sampler_ref}' names no "
+                         f"sampler{suggest(tu.sampler_ref or '', catalog.samplers)}", tu.loc)
+    return replace(tu, address_mode=s.address_mode, border_colour=s.border_colour,
+                   filtering=s.filtering, max_anisotropy=s.max_anisotropy,
+                   mipmap_bias=s.mipmap_bias)
+
+
+def _resolve_unit(catalog: Catalog, material: MaterialDef, unit: int, tu: TextureUnitDef,
+                  group: str, resolve_ref: CompositorRefResolver | None) -> UnitBinding:
+    if tu.sampler_ref:
+        tu = _with_sampler(catalog, material, tu)
+    if tu.content_type == "compositor":
+        if resolve_ref is None:
+            raise GraphError(f"material '{material.name}' samples a compositor texture, which "
+                             f"only render_quad materials can do here", tu.loc)
+        surface = resolve_ref(tu)
+        return UnitBinding(unit, tu, "surface" if surface else "none", surface=surface,
+                           loc=tu.loc)
+    if tu.content_type == "shadow":
+        raise GraphError(f"material '{material.name}': shadow texture units are not supported",
+                         tu.loc)
+    if tu.texture:
+        if tu.texture_type not in ("2d", "1d"):
+            raise GraphError(f"material '{material.name}': {tu.texture_type} textures are not "
+                             f"supported (only 1d and 2d images)", tu.loc)
+        catalog.find_file(tu.texture, group, tu.loc, what="texture")
+        return UnitBinding(unit, tu, "file", file=tu.texture, group=group, loc=tu.loc)
+    return UnitBinding(unit, tu, "none", loc=tu.loc)

@@ -1,0 +1,109 @@
+"""Wiring: every read and write of every pass gets a surface version.
+
+Done after emission, when it is known which textures need a depth surface
+(those a scene is rendered into, and those declared with a depth format),
+so a clear that precedes a scene render in the same target clears the depth
+the scene render then tests against.
+
+What a pass reads and writes, by type:
+
+- ``clear``: a full write of the colour surfaces (``buffers colour``) and of
+  the depth surface (``buffers depth``), where the target has them.
+- ``render_scene``: a partial write of every colour surface and of depth
+  (geometry covers only part of the target), and a read of the depth it
+  tests against.
+- ``render_quad``: reads the surfaces its texture units sample; writes the
+  colour surfaces, fully unless its first material pass blends, masks colour
+  writes or rejects by alpha (a quad covers every texel); with a depth
+  surface it reads depth when depth checking and writes it when depth writing.
+"""
+from __future__ import annotations
+
+from compositor.graph.model import GraphWarning, PassNode, RenderGraph, Surface, Version
+from compositor.graph.textures import SurfaceFactory
+
+
+def wire(graph: RenderGraph) -> None:
+    _add_depth_surfaces(graph)
+    for s in graph.surfaces:
+        s.versions = [Version(s, 0)]
+    for p in graph.passes:
+        _wire_pass(graph, p)
+
+
+def _add_depth_surfaces(graph: RenderGraph) -> None:
+    factory = SurfaceFactory()
+    factory.surfaces = graph.surfaces      # keep numbering in one list
+    for p in graph.passes:
+        tex = p.target_texture
+        if p.type == "render_scene" and tex.depth is None and tex.depth_allowed:
+            factory.add_depth(tex)
+
+
+def _read(p: PassNode, s: Surface) -> Version:
+    v = s.current()
+    if p not in v.readers:
+        v.readers.append(p)
+    if v not in p.reads:
+        p.reads.append(v)
+    return v
+
+
+def _write(p: PassNode, s: Surface, partial: bool) -> Version:
+    prev = s.current()
+    v = Version(s, len(s.versions), writer=p, base=prev if partial else None)
+    s.versions.append(v)
+    p.writes.append(v)
+    return v
+
+
+def _quad_is_opaque(p: PassNode) -> bool:
+    if not p.material_passes:
+        return True
+    first = p.material_passes[0].defn
+    return (not first.scene_blend.enabled and first.colour_write
+            and first.alpha_rejection[0] == "always_pass")
+
+
+def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
+    tex = p.target_texture
+    colour = tex.surfaces
+    depth = tex.depth
+    if p.type == "clear":
+        if "colour" in p.clear_buffers:
+            for s in colour:
+                _write(p, s, partial=False)
+        if "depth" in p.clear_buffers and depth is not None:
+            _write(p, depth, partial=False)
+        return
+    if p.type == "render_scene":
+        if depth is not None:
+            _read(p, depth)
+        for s in colour:
+            _write(p, s, partial=True)
+        if depth is not None:
+            _write(p, depth, partial=True)
+        return
+    # render_quad: sampled inputs first, so a pass reading its own target
+    # reads the version before its write.
+    sampled = []
+    for rp in p.material_passes:
+        for u in rp.units:
+            if u.kind == "surface" and u.surface is not None:
+                u.version = _read(p, u.surface)
+                sampled.append(u.surface)
+    first = p.material_passes[0].defn if p.material_passes else None
+    checks = depth is not None and first is not None and first.depth_check
+    writes_depth = depth is not None and first is not None and first.depth_write
+    p.uses_depth = depth is not None and (checks or writes_depth)
+    if checks:
+        _read(p, depth)
+    opaque = _quad_is_opaque(p)
+    for s in colour:
+        if s in sampled and not opaque:
+            graph.warnings.append(GraphWarning(
+                f"pass '{p.name}' samples '{s.name}' and blends into it: a feedback loop "
+                f"whose result GL leaves undefined", p.loc))
+        _write(p, s, partial=not opaque)
+    if writes_depth:
+        _write(p, depth, partial=True)

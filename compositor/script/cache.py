@@ -1,0 +1,149 @@
+"""The on-disk cache of compiled scripts, keyed by file content.
+
+A script's compiled result (its definitions and its diagnostics, errors
+included) is stored under a key made of
+
+- the compiler's own fingerprint (a digest of the source of the script
+  compiler and translators, so that changing the compiler invalidates
+  everything it compiled),
+- the file's content digest, its display path and its resource group's name
+  (both appear in the definitions it produced).
+
+Whether an entry is still good also depends on the files the script
+imported: an entry records each import it resolved (flat name, the file's
+display path and content digest, or "missing") and is used only if the group
+resolves every one of them to the same content today. A changed file is
+therefore recompiled, and so is every file that imports it; an unchanged file
+whose imports are unchanged is not.
+
+The directory is ``$COMPOSITOR_CACHE_DIR`` if set, else
+``$XDG_CACHE_HOME/ogre-compositor`` (``~/.cache/ogre-compositor``). Entries
+are pickles written atomically (temporary file + rename); an unreadable or
+corrupt entry counts as a miss and is overwritten. Entries are pickles, so
+the directory must be the user's own (as ``~/.cache`` is): never point
+``COMPOSITOR_CACHE_DIR`` at a folder others can write.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import pickle
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+#: Bump when the pickled layout changes in a way the fingerprint cannot see.
+FORMAT = 1
+
+_FINGERPRINT: str | None = None
+
+
+def cache_dir() -> Path | None:
+    """The cache directory (created on first write), or None if disabled.
+
+    ``COMPOSITOR_CACHE_DIR=off`` (or ``0``/``none``) disables the cache.
+    """
+    env = os.environ.get("COMPOSITOR_CACHE_DIR")
+    if env is not None and env.strip():
+        if env.strip().lower() in ("off", "0", "none", "false"):
+            return None
+        return Path(env).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME")
+    root = Path(base).expanduser() if base else Path.home() / ".cache"
+    return root / "ogre-compositor"
+
+
+def fingerprint() -> str:
+    """A digest of the code that turns script text into definitions."""
+    global _FINGERPRINT
+    if _FINGERPRINT is None:
+        here = Path(__file__).resolve().parent
+        h = hashlib.sha1(f"format={FORMAT}".encode())
+        files = sorted(here.glob("*.py")) + sorted(here.glob("*.lark")) + \
+            sorted((here.parent / "defs").glob("*.py")) + \
+            [here.parent / "errors.py", here.parent / "library.py"]
+        for p in files:
+            try:
+                h.update(p.name.encode())
+                h.update(p.read_bytes())
+            except OSError:
+                h.update(b"?")
+        _FINGERPRINT = h.hexdigest()
+    return _FINGERPRINT
+
+
+@dataclass
+class Dependency:
+    """An import a compiled script relied on."""
+
+    name: str                    # the flat name the script imported
+    display: str | None          # where the group found it, None if missing
+    digest: str | None           # its content digest, None if missing
+
+
+@dataclass
+class Entry:
+    """What the cache keeps for one compiled script."""
+
+    deps: list[Dependency]
+    result: Any                  # compositor.script.load.FileResult
+    meta: dict = field(default_factory=dict)
+
+
+def entry_key(content_digest: str, display: str, group: str) -> str:
+    h = hashlib.sha1()
+    for part in (fingerprint(), content_digest, display, group):
+        h.update(part.encode("utf-8", "surrogateescape"))
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+class ScriptCache:
+    """Load and store :class:`Entry` objects by key."""
+
+    def __init__(self, root: Path | None = None) -> None:
+        base = root if root is not None else cache_dir()
+        self.root = None if base is None else base / f"scripts-v{FORMAT}"
+        self.hits = 0
+        self.misses = 0
+
+    @property
+    def enabled(self) -> bool:
+        return self.root is not None
+
+    def _path(self, key: str) -> Path:
+        assert self.root is not None
+        return self.root / key[:2] / f"{key}.pickle"
+
+    def load(self, key: str) -> Entry | None:
+        if self.root is None:
+            return None
+        try:
+            with open(self._path(key), "rb") as f:
+                entry = pickle.load(f)
+        except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError,
+                IndexError, TypeError, ValueError):
+            return None
+        return entry if isinstance(entry, Entry) else None
+
+    def store(self, key: str, entry: Entry) -> None:
+        if self.root is None:
+            return
+        path = self._path(key)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
+            try:
+                with os.fdopen(fd, "wb") as f:
+                    pickle.dump(entry, f, protocol=pickle.HIGHEST_PROTOCOL)
+                os.replace(tmp, path)
+            except BaseException:
+                try:
+                    os.unlink(tmp)
+                except OSError:
+                    pass
+                raise
+        except (OSError, pickle.PicklingError, RecursionError):
+            # a cache that cannot be written is only slower, never wrong
+            return

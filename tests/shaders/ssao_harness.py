@@ -1,0 +1,291 @@
+"""A test-only harness: run one SSAO fragment shader with raw moderngl.
+
+The SSAO sample's shaders live in ``shaders/SSAO/`` and are normally run by the
+executor from the material scripts. These tests check the shaders themselves,
+without the script compiler or the render graph: a G-buffer is made
+analytically in numpy (:mod:`ssao_scenes`), uploaded as float textures, one
+full-screen pass runs, and the float32 result comes back as an array.
+
+Conventions match the executor's (see DEVELOPERS.md and docs/ssao.md):
+
+- arrays are ``(H, W, C)`` with row 0 the *top* row, as
+  :meth:`compositor.scene.camera.Camera.view_rays` makes them; GL's row 0 is
+  the bottom one, so image arrays are flipped on upload and on read-back.
+  Kernel textures are uploaded as stored (texel (x, y) = PNG column x, row y),
+  as a plain image upload does; they are indexed by ``gl_FragCoord & 3`` only;
+- the vertex stage is a stand-in for ``Ogre/Compositor/StdQuad_vp``: a
+  full-screen triangle with ``out vec2 oUv0`` (0..1 over the viewport, y up);
+- camera auto parameters use the OGRE names the materials bind
+  (``cViewportSize``, ``cFov``, ``farClipDistance``, ``nearClipDistance``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+import moderngl
+import numpy as np
+
+from compositor.scene.camera import Camera
+
+REPO = Path(__file__).resolve().parents[2]
+SHADER_DIR = REPO / "shaders" / "SSAO"
+TEXTURE_DIR = REPO / "media" / "textures"
+
+#: The stand-in for Ogre/Compositor/StdQuad_vp (a tiny test shader).
+QUAD_VS = """
+#version 330 core
+out vec2 oUv0;
+void main() {
+    vec2 p = vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1)) - 1.0;
+    oUv0 = p * 0.5 + 0.5;
+    gl_Position = vec4(p, 0.0, 1.0);
+}
+"""
+
+
+class ShaderCompileError(AssertionError):
+    """A shader of the sample does not compile or link on this GL."""
+
+
+def insert_defines(source: str, defines: Mapping[str, object] | None) -> str:
+    """Insert ``#define`` lines right after ``#version``, as the executor does."""
+    if not defines:
+        return source
+    lines = source.splitlines(keepends=True)
+    at = next((i + 1 for i, ln in enumerate(lines) if ln.lstrip().startswith("#version")), 0)
+    block = "".join(f"#define {k} {v}\n" for k, v in defines.items())
+    return "".join(lines[:at]) + block + "".join(lines[at:])
+
+
+def camera_uniforms(camera: Camera, width: int, height: int) -> dict[str, object]:
+    """The auto parameters the sample's materials bind, for one camera and viewport."""
+    return {
+        "cViewportSize": (float(width), float(height), 1.0 / width, 1.0 / height),
+        "cFov": math.radians(camera.fovy),
+        "farClipDistance": float(camera.far),
+        "nearClipDistance": float(camera.near),
+    }
+
+
+def _gl_dtype(array: np.ndarray) -> str:
+    if array.dtype == np.float32:
+        return "f4"
+    if array.dtype == np.float16:
+        return "f2"
+    if array.dtype == np.uint8:
+        return "f1"
+    raise TypeError(f"unsupported texture dtype {array.dtype}")
+
+
+@dataclass
+class Texture:
+    """An array to bind, with how to upload it.
+
+    ``flip``: the array is an image with row 0 at the top (G-buffers, results);
+    False for kernel textures, uploaded row by row as stored.
+    """
+
+    data: np.ndarray
+    flip: bool = True
+
+
+class ShaderRunner:
+    """Compiles the sample's fragment shaders and runs them on arrays."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self._programs: dict[tuple, moderngl.Program] = {}
+        # moderngl rebinds the current framebuffer after creating objects;
+        # a released one would then raise GL_INVALID_OPERATION, so every run
+        # ends on this persistent one before releasing its own
+        self._idle = ctx.simple_framebuffer((1, 1))
+
+    # -- programs ----------------------------------------------------------
+    def program(self, fragment: str, defines: Mapping[str, object] | None = None,
+                vertex: str | None = None) -> moderngl.Program:
+        """The linked program of ``shaders/SSAO/<fragment>`` (cached).
+
+        ``vertex`` is a file of shaders/SSAO/ (default: the quad stand-in).
+        """
+        key = (fragment, tuple(sorted((defines or {}).items())), vertex)
+        prog = self._programs.get(key)
+        if prog is None:
+            fs = insert_defines((SHADER_DIR / fragment).read_text(), defines)
+            vs = QUAD_VS if vertex is None else insert_defines(
+                (SHADER_DIR / vertex).read_text(), defines)
+            try:
+                prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
+            except moderngl.Error as exc:
+                raise ShaderCompileError(f"{fragment}: {exc}") from None
+            self._programs[key] = prog
+        return prog
+
+    # -- textures ----------------------------------------------------------
+    def texture(self, tex: Texture | np.ndarray) -> moderngl.Texture:
+        if isinstance(tex, np.ndarray):
+            tex = Texture(tex)
+        data = np.asarray(tex.data)
+        if data.ndim == 2:
+            data = data[..., None]
+        if tex.flip:
+            data = data[::-1]
+        data = np.ascontiguousarray(data)
+        h, w, c = data.shape
+        t = self.ctx.texture((w, h), c, data.tobytes(), dtype=_gl_dtype(data))
+        t.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        t.repeat_x = t.repeat_y = True
+        return t
+
+    # -- passes ------------------------------------------------------------
+    def run(self, fragment: str, size: tuple[int, int],
+            textures: Mapping[str, Texture | np.ndarray] | None = None,
+            uniforms: Mapping[str, object] | None = None,
+            defines: Mapping[str, object] | None = None,
+            outputs: int = 1) -> np.ndarray | list[np.ndarray]:
+        """Run ``fragment`` over a ``size = (W, H)`` viewport.
+
+        Samplers named in ``textures`` get units 0, 1, ... in order. Every
+        uniform given must exist in the linked program (a typo or a uniform
+        the compiler removed fails the test), except the camera auto
+        parameters, which a shader may not use. Returns the float32 RGBA
+        result, ``(H, W, 4)`` with row 0 at the top (a list for MRT).
+        """
+        width, height = size
+        prog = self.program(fragment, defines)
+        gl_textures = []
+        for unit, (name, tex) in enumerate((textures or {}).items()):
+            if name not in prog:
+                raise KeyError(f"{fragment}: no sampler '{name}' in the linked program")
+            prog[name].value = unit
+            t = self.texture(tex)
+            t.use(location=unit)
+            gl_textures.append(t)
+        optional = {"cViewportSize", "cFov", "farClipDistance", "nearClipDistance"}
+        for name, value in (uniforms or {}).items():
+            if name not in prog:
+                if name in optional:
+                    continue
+                raise KeyError(f"{fragment}: no uniform '{name}' in the linked program")
+            prog[name].value = value
+        targets = [self.ctx.texture((width, height), 4, dtype="f4") for _ in range(outputs)]
+        fbo = self.ctx.framebuffer(color_attachments=targets)
+        vao = self.ctx.vertex_array(prog, [])
+        try:
+            fbo.use()
+            self.ctx.viewport = (0, 0, width, height)
+            self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND | moderngl.CULL_FACE)
+            vao.render(moderngl.TRIANGLES, vertices=3)
+            results = []
+            for i in range(outputs):
+                raw = fbo.read(components=4, attachment=i, dtype="f4")
+                results.append(np.frombuffer(raw, dtype=np.float32)
+                               .reshape(height, width, 4)[::-1].copy())
+            err = self.ctx.error
+            if err != "GL_NO_ERROR":
+                raise AssertionError(f"{fragment}: GL error {err}")
+        finally:
+            self._idle.use()
+            vao.release()
+            fbo.release()
+            for t in targets + gl_textures:
+                t.release()
+        return results[0] if outputs == 1 else results
+
+
+# --------------------------------------------------------------------------
+# Kernel textures (media/textures, made by tools/make_kernels.py)
+# --------------------------------------------------------------------------
+
+#: The kernel texture each technique binds (its material's texture_unit).
+KERNEL_FILES = {
+    "Crytek": "ssao_crytek_planes_4x4.png",
+    "HorizonBased": "ssao_hbao_rotation_jitter_4x4.png",
+    "HemisphereMC": "ssao_hemisphere_kernels_32x16.png",
+    "Volumetric": "ssao_volumetric_disk_32x16.png",
+}
+
+
+def kernel_texture(name: str) -> Texture:
+    """A checked-in kernel texture as an 8-bit RGBA array (uploaded unflipped)."""
+    from PIL import Image
+
+    path = TEXTURE_DIR / name
+    if not path.is_file():
+        raise FileNotFoundError(f"kernel texture {path} is missing "
+                                f"(made by python -m tools.make_kernels)")
+    with Image.open(path) as im:
+        data = np.asarray(im.convert("RGBA"), dtype=np.uint8)
+    return Texture(data, flip=False)
+
+
+# --------------------------------------------------------------------------
+# The G-buffer pass itself (GBufferVP/FP.glsl) on real triangles
+# --------------------------------------------------------------------------
+
+def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int],
+                      meshes: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+                      defines: Mapping[str, object] | None = None,
+                      clear_depth: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Draw ``meshes`` ((vertices, normals, faces) in world space) with the
+    G-buffer programs, both faces, depth-tested, into two float32 surfaces
+    cleared to 0. Returns (surface 0, surface 1), (H, W, 4), row 0 at the top.
+
+    The auto parameters are computed as the executor does: world = identity,
+    so worldview = the camera's view matrix, worldviewproj = proj * view,
+    inverse transpose of worldview for the normals.
+    """
+    ctx = runner.ctx
+    width, height = size
+    prog = runner.program("GBufferFP.glsl", defines, vertex="GBufferVP.glsl")
+    view = camera.view_matrix()
+    proj = camera.projection_matrix(width / height)
+    autos = {
+        "cWorldViewProj": proj @ view,
+        "cWorldView": view,
+        "cInvTransWorldView": np.linalg.inv(view).T,
+    }
+    for name, m in autos.items():
+        if name not in prog:          # the normal's matrix goes when surface 0 is masked out
+            continue
+        # GL matrices are column-major: upload the transpose of the row-major array
+        prog[name].write(np.ascontiguousarray(m.T, dtype=np.float32).tobytes())
+    if "farClipDistance" in prog:
+        prog["farClipDistance"].value = float(camera.far)
+
+    targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
+    depth = ctx.depth_renderbuffer((width, height))
+    fbo = ctx.framebuffer(color_attachments=targets, depth_attachment=depth)
+    vaos, buffers = [], []
+    try:
+        fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        for vertices, normals, faces in meshes:
+            vbo = ctx.buffer(np.asarray(vertices, dtype=np.float32).tobytes())
+            nbo = ctx.buffer(np.asarray(normals, dtype=np.float32).tobytes())
+            ibo = ctx.buffer(np.asarray(faces, dtype=np.uint32).tobytes())
+            content = [(vbo, "3f", "vertex")]
+            if "normal" in prog:
+                content.append((nbo, "3f", "normal"))
+            vao = ctx.vertex_array(prog, content, index_buffer=ibo, index_element_size=4)
+            vao.render(moderngl.TRIANGLES)
+            vaos.append(vao)
+            buffers += [vbo, nbo, ibo]
+        out = []
+        for i in range(2):
+            raw = fbo.read(components=4, attachment=i, dtype="f4")
+            out.append(np.frombuffer(raw, dtype=np.float32).reshape(height, width, 4)[::-1].copy())
+        err = ctx.error
+        if err != "GL_NO_ERROR":
+            raise AssertionError(f"G-buffer pass: GL error {err}")
+    finally:
+        ctx.disable(moderngl.DEPTH_TEST)
+        runner._idle.use()
+        for obj in vaos + buffers + [fbo, depth] + targets:
+            obj.release()
+    return out[0], out[1]

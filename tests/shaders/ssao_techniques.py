@@ -1,0 +1,124 @@
+"""How the tests run each SSAO technique: programs, samplers and defaults.
+
+Defaults are the materials' (materials/SSAO/*.material), which follow the
+OGRE sample's sliders (../shared/notes/ssao-sample-reference.md);
+``test_ssao_scripts`` checks that the two agree once the script compiler can
+load the materials.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ssao_harness import KERNEL_FILES, ShaderRunner, Texture, camera_uniforms, kernel_texture
+from ssao_scenes import GBuffer
+
+
+@dataclass(frozen=True)
+class Technique:
+    name: str
+    fragment: str
+    kernel_sampler: str | None = None
+    params: dict = field(default_factory=dict)
+
+
+#: The sample-length parameters shared by the four sampling techniques.
+_LENGTHS = {"cSampleInScreenspace": 0.0, "cSampleLengthScreenSpace": 0.06,
+            "cSampleLengthWorldSpace": 2.0}
+
+TECHNIQUES: dict[str, Technique] = {
+    "Crytek": Technique("Crytek", "CrytekFP.glsl", "sRotation", {
+        **_LENGTHS, "cOffsetScale": 0.01, "cDefaultAccessibility": 0.5,
+        "cEdgeHighlight": 0.0, "cSampleCount": 32.0, "cIterativeScaling": 0.0}),
+    "HemisphereMC": Technique("HemisphereMC", "HemisphereMCFP.glsl", "sKernel", {
+        **_LENGTHS, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0}),
+    "HorizonBased": Technique("HorizonBased", "HorizonBasedFP.glsl", "sRand", {
+        **_LENGTHS, "cAngleBias": 0.2, "cNumDirections": 4.0, "cNumSteps": 7.0}),
+    "Volumetric": Technique("Volumetric", "VolumetricFP.glsl", "sKernel", {
+        **_LENGTHS, "cSampleCount": 32.0}),
+    "CreaseShading": Technique("CreaseShading", "CreaseShadingFP.glsl", None, {
+        "cMinimumCrease": 0.2, "cRange": 1.0, "cBias": 1.0, "cAverager": 24.0,
+        "cKernelSize": 3.0}),
+    "UnsharpMask": Technique("UnsharpMask", "UnsharpMaskFP.glsl", None, {
+        "cKernelWidthBias": 1.0, "cLambda": 5.0}),
+}
+
+#: Techniques with a sample count uniform (name -> (uniform, default)).
+SAMPLE_COUNTS = {"Crytek": "cSampleCount", "HemisphereMC": "cSampleCount",
+                 "Volumetric": "cSampleCount"}
+
+
+def run_technique(runner: ShaderRunner, name: str, gbuf: GBuffer,
+                  defines: dict | None = None, **overrides) -> np.ndarray:
+    """The occlusion (H, W) a technique writes for ``gbuf``."""
+    tech = TECHNIQUES[name]
+    size = gbuf.size
+    cam = camera_uniforms(gbuf.camera, *size)
+    params = {**tech.params, **overrides}
+    if name == "UnsharpMask":
+        return run_unsharp_mask(runner, gbuf, params, cam, defines)
+    textures: dict[str, Texture | np.ndarray] = {"sNormalDepth": gbuf.normal_depth}
+    if tech.kernel_sampler:
+        textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
+    out = runner.run(tech.fragment, size, textures, {**cam, **params}, defines)
+    return out[..., 0]
+
+
+def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dict,
+                     defines: dict | None = None) -> np.ndarray:
+    """The three passes of SSAO/UnsharpMask: blur X, blur Y, depth darkening."""
+    size = gbuf.size
+    blur = {"cKernelWidthBias": params["cKernelWidthBias"],
+            "cViewportSize": cam["cViewportSize"], "cFov": cam["cFov"]}
+    bx = runner.run("GaussianBlurXFP.glsl", size, {"sNormalDepth": gbuf.normal_depth},
+                    blur, defines)
+    by = runner.run("GaussianBlurYFP.glsl", size, {"sBlurX": bx}, blur, defines)
+    out = runner.run("UnsharpMaskFP.glsl", size,
+                     {"sBlurred": by, "sNormalDepth": gbuf.normal_depth},
+                     {"cLambda": params["cLambda"], "cViewportSize": cam["cViewportSize"],
+                      "cFov": cam["cFov"]}, defines)
+    return out[..., 0]
+
+
+# --------------------------------------------------------------------------
+# Filters (SSAO/Post/*)
+# --------------------------------------------------------------------------
+
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+
+FILTER_DEFAULTS = {
+    "SmartBoxFilter": {"cPhotometricExponent": 10.0},
+    "CrossBilateralFilter": {"cPhotometricExponent": 10.0, "cSpatialSigma": 3.0},
+}
+
+
+def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBuffer,
+               defines: dict | None = None, **overrides) -> np.ndarray:
+    """What SSAO/Post/<name> renders for an occlusion image (H, W)."""
+    size = gbuf.size
+    cam = camera_uniforms(gbuf.camera, *size)
+    occ = np.repeat(np.asarray(occlusion, dtype=np.float32)[..., None], 4, axis=-1)
+    occ[..., 3] = 1.0
+    params = {**FILTER_DEFAULTS.get(name, {}), **overrides}
+    if name == "NoFilter":
+        out = runner.run("NoFilterFP.glsl", size, {"sOcclusion": occ}, {}, defines)
+    elif name == "BoxFilter":
+        out = runner.run("BoxFilterFP.glsl", size, {"sOcclusion": occ},
+                         {"cViewportSize": cam["cViewportSize"]}, defines)
+    elif name == "SmartBoxFilter":
+        out = runner.run("SmartBoxFilterFP.glsl", size,
+                         {"sOcclusion": occ, "sNormalDepth": gbuf.normal_depth},
+                         {**cam, **params}, defines)
+    elif name == "CrossBilateralFilter":
+        x = runner.run("CrossBilateralFilterFP.glsl", size,
+                       {"sAccessibility": occ, "sNormalDepth": gbuf.normal_depth},
+                       {**cam, **params, "cDirection": (1.0, 0.0)}, defines)
+        # the intermediate texture is PF_FLOAT32_R: only red survives
+        out = runner.run("CrossBilateralFilterFP.glsl", size,
+                         {"sAccessibility": np.ascontiguousarray(x[..., :1]),
+                          "sNormalDepth": gbuf.normal_depth},
+                         {**cam, **params, "cDirection": (0.0, 1.0)}, defines)
+    else:
+        raise KeyError(name)
+    return out[..., 0]

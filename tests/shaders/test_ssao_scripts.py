@@ -1,0 +1,253 @@
+"""The SSAO sample's scripts (materials/SSAO) against its shaders and media.
+
+The script compiler checks the scripts' syntax and references inside the
+resource group; these tests check what it cannot know: that every GLSL source
+and texture file exists, that each parameter and sampler names a uniform the
+shader declares, that sampler units follow the texture units, that the
+defaults are the ones the shader tests use, and that every technique has a
+chain with every filter. The last test runs every declared chain through the
+real executor once.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compositor.defs.model import MaterialDef
+from compositor.resources import ResourceConfig, default_resources_cfg
+from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR
+from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES
+
+SCRIPT_DIR = REPO / "materials" / "SSAO"
+SAMPLE_TECHNIQUES = list(TECHNIQUES)
+DEBUG_VIEWS = ["ShowDepth", "ShowNormals", "ShowViewPos"]
+
+
+@pytest.fixture(scope="module")
+def library():
+    from compositor.script.load import load_config
+
+    libs = load_config(ResourceConfig.parse(default_resources_cfg()), cache=False)
+    return libs["General"]
+
+
+def _mine(path: str) -> bool:
+    return Path(path).resolve().is_relative_to(SCRIPT_DIR)
+
+
+def _uniforms(source: str) -> dict[str, str]:
+    """uniform name -> GLSL type, from a shader's text."""
+    return {m.group(2): m.group(1)
+            for m in re.finditer(r"^\s*uniform\s+(\w+)\s+(\w+)\s*;", source, re.M)}
+
+
+def _my_materials(library) -> list[MaterialDef]:
+    return [m for m in library.materials.values() if _mine(m.loc.file)]
+
+
+def test_scripts_compile_without_diagnostics(library):
+    mine = [d for d in library.diagnostics if _mine(d.loc.file)]
+    assert not mine, "\n".join(d.format() for d in mine)
+    assert len(_my_materials(library)) >= 18
+
+
+def test_check_command_reports_no_errors(capsys):
+    from compositor.cli import main
+
+    rc = main(["check", "--no-cache", str(SCRIPT_DIR), str(REPO / "materials" / "Base.program")])
+    out = capsys.readouterr()
+    assert rc == 0, out.err + out.out
+    assert "0 errors" in out.out + out.err
+
+
+def test_every_program_source_exists_and_names_real_uniforms(library):
+    programs = [p for p in library.programs.values() if _mine(p.loc.file)]
+    assert len(programs) >= 19
+    for prog in programs:
+        src = SHADER_DIR / prog.source
+        assert src.is_file(), f"{prog.name}: source {prog.source} not in shaders/SSAO"
+        uniforms = _uniforms(src.read_text())
+        for p in prog.default_params:
+            assert p.name in uniforms, f"{prog.name}: {p.name} is not a uniform of {src.name}"
+            if p.kind == "named" and p.type == "int":
+                assert uniforms[p.name] == "sampler2D", f"{prog.name}: {p.name}"
+
+
+def test_samplers_follow_texture_units(library):
+    """Sampler ``param_named sX int N`` binds unit N: every sampler of a
+    program is bound, to distinct units, each of which the material's pass has."""
+    for mat in _my_materials(library):
+        for tech in mat.techniques:
+            for ps in tech.passes:
+                ref = ps.programs.get("fragment")
+                assert ref is not None, mat.name
+                prog = library.programs[ref.name]
+                samplers = {n for n, t in _uniforms((SHADER_DIR / prog.source).read_text()).items()
+                            if t.startswith("sampler")}
+                bound = {p.name: p.values[0] for p in prog.default_params
+                         if p.kind == "named" and p.name in samplers}
+                assert set(bound) == samplers, f"{mat.name}: unbound {samplers - set(bound)}"
+                assert sorted(bound.values()) == list(range(len(ps.texture_units))), mat.name
+
+
+def test_material_params_name_real_uniforms(library):
+    for mat in _my_materials(library):
+        for tech in mat.techniques:
+            for ps in tech.passes:
+                for stage, ref in ps.programs.items():
+                    if ref.name.startswith("Ogre/"):
+                        continue
+                    prog = library.programs[ref.name]
+                    uniforms = _uniforms((SHADER_DIR / prog.source).read_text())
+                    for p in ref.params:
+                        assert p.name in uniforms, f"{mat.name}: {p.name} not in {prog.source}"
+                        assert uniforms[p.name] == "float", \
+                            f"{mat.name}: slider {p.name} should be a float uniform"
+
+
+def test_texture_files_exist(library):
+    for mat in _my_materials(library):
+        for tech in mat.techniques:
+            for ps in tech.passes:
+                for tu in ps.texture_units:
+                    if tu.texture:
+                        assert (TEXTURE_DIR / tu.texture).is_file(), f"{mat.name}: {tu.texture}"
+                        assert tu.filtering[:2] == ("none", "none") or tu.filtering[0] == "point"
+                    if tu.content_type == "compositor":
+                        assert tu.address_mode[0] == "clamp"
+
+
+def test_kernel_textures_are_the_ones_the_tests_bind(library):
+    for name, file in KERNEL_FILES.items():
+        mat = library.materials[f"SSAO/{name}"]
+        files = [tu.texture for tu in mat.techniques[0].passes[0].texture_units if tu.texture]
+        assert files == [file], name
+
+
+def _material_params(library, material: str) -> dict[str, float]:
+    ps = library.materials[material].techniques[0].passes[0]
+    return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params}
+
+
+@pytest.mark.parametrize("name", SAMPLE_TECHNIQUES)
+def test_defaults_match_the_shader_tests(library, name):
+    """The harness runs each shader with the material's defaults."""
+    expected = dict(TECHNIQUES[name].params)
+    if name == "UnsharpMask":
+        got = {**_material_params(library, "SSAO/UnsharpMask/GaussianBlurX"),
+               **_material_params(library, "SSAO/UnsharpMask")}
+        assert _material_params(library, "SSAO/UnsharpMask/GaussianBlurY") == \
+            _material_params(library, "SSAO/UnsharpMask/GaussianBlurX")
+    else:
+        got = _material_params(library, f"SSAO/{name}")
+    assert got == pytest.approx(expected)
+
+
+def test_filter_defaults_match(library):
+    assert _material_params(library, "SSAO/Post/SmartBoxFilter") == \
+        pytest.approx(FILTER_DEFAULTS["SmartBoxFilter"])
+    for axis in "XY":
+        assert _material_params(library, f"SSAO/HorizonBased/CrossBilateralFilter/{axis}") == \
+            pytest.approx(FILTER_DEFAULTS["CrossBilateralFilter"])
+
+
+def test_sample_reference_defaults(library):
+    """The OGRE sample's slider defaults (ssao-sample-reference.md)."""
+    crytek = _material_params(library, "SSAO/Crytek")
+    assert crytek["cSampleLengthScreenSpace"] == pytest.approx(0.06)
+    assert crytek["cSampleLengthWorldSpace"] == 2.0
+    assert crytek["cOffsetScale"] == pytest.approx(0.01)
+    assert crytek["cDefaultAccessibility"] == 0.5
+    assert crytek["cEdgeHighlight"] == 0.0
+    assert crytek["cSampleCount"] == 32
+    assert _material_params(library, "SSAO/HemisphereMC")["cSampleLengthExponent"] == 1.0
+    hb = _material_params(library, "SSAO/HorizonBased")
+    assert hb["cAngleBias"] == pytest.approx(0.2)
+    assert hb["cNumDirections"] * hb["cNumSteps"] == 28
+    crease = _material_params(library, "SSAO/CreaseShading")
+    assert crease == pytest.approx({"cMinimumCrease": 0.2, "cRange": 1.0, "cBias": 1.0,
+                                    "cAverager": 24.0, "cKernelSize": 3.0})
+    assert _material_params(library, "SSAO/UnsharpMask")["cLambda"] == 5.0
+    assert _material_params(library, "SSAO/UnsharpMask/GaussianBlurX")["cKernelWidthBias"] == 1.0
+
+
+def test_compositors_have_ogre_names(library):
+    names = {"SSAO/GBuffer", "SSAO/Post/Modulate",
+             *(f"SSAO/{t}" for t in SAMPLE_TECHNIQUES), *(f"SSAO/{v}" for v in DEBUG_VIEWS),
+             *(f"SSAO/Post/{f}" for f in FILTERS)}
+    assert names <= set(library.compositors)
+
+
+def test_gbuffer_layout(library):
+    tech = library.compositors["SSAO/GBuffer"].techniques[0]
+    tex = {t.name: t for t in tech.textures}
+    assert tex["mrt"].formats == ("PF_FLOAT32_RGBA", "PF_FLOAT32_RGBA")
+    assert tex["occlusion"].formats == ("PF_FLOAT32_RGBA",)
+    assert tex["scene"].formats == ("PF_BYTE_RGBA",)
+    assert all(t.scope == "chain" for t in tex.values())
+    mrt = next(t for t in tech.targets if t.output == "mrt")
+    assert mrt.material_scheme == "GBuffer"
+    clear = mrt.passes[0]
+    assert clear.type == "clear" and clear.colour == (0.0, 0.0, 0.0, 0.0)
+    gbuffer = library.materials["SSAO/GBuffer"]
+    assert gbuffer.technique_for("GBuffer") is not None
+
+
+def test_every_technique_has_a_chain_with_every_filter(library):
+    for t in SAMPLE_TECHNIQUES:
+        for f in FILTERS:
+            chain = library.chains[f"SSAO/{t}/{f}"]
+            assert chain.enabled == ["SSAO/GBuffer", f"SSAO/{t}", f"SSAO/Post/{f}"]
+            assert [e.compositor for e in chain.entries][-1] == "SSAO/Post/Modulate"
+    for v in DEBUG_VIEWS:
+        assert library.chains[f"SSAO/GBuffer/{v}"].enabled == ["SSAO/GBuffer", f"SSAO/{v}"]
+
+
+# --------------------------------------------------------------------------
+# Through the real executor
+# --------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def executor_resources():
+    from compositor.api import Resources
+
+    res = Resources.from_cfg()
+    yield res
+
+
+def _plane_scene():
+    from compositor.scene.model import Mesh, Scene
+    from ssao_scenes import CORNELL_CAMERA, Quad, quad_mesh, room
+
+    meshes = []
+    for i, q in enumerate(room() + [Quad((0.0, 5.0, -4.9), (3.0, 0.0, 0.0), (0.0, 3.0, 0.0))]):
+        v, n, f = quad_mesh(q, 4)
+        meshes.append(Mesh(f"quad{i}", v.astype(np.float32), n.astype(np.float32),
+                           f.astype(np.uint32)))
+    return Scene("ssao-test-room", meshes, CORNELL_CAMERA)
+
+
+@pytest.mark.parametrize("chain", [f"SSAO/{t}/{f}" for t in SAMPLE_TECHNIQUES for f in FILTERS]
+                         + [f"SSAO/GBuffer/{v}" for v in DEBUG_VIEWS])
+def test_chain_runs_in_the_executor(executor_resources, chain):
+    """Every declared chain builds, runs, and writes valid accessibility: the
+    centre of a board on the back wall is open, the floor's corner is darker."""
+    scene = _plane_scene()
+    graph = executor_resources.compile(chain, (96, 72))
+    image = graph.render(scene).image
+    assert image.shape[:2] == (72, 96)
+    assert np.all(np.isfinite(image))
+    if "/GBuffer/" in chain:
+        assert image[..., :3].max() > 0.1
+        return
+    ao = image[..., 0]
+    assert ao.min() >= 0.0 and ao.max() <= 1.0
+    from ssao_scenes import CORNELL_CAMERA, pixel_of
+    r, c = pixel_of(CORNELL_CAMERA, 96, 72, (0.0, 5.0, -4.9))      # the board's centre
+    open_ = ao[r - 1:r + 2, c - 2:c + 2].mean()
+    assert open_ >= 0.98
+    r, c = pixel_of(CORNELL_CAMERA, 96, 72, (-4.8, 0.2, -4.8))     # floor / back / left corner
+    assert ao[r - 1:r + 2, c - 2:c + 2].mean() < open_ - 0.005
