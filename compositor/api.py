@@ -146,9 +146,12 @@ class Resources:
         return chain_spec(spec, self.catalog)
 
     def plan(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
-             output_format: str = "PF_FLOAT32_RGBA") -> RenderGraph:
-        """The render graph of ``chain`` without any GL (for inspection)."""
-        limits = self._context.limits if self._context is not None else Limits()
+             output_format: str = "PF_FLOAT32_RGBA", limits: Limits | None = None
+             ) -> RenderGraph:
+        """The render graph of ``chain`` without any GL (for inspection); the
+        limits checked are the context's if one exists, else generous defaults."""
+        if limits is None:
+            limits = self._context.limits if self._context is not None else Limits()
         try:
             return build_graph(self.catalog, chain, size,
                                BuildOptions(output_format=output_format, keep=tuple(keep),
@@ -219,7 +222,8 @@ class Graph:
     def _make(self, chain: ChainLike, size: tuple[int, int], old: Executor | None
               ) -> tuple[RenderGraph, Executor]:
         res = self.resources
-        plan = res.plan(chain, size, keep=self._keep, output_format=self._output_format)
+        plan = res.plan(chain, size, keep=self._keep, output_format=self._output_format,
+                        limits=res.context.limits)
         try:
             ex = Executor(res.context, plan, res.catalog, res.caches, target=self._target,
                           timing=self._timing, borrow_from=old)
@@ -281,10 +285,14 @@ class Graph:
     def resize(self, size: tuple[int, int]) -> None:
         self.rebuild(size=size)
 
-    def set_target(self, target: moderngl.Framebuffer | None) -> None:
-        """Render into another framebuffer (a resized window's), rebuilding."""
+    def set_target(self, target: moderngl.Framebuffer | None,
+                   size: tuple[int, int] | None = None) -> None:
+        """Render into another framebuffer, rebuilding (``size``: for a window's
+        default framebuffer, its new size; others have their own)."""
         self._target = target
-        self.rebuild(size=tuple(target.size) if target is not None else None)
+        if size is None and target is not None and target.glo != 0:
+            size = tuple(target.size)
+        self.rebuild(size=size)
 
     # -- inspection ------------------------------------------------------
     def describe(self) -> dict[str, Any]:

@@ -26,6 +26,15 @@ SCRIPT_EXTENSIONS = (".program", ".material", ".compositor", ".chain")
 
 DEFAULT_GROUP = "General"
 
+#: Files a location may hold that are never resources: documentation beside
+#: the media (every folder's README.md would otherwise clash in the flat
+#: namespace) and hidden files (editor swap files, .DS_Store).
+IGNORED_SUFFIXES = (".md",)
+
+
+def is_ignored(name: str) -> bool:
+    return name.startswith(".") or name.lower().endswith(IGNORED_SUFFIXES)
+
 
 def data_root() -> Path:
     """Where the project's own scripts, shaders and media are.
@@ -158,6 +167,8 @@ class ResourceGroup:
         for location in self.locations:
             for member in location.members():
                 name = PurePosixPath(member).name
+                if is_ignored(name):
+                    continue
                 rf = ResourceFile(name, location, member)
                 first = index.get(name)
                 if first is not None:

@@ -65,6 +65,17 @@ def test_duplicates_in_a_group_are_warned_and_the_first_kept(tree):
     assert w.severity == "warning" and "duplicate resource 'q.glsl'" in w.message
 
 
+def test_documentation_and_hidden_files_are_not_resources(tmp_path):
+    for sub in ("textures", "meshes"):
+        (tmp_path / sub).mkdir()
+        (tmp_path / sub / "README.md").write_text("# docs\n")
+        (tmp_path / sub / ".swp").write_text("")
+    (tmp_path / "textures" / "noise.png").write_bytes(b"png")
+    g = ResourceConfig.from_paths([tmp_path / "textures", tmp_path / "meshes"]).groups["General"]
+    assert [f.name for f in g.files()] == ["noise.png"]
+    assert g.diagnostics == []        # two README.md files are no duplicate
+
+
 def test_config_errors(tmp_path):
     bad = tmp_path / "bad.cfg"
     bad.write_text("[General]\nFolder=x\n")

@@ -26,8 +26,10 @@ from compositor.scene.args import add_scene_arguments, scene_from_args
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "reference", help="bake ray-traced reference AO (float32 .npy, NaN = background)",
-        description=__doc__.split("\n\n")[0] + " AO(p) = 1/pi * integral of V(p,w) "
-        "max(n.w,0) dw over the hemisphere, V = 1 when nothing is hit within the radius.")
+        description="Bake the ray-traced ground-truth AO of a scene: AO(p) = 1/pi * "
+        "integral over the hemisphere of V(p,w) max(n.w,0) dw, V = 1 when nothing is hit "
+        "within the radius. Writes float32 H x W (NaN = no geometry); with -o NAME.png also "
+        "an 8-bit preview. Bakes are cached.")
     add_scene_arguments(p, default_sample="cornell")
     p.add_argument("--size", metavar="WxH", type=_size, default=(800, 600),
                    help="image size (default 800x600)")

@@ -14,6 +14,10 @@ texture bytes allocated against declared); ``--stats`` prints them as a
 table. ``--set NAME=VALUE`` overrides a material parameter (``NAME`` or
 ``material:NAME``; ``VALUE`` one number or several separated by commas).
 
+``--technique T [--filter F] [--modulate]`` is the SSAO sample's chain
+``SSAO/GBuffer,SSAO/T,SSAO/Post/F[,SSAO/Post/Modulate]`` (F defaults to
+NoFilter).
+
 The helpers here (:func:`add_chain_arguments`, :func:`chain_from_args`,
 :func:`scene_or_empty`, :func:`parse_sets`) are shared with other commands.
 """
@@ -38,6 +42,13 @@ def add_chain_arguments(p: argparse.ArgumentParser, required: bool = False) -> N
                    required=required,
                    help="compositors separated by commas, or a script chain's name "
                         "(default: no compositor, the plain scene)")
+    ssao = p.add_argument_group("SSAO sample (instead of --chain)")
+    ssao.add_argument("--technique", metavar="NAME", default=None,
+                      help="SSAO/GBuffer, SSAO/NAME, SSAO/Post/FILTER [, SSAO/Post/Modulate]")
+    ssao.add_argument("--filter", metavar="NAME", default=None,
+                      help="the SSAO/Post filter with --technique (default NoFilter)")
+    ssao.add_argument("--modulate", action="store_true",
+                      help="with --technique: darken the lit scene by the occlusion")
     p.add_argument("--size", metavar="WxH", default="800x600", help="viewport size (800x600)")
     p.add_argument("--set", metavar="NAME=VALUE", action="append", default=[], dest="sets",
                    help="override a material parameter (repeatable)")
@@ -58,11 +69,32 @@ def resources_from_args(args: argparse.Namespace):
 
 
 def chain_from_args(args: argparse.Namespace) -> str:
-    return args.chain or ""
+    """``--chain``, or the SSAO sample's chain of ``--technique/--filter/--modulate``."""
+    technique = getattr(args, "technique", None)
+    if technique is None:
+        if getattr(args, "filter", None) or getattr(args, "modulate", False):
+            raise UsageError("--filter and --modulate go with --technique")
+        return args.chain or ""
+    if args.chain:
+        raise UsageError("give --chain or --technique, not both")
+    parts = ["SSAO/GBuffer", f"SSAO/{technique}", f"SSAO/Post/{args.filter or 'NoFilter'}"]
+    if args.modulate:
+        parts.append("SSAO/Post/Modulate")
+    return ",".join(parts)
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``WxH`` -> (W, H), both positive."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise UsageError(f"--size expects WIDTHxHEIGHT such as 800x600, got '{text}'") from None
+    if w <= 0 or h <= 0:
+        raise UsageError(f"--size must be positive, got '{text}'")
+    return w, h
 
 
 def size_from_args(args: argparse.Namespace) -> tuple[int, int]:
-    from compositor.gl.context import parse_size
     return parse_size(args.size)
 
 

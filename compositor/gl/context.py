@@ -19,7 +19,7 @@ import threading
 
 import moderngl
 
-from compositor.errors import CompositorError, UsageError
+from compositor.errors import CompositorError
 from compositor.gl.rawgl import RawGL
 from compositor.gl.tracker import ObjectTracker
 from compositor.graph.textures import Limits
@@ -124,14 +124,3 @@ def shared_context() -> GLContext:
         if _shared is None or _shared._released:
             _shared = GLContext.standalone()
         return _shared
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """``WxH`` -> (W, H), both positive."""
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise UsageError(f"--size expects WIDTHxHEIGHT such as 800x600, got '{text}'") from None
-    if w <= 0 or h <= 0:
-        raise UsageError(f"--size must be positive, got '{text}'")
-    return w, h

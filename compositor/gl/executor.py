@@ -63,7 +63,6 @@ from compositor.scene.model import Scene
 
 #: OGRE's main render queue, where every mesh of a scene is.
 RENDER_QUEUE_MAIN = 50
-_FULL_MASKS = ((True, True, True, True), True)
 _NO_COLOUR = (False, False, False, False)
 
 
@@ -73,7 +72,9 @@ class _Fbo:
     colour/depth masks per framebuffer)."""
 
     fbo: moderngl.Framebuffer
-    masks: tuple = _FULL_MASKS
+    #: None: not known (set on first use; a window's framebuffer may have
+    #: been left with any masks by other code between frames).
+    masks: tuple | None = None
     owned: bool = True
     attachments: int = 1
 
@@ -118,7 +119,7 @@ class Executor:
         self.preparer = Preparer(self.ctx, glctx.raw, catalog, caches.programs, self.tracker,
                                  self.autos)
         self._screen = target
-        if target is not None and tuple(target.size) != tuple(graph.size):
+        if target is not None and target.glo != 0 and tuple(target.size) != tuple(graph.size):
             raise GraphError(f"the target framebuffer is {target.size[0]}x{target.size[1]} but "
                              f"the graph was compiled for {graph.size[0]}x{graph.size[1]}")
         self.frame_number = 0
@@ -298,6 +299,7 @@ class Executor:
         def run() -> None:
             fbo.use()
             values = ex._auto_values
+            fnum = ex.frame_number
             for d in rec.draws:
                 state = d.state
                 if ex._state is not state:
@@ -306,10 +308,14 @@ class Executor:
                 if f.masks != d.masks:
                     f.set_masks(d.masks)
                 pp = d.pp
-                if pp.cp.owner is not pp.token:
+                cp = pp.cp
+                if cp.owner is not pp.token:
                     pp.write_constants()
-                for w, i in pp.autos:
-                    w(values[i])
+                if cp.auto_pass is not pp or cp.auto_frame != fnum:
+                    for w, i in pp.autos:
+                        w(values[i])
+                    cp.auto_pass = pp
+                    cp.auto_frame = fnum
                 for unit, s in pp.samplers:
                     s.use(unit)
                 d.vao.render(triangles)
@@ -326,9 +332,11 @@ class Executor:
                              if tex is not None else None)
             elif u.kind == "file":
                 rf = self.catalog.find_file(u.file, u.group, u.loc, what="texture")
-                ci = self.caches.images.get(rf, u.loc)
+                # ``texture FILE 2d 0``: no mipmaps; otherwise OGRE's full chain.
+                mipmaps = getattr(u.defn, "mipmaps", None) != 0
+                ci = self.caches.images.get(rf, u.loc, mipmaps=mipmaps)
                 self._images.append(ci)
-                units.append(UnitTexture(ci.texture, ci.size, True, False))
+                units.append(UnitTexture(ci.texture, ci.size, mipmaps, False))
             else:
                 units.append(UnitTexture(self._null, (1, 1)))
         return units
@@ -354,7 +362,21 @@ class Executor:
     # scenes
     # ------------------------------------------------------------------
     def _prepare_scene(self, scene: Scene) -> None:
-        self._release_scene()
+        # The old scene's objects go after the new ones are made, so programs
+        # both use stay compiled.
+        old = (self._meshes, self._scene_prepared, self._scene_vaos)
+        self._meshes, self._scene_prepared, self._scene_vaos = [], [], []
+        self._scene_ref = self._scene_key = None
+        try:
+            self._prepare_scene_draws(scene)
+        except BaseException:
+            # Nothing half-made may be drawn: the next render prepares again.
+            self._release_scene()
+            raise
+        finally:
+            self._release_scene_objects(*old)
+
+    def _prepare_scene_draws(self, scene: Scene) -> None:
         self._meshes = [MeshBuffers(self.ctx, self.tracker, m) for m in scene.meshes]
         cache: dict[tuple, list[PreparedPass]] = {}
         vaos: dict[tuple, moderngl.VertexArray] = {}
@@ -408,16 +430,17 @@ class Executor:
             return p.scheme_fallback
         return name
 
-    def _release_scene(self) -> None:
-        for vao in self._scene_vaos:
+    def _release_scene_objects(self, meshes, prepared, vaos) -> None:
+        for vao in vaos:
             self.tracker.release(vao)
-        self._scene_vaos = []
-        for pp in self._scene_prepared:
+        for pp in prepared:
             self.preparer.release(pp)
-        self._scene_prepared = []
-        for m in self._meshes:
+        for m in meshes:
             m.release()
-        self._meshes = []
+
+    def _release_scene(self) -> None:
+        self._release_scene_objects(self._meshes, self._scene_prepared, self._scene_vaos)
+        self._meshes, self._scene_prepared, self._scene_vaos = [], [], []
         for rec in self.records if hasattr(self, "records") else []:
             if rec.node.type == "render_scene":
                 rec.draws = []
@@ -481,6 +504,12 @@ class Executor:
         if self.tri.ray_buffers:
             self.tri.update_rays(camera)
         self._state = None
+        screen = self._fbos.get(("screen",))
+        if screen is not None:
+            screen.masks = None
+            # A window's framebuffer is as large as the window; draw into the
+            # graph's size (the caller rebuilds the graph when the window resizes).
+            self._screen.viewport = (0, 0, *self.graph.size)
         first = self.frame_number == 0
         records = self.records if first else [r for r in self.records
                                               if not r.node.only_initial]

@@ -50,7 +50,7 @@ class Frame:
             ex = self._ex
             out = ex.graph.output.surfaces[0]
             if ex.output_texture is None:
-                self._image = read_framebuffer(ex._screen, 4)
+                self._image = read_framebuffer(ex._screen, 4, ex.graph.size, ex.glctx.raw)
             else:
                 self._image = read_texture(ex.output_texture, out.desc.storage,
                                            out.format.channels)

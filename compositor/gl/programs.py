@@ -131,16 +131,29 @@ class CachedProgram:
     #: (see PreparedPass.token): equal constants are not written again.
     owner: object = None
     tokens: dict = field(default_factory=dict)
+    #: The pass and frame whose per-frame auto constants the program holds
+    #: (consecutive meshes drawn with one material pass write them once).
+    auto_pass: object = None
+    auto_frame: int = -1
 
     def declares(self, name: str) -> bool:
         return any(name in s.declared_uniforms for s in self.stages.values())
 
 
 class ProgramCache:
-    def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker) -> None:
+    """Compiled programs by source text, reference counted. Programs no graph
+    uses are kept (the ``keep_idle`` most recently released) so that compiling
+    the same chain again, or another chain sharing its programs, compiles
+    nothing."""
+
+    def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker,
+                 keep_idle: int = 64) -> None:
         self.ctx = ctx
         self.tracker = tracker
+        self.keep_idle = keep_idle
         self._cache: dict[tuple, CachedProgram] = {}
+        self._idle: dict[tuple, None] = {}       # insertion order = release order
+        self.compiled = 0
 
     def get(self, stages: dict[str, StageSource], material: str = "",
             loc: SourceLoc | None = None) -> CachedProgram:
@@ -148,20 +161,26 @@ class ProgramCache:
         cp = self._cache.get(key)
         if cp is None:
             cp = self._compile(key, stages, material, loc)
+            self.compiled += 1
             self._cache[key] = cp
         cp.refs += 1
+        self._idle.pop(key, None)
         return cp
 
     def release(self, cp: CachedProgram) -> None:
         cp.refs -= 1
         if cp.refs <= 0 and self._cache.get(cp.key) is cp:
-            del self._cache[cp.key]
-            self.tracker.release(cp.program)
+            self._idle[cp.key] = None
+            while len(self._idle) > self.keep_idle:
+                old = next(iter(self._idle))
+                del self._idle[old]
+                self.tracker.release(self._cache.pop(old).program)
 
     def clear(self) -> None:
         for cp in list(self._cache.values()):
             self.tracker.release(cp.program)
         self._cache.clear()
+        self._idle.clear()
 
     def __len__(self) -> int:
         return len(self._cache)

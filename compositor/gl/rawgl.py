@@ -18,6 +18,12 @@ GL_COLOR_ATTACHMENT0 = 0x8CE0
 GL_TEXTURE_2D = 0x0DE1
 GL_FRAMEBUFFER_BINDING = 0x8CA6
 GL_FRAMEBUFFER_COMPLETE = 0x8CD5
+GL_READ_FRAMEBUFFER = 0x8CA8
+GL_DRAW_FRAMEBUFFER = 0x8CA9
+GL_READ_FRAMEBUFFER_BINDING = 0x8CAA
+GL_DRAW_FRAMEBUFFER_BINDING = 0x8CA6
+GL_COLOR_BUFFER_BIT = 0x4000
+GL_NEAREST = 0x2600
 GL_TEXTURE_WRAP_S = 0x2802
 GL_TEXTURE_WRAP_T = 0x2803
 GL_MIRRORED_REPEAT = 0x8370
@@ -78,6 +84,8 @@ class RawGL:
                                     "glGetIntegerv")
             self._bind_framebuffer = fn(ctypes.CFUNCTYPE(None, _u, _u), "glBindFramebuffer")
             self.use_program = fn(ctypes.CFUNCTYPE(None, _u), "glUseProgram")
+            self._blit = fn(ctypes.CFUNCTYPE(None, _i, _i, _i, _i, _i, _i, _i, _i, _u, _u),
+                            "glBlitFramebuffer")
             self.sampler_parameteri = fn(ctypes.CFUNCTYPE(None, _u, _u, _i),
                                          "glSamplerParameteri")
         except OSError:
@@ -101,6 +109,16 @@ class RawGL:
         ok = self.check_framebuffer_status(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE
         self._bind_framebuffer(GL_FRAMEBUFFER, previous)
         return ok
+
+    def blit(self, src_glo: int, dst_glo: int, w: int, h: int) -> None:
+        """Copy the (0, 0, w, h) colour rectangle of one framebuffer to another."""
+        read0 = self.get_integer(GL_READ_FRAMEBUFFER_BINDING)
+        draw0 = self.get_integer(GL_DRAW_FRAMEBUFFER_BINDING)
+        self._bind_framebuffer(GL_READ_FRAMEBUFFER, src_glo)
+        self._bind_framebuffer(GL_DRAW_FRAMEBUFFER, dst_glo)
+        self._blit(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST)
+        self._bind_framebuffer(GL_READ_FRAMEBUFFER, read0)
+        self._bind_framebuffer(GL_DRAW_FRAMEBUFFER, draw0)
 
     def mirror(self, sampler_glo: int, axes: tuple[bool, bool]) -> None:
         """Mirrored-repeat addressing, which moderngl's Sampler cannot set."""

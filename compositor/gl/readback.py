@@ -38,11 +38,30 @@ def read_texture(tex: moderngl.Texture, storage: str, channels: int | None = Non
     return np.ascontiguousarray(out[::-1])
 
 
-def read_framebuffer(fbo: moderngl.Framebuffer, components: int = 4) -> np.ndarray:
-    """H x W x C float32 of a framebuffer's first colour buffer (a window's: 8-bit)."""
-    w, h = fbo.size
-    raw = np.frombuffer(fbo.read(components=components, alignment=1), dtype=np.uint8)
-    out = raw.reshape(h, w, components).astype(np.float32) / 255.0
+def read_framebuffer(fbo: moderngl.Framebuffer, components: int = 4,
+                     size: tuple[int, int] | None = None, raw=None) -> np.ndarray:
+    """H x W x C float32 of the (0, 0, w, h) part of a framebuffer's first
+    colour buffer (a window's is 8-bit); ``size`` defaults to the fbo's."""
+    w, h = size or fbo.size
+    if fbo.glo == 0:
+        # moderngl reads the default framebuffer through GL_COLOR_ATTACHMENT0,
+        # a GL error there; blit it to a temporary renderbuffer and read that.
+        ctx = fbo.ctx
+        rb = ctx.renderbuffer((w, h), 4)
+        tmp = ctx.framebuffer([rb])
+        try:
+            if raw is not None and raw.available:
+                raw.blit(0, tmp.glo, w, h)
+            else:
+                ctx.copy_framebuffer(tmp, fbo)
+            data = tmp.read(components=components, alignment=1)
+        finally:
+            tmp.release()
+            rb.release()
+    else:
+        data = fbo.read(viewport=(0, 0, w, h), components=components, alignment=1)
+    raw_px = np.frombuffer(data, dtype=np.uint8)
+    out = raw_px.reshape(h, w, components).astype(np.float32) / 255.0
     return np.ascontiguousarray(out[::-1])
 
 

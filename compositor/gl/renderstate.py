@@ -60,7 +60,11 @@ def _blend(b: BlendDef) -> tuple[tuple[int, ...], tuple[int, ...]]:
         func = (f(b.src), f(b.dst), f(b.src_alpha or b.src), f(b.dst_alpha or b.dst))
     else:
         func = (f(b.src), f(b.dst))
-    return func, (_EQUATION.get(b.op, moderngl.FUNC_ADD),)
+    eq = _EQUATION.get(b.op, moderngl.FUNC_ADD)
+    op_alpha = getattr(b, "op_alpha", None)       # separate_scene_blend_op
+    if op_alpha:
+        return func, (eq, _EQUATION.get(op_alpha, moderngl.FUNC_ADD))
+    return func, (eq,)
 
 
 def state_for(p: PassDef, has_depth: bool) -> RenderState:

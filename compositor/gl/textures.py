@@ -86,36 +86,48 @@ class CachedImage:
 
 
 class ImageCache:
-    def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker) -> None:
+    """Uploaded images by file and content, reference counted; the
+    ``keep_idle`` most recently released stay for the next graph."""
+
+    def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker,
+                 keep_idle: int = 64) -> None:
         self.ctx = ctx
         self.tracker = tracker
+        self.keep_idle = keep_idle
         self._cache: dict[tuple, CachedImage] = {}
+        self._idle: dict[tuple, None] = {}
 
-    def get(self, rf: ResourceFile, loc: SourceLoc | None = None) -> CachedImage:
-        key = (rf.display, rf.digest())
+    def get(self, rf: ResourceFile, loc: SourceLoc | None = None,
+            mipmaps: bool = True) -> CachedImage:
+        key = (rf.display, rf.digest(), mipmaps)
         ci = self._cache.get(key)
         if ci is None:
             pixels = decode_image(rf, loc)
-            tex = upload_image(self.ctx, pixels)
+            tex = upload_image(self.ctx, pixels, mipmaps)
             h, w, c = pixels.shape
             # With mipmaps a texture takes about 4/3 of its top level.
-            nbytes = int(w * h * c * pixels.dtype.itemsize * 4 / 3)
+            nbytes = int(w * h * c * pixels.dtype.itemsize * (4 / 3 if mipmaps else 1))
             self.tracker.add("texture", tex, nbytes)
             ci = CachedImage(key, tex, (w, h), nbytes)
             self._cache[key] = ci
         ci.refs += 1
+        self._idle.pop(key, None)
         return ci
 
     def release(self, ci: CachedImage) -> None:
         ci.refs -= 1
         if ci.refs <= 0 and self._cache.get(ci.key) is ci:
-            del self._cache[ci.key]
-            self.tracker.release(ci.texture)
+            self._idle[ci.key] = None
+            while len(self._idle) > self.keep_idle:
+                old = next(iter(self._idle))
+                del self._idle[old]
+                self.tracker.release(self._cache.pop(old).texture)
 
     def clear(self) -> None:
         for ci in list(self._cache.values()):
             self.tracker.release(ci.texture)
         self._cache.clear()
+        self._idle.clear()
 
     def __len__(self) -> int:
         return len(self._cache)

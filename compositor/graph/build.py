@@ -124,8 +124,7 @@ class _Emitter:
                     f"'{inst.technique.compositor_logic}' is C++ code in OGRE and is ignored "
                     f"here (set its parameters with set_param)", inst.technique.loc))
         last = self.instances[-1] if self.instances else scene
-        self._emit_output_of(last, self.output, scheme="", mask=0xFFFFFFFF, only_initial=False,
-                             into_label=OUTPUT)
+        self._emit_output_of(last, self.output, scheme="", mask=0xFFFFFFFF, only_initial=False)
         graph = RenderGraph(chain=[i.name for i in self.instances], chain_name=self.spec.name,
                             size=self.size, instances=self.instances, textures=self.textures,
                             surfaces=self.factory.surfaces, passes=self.passes,
@@ -260,16 +259,15 @@ class _Emitter:
     # -- targets ---------------------------------------------------------
     def _emit_texture_target(self, inst: Instance, t: TargetDef) -> None:
         tex = self._texture(inst, t.output or "", t.loc, "target")
-        self._emit_target(inst, t, tex, scheme="", mask=0xFFFFFFFF, only_initial=False,
-                          into_label=tex.key)
+        self._emit_target(inst, t, tex, scheme="", mask=0xFFFFFFFF, only_initial=False)
 
     def _emit_target(self, inst: Instance, t: TargetDef, into: LogicalTexture, scheme: str,
-                     mask: int, only_initial: bool, into_label: str) -> None:
+                     mask: int, only_initial: bool) -> None:
         scheme = t.material_scheme or scheme
         mask &= t.visibility_mask
         only_initial = only_initial or t.only_initial
         if t.input == "previous":
-            self._emit_output_of(inst.previous, into, scheme, mask, only_initial, into_label)
+            self._emit_output_of(inst.previous, into, scheme, mask, only_initial)
         label = t.output if t.output is not None else "output"
         natural = inst.textures[t.output].key if t.output is not None else OUTPUT
         for i, p in enumerate(t.passes):
@@ -279,19 +277,19 @@ class _Emitter:
             self._emit_pass(inst, t, p, into, scheme, mask, only_initial, self._unique(name))
 
     def _emit_output_of(self, inst: Instance | None, into: LogicalTexture, scheme: str,
-                        mask: int, only_initial: bool, into_label: str) -> None:
+                        mask: int, only_initial: bool) -> None:
         if inst is None or inst.position < 0:
-            self._emit_scene(into, scheme, mask, only_initial, into_label)
+            self._emit_scene(into, scheme, mask, only_initial)
             return
         self._emitted_outputs.add(inst.position)
         out = inst.technique.output_target
         if out is None:
             return   # OGRE's default output target: input none, no passes
-        self._emit_target(inst, out, into, scheme, mask, only_initial, into_label)
+        self._emit_target(inst, out, into, scheme, mask, only_initial)
 
-    def _emit_scene(self, into: LogicalTexture, scheme: str, mask: int, only_initial: bool,
-                    into_label: str) -> None:
-        suffix = "" if into_label == OUTPUT else f"->{into_label}"
+    def _emit_scene(self, into: LogicalTexture, scheme: str, mask: int, only_initial: bool
+                    ) -> None:
+        suffix = "" if into.key == OUTPUT else f"->{into.key}"
         clear = PassNode(len(self.passes), self._unique(f"{SCENE_COMPOSITOR}:output#0:clear{suffix}"),
                          "clear", SCENE_COMPOSITOR, into.key, None, None, into,
                          only_initial=only_initial, clear_colour=None, clear_depth=1.0,

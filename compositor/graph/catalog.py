@@ -55,6 +55,9 @@ class Catalog:
         #: scheme -> material used for objects whose material lacks the scheme
         #: (what OGRE's SSAO sample does with a MaterialManager listener).
         self.scheme_materials: dict[str, str] = dict(scheme_materials or {})
+        #: Whether the graph checks that shader sources and images exist
+        #: (off only to study a script corpus whose files are not at hand).
+        self.check_files = True
 
     # -- groups ------------------------------------------------------------
     def group_of_program(self, name: str) -> str:
@@ -77,6 +80,9 @@ class Catalog:
         """The file ``name`` in ``group``, else in any other group (OGRE's
         autodetect); the error lists every location searched."""
         order = [group] + [g for g in self.groups if g != group]
+        if not self.check_files and not any(
+                rg.exists(name) for rg in self.groups.values()):
+            return None  # type: ignore[return-value]
         searched: list[str] = []
         for g in order:
             rg = self.groups.get(g)

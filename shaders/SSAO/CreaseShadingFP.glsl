@@ -70,6 +70,7 @@ void setupCamera()
 
 bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
 
+// Unnormalised view ray (z = -1) through a window position in pixels (y up).
 vec3 viewRay(vec2 pixel)
 {
     vec2 ndc = pixel / gViewport * 2.0 - 1.0;
@@ -120,6 +121,7 @@ void main()
     float range = clamp(isnan(cRange) ? 1.0 : cRange, 0.0, 1.0e30);
     float strength = isnan(cBias) ? 1.0 : cBias;
     float eps = SSAO_DEPTH_EPSILON * dist;
+    float invRange = range > 0.0 ? 1.0 / range : 1.0e30;
 
     float occlusion = 0.0;
     // ring m: the pixels with |dx| + |dy| = k = 2m, walked as k steps along
@@ -142,9 +144,10 @@ void main()
                     continue;
                 float invLen = inversesqrt(len2);
                 float crease = max(dot(n, delta) * invLen - minCrease, 0.0);
-                // smoothstep needs edge0 < edge1: a zero range keeps nothing
-                float inRange = range > 0.0
-                    ? 1.0 - smoothstep(range, 2.0 * range, len2 * invLen) : 0.0;
+                // 1 - smoothstep(range, 2 range, |delta|), written out so that a
+                // zero range (smoothstep's edges equal: undefined) keeps nothing
+                float tr = clamp(len2 * invLen * invRange - 1.0, 0.0, 1.0);
+                float inRange = 1.0 - tr * tr * (3.0 - 2.0 * tr);
                 occlusion += strength * crease * inRange;
             }
         }

@@ -101,18 +101,6 @@ vec3 viewRay(vec2 pixel)
     return vec3(ndc * gTanHalf, -1.0);
 }
 
-// Window position (pixels) of a view-space point; false when the point is
-// behind the eye, off screen, or the projection is not finite.
-bool viewToPixel(vec3 q, out vec2 pixel)
-{
-    pixel = vec2(-1.0);
-    if (!(q.z < 0.0))
-        return false;
-    vec2 ndc = q.xy / (-q.z * gTanHalf);
-    pixel = (ndc * 0.5 + 0.5) * gViewport;
-    return all(greaterThanEqual(pixel, vec2(0.0))) && all(lessThan(pixel, gViewport));
-}
-
 float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
 
 // World-space radius for a fragment at view depth z (> 0).
@@ -225,7 +213,7 @@ void main()
             float l = iterative ? len : r * exp2(logS0 * (1.0 - float(i + 1) / float(n)));
             vec3 offset = ((c & 1) != 0 ? -base[c >> 1] : base[c >> 1]) * (0.57735027 * l);
             vec3 s = p + offset;
-            float band = BIAS_OF_LENGTH * l + depthTol;
+            float halfInvBand = 0.5 / (BIAS_OF_LENGTH * l + depthTol);   // ramp slope
             vec2 sp = s.xy * (projScale / -s.z) + projCentre;
             bool offScreen = any(lessThan(sp, vec2(0.0))) || any(greaterThanEqual(sp, gViewport));
             if (!(s.z < 0.0) || offScreen) {
@@ -234,7 +222,7 @@ void main()
                 // plane. A constant (the default accessibility) would
                 // unbalance the kernel's antipodal pairs and darken planes
                 // along the screen's border.
-                sum += npOk ? clamp(0.5 + dot(np_, offset) / (2.0 * band), 0.0, 1.0) : defaultA;
+                sum += npOk ? clamp(0.5 + dot(np_, offset) * halfInvBand, 0.0, 1.0) : defaultA;
                 continue;
             }
             vec4 g = texelFetch(sNormalDepth, ivec2(sp), 0);
@@ -252,7 +240,7 @@ void main()
             // plane's a above 1/2). The band scales with the sample: a band
             // of the radius would swallow the short samples, which are most
             // of the kernel.
-            float visible = clamp(0.5 + (dq - 1.0 / invDs) / (2.0 * band), 0.0, 1.0);
+            float visible = clamp(0.5 + (dq - dot(s, s) * invDs) * halfInvBand, 0.0, 1.0);
             // Hidden: by local geometry, or by a distant occluder in front of
             // the whole sphere whose thickness the depth buffer cannot tell.
             float distant = clamp((dist - r - dq) * invR, 0.0, 1.0);

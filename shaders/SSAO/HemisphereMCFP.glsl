@@ -76,24 +76,16 @@ void setupCamera()
 
 bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
 
+// Unnormalised view ray (z = -1) through a window position in pixels (y up).
 vec3 viewRay(vec2 pixel)
 {
     vec2 ndc = pixel / gViewport * 2.0 - 1.0;
     return vec3(ndc * gTanHalf, -1.0);
 }
 
-bool viewToPixel(vec3 q, out vec2 pixel)
-{
-    pixel = vec2(-1.0);
-    if (!(q.z < 0.0))
-        return false;
-    vec2 ndc = q.xy / (-q.z * gTanHalf);
-    pixel = (ndc * 0.5 + 0.5) * gViewport;
-    return all(greaterThanEqual(pixel, vec2(0.0))) && all(lessThan(pixel, gViewport));
-}
-
 float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
 
+// World-space radius for a fragment at view depth z (> 0).
 float sampleRadius(float z)
 {
     float r = cSampleInScreenspace > 0.5
@@ -102,7 +94,6 @@ float sampleRadius(float z)
     return (isnan(r) || isinf(r)) ? 0.0 : min(r, 1.0e30);
 }
 
-// A usable unit normal facing the eye (toEye: unit vector from p to the eye).
 // A usable unit normal facing the eye. toEye: unit vector from p to the eye;
 // face: cross(dFdx(p), dFdy(p)), the normal of the surface through the 2x2
 // pixel quad, which replaces a zero or non-finite stored normal (then the

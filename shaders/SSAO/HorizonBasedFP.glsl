@@ -83,6 +83,7 @@ void setupCamera()
 
 bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
 
+// Unnormalised view ray (z = -1) through a window position in pixels (y up).
 vec3 viewRay(vec2 pixel)
 {
     vec2 ndc = pixel / gViewport * 2.0 - 1.0;
@@ -91,6 +92,7 @@ vec3 viewRay(vec2 pixel)
 
 float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
 
+// World-space radius for a fragment at view depth z (> 0).
 float sampleRadius(float z)
 {
     float r = cSampleInScreenspace > 0.5

@@ -50,6 +50,7 @@ void setupCamera()
 
 bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
 
+// Unnormalised view ray (z = -1) through a window position in pixels (y up).
 vec3 viewRay(vec2 pixel)
 {
     vec2 ndc = pixel / gViewport * 2.0 - 1.0;

@@ -74,24 +74,16 @@ void setupCamera()
 
 bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
 
+// Unnormalised view ray (z = -1) through a window position in pixels (y up).
 vec3 viewRay(vec2 pixel)
 {
     vec2 ndc = pixel / gViewport * 2.0 - 1.0;
     return vec3(ndc * gTanHalf, -1.0);
 }
 
-bool viewToPixel(vec3 q, out vec2 pixel)
-{
-    pixel = vec2(-1.0);
-    if (!(q.z < 0.0))
-        return false;
-    vec2 ndc = q.xy / (-q.z * gTanHalf);
-    pixel = (ndc * 0.5 + 0.5) * gViewport;
-    return all(greaterThanEqual(pixel, vec2(0.0))) && all(lessThan(pixel, gViewport));
-}
-
 float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
 
+// World-space radius for a fragment at view depth z (> 0).
 float sampleRadius(float z)
 {
     float r = cSampleInScreenspace > 0.5
@@ -121,6 +113,7 @@ vec3 facingNormal(vec3 n, vec3 toEye, vec3 face)
     return nv < 0.0 ? normalize(n - 2.0 * nv * toEye) : n;
 }
 
+// Orthonormal tangent frame around unit n (Duff et al. 2017, branchless ONB).
 void tangentFrame(vec3 n, out vec3 t, out vec3 b)
 {
     float s = n.z >= 0.0 ? 1.0 : -1.0;

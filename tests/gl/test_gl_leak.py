@@ -47,6 +47,7 @@ def test_frames_and_rebuilds_leak_nothing(make_resources, glctx, tmp_path):
     start_bytes = tracker.texture_bytes
     start_pool = (res.caches.pool.live, res.caches.pool.live_bytes)
     start_driver = driver_counts(glctx)
+    compiled = res.caches.programs.compiled
 
     for _ in range(1000):
         graph.render(scene, finish=False)
@@ -66,6 +67,7 @@ def test_frames_and_rebuilds_leak_nothing(make_resources, glctx, tmp_path):
     assert tracker.counts() == start
     assert tracker.texture_bytes == start_bytes
     assert (res.caches.pool.live, res.caches.pool.live_bytes) == start_pool
+    assert res.caches.programs.compiled == compiled      # rebuilds compiled nothing
     assert tracker.cross_check(glctx.raw) == []
     assert driver_counts(glctx) == start_driver
     graph.release()

@@ -411,3 +411,25 @@ def test_global_scope_texture_is_shared_by_chains(make_resources):
     with res.compile(["Prod"], (4, 4)) as gp, res.compile(["Cons"], (4, 4)) as gc:
         gp.render()
         np.testing.assert_array_equal(gc.render().image, gradient(4, 4))
+
+
+def test_preprocessor_defines_are_inserted_after_version(make_resources):
+    from graph_defs import program
+    fp = program("T/Def_fp", "fragment", "define_fp.glsl")
+    fp.defines = {"GAIN": "4"}
+    m = material("T/Def", "T/Def_fp")
+    img, _ = run(make_resources(fp, m, compositor("A", output(quad("T/Def")))), ["A"], (2, 2))
+    assert np.all(img == 4.0)
+
+
+def test_error_lines_stay_right_with_inserted_defines(make_resources):
+    from graph_defs import program
+
+    from compositor.errors import ShaderError
+    fp = program("T/BrokenDef_fp", "fragment", "broken_fp.glsl")
+    fp.defines = {"A": "1", "B": ""}
+    m = material("T/BrokenDef", "T/BrokenDef_fp")
+    res = make_resources(fp, m, compositor("A", output(quad("T/BrokenDef"))))
+    with pytest.raises(ShaderError) as info:
+        res.compile(["A"], (4, 4))
+    assert info.value.source_line == 6

@@ -139,6 +139,9 @@ def test_mesh_with_unknown_material_is_named(make_resources):
         with pytest.raises(GraphError, match="mesh 'floor' of scene 'mine' uses material "
                                              "'Nope/White'"):
             g.render(scene)
+        # The graph is still usable: a good scene renders.
+        good = simple_scene()
+        assert not np.allclose(g.render(good).image[4, 4], good.background)
 
 
 def test_default_camera_comes_from_the_scene(make_resources):

@@ -179,3 +179,19 @@ def test_cli_graph_json_and_dot(tmp_path, capsys):
     assert main(["graph", "Test/Branch", "--resources", str(CFG)]) == 0
     text = capsys.readouterr().out
     assert "culled Test/Branch:unused#0:render_quad" in text and "memory:" in text
+
+
+def test_cli_render_a_mesh_file_with_the_project_resources(tmp_path):
+    obj = tmp_path / "square.obj"
+    obj.write_text("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\n"
+                   "f 1//1 2//1 3//1\nf 1//1 3//1 4//1\n")
+    out = tmp_path / "square.npy"
+    assert main(["render", "--mesh", str(obj), "--camera", "0,0,5,0,0,0,45,0.5,50",
+                 "--size", "32x32", "-o", str(out)]) == 0
+    img = np.load(out)
+    from compositor.scene.model import Light, Scene
+    light, ambient, bg = Light(), Scene("x").ambient, Scene("x").background
+    d = np.array(light.direction) / np.linalg.norm(light.direction)
+    lit = np.array(ambient) + np.array(light.diffuse) * max(-d[2], 0.0)
+    np.testing.assert_allclose(img[16, 16, :3], lit, atol=1e-4)       # BaseWhite, lit
+    np.testing.assert_allclose(img[0, 0], bg, atol=1e-6)

@@ -10,8 +10,8 @@ the shader's arithmetic and control flow cost on top of its memory traffic.
 
 Times are wall clock around finished passes (``ctx.finish()``), the median
 of ``--repeat`` runs after two warm-ups: llvmpipe's GL timer queries do not
-measure its work (../shared/notes/environment.md). Passes are timed side by
-side, alternating with their floor, so a busy machine slows both alike.
+measure its work (../shared/notes/environment.md). Each pass alternates run
+by run with its floor, so a busy machine slows both alike.
 Not a test: nothing here asserts a speed.
 """
 from __future__ import annotations
@@ -70,17 +70,26 @@ FETCHES = {
 }
 
 
-def _time(ctx: moderngl.Context, fn, repeat: int) -> float:
-    for _ in range(2):
-        fn()
+def _once(ctx: moderngl.Context, fn) -> float:
     ctx.finish()
-    out = []
+    t = time.perf_counter()
+    fn()
+    ctx.finish()
+    return (time.perf_counter() - t) * 1000.0
+
+
+def time_side_by_side(ctx: moderngl.Context, a, b, repeat: int) -> tuple[float, float]:
+    """Median ms of ``a`` and of ``b``, run alternately (after two warm-ups
+    each: llvmpipe compiles a shader variant on its first draw), so that a
+    change in machine load hits both alike."""
+    for _ in range(2):
+        _once(ctx, a)
+        _once(ctx, b)
+    ta, tb = [], []
     for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        ctx.finish()
-        out.append((time.perf_counter() - t) * 1000.0)
-    return statistics.median(out)
+        ta.append(_once(ctx, a))
+        tb.append(_once(ctx, b))
+    return statistics.median(ta), statistics.median(tb)
 
 
 class Pass:
@@ -161,12 +170,7 @@ def main(argv: list[str] | None = None) -> int:
         g, k, spread = FETCHES[name]
         floor = Pass(ctx, QUAD_VS, floor_shader(g, k, spread), (w, h),
                      {"sBig": nd, "sSmall": small}, {})
-        # alternate pass and floor so that machine load hits both alike
-        t_pass, t_floor = [], []
-        for _ in range(3):
-            t_pass.append(_time(ctx, p, max(1, args.repeat // 3)))
-            t_floor.append(_time(ctx, floor, max(1, args.repeat // 3)))
-        ms, fl = statistics.median(t_pass), statistics.median(t_floor)
+        ms, fl = time_side_by_side(ctx, p, floor, args.repeat)
         records.append({"pass": name, "ms": round(ms, 2), "fetch_floor_ms": round(fl, 2),
                         "fetches": g + k, "ratio": round(ms / fl, 2)})
     if args.json:

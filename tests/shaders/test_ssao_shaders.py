@@ -99,7 +99,7 @@ def test_shared_helpers_are_identical():
     """GLSL 3.30 has no #include: the shared block is copied into each shader
     and must stay identical wherever it appears."""
     helpers = ["void setupCamera()", "bool validDepth(float w)", "vec3 viewRay(vec2 pixel)",
-               "bool viewToPixel(vec3 q, out vec2 pixel)", "float sampleRadius(float z)",
+               "float sampleRadius(float z)",
                "vec3 facingNormal(vec3 n, vec3 toEye, vec3 face)",
                "void tangentFrame(vec3 n, out vec3 t, out vec3 b)",
                "float saneAO(float a)", "bool unitNormal(inout vec3 n)",

@@ -1,0 +1,228 @@
+"""The SSAO sample as the browser sees it: techniques, filters, debug views,
+the chain they make, and the sliders of the OGRE sample.
+
+Techniques, filters and debug views are found in the compiled scripts by
+name, so a script author's own ``SSAO/MyTechnique`` compositor appears in the
+browser next to the sample's: a technique is any ``SSAO/<Name>`` compositor
+that is not the G-buffer, a debug view or a post filter; a filter is any
+``SSAO/Post/<Name>`` but ``Modulate``; a debug view is ``SSAO/Show<Name>``.
+The sample's own names come first, in the OGRE sample's order.
+
+A chain is ``SSAO/GBuffer -> technique -> filter [-> SSAO/Post/Modulate]``
+(or ``SSAO/GBuffer -> debug view``). When the scripts declare the chain
+(``chain SSAO/<T>/<F>`` in ``SSAO.chain``) that declaration is used, so an
+edit of the ``.chain`` file is what the browser shows; otherwise the chain is
+composed from the names.
+
+Sliders: :data:`PARAMS` lists the OGRE sample's parameters with its ranges and
+defaults (``../shared/notes/ssao-sample-reference.md``) in the units its
+sliders show; ``scale`` turns a slider value into the uniform's value (the
+sample shows lengths in % of the screen, the shaders take fractions).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal, Sequence
+
+from compositor.defs.model import ChainEntryDef
+from compositor.graph.catalog import Catalog
+from compositor.graph.chain import ChainSpec
+
+GBUFFER = "SSAO/GBuffer"
+MODULATE = "SSAO/Post/Modulate"
+PREFIX = "SSAO/"
+POST_PREFIX = "SSAO/Post/"
+DEBUG_PREFIX = "SSAO/Show"
+
+#: The OGRE sample's techniques, filters and G-buffer views, in its order.
+TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
+              "UnsharpMask")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
+
+DEFAULT_TECHNIQUE = "HemisphereMC"
+DEFAULT_FILTER = "NoFilter"
+
+#: The techniques that take a screen- or world-space sample length.
+_SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric")
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One slider (or checkbox) of the sample browser."""
+
+    uniform: str
+    label: str
+    lo: float
+    hi: float
+    default: float                      # in slider units
+    scale: float = 1.0                  # uniform value = slider value * scale
+    kind: Literal["float", "bool"] = "float"
+    used_by: tuple[str, ...] = ()
+
+    def to_uniform(self, slider: float) -> float:
+        if self.kind == "bool":
+            return 1.0 if slider else 0.0
+        return float(slider) * self.scale
+
+    def from_uniform(self, value: Any) -> float:
+        v = float(value[0] if isinstance(value, (tuple, list)) else value)
+        if self.kind == "bool":
+            return 1.0 if v != 0.0 else 0.0
+        return v / self.scale
+
+    @property
+    def default_uniform(self) -> float:
+        return self.to_uniform(self.default)
+
+
+PARAMS: tuple[ParamSpec, ...] = (
+    ParamSpec("cSampleInScreenspace", "sample in screen space", 0, 1, 0, kind="bool",
+              used_by=_SAMPLING),
+    ParamSpec("cSampleLengthScreenSpace", "screen-space sample length (% of screen)",
+              0, 100, 6, scale=0.01, used_by=_SAMPLING),
+    ParamSpec("cSampleLengthWorldSpace", "world-space sample length (units)", 0, 10, 2,
+              used_by=_SAMPLING),
+    ParamSpec("cSampleLengthExponent", "sample length exponent", 0, 5, 1,
+              used_by=("HemisphereMC",)),
+    ParamSpec("cOffsetScale", "offset scale (% of sample length)", 0, 100, 1, scale=0.01,
+              used_by=("Crytek",)),
+    ParamSpec("cEdgeHighlight", "edge highlight", 0, 1, 0, used_by=("Crytek",)),
+    ParamSpec("cDefaultAccessibility", "default accessibility", 0, 1, 0.5,
+              used_by=("Crytek",)),
+    ParamSpec("cAngleBias", "angle bias (radians)", 0, math.pi / 2, 0.2,
+              used_by=("HorizonBased",)),
+    ParamSpec("cMinimumCrease", "minimum crease", 0, 1, 0.2, used_by=("CreaseShading",)),
+    ParamSpec("cRange", "crease range", 0, 10, 1, used_by=("CreaseShading",)),
+    ParamSpec("cBias", "bias", 0, 2, 1, used_by=("CreaseShading",)),
+    ParamSpec("cAverager", "averager", 0, 100, 24, used_by=("CreaseShading",)),
+    ParamSpec("cKernelSize", "kernel size", 0, 10, 3, used_by=("CreaseShading",)),
+    ParamSpec("cKernelWidthBias", "kernel width bias", 0, 10, 1, used_by=("UnsharpMask",)),
+    ParamSpec("cLambda", "lambda", 0, 10, 5, used_by=("UnsharpMask",)),
+    ParamSpec("cPhotometricExponent", "photometric exponent", 0, 50, 10,
+              used_by=("CrossBilateralFilter", "SmartBoxFilter")),
+)
+
+SPECS: dict[str, ParamSpec] = {p.uniform: p for p in PARAMS}
+
+
+def generic_spec(uniform: str, value: Any) -> ParamSpec:
+    """A slider for a uniform the sample does not know (a user's script):
+    its range is guessed from the script's value, which is its default."""
+    v = float(value[0] if isinstance(value, (tuple, list)) and value else value or 0.0)
+    if v > 0:
+        lo, hi = 0.0, max(1.0, 4.0 * v)
+    elif v < 0:
+        lo, hi = 4.0 * v, -4.0 * v
+    else:
+        lo, hi = 0.0, 1.0
+    return ParamSpec(uniform, uniform, lo, hi, v)
+
+
+def spec_for(uniform: str, script_value: Any) -> ParamSpec:
+    """The sample's slider for ``uniform``, its range widened to hold the
+    script's value if the script goes beyond the OGRE sample's range."""
+    spec = SPECS.get(uniform)
+    if spec is None:
+        return generic_spec(uniform, script_value)
+    if script_value is None:
+        return spec
+    v = spec.from_uniform(script_value)
+    if spec.kind == "bool" or spec.lo <= v <= spec.hi:
+        return spec
+    return ParamSpec(spec.uniform, spec.label, min(spec.lo, v), max(spec.hi, v), spec.default,
+                     spec.scale, spec.kind, spec.used_by)
+
+
+# --------------------------------------------------------------------------
+# techniques, filters, views found in the scripts
+# --------------------------------------------------------------------------
+
+def _ordered(found: Sequence[str], preferred: Sequence[str]) -> list[str]:
+    first = [n for n in preferred if n in found]
+    return first + sorted(n for n in found if n not in preferred)
+
+
+@dataclass
+class SampleChoices:
+    """What the browser can switch between, found in a catalog."""
+
+    techniques: list[str] = field(default_factory=list)
+    filters: list[str] = field(default_factory=list)
+    debug_views: list[str] = field(default_factory=list)
+    has_gbuffer: bool = False
+    has_modulate: bool = False
+
+    @classmethod
+    def from_catalog(cls, catalog: Catalog) -> "SampleChoices":
+        techniques, filters, views = [], [], []
+        for name in catalog.compositors:
+            if not name.startswith(PREFIX) or name == GBUFFER:
+                continue
+            if name.startswith(POST_PREFIX):
+                tail = name[len(POST_PREFIX):]
+                if name != MODULATE and "/" not in tail:
+                    filters.append(tail)
+            elif name.startswith(DEBUG_PREFIX):
+                tail = name[len(PREFIX):]
+                if "/" not in tail:
+                    views.append(tail)
+            else:
+                tail = name[len(PREFIX):]
+                if "/" not in tail:
+                    techniques.append(tail)
+        return cls(_ordered(techniques, TECHNIQUES), _ordered(filters, FILTERS),
+                   _ordered(views, DEBUG_VIEWS), GBUFFER in catalog.compositors,
+                   MODULATE in catalog.compositors)
+
+    @property
+    def usable(self) -> bool:
+        """Whether the scripts hold the sample (a G-buffer, a technique, a filter)."""
+        return self.has_gbuffer and bool(self.techniques) and bool(self.filters)
+
+
+def chain_name(technique: str, filter: str, modulate: bool = False,
+               debug_view: str | None = None) -> str:
+    """How the browser names a chain: the declared chain's name form."""
+    if debug_view:
+        return f"{GBUFFER}/{debug_view}"
+    return f"{PREFIX}{technique}/{filter}" + (" +Modulate" if modulate else "")
+
+
+def sample_chain(catalog: Catalog, technique: str, filter: str, modulate: bool = False,
+                 debug_view: str | None = None) -> ChainSpec:
+    """The chain of a technique and filter (or a debug view), the declared one
+    when the scripts have it."""
+    if debug_view:
+        declared = catalog.chains.get(f"{GBUFFER}/{debug_view}")
+        if declared is not None:
+            return ChainSpec(declared.name, list(declared.entries), declared.loc)
+        return ChainSpec(chain_name(technique, filter, debug_view=debug_view),
+                         [ChainEntryDef(GBUFFER), ChainEntryDef(PREFIX + debug_view)])
+    declared = catalog.chains.get(f"{PREFIX}{technique}/{filter}")
+    if declared is not None:
+        spec = ChainSpec(declared.name, list(declared.entries), declared.loc)
+        if any(e.compositor == MODULATE for e in spec.entries):
+            return spec.with_enabled(MODULATE, modulate)
+    else:
+        spec = ChainSpec(chain_name(technique, filter),
+                         [ChainEntryDef(GBUFFER), ChainEntryDef(PREFIX + technique),
+                          ChainEntryDef(POST_PREFIX + filter)])
+    if modulate:
+        spec = ChainSpec(spec.name, spec.entries + [ChainEntryDef(MODULATE)], spec.loc)
+    return spec
+
+
+def split_chain(names: Sequence[str]) -> tuple[str, str, bool] | None:
+    """(technique, filter, modulate) when ``names`` (the enabled compositors)
+    are a sample chain, else None; how ``--chain`` is recognised."""
+    names = list(names)
+    if len(names) not in (3, 4) or names[0] != GBUFFER:
+        return None
+    t, f = names[1], names[2]
+    if not t.startswith(PREFIX) or t.startswith(POST_PREFIX) or not f.startswith(POST_PREFIX):
+        return None
+    if len(names) == 4 and names[3] != MODULATE:
+        return None
+    return t[len(PREFIX):], f[len(POST_PREFIX):], len(names) == 4

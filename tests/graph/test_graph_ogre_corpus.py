@@ -1,0 +1,89 @@
+"""OGRE's own compositor scripts (../shared/ogre-scripts) compiled into render
+graphs. Their GLSL files are not in the corpus, so file checks are off: this
+tests the graph's reading of real OGRE compositors, not their shaders."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from compositor.errors import GraphError
+from compositor.graph import Catalog, build_graph
+from compositor.graph.model import SCENE_COMPOSITOR
+from compositor.resources import ResourceConfig
+
+CORPUS = Path(__file__).resolve().parents[3] / "shared" / "ogre-scripts"
+
+pytestmark = pytest.mark.skipif(not CORPUS.is_dir(),
+                                reason=f"OGRE script corpus not found at {CORPUS}")
+
+BUILDS = ["B&W", "Bloom", "Dither", "Embossed", "Gaussian Blur", "Glass", "HDR", "Halftone",
+          "Invert", "Laplace", "Old Movie", "Posterize", "Radial Blur", "Sharpen Edges",
+          "TestMRT", "Tiling"]
+
+
+@pytest.fixture(scope="module")
+def catalog() -> Catalog:
+    from compositor.script.load import load_config
+    cfg = ResourceConfig.from_paths([CORPUS])
+    cat = Catalog(load_config(cfg), cfg.groups)
+    cat.check_files = False
+    return cat
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_ogre_compositors_build(catalog, name):
+    g = build_graph(catalog, [name], (800, 600))
+    assert g.live_passes and g.live_passes[-1].target == "<output>"
+    assert g.allocated_bytes() <= g.declared_bytes()
+
+
+def test_input_previous_of_ogre_bloom_inlines_the_scene(catalog):
+    g = build_graph(catalog, ["Bloom"], (800, 600))
+    first = g.live_passes[:2]
+    assert [p.type for p in first] == ["clear", "render_scene"]
+    assert all(p.compositor == SCENE_COMPOSITOR and p.target == "Bloom:rt_output" for p in first)
+    # rt0 is written twice (bright pass, then the second blur): distinct segments.
+    rt0 = next(s for s in g.surfaces if s.name == "Bloom:rt0")
+    assert len(rt0.segments) == 2
+
+
+def test_chained_ogre_effects_cull_nothing_needed(catalog):
+    g = build_graph(catalog, ["Bloom", "B&W", "Glass"], (640, 480))
+    assert not g.culled_passes
+    # Glass's rt0 takes B&W's output passes, which take Bloom's.
+    names = [p.name for p in g.live_passes]
+    assert "B&W:output#0:render_quad->Glass:rt0" in names
+    assert "Bloom:output#0:render_quad->B&W:rt0" in names
+
+
+def test_hdr_logic_is_reported_and_luminance_chain_built(catalog):
+    g = build_graph(catalog, ["HDR"], (800, 600))
+    assert any("compositor_logic 'HDR'" in str(w) for w in g.warnings)
+    sizes = {s.name: (s.desc.width, s.desc.height) for s in g.surfaces}
+    assert sizes["HDR:rt_lum0"] == (1, 1) and sizes["HDR:rt_lum4"] == (128, 128)
+
+
+def test_mrt_scheme_of_ogre_testmrt(catalog):
+    g = build_graph(catalog, ["TestMRT"], (800, 600))
+    scene = next(p for p in g.live_passes if p.type == "render_scene")
+    assert scene.scheme == "MRT" and scene.mrt_mask == 0b1111
+
+
+@pytest.mark.parametrize("name, where, what", [
+    ("Compute", "Examples.compositor", "pass compute is not supported"),
+    ("ASCII", "ASCII.material", "3d textures are not supported"),
+    ("SSAO/Crytek", "SSAO.compositor", "not in the chain"),
+])
+def test_what_is_not_supported_is_named_at_its_line(catalog, name, where, what):
+    with pytest.raises(GraphError) as info:
+        build_graph(catalog, [name], (800, 600))
+    assert info.value.loc.file.endswith(where) and info.value.loc.line > 0
+    assert what in info.value.message
+
+
+def test_ogre_ssao_gbuffer_needs_the_rtss(catalog):
+    # OGRE's SSAO G-buffer material is an RTSS block: fixed function here.
+    with pytest.raises(GraphError, match="fixed-function") as info:
+        build_graph(catalog, "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600))
+    assert info.value.loc.file.endswith("GBuffer.material")
