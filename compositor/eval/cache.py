@@ -19,14 +19,13 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from compositor.cachedir import atomic_write, cache_dir
 from compositor.scene.model import Scene
 
 #: Version of the entry layout (sidecar schema), part of every key.
@@ -37,11 +36,9 @@ def cache_root() -> Path | None:
     """The project's cache folder (not created here), None when caching is off.
 
     One definition for the whole project: the script cache's
-    (:func:`compositor.script.cache.cache_dir`), so ``COMPOSITOR_CACHE_DIR=off``
+    (:func:`compositor.cachedir.cache_dir`), so ``COMPOSITOR_CACHE_DIR=off``
     turns both off.
     """
-    from compositor.script.cache import cache_dir
-
     return cache_dir()
 
 
@@ -117,24 +114,11 @@ class ArrayCache:
                 "shape": list(array.shape), "dtype": str(array.dtype), **(info or {})}
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            self._atomic_write(npy, lambda f: np.save(f, array, allow_pickle=False))
-            self._atomic_write(side, lambda f: f.write(
+            atomic_write(npy, lambda f: np.save(f, array, allow_pickle=False))
+            atomic_write(side, lambda f: f.write(
                 json.dumps(meta, indent=2, sort_keys=True, allow_nan=True).encode()))
         except OSError as exc:
             self.last_error = f"cannot write cache entry in {self.folder}: {exc.strerror or exc}"
             return None
         self.last_error = None
         return npy
-
-    def _atomic_write(self, path: Path, write) -> None:
-        fd, tmp = tempfile.mkstemp(dir=self.folder, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as f:
-                write(f)
-            os.replace(tmp, path)
-        except BaseException:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-            raise

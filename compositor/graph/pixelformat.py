@@ -24,6 +24,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from compositor.defs import pixel_formats
+
 
 @dataclass(frozen=True)
 class PixelFormat:
@@ -94,22 +96,13 @@ _TABLE: list[PixelFormat] = [
     PixelFormat("PF_DEPTH32F", 1, "depth24", 1, "f4", 4, depth=True),
 ]
 
-#: Other spellings OGRE accepts for the same formats.
-_ALIASES = {
-    "PF_BYTE_L": "PF_L8", "PF_BYTE_A": "PF_A8", "PF_SHORT_L": "PF_L16",
-    "PF_R8_UNORM": "PF_R8", "PF_R8G8_UNORM": "PF_RG8", "PF_BYTE_RG": "PF_RG8",
-    "PF_B8G8R8": "PF_R8G8B8", "PF_BYTE_RGB": "PF_R8G8B8", "PF_BYTE_BGR": "PF_R8G8B8",
-    "PF_X8R8G8B8": "PF_R8G8B8", "PF_X8B8G8R8": "PF_R8G8B8",
-    "PF_A8B8G8R8": "PF_A8R8G8B8", "PF_B8G8R8A8": "PF_A8R8G8B8",
-    "PF_R8G8B8A8": "PF_A8R8G8B8", "PF_BYTE_RGBA": "PF_A8R8G8B8",
-    "PF_BYTE_BGRA": "PF_A8R8G8B8", "PF_BYTE_ARGB": "PF_A8R8G8B8",
-    "PF_BYTE_ABGR": "PF_A8R8G8B8", "PF_A8R8G8B8_SRGB": "PF_A8R8G8B8",
-    "PF_FLOAT16_RG": "PF_FLOAT16_GR", "PF_FLOAT32_RG": "PF_FLOAT32_GR",
-    "PF_R16G16_UNORM": "PF_SHORT_GR", "PF_R16G16B16A16_UNORM": "PF_SHORT_RGBA",
-    "PF_DEPTH": "PF_DEPTH24_STENCIL8", "PF_D24_UNORM_S8_UINT": "PF_DEPTH24_STENCIL8",
-    "PF_D24_UNORM": "PF_DEPTH24_STENCIL8", "PF_D24_UNORM_X8": "PF_DEPTH24_STENCIL8",
-    "PF_D16_UNORM": "PF_DEPTH16", "PF_D32_FLOAT": "PF_DEPTH32F",
-    "PF_DEPTH24": "PF_DEPTH24_STENCIL8", "PF_L8A8": "PF_BYTE_LA", "PF_R8G8": "PF_RG8",
+#: Native OGRE names that differ from a table entry only in byte order or
+#: padding: one GL storage for a render target. Every other spelling (aliases,
+#: case) is resolved to its native name by :mod:`compositor.defs.pixel_formats`,
+#: the one table of OGRE's names.
+_SAME_STORAGE = {
+    "PF_B8G8R8": "PF_R8G8B8", "PF_X8R8G8B8": "PF_R8G8B8", "PF_X8B8G8R8": "PF_R8G8B8",
+    "PF_A8B8G8R8": "PF_A8R8G8B8", "PF_B8G8R8A8": "PF_A8R8G8B8", "PF_R8G8B8A8": "PF_A8R8G8B8",
 }
 
 #: Formats OGRE knows that cannot be rendered to (block-compressed, packed
@@ -132,9 +125,8 @@ def lookup(name: str) -> PixelFormat:
     Raises :class:`UnknownFormat` with the reason for names that are unknown or
     that no render target can have.
     """
-    key = name.upper()
-    key = _ALIASES.get(key, key)
-    fmt = _BY_NAME.get(key)
+    key = pixel_formats.native(name) or name.upper()
+    fmt = _BY_NAME.get(_SAME_STORAGE.get(key, key))
     if fmt is not None:
         return fmt
     if key.startswith(_UNRENDERABLE_PREFIXES) or key.endswith("_SNORM"):
@@ -149,7 +141,9 @@ def lookup(name: str) -> PixelFormat:
 
 
 def known_names() -> list[str]:
-    return sorted(set(_BY_NAME) | set(_ALIASES))
+    """Every spelling :func:`lookup` accepts (upper case)."""
+    return [n for n in pixel_formats.all_names()
+            if _SAME_STORAGE.get(pixel_formats.native(n), pixel_formats.native(n)) in _BY_NAME]
 
 
 def is_depth_name(name: str) -> bool:

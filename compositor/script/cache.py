@@ -16,8 +16,7 @@ resolves every one of them to the same content today. A changed file is
 therefore recompiled, and so is every file that imports it; an unchanged file
 whose imports are unchanged is not.
 
-The directory is ``$COMPOSITOR_CACHE_DIR`` if set, else
-``$XDG_CACHE_HOME/ogre-compositor`` (``~/.cache/ogre-compositor``). Entries
+The directory is the project's cache folder (:mod:`compositor.cachedir`). Entries
 are pickles written atomically (temporary file + rename); an unreadable or
 corrupt entry counts as a miss and is overwritten. Entries are pickles, so
 the directory must be the user's own (as ``~/.cache`` is): never point
@@ -26,32 +25,17 @@ the directory must be the user's own (as ``~/.cache`` is): never point
 from __future__ import annotations
 
 import hashlib
-import os
 import pickle
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from compositor.cachedir import atomic_write, cache_dir
 
 #: Bump when the pickled layout changes in a way the fingerprint cannot see.
 FORMAT = 1
 
 _FINGERPRINT: str | None = None
-
-
-def cache_dir() -> Path | None:
-    """The cache directory (created on first write), or None if disabled.
-
-    ``COMPOSITOR_CACHE_DIR=off`` (or ``0``/``none``) disables the cache.
-    """
-    env = os.environ.get("COMPOSITOR_CACHE_DIR")
-    if env is not None and env.strip():
-        if env.strip().lower() in ("off", "0", "none", "false"):
-            return None
-        return Path(env).expanduser()
-    base = os.environ.get("XDG_CACHE_HOME")
-    root = Path(base).expanduser() if base else Path.home() / ".cache"
-    return root / "ogre-compositor"
 
 
 def fingerprint() -> str:
@@ -132,18 +116,8 @@ class ScriptCache:
             return
         path = self._path(key)
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
-            try:
-                with os.fdopen(fd, "wb") as f:
-                    pickle.dump(entry, f, protocol=pickle.HIGHEST_PROTOCOL)
-                os.replace(tmp, path)
-            except BaseException:
-                try:
-                    os.unlink(tmp)
-                except OSError:
-                    pass
-                raise
+            atomic_write(path, lambda f: pickle.dump(entry, f,
+                                                     protocol=pickle.HIGHEST_PROTOCOL))
         except (OSError, pickle.PicklingError, RecursionError):
             # a cache that cannot be written is only slower, never wrong
             return

@@ -165,7 +165,7 @@ def _lark() -> Lark:
 
 def _grammar_cache_path() -> str | bool:
     """Lark can pickle the analysed grammar; keep it with our other caches."""
-    from compositor.script.cache import cache_dir  # late: avoid an import cycle
+    from compositor.cachedir import cache_dir
     d = cache_dir()
     if d is None:
         return False

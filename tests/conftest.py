@@ -1,4 +1,9 @@
-"""Fixtures of the script compiler's tests."""
+"""Fixtures shared by the whole suite.
+
+Every test gets its own empty cache folder (compiled scripts, reference
+bakes), so no test reads what another wrote and none writes to the user's
+~/.cache.
+"""
 from __future__ import annotations
 
 from pathlib import Path
@@ -11,13 +16,13 @@ from compositor.resources import ResourceConfig, ResourceGroup
 from compositor.script.load import compile_text
 
 #: OGRE's sample scripts (read-only, outside the repository).
-CORPUS = Path(__file__).resolve().parents[2].parent / "shared" / "ogre-scripts"
+CORPUS = Path(__file__).resolve().parents[1].parent / "shared" / "ogre-scripts"
 
 
 @pytest.fixture(autouse=True)
 def script_cache(tmp_path_factory, monkeypatch) -> Path:
-    """Every test gets its own, empty cache of compiled scripts."""
-    d = tmp_path_factory.mktemp("script-cache")
+    """Every test gets its own, empty cache folder."""
+    d = tmp_path_factory.mktemp("cache")
     monkeypatch.setenv("COMPOSITOR_CACHE_DIR", str(d))
     return d
 
