@@ -22,7 +22,7 @@ sample shows lengths in % of the screen, the shaders take fractions).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal, Sequence
 
 from compositor.defs.model import ChainEntryDef
@@ -58,12 +58,20 @@ class ParamSpec:
     hi: float
     default: float                      # in slider units
     scale: float = 1.0                  # uniform value = slider value * scale
-    kind: Literal["float", "bool"] = "float"
+    #: "int": a float uniform that holds a count (an integer slider).
+    kind: Literal["float", "bool", "int"] = "float"
     used_by: tuple[str, ...] = ()
+    description: str = ""
+    #: False for our shaders' extra uniforms, which the OGRE sample lacks.
+    ogre: bool = True
+    #: The OGRE sample's name for the slider (the reference notes' wording).
+    reference: str = ""
 
     def to_uniform(self, slider: float) -> float:
         if self.kind == "bool":
             return 1.0 if slider else 0.0
+        if self.kind == "int":
+            return float(int(round(float(slider))))
         return float(slider) * self.scale
 
     def from_uniform(self, value: Any) -> float:
@@ -79,32 +87,62 @@ class ParamSpec:
 
 PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("cSampleInScreenspace", "sample in screen space", 0, 1, 0, kind="bool",
-              used_by=_SAMPLING),
-    ParamSpec("cSampleLengthScreenSpace", "screen-space sample length (% of screen)",
-              0, 100, 6, scale=0.01, used_by=_SAMPLING),
-    ParamSpec("cSampleLengthWorldSpace", "world-space sample length (units)", 0, 10, 2,
-              used_by=_SAMPLING),
-    ParamSpec("cSampleLengthExponent", "sample length exponent", 0, 5, 1,
-              used_by=("HemisphereMC",)),
-    ParamSpec("cOffsetScale", "offset scale (% of sample length)", 0, 100, 1, scale=0.01,
-              used_by=("Crytek",)),
-    ParamSpec("cEdgeHighlight", "edge highlight", 0, 1, 0, used_by=("Crytek",)),
-    ParamSpec("cDefaultAccessibility", "default accessibility", 0, 1, 0.5,
-              used_by=("Crytek",)),
-    ParamSpec("cAngleBias", "angle bias (radians)", 0, math.pi / 2, 0.2,
-              used_by=("HorizonBased",)),
-    ParamSpec("cMinimumCrease", "minimum crease", 0, 1, 0.2, used_by=("CreaseShading",)),
-    ParamSpec("cRange", "crease range", 0, 10, 1, used_by=("CreaseShading",)),
-    ParamSpec("cBias", "bias", 0, 2, 1, used_by=("CreaseShading",)),
-    ParamSpec("cAverager", "averager", 0, 100, 24, used_by=("CreaseShading",)),
-    ParamSpec("cKernelSize", "kernel size", 0, 10, 3, used_by=("CreaseShading",)),
-    ParamSpec("cKernelWidthBias", "kernel width bias", 0, 10, 1, used_by=("UnsharpMask",)),
-    ParamSpec("cLambda", "lambda", 0, 10, 5, used_by=("UnsharpMask",)),
+              used_by=_SAMPLING, reference="sample in screen space (checkbox)",
+              description="sample lengths are a fraction of the screen, not world units"),
+    ParamSpec("cSampleLengthScreenSpace", "screen-space length (%)", 0, 100, 6, scale=0.01,
+              used_by=_SAMPLING, reference="screen-space sample length (% of screen)"),
+    ParamSpec("cSampleLengthWorldSpace", "world-space length", 0, 10, 2, used_by=_SAMPLING,
+              reference="world-space sample length (units)"),
+    ParamSpec("cSampleLengthExponent", "length exponent", 0, 5, 1, used_by=("HemisphereMC",),
+              reference="sample length exponent",
+              description="sample distances d_i = ((i+1)/n)^exponent r"),
+    ParamSpec("cOffsetScale", "offset scale (%)", 0, 100, 1, scale=0.01, used_by=("Crytek",),
+              reference="offset scale (% of sample length)"),
+    ParamSpec("cEdgeHighlight", "edge highlight", 0, 1, 0, used_by=("Crytek",),
+              reference="edge highlight"),
+    ParamSpec("cDefaultAccessibility", "default accessibility", 0, 1, 0.5, used_by=("Crytek",),
+              reference="default accessibility",
+              description="accessibility of samples behind distant occluders"),
+    ParamSpec("cAngleBias", "angle bias (rad)", 0, math.pi / 2, 0.2, used_by=("HorizonBased",),
+              reference="angle bias (radians)"),
+    ParamSpec("cMinimumCrease", "minimum crease", 0, 1, 0.2, used_by=("CreaseShading",),
+              reference="minimum crease"),
+    ParamSpec("cRange", "crease range", 0, 10, 1, used_by=("CreaseShading",),
+              reference="crease range"),
+    ParamSpec("cBias", "bias", 0, 2, 1, used_by=("CreaseShading",), reference="bias"),
+    ParamSpec("cAverager", "averager", 0, 100, 24, used_by=("CreaseShading",),
+              reference="averager"),
+    ParamSpec("cKernelSize", "kernel size", 0, 10, 3, used_by=("CreaseShading",),
+              reference="kernel size"),
+    ParamSpec("cKernelWidthBias", "kernel width bias", 0, 10, 1, used_by=("UnsharpMask",),
+              reference="kernel width bias"),
+    ParamSpec("cLambda", "lambda", 0, 10, 5, used_by=("UnsharpMask",), reference="lambda"),
     ParamSpec("cPhotometricExponent", "photometric exponent", 0, 50, 10,
-              used_by=("CrossBilateralFilter", "SmartBoxFilter")),
+              used_by=("CrossBilateralFilter", "SmartBoxFilter"),
+              reference="photometric exponent",
+              description="photometric weight 1 / (1 + |dz|)^exponent"),
 )
 
-SPECS: dict[str, ParamSpec] = {p.uniform: p for p in PARAMS}
+#: Uniforms of our shaders that the OGRE sample has no slider for; the ranges
+#: are what the shaders accept (their MAX_* loop bounds).
+EXTRA_PARAMS: tuple[ParamSpec, ...] = (
+    ParamSpec("cSampleCount", "sample count", 1, 256, 32, kind="int",
+              used_by=("Crytek", "HemisphereMC", "Volumetric"), ogre=False),
+    ParamSpec("cIterativeScaling", "iterative scaling", 0, 1, 0, kind="bool",
+              used_by=("Crytek",), ogre=False,
+              description="Kajalin's iterative sample lengths instead of the closed form"),
+    ParamSpec("cNumDirections", "directions", 1, 32, 4, kind="int", used_by=("HorizonBased",),
+              ogre=False),
+    ParamSpec("cNumSteps", "steps per direction", 1, 64, 7, kind="int",
+              used_by=("HorizonBased",), ogre=False),
+    ParamSpec("cSpatialSigma", "spatial sigma (px)", 0.25, 16, 3,
+              used_by=("CrossBilateralFilter",), ogre=False),
+    ParamSpec("cDepthScale", "depth scale", 0, 100, 10, used_by=("ShowDepth",), ogre=False),
+    ParamSpec("cPositionScale", "position scale", 0, 1, 0.05, used_by=("ShowViewPos",),
+              ogre=False),
+)
+
+SPECS: dict[str, ParamSpec] = {p.uniform: p for p in PARAMS + EXTRA_PARAMS}
 
 
 def generic_spec(uniform: str, value: Any) -> ParamSpec:
@@ -131,8 +169,7 @@ def spec_for(uniform: str, script_value: Any) -> ParamSpec:
     v = spec.from_uniform(script_value)
     if spec.kind == "bool" or spec.lo <= v <= spec.hi:
         return spec
-    return ParamSpec(spec.uniform, spec.label, min(spec.lo, v), max(spec.hi, v), spec.default,
-                     spec.scale, spec.kind, spec.used_by)
+    return replace(spec, lo=min(spec.lo, v), hi=max(spec.hi, v))
 
 
 # --------------------------------------------------------------------------

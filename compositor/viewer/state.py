@@ -67,6 +67,7 @@ class ViewerState:
     screenshot_requests: int = 0
     reload_requested: bool = False
     camera_reset_requested: bool = False
+    params_reset_requested: bool = False
     quit_requested: bool = False
     #: Bumped by every change of a parameter (the app applies them all).
     params_version: int = 0
@@ -206,6 +207,9 @@ class ViewerState:
 
     def request_camera_reset(self) -> None:
         self.camera_reset_requested = True
+
+    def request_params_reset(self) -> None:
+        self.params_reset_requested = True
 
     def request_quit(self) -> None:
         self.quit_requested = True
