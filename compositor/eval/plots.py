@@ -155,8 +155,10 @@ def contact_sheet(reference: np.ndarray, results: Sequence[tuple[str, np.ndarray
     h, w = ref.shape
     panel_w = 3.0
     panel_h = panel_w * h / w + 0.45
-    fig, axes = plt.subplots(rows, cols, figsize=(panel_w * cols, panel_h * rows + 0.4),
-                             dpi=100, squeeze=False)
+    title_h = 0.45 if title else 0.0      # inches kept free above the panels
+    fig_h = panel_h * rows + 0.4 + title_h
+    fig, axes = plt.subplots(rows, cols, figsize=(panel_w * cols, fig_h), dpi=100,
+                             squeeze=False)
     for ax in axes.flat:
         ax.axis("off")
     grey = plt.get_cmap("gray").with_extremes(bad=BACKGROUND_COLOUR)
@@ -193,8 +195,9 @@ def contact_sheet(reference: np.ndarray, results: Sequence[tuple[str, np.ndarray
                                   cmap=heat, vmin=0.0, vmax=scale, interpolation="nearest")
         axes[r, 2 * c + 1].set_title(f"|error|, mean {mean:.4f}", fontsize=8)
     if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+        fig.suptitle(title, fontsize=10, y=1.0 - 0.1 / fig_h, va="top")
+    # tight_layout ignores the suptitle: keep its strip out of the panels' area.
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - title_h / fig_h))
     fig.savefig(path, format="png")
     plt.close(fig)
     return path

@@ -1,0 +1,164 @@
+"""``compositor stability``: every technique x filter on the numerical extremes.
+
+    compositor stability --quick                  the tests' sweep (about 25 cases, 64x48)
+    compositor stability                          the full sweep (about 70 cases, 160x120)
+    compositor stability --json > cases.json      one record per case and chain
+    compositor stability --techniques Crytek --filters NoFilter --group crytek-scaling
+
+Each case renders one frame of each chain it applies to and counts NaN,
+Inf and values outside [0, 1] in the output (each must be 0), and, where a
+reference is defined, the RMSE against the ray-traced reference, which must
+stay within the case's bound (:mod:`compositor.eval.stability` says how the
+bound is set). The exit status is 1 when any case fails.
+
+``--json`` prints ``{"cases": [...], "viewport": ..., "failed": N}`` with one
+record per case x chain: ``technique``, ``filter``, ``case``, ``nan``,
+``inf``, ``out_of_range``, ``error`` (null where no reference is defined),
+and ``group``, ``bound``, ``passed``, ``size``, ``reference``, ``note``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "stability", help="NaN/Inf/range and error growth of every technique x filter on "
+                          "extreme cases",
+        description="Sweep every SSAO technique x filter over numerical extremes (radius, "
+                    "near/far, grazing angles, background, discontinuities, broken normals, "
+                    "float16 G-buffer, sample counts, viewports, screen-space radius, "
+                    "Crytek's sample scaling) and check each output.")
+    p.add_argument("--resources", metavar="CFG", type=Path, default=None,
+                   help="a resources.cfg (default: the project's own)")
+    p.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
+                   help="add a folder of your own scripts and shaders (repeatable)")
+    p.add_argument("--techniques", metavar="A,B", default=None,
+                   help="SSAO techniques (default: all)")
+    p.add_argument("--filters", metavar="A,B", default=None,
+                   help="SSAO/Post filters (default: all)")
+    p.add_argument("--quick", action="store_true",
+                   help="the extremes of every group only, at 64x48 (what the tests run)")
+    p.add_argument("--group", metavar="G", action="append", default=None,
+                   help="only the cases of this group (repeatable; see --list)")
+    p.add_argument("--case", metavar="TEXT", action="append", default=None,
+                   help="only the cases whose name contains TEXT (repeatable)")
+    p.add_argument("--list", action="store_true", help="list the cases and exit")
+    p.add_argument("--size", metavar="WxH", default=None,
+                   help="viewport of the cases without their own size "
+                        "(default 64x48 with --quick, else 160x120)")
+    p.add_argument("--rays", metavar="N", type=int, default=None,
+                   help="reference rays per pixel (default 64 with --quick, else 256)")
+    p.add_argument("--max-bytes", metavar="MIB", type=float, default=None,
+                   help="memory for the GL-maximum viewport cases (textures, read-back and "
+                        "reference), MiB (default 48 with --quick, else 2048; capped at half "
+                        "the free memory)")
+    p.add_argument("--margin", metavar="E", type=float, default=None,
+                   help="error margin above a case's allowance (default 0.1)")
+    p.add_argument("--json", action="store_true", help="print the records as JSON")
+    p.add_argument("-o", "--output", metavar="FILE.md", type=Path, default=None,
+                   help="also write a Markdown summary per case and the full table")
+    p.add_argument("--no-cache", action="store_true", help="bake references afresh")
+    prog = p.add_mutually_exclusive_group()
+    prog.add_argument("--progress", dest="progress", action="store_true", default=None,
+                      help="one line per case on stderr (default: when stderr is a terminal)")
+    prog.add_argument("--no-progress", dest="progress", action="store_false")
+    p.set_defaults(func=run)
+
+
+def _names(text: str | None, what: str) -> list[str] | None:
+    from compositor.errors import UsageError
+
+    if text is None:
+        return None
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    if not names:
+        raise UsageError(f"--{what} expects names separated by commas, got '{text}'")
+    return names
+
+
+def run(args: argparse.Namespace) -> int:
+    from compositor.commands.render import parse_size, resources_from_args
+    from compositor.errors import UsageError
+    from compositor.eval.stability import (SweepSettings, format_table, markdown_summary,
+                                           run_sweep)
+    from compositor.eval.stability_cases import cases, select
+    from compositor.viewer.sample import SampleChoices
+
+    all_cases = cases()
+    if args.group:
+        groups = sorted({c.group for c in all_cases})
+        unknown = [g for g in args.group if g not in groups]
+        if unknown:
+            raise UsageError(f"--group {unknown[0]}: no such group; groups: {', '.join(groups)}")
+    chosen = select(all_cases, quick=args.quick, names=args.case, groups=args.group)
+    if args.list:
+        for c in chosen:
+            print(f"{c.group:<15} {c.name:<40} {c.what}" + ("  [quick]" if c.quick else ""))
+        return 0
+    settings = SweepSettings.quick() if args.quick else SweepSettings.full()
+    if args.size is not None:
+        settings.size = parse_size(args.size)
+    if args.rays is not None:
+        if args.rays < 1:
+            raise UsageError("--rays must be at least 1")
+        settings.rays = args.rays
+    if args.max_bytes is not None:
+        if not args.max_bytes > 0:
+            raise UsageError("--max-bytes must be positive")
+        settings.max_bytes = int(args.max_bytes * (1 << 20))
+    if args.margin is not None:
+        if not args.margin >= 0:
+            raise UsageError("--margin must be >= 0")
+        settings.margin = args.margin
+    settings.cache = not args.no_cache
+    progress = sys.stderr.isatty() if args.progress is None else args.progress
+
+    def log(text: str) -> None:
+        print(text, file=sys.stderr, flush=True)
+
+    res = resources_from_args(args)
+    with res:
+        choices = SampleChoices.from_catalog(res.catalog)
+        techniques = _names(args.techniques, "techniques") or list(choices.techniques)
+        filters = _names(args.filters, "filters") or list(choices.filters)
+        result = run_sweep(res, chosen, techniques, filters, settings,
+                           log=log if progress else None)
+    failed = result.failed
+    if args.json:
+        out = {"cases": [r.to_json() for r in result.records],
+               "viewport": result.viewport.describe() if result.viewport else None,
+               "size": list(settings.size), "rays": settings.rays,
+               "margin": settings.margin, "failed": len(failed),
+               "seconds": result.seconds}
+        json.dump(out, sys.stdout, indent=1, allow_nan=False)
+        print()
+    else:
+        print(format_table(result.records))
+        print()
+        if result.viewport:
+            print(result.viewport.describe())
+    if args.output is not None:
+        text = ["# Numerical stability", "",
+                f"{len(result.records)} case x chain records, {len(failed)} failed; "
+                f"{settings.size[0]}x{settings.size[1]}, reference {settings.rays} rays/px, "
+                f"margin {settings.margin:g}; {result.seconds:.0f} s.", ""]
+        if result.viewport:
+            text += [result.viewport.describe(), ""]
+        text += [markdown_summary(result, chosen), "", "```", format_table(result.records),
+                 "```", ""]
+        try:
+            args.output.write_text("\n".join(text), encoding="utf-8")
+        except OSError as exc:
+            raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
+    summary = (f"{len(result.records)} records, {len(failed)} failed "
+               f"({result.seconds:.1f} s)")
+    print(summary, file=sys.stderr if args.json else sys.stdout)
+    for r in failed:
+        print(f"FAILED: {r.case}: {r.technique} / {r.filter}: nan {r.nan}, inf {r.inf}, "
+              f"out of range {r.out_of_range}, error {r.error}, bound {r.bound}"
+              + (f" ({r.note})" if r.note else ""), file=sys.stderr)
+    return 1 if failed else 0

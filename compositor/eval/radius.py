@@ -1,0 +1,227 @@
+"""One radius of influence for the technique and its reference.
+
+An SSAO technique and the ray-traced reference are only comparable when both
+integrate occlusion over the same radius ``r``. The SSAO sample's sampling
+techniques (Crytek, HemisphereMC, HorizonBased, Volumetric) take it in one of
+two forms (``docs/ssao.md``, "Radius", and every shader's ``sampleRadius``):
+
+* **world space** (``cSampleInScreenspace`` = 0): ``r = cSampleLengthWorldSpace``
+  scene units, the same at every pixel. The reference is baked with that
+  ``r`` (:func:`compositor.eval.reference.bake_reference`).
+* **screen space** (``cSampleInScreenspace`` = 1): ``r`` is the fraction
+  ``f = cSampleLengthScreenSpace`` of the height of the view frustum at the
+  fragment's depth, ``r(p) = f * 2 z(p) tan(fovy / 2)`` with ``z`` the view
+  depth of ``p``. The reference is baked with that per-pixel radius
+  (:func:`bake_screen_reference`): the same primary hits and directions as
+  the world-space baker, each pixel's rays ending at its own ``r(p)``.
+
+:class:`RadiusSpec` holds one of the two; :meth:`RadiusSpec.technique_params`
+are the uniforms that make a technique use it, and :func:`apply_radius` sets
+those a compiled chain has. Techniques without a sample length
+(CreaseShading's kernel is in pixels, UnsharpMask has no radius) and user
+chains without these uniforms are compared against the same reference
+unchanged: their error then includes their mismatch in scale.
+"""
+from __future__ import annotations
+
+import math
+import time
+from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+
+from compositor.errors import UsageError
+from compositor.eval.cache import ArrayCache, fields_key
+from compositor.eval.primary import primary_hits
+from compositor.eval.progress import Progress
+from compositor.eval.raycast import RayScene
+from compositor.eval.reference import (DEFAULT_BATCH_RAYS, DEFAULT_OFFSET, DEFAULT_RAYS,
+                                       AOIntegrator, AOSettings, BakeResult, _check_size,
+                                       bake_reference, default_threads, reference_fields)
+from compositor.scene.camera import Camera
+from compositor.scene.model import Scene
+
+#: The uniforms by which the SSAO sample's techniques take their radius.
+SCREEN_SWITCH = "cSampleInScreenspace"
+WORLD_LENGTH = "cSampleLengthWorldSpace"
+SCREEN_LENGTH = "cSampleLengthScreenSpace"
+RADIUS_PARAMS = (SCREEN_SWITCH, WORLD_LENGTH, SCREEN_LENGTH)
+
+
+@dataclass(frozen=True)
+class RadiusSpec:
+    """The radius of influence: ``value`` scene units, or ``value`` of the screen height."""
+
+    mode: Literal["world", "screen"]
+    value: float
+
+    def __post_init__(self) -> None:
+        if self.mode not in ("world", "screen"):
+            raise UsageError(f"radius mode must be 'world' or 'screen', got '{self.mode}'")
+        v = self.value
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+            what = "radius" if self.mode == "world" else "screen-space radius"
+            raise UsageError(f"{what} must be a finite number > 0, got {v!r}")
+
+    @classmethod
+    def world(cls, r: float) -> "RadiusSpec":
+        return cls("world", float(r))
+
+    @classmethod
+    def screen(cls, fraction: float) -> "RadiusSpec":
+        return cls("screen", float(fraction))
+
+    def technique_params(self) -> dict[str, float]:
+        """The sample-length uniforms that make a technique use this radius."""
+        if self.mode == "world":
+            return {SCREEN_SWITCH: 0.0, WORLD_LENGTH: self.value}
+        return {SCREEN_SWITCH: 1.0, SCREEN_LENGTH: self.value}
+
+    def describe(self) -> str:
+        if self.mode == "world":
+            return f"r = {self.value:g} scene units"
+        return (f"r = {self.value:g} of the screen height at each pixel's depth "
+                f"(r(p) = {self.value:g} * 2 z tan(fovy/2))")
+
+    def radius_at(self, depth: np.ndarray, fovy_degrees: float) -> np.ndarray:
+        """The radius at view depths ``depth`` (float64)."""
+        z = np.asarray(depth, dtype=np.float64)
+        if self.mode == "world":
+            return np.full(z.shape, self.value)
+        return self.value * 2.0 * z * math.tan(math.radians(fovy_degrees) / 2.0)
+
+
+def apply_radius(graph: Any, spec: RadiusSpec) -> dict[str, float]:
+    """Set the radius uniforms ``graph`` (a compiled :class:`~compositor.api.Graph`)
+    has; returns those set (empty for a chain without a sample length)."""
+    known = set(graph.params)
+    applied = {}
+    for name, value in spec.technique_params().items():
+        if name in known:
+            graph.set_param(name, value)
+            applied[name] = value
+    return applied
+
+
+def bake_matching_reference(scene: Scene, size: tuple[int, int], spec: RadiusSpec,
+                            rays: int = DEFAULT_RAYS, **kw: Any) -> BakeResult:
+    """The reference of ``scene`` for ``spec``: world or screen-space radius."""
+    if spec.mode == "world":
+        return bake_reference(scene, size, spec.value, rays, **kw)
+    return bake_screen_reference(scene, size, spec.value, rays, **kw)
+
+
+def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
+                          rays: int = DEFAULT_RAYS, *, camera: Camera | None = None,
+                          falloff: str = "none", seed: int = 0,
+                          offset: float = DEFAULT_OFFSET, threads: int | None = None,
+                          progress: bool | None = None,
+                          cache: ArrayCache | bool | None = True, robust: bool = True,
+                          batch_rays: int = DEFAULT_BATCH_RAYS) -> BakeResult:
+    """Reference AO with the screen-space radius ``r(p) = fraction * 2 z(p) tan(fovy/2)``.
+
+    Everything else (primary hits, normals, directions, origin lift, seed,
+    falloff) is :func:`~compositor.eval.reference.bake_reference`'s, so at a
+    pixel whose ``r(p)`` equals a world radius both give the same estimate.
+    ``BakeResult.settings.radius`` is the largest per-pixel radius;
+    ``info["screen_fraction"]`` the fraction.
+    """
+    start = time.perf_counter()
+    width, height = int(size[0]), int(size[1])
+    _check_size((width, height))
+    spec = RadiusSpec.screen(fraction)
+    camera = camera if camera is not None else scene.camera
+    # Validates rays, falloff, seed and offset; the radius is a placeholder
+    # for the key (the fraction is keyed on its own).
+    keyed = AOSettings(radius=1.0, rays=rays, falloff=falloff, seed=seed, offset=offset)
+    store = ArrayCache.default() if cache is True else (cache or None)
+    fields = {**reference_fields(scene, camera, (width, height), keyed, robust),
+              "kind": "reference-ao-screen", "screen_fraction": repr(float(fraction))}
+    key = fields_key(fields)
+    if store is not None:
+        found = store.load(fields, shape=(height, width), dtype=np.float32)
+        if found is not None:
+            array, meta = found
+            info = meta.get("info", {})
+            settings = AOSettings(radius=float(info.get("max_radius", fraction)) or fraction,
+                                  rays=rays, falloff=falloff, seed=seed, offset=offset)
+            return BakeResult(array, settings, camera, key, True,
+                              time.perf_counter() - start, 0, str(store.paths(key)[0]),
+                              info=info)
+    rs = RayScene(scene, robust=robust)
+    prim = primary_hits(rs, camera, width, height)
+    radii = spec.radius_at(prim.depth, camera.fovy)
+    rmax = float(radii.max()) if prim.count else float(fraction)
+    settings = AOSettings(radius=max(rmax, 1e-30), rays=rays, falloff=falloff, seed=seed,
+                          offset=offset)
+    integrator = AOIntegrator(rs, settings, batch_rays)
+    job = integrator.prepare(prim.position, prim.normal, prim.geometric_normal, prim.view_dir)
+    values = _integrate_per_point(integrator, job, radii, threads, progress)
+    ao = np.full(width * height, np.nan, dtype=np.float32)
+    ao[prim.pixel] = values
+    ao = ao.reshape(height, width)
+    seconds = time.perf_counter() - start
+    info = {"scene": scene.name, "source": scene.source, "seconds": seconds,
+            "pixels": int(prim.count), "rays_cast": int(prim.count) * rays,
+            "triangles": scene.triangle_count, "offset": job.offset,
+            "radius_mode": "screen", "screen_fraction": float(fraction),
+            "max_radius": rmax,
+            "min_radius": float(radii.min()) if prim.count else float(fraction)}
+    path, error = "", ""
+    if store is not None:
+        written = store.store(fields, ao, {"info": info})
+        path, error = (str(written), "") if written else ("", store.last_error or "")
+    return BakeResult(ao, settings, camera, key, False, seconds, int(prim.count) * rays,
+                      path, error, info)
+
+
+def _integrate_per_point(integrator: AOIntegrator, job, radii: np.ndarray,
+                         threads: int | None, progress: bool | None) -> np.ndarray:
+    """The integrator's estimate with each point's rays ending at its own radius."""
+    out = np.empty(job.count, dtype=np.float64)
+    if job.count == 0:
+        return out
+    settings = integrator.settings
+    n = settings.rays
+    tfar = np.minimum(radii, float(np.finfo(np.float32).max)).astype(np.float32)
+
+    def estimate(lo: int, hi: int) -> None:
+        origins, dirs, _ = integrator.rays(job, lo, hi)
+        m = hi - lo
+        # A fresh array: Embree writes hit distances into tfar for DISTANCE.
+        far = np.repeat(tfar[lo:hi], n)
+        if settings.falloff == "none":
+            hit = integrator.scene.occluded(origins, dirs, far)
+            out[lo:hi] = -np.right_shift(hit, 31).reshape(m, n).sum(axis=1) / n
+            return
+        t = integrator.scene.hit_distance(origins, dirs, far).reshape(m, n)
+        s = np.minimum(t / np.maximum(tfar[lo:hi, None], np.float32(1e-30)), np.float32(1.0))
+        v = s if settings.falloff == "linear" else s * s
+        out[lo:hi] = v.mean(axis=1, dtype=np.float64)
+
+    threads = default_threads() if threads is None else int(threads)
+    if threads < 1:
+        raise UsageError(f"threads must be >= 1, got {threads}")
+    batches = integrator.batches(job.count)
+    with Progress(job.count, "reference AO (screen-space radius)", unit="px",
+                  enabled=progress) as bar:
+        if threads == 1 or len(batches) == 1:
+            for lo, hi in batches:
+                estimate(lo, hi)
+                bar.update(hi - lo)
+            return out
+        with ThreadPoolExecutor(max_workers=threads, thread_name_prefix="ao-bake") as pool:
+            pending = {pool.submit(estimate, lo, hi): hi - lo for lo, hi in batches}
+            try:
+                while pending:
+                    done, _ = wait(pending, timeout=0.25, return_when=FIRST_EXCEPTION)
+                    for fut in done:
+                        fut.result()
+                        bar.update(pending.pop(fut))
+            except BaseException:
+                for fut in pending:
+                    fut.cancel()
+                raise
+    return out

@@ -1,0 +1,443 @@
+"""The numerical-stability sweep: every technique x filter on every extreme case.
+
+For each :class:`~compositor.eval.stability_cases.Case` and each SSAO chain
+it applies to, one frame is rendered through the real render graph and the
+output (RGB of the output texture, every pixel, background included) is
+checked:
+
+* ``nan``, ``inf``: non-finite values -- must be 0;
+* ``out_of_range``: values outside [0, 1] -- must be 0;
+* ``error``: where a reference is defined, the RMSE (linear, pixels with
+  geometry) against the ray-traced reference baked for the same scene,
+  camera, size and radius (:mod:`compositor.eval.radius`); for a comparison
+  case, the largest absolute difference from the case it compares with.
+
+**Bounded error.** A case passes when its error is at most its ``bound``::
+
+    bound = max(trivial, baseline, noise) + ERROR_MARGIN
+
+* ``trivial``: the RMSE of the constant image 1 (no occlusion found at all)
+  against the same reference. At an extreme a technique may lose what it
+  can resolve -- a radius below a pixel finds nothing, a radius of 1e4
+  units sees only what is on screen -- and degrade towards "no occlusion":
+  the graceful failure.
+* ``baseline``: the same chain's error on the case's baseline, the moderate
+  member of its group (``nominal``, the Cornell box with the sample's
+  defaults, for most; a plane seen face on for the grazing planes; a depth
+  step of 1:10 for the larger steps; the sample's screen-space radius 0.06
+  for the other screen-space radii): a technique's own bias (Crytek's halo,
+  UnsharpMask's drop shadow behind silhouettes) is not instability; only
+  error *growth* beyond it at the extreme is.
+* ``noise``: for a case that asks for ``n`` samples, ``1 / (2 sqrt n)``, the
+  standard deviation of a binary estimator of ``n`` samples at ``p = 1/2``:
+  the Monte Carlo noise an unfiltered estimator is allowed (1 sample: 0.5).
+
+What fails is an error beyond all three: occlusion invented where there is
+none (self-occlusion on a grazing plane, a float16 G-buffer's depth noise
+read as creases, a black frame from an overflow). Where the reference is all
+open (planes, tiny radii) the trivial error is 0. The moderate cases have
+``nominal`` as their baseline, ``nominal`` itself none (``trivial +
+ERROR_MARGIN``), as have the sphere in the void and the empty scene. Comparison cases
+(Crytek's iterative against closed-form lengths) have their own tolerance;
+viewports smaller than the 4x4 tile report their error unbounded (no
+screen-space kernel has anything to resolve there: they test addressing).
+
+The table of errors across a group (radius 1e-4 .. 1e4, say) is what makes
+error growth at the extremes visible; :func:`format_table` prints it.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from compositor.errors import CompositorError, UsageError
+from compositor.eval.radius import bake_matching_reference
+from compositor.eval.stability_cases import Case, scene_builders
+from compositor.eval.stability_scenes import wide_camera
+
+#: How far above "no occlusion at all" a case's RMSE may go (see the module docstring).
+ERROR_MARGIN = 0.1
+QUICK_SIZE = (64, 48)
+FULL_SIZE = (160, 120)
+QUICK_RAYS = 64
+FULL_RAYS = 256
+#: The reference of the GL-maximum viewports is noisier (fewer rays): it has
+#: up to 2^28 pixels.
+MAX_VIEWPORT_RAYS = 16
+#: Texture memory the GL-maximum viewport cases may use (bytes): quick sweep
+#: and full sweep. The full sweep's can be raised (``--max-bytes``) up to
+#: what the machine holds; :func:`max_viewport` says what 2^14 x 2^14 needs.
+QUICK_MAX_BYTES = 48 << 20
+FULL_MAX_BYTES = 2 << 30
+#: Host memory per pixel besides the textures. Measured at 16384x256 (peak
+#: RSS): rendering and reading back the heaviest chain 136 B/px in all (its
+#: textures 72, the float32 read-back 16, the rest copies); baking its
+#: reference 240 B/px (primary hits in float64, lifted origins, frames,
+#: the bake's batch buffers). So 64 for the host side of rendering and
+#: metrics and 256 for the reference.
+HOST_BYTES_PER_PIXEL = 64 + 256
+
+
+@dataclass
+class StabilityRecord:
+    technique: str
+    filter: str
+    case: str
+    group: str
+    nan: int
+    inf: int
+    out_of_range: int
+    error: float | None          # RMSE against the reference, or the comparison's max |diff|
+    bound: float | None          # the error's limit
+    passed: bool
+    size: tuple[int, int]
+    reference: str = ""          # "ray-traced", "compare: CASE", "" (none)
+    note: str = ""
+    trivial: float | None = None  # RMSE of the constant 1 (no occlusion) image
+
+    def to_json(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["size"] = list(self.size)
+        for k in ("error", "bound", "trivial"):
+            v = d[k]
+            d[k] = None if v is None or not math.isfinite(v) else float(v)
+        return d
+
+
+@dataclass
+class ViewportInfo:
+    """How the GL-maximum viewport cases were sized."""
+
+    max_texture_size: int
+    bytes_per_pixel: float        # textures of the heaviest chain + host copies
+    full_square_bytes: int        # what max x max would need
+    budget_bytes: int
+    available_bytes: int | None   # MemAvailable of the machine, if known
+    wide: tuple[int, int]
+    tall: tuple[int, int]
+
+    def describe(self) -> str:
+        gib = 1 << 30
+        avail = (f", {self.available_bytes / gib:.1f} GiB available"
+                 if self.available_bytes else "")
+        return (f"GL_MAX_TEXTURE_SIZE {self.max_texture_size}: a {self.max_texture_size}^2 "
+                f"viewport needs about {self.full_square_bytes / gib:.1f} GiB "
+                f"({self.bytes_per_pixel:.0f} B/px for the heaviest chain{avail}); "
+                f"budget {self.budget_bytes / (1 << 20):.0f} MiB: "
+                f"{self.wide[0]}x{self.wide[1]} and {self.tall[0]}x{self.tall[1]}")
+
+
+def available_memory() -> int | None:
+    """MemAvailable from /proc/meminfo (bytes), None where unknown."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        return None
+    return None
+
+
+def bytes_per_pixel(res: Any, chains: Sequence[Any]) -> float:
+    """GPU texture bytes per viewport pixel of the heaviest of ``chains`` (the
+    graph's allocation after culling and sharing, output included) plus
+    :data:`HOST_BYTES_PER_PIXEL`."""
+    probe = (64, 64)
+    worst = 0.0
+    for chain in chains:
+        plan = res.plan(chain, probe)
+        out = plan.output.surfaces[0].desc.nbytes       # allocated_bytes() leaves it out
+        worst = max(worst, (plan.allocated_bytes() + out) / (probe[0] * probe[1]))
+    return worst + HOST_BYTES_PER_PIXEL
+
+
+def max_viewport(res: Any, chains: Sequence[Any], budget_bytes: int) -> ViewportInfo:
+    """The GL-maximum viewports that fit ``budget_bytes`` (and half the free memory)."""
+    limit = int(res.context.limits.max_texture_size)
+    bpp = bytes_per_pixel(res, chains)
+    avail = available_memory()
+    budget = int(budget_bytes)
+    if avail is not None:
+        budget = min(budget, avail // 2)
+    other = int(max(1, min(limit, budget // (limit * bpp))))
+    return ViewportInfo(limit, bpp, int(limit * limit * bpp), budget, avail,
+                        (limit, other), (other, limit))
+
+
+@dataclass
+class SweepSettings:
+    size: tuple[int, int] = QUICK_SIZE
+    rays: int = QUICK_RAYS
+    max_bytes: int = QUICK_MAX_BYTES
+    margin: float = ERROR_MARGIN
+    seed: int = 0
+    cache: bool = True
+
+    @classmethod
+    def quick(cls) -> "SweepSettings":
+        return cls()
+
+    @classmethod
+    def full(cls) -> "SweepSettings":
+        return cls(size=FULL_SIZE, rays=FULL_RAYS, max_bytes=FULL_MAX_BYTES)
+
+
+@dataclass
+class SweepResult:
+    records: list[StabilityRecord]
+    viewport: ViewportInfo | None
+    seconds: float
+    skipped: list[str] = field(default_factory=list)
+
+    @property
+    def failed(self) -> list[StabilityRecord]:
+        return [r for r in self.records if not r.passed]
+
+
+def count_bad(image: np.ndarray) -> tuple[int, int, int]:
+    """(NaN, Inf, finite values outside [0, 1]) of an H x W x C output's RGB."""
+    a = np.asarray(image)
+    rgb = a[..., :3] if a.ndim == 3 else a
+    nan = int(np.isnan(rgb).sum())
+    inf = int(np.isinf(rgb).sum())
+    with np.errstate(invalid="ignore"):
+        oor = int(((rgb < 0.0) | (rgb > 1.0)).sum()) - inf
+    return nan, inf, oor
+
+
+def masked_rmse(ao: np.ndarray, reference: np.ndarray) -> float | None:
+    """RMSE over the reference's finite pixels (None when it has none); a
+    non-finite result pixel scores as the worst value, as the metrics do."""
+    from compositor.eval.metrics import prepare, rmse
+
+    if not np.isfinite(reference).any():
+        return None
+    return rmse(prepare(ao, reference, None, "linear"))
+
+
+def _variant_transform(key: str):
+    from compositor.eval import variants
+
+    if key == "float16":
+        return variants.float16_gbuffer
+    if key.startswith("crease-rings-"):
+        return variants.crease_rings(int(key.rsplit("-", 1)[1]))
+    raise UsageError(f"unknown script variant '{key}'")
+
+
+def run_sweep(res: Any, cases: Sequence[Case], techniques: Sequence[str],
+              filters: Sequence[str], settings: SweepSettings | None = None,
+              log: Callable[[str], None] | None = None) -> SweepResult:
+    """Render every applicable (case, technique, filter) once and check it."""
+    from compositor.eval.evaluate import sample_targets
+    from compositor.eval.variants import variant_resources
+
+    settings = settings or SweepSettings.quick()
+    start = time.perf_counter()
+    targets = sample_targets(res.catalog, list(techniques), list(filters))
+    builders = scene_builders()
+    scenes: dict[str, Any] = {}
+    references: dict[tuple, np.ndarray] = {}
+    variants: dict[str, Any] = {"": res}
+    kept: dict[tuple[str, str, str], np.ndarray] = {}
+    compared = {c.compare_to for c in cases if c.compare_to}
+    baselines: dict[tuple[str, str, str], float] = {}
+    baseline_cases = {c.baseline for c in cases if c.baseline}
+    missing = [c.name for c in cases if c.baseline and c.baseline not in
+               [d.name for d in cases[:list(cases).index(c)]]]
+    if missing:
+        raise UsageError(f"case '{missing[0]}' needs its baseline case to run before it "
+                         f"(use compositor.eval.stability_cases.select)")
+    viewport: ViewportInfo | None = None
+    if any(isinstance(c.size, str) for c in cases):
+        viewport = max_viewport(res, [t.chain for t in targets], settings.max_bytes)
+        if log:
+            log(viewport.describe())
+    records: list[StabilityRecord] = []
+    try:
+        for case in cases:
+            scene = scenes.get(case.scene)
+            if scene is None:
+                if case.scene not in builders:
+                    raise UsageError(f"case '{case.name}': unknown scene '{case.scene}'")
+                scene = scenes[case.scene] = builders[case.scene]()
+            size = _size_of(case, settings, viewport)
+            if isinstance(case.size, str):
+                scene = replace(scene, camera=wide_camera(scene.camera, size,
+                                                          reference_aspect=4.0 / 3.0)
+                                if size[0] > size[1] else scene.camera)
+            ref = None
+            if case.reference:
+                rays = MAX_VIEWPORT_RAYS if isinstance(case.size, str) else settings.rays
+                rkey = (case.scene, size, case.radius, rays, scene.camera)
+                ref = references.get(rkey)
+                if ref is None:
+                    ref = bake_matching_reference(scene, size, case.radius, rays,
+                                                  seed=settings.seed, progress=False,
+                                                  cache=settings.cache).ao
+                    references[rkey] = ref
+            vres = variants.get(case.variant)
+            if vres is None:
+                vres = variants[case.variant] = variant_resources(
+                    res, _variant_transform(case.variant))
+            trivial = masked_rmse(np.ones(size[::-1], np.float32), ref) if ref is not None \
+                else None
+            n_before = len(records)
+            for t in targets:
+                allowance = _allowance(case, trivial, baselines.get(
+                    (case.baseline, t.technique, t.filter)))
+                rec = _run_one(vres, case, t, scene, size, ref, allowance, settings, kept,
+                               compared)
+                if rec is not None:
+                    rec.trivial = trivial if rec.reference == "ray-traced" else None
+                    records.append(rec)
+                    if rec.error is not None and case.name in baseline_cases:
+                        baselines[(case.name, t.technique, t.filter)] = rec.error
+            if log:
+                done = records[n_before:]
+                bad = sum(1 for r in done if not r.passed)
+                worst = max((r.error for r in done if r.error is not None), default=None)
+                log(f"{case.name}: {len(done)} chains at {size[0]}x{size[1]}"
+                    + (f", worst error {worst:.4f}" if worst is not None else "")
+                    + (f", {bad} FAILED" if bad else ""))
+    finally:
+        for key, v in variants.items():
+            if key:
+                v.release()
+    return SweepResult(records, viewport, time.perf_counter() - start)
+
+
+def _allowance(case: Case, trivial: float | None, baseline: float | None) -> float | None:
+    """max(trivial, baseline, noise): what a case's error may reach before the margin."""
+    if trivial is None:
+        return None
+    parts = [trivial]
+    if case.baseline and baseline is not None:
+        parts.append(baseline)
+    if case.samples:
+        parts.append(0.5 / math.sqrt(case.samples))
+    return max(parts)
+
+
+def _size_of(case: Case, settings: SweepSettings, viewport: ViewportInfo | None
+             ) -> tuple[int, int]:
+    if case.size is None:
+        return settings.size
+    if isinstance(case.size, str):
+        assert viewport is not None
+        return viewport.wide if case.size == "max-wide" else viewport.tall
+    return case.size
+
+
+def _run_one(res: Any, case: Case, target: Any, scene: Any, size: tuple[int, int],
+             ref: np.ndarray | None, allowance: float | None, settings: SweepSettings,
+             kept: dict, compared: set[str]) -> StabilityRecord | None:
+    import moderngl
+
+    key = (case.name, target.technique, target.filter)
+
+    def record(nan=0, inf=0, oor=0, error=None, bound=None, passed=True, note="",
+               reference="") -> StabilityRecord:
+        return StabilityRecord(target.technique, target.filter, case.name, case.group,
+                               nan, inf, oor, error, bound, passed, size, reference, note)
+
+    if case.only and target.technique not in case.only:
+        return None
+    try:
+        with res.compile(target.chain, size, timing="off") as graph:
+            known = set(graph.params)
+            if not case.applies(target.technique, known):
+                return None
+            for name, value in case.radius.technique_params().items():
+                if name in known:
+                    graph.set_param(name, value)
+            for name, value in case.params:
+                if name in known:
+                    graph.set_param(name, float(value))
+            image = np.array(graph.render(scene).image, dtype=np.float32)
+    except (CompositorError, moderngl.Error) as exc:
+        return record(passed=False, note=f"{type(exc).__name__}: {exc}")
+    nan, inf, oor = count_bad(image)
+    ao = image[..., 0] if image.ndim == 3 else image
+    if case.name in compared:
+        kept[key] = ao
+    error = bound = None
+    reference = ""
+    passed = nan == 0 and inf == 0 and oor == 0
+    note = ""
+    if case.compare_to:
+        other = kept.get((case.compare_to, target.technique, target.filter))
+        reference = f"compare: {case.compare_to}"
+        if other is None:
+            return record(nan, inf, oor, passed=False, reference=reference,
+                          note=f"no image of '{case.compare_to}' to compare with")
+        with np.errstate(invalid="ignore"):
+            d = np.abs(ao.astype(np.float64) - other)
+        finite = np.isfinite(d)
+        error = float(d[finite].max()) if finite.all() else math.inf
+        mean = float(d[finite].mean()) if finite.any() else math.inf
+        bound = case.tolerance
+        note = f"mean |diff| {mean:.2e}"
+        if case.mean_tolerance is not None:
+            passed = passed and mean <= case.mean_tolerance
+            note += f" (limit {case.mean_tolerance:g})"
+    elif ref is not None:
+        reference = "ray-traced"
+        error = masked_rmse(ao, ref)
+        if error is not None and allowance is not None and case.bounded:
+            bound = allowance + settings.margin
+        elif not case.bounded:
+            note = "error not bounded (viewport smaller than a tile)"
+    if error is not None and bound is not None:
+        passed = passed and error <= bound
+    return record(nan, inf, oor, error, bound, passed, note, reference)
+
+
+# --------------------------------------------------------------------------
+# output
+# --------------------------------------------------------------------------
+
+def _num(v: float | None, digits: int = 4) -> str:
+    if v is None:
+        return "-"
+    if not math.isfinite(v):
+        return str(v)
+    return f"{v:.{digits}f}" if abs(v) >= 10 ** -digits or v == 0 else f"{v:.1e}"
+
+
+def format_table(records: Sequence[StabilityRecord]) -> str:
+    """One line per record, grouped by case, for people."""
+    head = (f"{'case':<36} {'technique':<14} {'filter':<21} {'nan':>4} {'inf':>4} "
+            f"{'oor':>4} {'error':>8} {'bound':>7}  ok")
+    lines = [head, "-" * len(head)]
+    for r in records:
+        lines.append(f"{r.case:<36} {r.technique:<14} {r.filter:<21} {r.nan:>4} {r.inf:>4} "
+                     f"{r.out_of_range:>4} {_num(r.error):>8} {_num(r.bound, 3):>7}  "
+                     f"{'ok' if r.passed else 'FAIL'}" + (f"  {r.note}" if r.note else ""))
+    return "\n".join(lines)
+
+
+def markdown_summary(result: SweepResult, cases: Sequence[Case]) -> str:
+    """Per case: chains, NaN/Inf/out-of-range totals, error range, bound, failures."""
+    by_case: dict[str, list[StabilityRecord]] = {}
+    for r in result.records:
+        by_case.setdefault(r.case, []).append(r)
+    lines = ["| case | what | chains | NaN | Inf | out of [0,1] | error (min..max) | bound "
+             "| failed |", "|---|---|---:|---:|---:|---:|---|---:|---:|"]
+    for c in cases:
+        rs = by_case.get(c.name, [])
+        if not rs:
+            continue
+        errs = [r.error for r in rs if r.error is not None]
+        bounds = [r.bound for r in rs if r.bound is not None]
+        err = f"{_num(min(errs))}..{_num(max(errs))}" if errs else "-"
+        lines.append(f"| {c.name} | {c.what} | {len(rs)} | {sum(r.nan for r in rs)} | "
+                     f"{sum(r.inf for r in rs)} | {sum(r.out_of_range for r in rs)} | {err} | "
+                     f"{_num(min(bounds), 3) if bounds else '-'} | "
+                     f"{sum(1 for r in rs if not r.passed)} |")
+    return "\n".join(lines)
