@@ -21,6 +21,11 @@ COMMANDS = (
     "scenes",
     "render",
     "graph",
+    "view",
+    "evaluate",
+    "stability",
+    "bench",
+    "sheet",
 )
 
 

@@ -15,11 +15,6 @@ ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT.parent / "shared" / "ogre-scripts"
 
 
-@pytest.fixture(autouse=True)
-def _cache(tmp_path, monkeypatch):
-    monkeypatch.setenv("COMPOSITOR_CACHE_DIR", str(tmp_path / "cache"))
-
-
 @pytest.fixture
 def scripts(tmp_path):
     d = tmp_path / "scripts"
@@ -29,8 +24,15 @@ def scripts(tmp_path):
     return d
 
 
-def test_commands_are_registered():
-    assert "check" in COMMANDS and "dump" in COMMANDS and "bench" not in COMMANDS
+def test_every_command_module_is_registered_and_has_help(capsys):
+    modules = sorted(p.stem for p in (ROOT / "compositor" / "commands").glob("*.py")
+                     if not p.stem.startswith("_"))
+    assert sorted(COMMANDS) == modules
+    for name in COMMANDS:
+        with pytest.raises(SystemExit) as exc:
+            main([name, "--help"])
+        assert exc.value.code == 0
+        assert f"usage: compositor {name}" in capsys.readouterr().out
 
 
 def test_check_reports_errors_with_locations_and_fails(scripts, capsys):

@@ -14,43 +14,35 @@
 //
 // Guards: taps outside the viewport get weight 0 and the weights are
 // renormalised (clamping to the edge would weight border pixels twice);
-// this is done per axis, without branches (llvmpipe executes both sides of
-// a branch), and the fetch coordinates are clamped so that no fetch is out
-// of range. A NaN tap makes the sum NaN, which the final guard turns into
+// this is done per axis, once per pixel, without branches (llvmpipe
+// executes both sides of a branch); the 25 taps are written out, each one
+// R32F fetch and two multiply-adds. A NaN tap makes the sum NaN, which the final guard turns into
 // 1, and +-Inf clamps to 1 or 0 (the techniques never write such values;
 // this only keeps a broken input from leaking out); output in [0, 1].
 
+#include "SSAOCommon.glsl"
+
 uniform sampler2D sOcclusion;
-uniform vec4 cViewportSize;
 
 out vec4 fragColour;
 
-float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
-
 void main()
 {
-    ivec2 pix = ivec2(gl_FragCoord.xy);
-    ivec2 last = ivec2(max(cViewportSize.xy, vec2(1.0))) - 1;
-    // taps off screen get weight 0 (per axis) and are fetched at clamped
-    // coordinates; no branches (llvmpipe runs both sides of one)
+    setupCamera();
+    vec2 uv0 = gl_FragCoord.xy * gInvViewport;
+    vec2 px = gl_FragCoord.xy;
+    // per-axis weights (1/2, 1, 1, 1, 1/2), 0 off screen
+    vec2 w0 = vec2(greaterThanEqual(px - 2.0, vec2(0.0))) * 0.5;
+    vec2 w1 = vec2(greaterThanEqual(px - 1.0, vec2(0.0)));
+    vec2 w3 = vec2(lessThan(px + 1.0, gViewport));
+    vec2 w4 = vec2(lessThan(px + 2.0, gViewport)) * 0.5;
+    vec2 wsum = w0 + w1 + 1.0 + w3 + w4;
     float sum = 0.0;
-    float wxsum = 0.0;
-    float wysum = 0.0;
-    for (int dy = -2; dy <= 2; ++dy) {
-        int y = pix.y + dy;
-        float wy = (y >= 0 && y <= last.y) ? ((dy == -2 || dy == 2) ? 0.5 : 1.0) : 0.0;
-        float row = 0.0;
-        wxsum = 0.0;
-        for (int dx = -2; dx <= 2; ++dx) {
-            int x = pix.x + dx;
-            float wx = (x >= 0 && x <= last.x) ? ((dx == -2 || dx == 2) ? 0.5 : 1.0) : 0.0;
-            row += wx * texelFetch(sOcclusion, clamp(ivec2(x, y), ivec2(0), last), 0).r;
-            wxsum += wx;
-        }
-        sum += wy * row;
-        wysum += wy;
-    }
-    float wsum = wxsum * wysum;
-    float ao = saneAO(sum / wsum);
+#define TAP(dx, dy) textureLod(sOcclusion, uv0 + vec2(dx, dy) * gInvViewport, 0.0).r
+#define ROW(dy) (w0.x * TAP(-2.0, dy) + w1.x * TAP(-1.0, dy) + TAP(0.0, dy) + w3.x * TAP(1.0, dy) + w4.x * TAP(2.0, dy))
+    sum = w0.y * ROW(-2.0) + w1.y * ROW(-1.0) + ROW(0.0) + w3.y * ROW(1.0) + w4.y * ROW(2.0);
+#undef ROW
+#undef TAP
+    float ao = saneAO(sum / (wsum.x * wsum.y));
     fragColour = vec4(ao, ao, ao, 1.0);
 }

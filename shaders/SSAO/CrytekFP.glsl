@@ -12,10 +12,12 @@
 //                                 hides s_i is a distant occluder (closer to
 //                                 the eye than the sphere), whose far side is
 //                                 unknown to a depth buffer.
-// The test is on depth (surface 0, w). Normals (same fetches) only refine
-// it: the normal of the texel a sample reads gives where the surface lies
-// within that pixel (surfaceDistanceOnRay), and p's normal extends p's
-// surface past the screen's edge; the estimator itself is Kajalin's.
+// The test is on depth (surface 2, one float per sample). Where a sample
+// lies relative to the surface is measured against the tangent plane, with
+// p's normal, through the surface point q the sample's pixel holds: exact on
+// planes whatever the slope (the depth buffer knows the depth at pixel
+// centres only), and the same verdict as a depth test elsewhere; the
+// estimator itself is Kajalin's.
 // Kernel: a regular one, "shells" of the 8 cube-corner directions, shell g
 // turned by a fixed rotation so that n samples cover 8 * ceil(n/8) distinct
 // directions (corner c and c ^ 1 are antipodes, so a partial shell stays as
@@ -37,24 +39,28 @@
 // with h = cEdgeHighlight: h = 0 gives min(2a, 1) (open plane = unoccluded),
 // h = 1 gives a itself (planes half grey, convex edges highlighted).
 //
-// Guards: background or non-finite centre depth -> 1; samples off screen or
-// behind the eye -> judged against p's tangent plane (the surface is assumed
-// to continue; cDefaultAccessibility when p's normal is unusable); background,
-// NaN or Inf sample depth -> 1 (nothing there); sample count clamped to
+// Sample lengths of the default 32 samples are evaluated exactly by binary
+// powers of q = s0^(-1/32) (q from five square roots; at most six products
+// per sample, no exp2); other counts and the iterative form loop.
+//
+// Speed (llvmpipe): the 32-sample path is unrolled over the constant shell
+// directions; each sample is one R32F fetch and about 35 operations (one of
+// them the ramp's reciprocal), no branch.
+//
+// Guards: background or non-finite centre depth -> 1; samples off screen
+// (the border reads 0) or on background -> visible (nothing there known), so
+// an antipodal pair cut by the screen's edge can only brighten, never darken,
+// a plane; samples behind the eye -> visible; sample count clamped to
 // 1..MAX_SAMPLES (0 = unset -> 32); s0 clamped to [1e-6, 1]; radius <= 0 or
 // non-finite -> 1; zero random vector -> fixed axis; output NaN -> 1, else
 // clamped to [0, 1].
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz, depth w
+#include "SSAOCommon.glsl"
+
+uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz
+uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform sampler2D sRotation;         // 4x4 unit vectors, 0.5 + 0.5 v, wrap
 
-uniform vec4 cViewportSize;          // viewport_size (w, h, 1/w, 1/h)
-uniform float cFov;                  // fov: vertical, radians
-uniform float farClipDistance;       // far_clip_distance
-
-uniform float cSampleInScreenspace;      // > 0.5: radius is a fraction of the screen height
-uniform float cSampleLengthScreenSpace;  // 0..1, default 0.06
-uniform float cSampleLengthWorldSpace;   // world units, default 2
 uniform float cOffsetScale;              // first sample length / r, default 0.01
 uniform float cDefaultAccessibility;     // 0..1, default 0.5
 uniform float cEdgeHighlight;            // 0..1, default 0
@@ -64,76 +70,11 @@ uniform float cIterativeScaling;         // > 0.5: Kajalin's iterative lengths
 out vec4 fragColour;
 
 #define MAX_SAMPLES 256
-// Relative precision of the stored depth, for the margins that keep a
-// surface from occluding itself: 1e-5 suits float32 G-buffers; define 2e-3
-// for float16 ones (four half-ulps of an 11-bit significand), e.g. with
-// preprocessor_defines SSAO_DEPTH_EPSILON=2e-3.
-#ifndef SSAO_DEPTH_EPSILON
-#define SSAO_DEPTH_EPSILON 1.0e-5
-#endif
+#define KERNEL_SIZE 32
 // Half width of the band, as a fraction of a sample's length, in which a
 // sample counts as on the surface (curvature between pixel centres); depth
-// quantisation adds SSAO_DEPTH_EPSILON. The band is symmetric (see main).
+// quantisation adds SSAO_DEPTH_EPSILON. The band is symmetric (see sampleA).
 const float BIAS_OF_LENGTH = 0.01;
-
-// ---- shared conventions (kept identical in every SSAO shader) -------------
-vec2 gViewport;      // viewport size in pixels
-vec2 gTanHalf;       // (tan(fovx/2), tan(fovy/2))
-float gFar;          // far clip distance (depth w = distance / gFar)
-float gFootprint;    // a pixel's size at distance 1 from the eye
-
-void setupCamera()
-{
-    gViewport = max(cViewportSize.xy, vec2(1.0));
-    float fovy = clamp(cFov, 1.0e-4, 3.1414);
-    float ty = tan(0.5 * fovy);
-    gTanHalf = vec2(ty * gViewport.x / gViewport.y, ty);
-    gFar = (farClipDistance > 0.0 && !isinf(farClipDistance)) ? farClipDistance : 1.0;
-    gFootprint = 2.0 * ty / gViewport.y;
-}
-
-bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
-
-// Unnormalised view ray (z = -1) through a window position in pixels (y up).
-vec3 viewRay(vec2 pixel)
-{
-    vec2 ndc = pixel / gViewport * 2.0 - 1.0;
-    return vec3(ndc * gTanHalf, -1.0);
-}
-
-float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
-
-// World-space radius for a fragment at view depth z (> 0).
-float sampleRadius(float z)
-{
-    float r = cSampleInScreenspace > 0.5
-        ? cSampleLengthScreenSpace * 2.0 * z * gTanHalf.y
-        : cSampleLengthWorldSpace;
-    return (isnan(r) || isinf(r)) ? 0.0 : min(r, 1.0e30);
-}
-// ---------------------------------------------------------------------------
-
-// Distance of the visible surface along the unit ray e through a sample
-// that falls in a pixel with G-buffer texel g and unit centre ray u. The
-// depth buffer holds the distance at the pixel centre only; across a pixel
-// it changes with the surface's slope (tan(slope) pixel footprints per pixel
-// on a slanted or off-axis plane), which would misclassify short samples.
-// The texel's normal (same fetch) gives the surface's tangent plane, which
-// is intersected with e: exact for planes. The correction is bounded by 16
-// footprints (half a pixel on a plane 88 degrees from facing the eye), so
-// that a curved surface's tangent cannot extrapolate far. A texel with a
-// zero or NaN normal borrows fallbackNormal (p's); a ray along the plane, or
-// a correction that is not a number, keeps the centre's depth, as the
-// original depth-only tests do.
-float surfaceDistanceOnRay(vec4 g, vec3 u, vec3 e, vec3 fallbackNormal)
-{
-    float dq = g.w * gFar;
-    vec3 nq = dot(g.xyz, g.xyz) > 1.0e-12 ? g.xyz : fallbackNormal;
-    float ne = dot(nq, e);
-    float corr = dq * dot(nq, u - e) / ne;          // (plane distance along e) - dq
-    float bound = 16.0 * dq * gFootprint;
-    return dq + ((abs(ne) > 1.0e-3 && !isnan(corr)) ? clamp(corr, -bound, bound) : 0.0);
-}
 
 // Shell g of the kernel is the cube-corner set turned by a fixed rotation:
 // the golden angle about z, then g * 0.6 rad about x, so shells do not line up.
@@ -147,109 +88,147 @@ mat3 shellRotation(int g)
     return rx * rz;
 }
 
+// Unit direction of sample i: corner (i & 7) of shell i / 8; corners c and
+// c ^ 1 are antipodes.
+vec3 kernelDirection(int i)
+{
+    int c = i & 7;
+    vec3 corner = vec3(1.0, (c & 4) != 0 ? -1.0 : 1.0, (c & 2) != 0 ? -1.0 : 1.0);
+    corner = (c & 1) != 0 ? -corner : corner;
+    return shellRotation(i >> 3) * (corner * 0.57735027);
+}
+
+// Per-pixel state (set once in main); points in h-space as in HemisphereMC:
+// h(v) = (v.xy gUvScale, -v.z), uv = h.xy / h.z + 0.5.
+vec3 gH;             // h(p)
+vec3 gPl;            // the pixel's random reflection plane (unit)
+vec3 gHpl;           // h(gPl)
+vec3 gN;             // p's unit normal
+float gNp;           // n . p
+float gNpl;          // n . pl
+vec3 gPlane;         // n . (pixel-centre ray) = dot(floor(uv * size), gPlane.xy) + gPlane.z
+float gDistantZ;     // depth in front of which an occluder is distant: z_p - r
+float gInvR;
+float gDepthTol;
+float gDefaultA;
+
+// A(s) for kernel direction dir (unit, unreflected) at length l.
+float sampleA(vec3 dir, float l)
+{
+    // reflect about the pixel's plane: dir - 2 (pl . dir) pl, in h-space
+    float k = -2.0 * dot(gPl, dir);
+    vec3 hdir = dir * vec3(gUvScale, -1.0);
+    vec3 h = gH + (hdir + gHpl * k) * l;
+    vec2 uv = h.xy * (1.0 / h.z) + 0.5;
+    float zq = textureLod(sDepth, uv, 0.0).r;
+    // signed distance of the sample above the tangent plane (normal n) through
+    // the visible surface q at its pixel: > 0 in front of the surface
+    vec2 cell = floor(uv * gViewport);
+    float nq = (cell.x * gPlane.x + cell.y * gPlane.y + gPlane.z) * zq;
+    float above = gNp + (dot(gN, dir) + k * gNpl) * l - nq;
+    // visible in front of the surface, hidden behind it, with a linear ramp
+    // over +-band where the two cannot be told apart: a sample on the
+    // surface counts 1/2, so a sample and its antipode on a plane sum to 1
+    float visible = clamp(0.5 + above * (0.5 / (BIAS_OF_LENGTH * l + gDepthTol)), 0.0, 1.0);
+    // hidden: by local geometry, or by a distant occluder in front of the
+    // whole sphere, whose thickness the depth buffer cannot tell
+    float distant = clamp((gDistantZ - zq) * gInvR, 0.0, 1.0);
+    float a = visible + (1.0 - visible) * distant * gDefaultA;
+    // nothing known there (background, off screen) or behind the eye: visible
+    return (zq > 0.0 && h.z > 0.0) ? a : 1.0;
+}
+
+// q^k for 1 <= k < 64 from the powers q^(2^b): at most six products (a
+// constant k folds the selection away; scalars, not an array, so that the
+// compiler sees through it).
+vec3 gQLow;          // q, q^2, q^4
+vec3 gQHigh;         // q^8, q^16, q^32
+
+float powBinary(int k)
+{
+    return ((k & 1) != 0 ? gQLow.x : 1.0) * ((k & 2) != 0 ? gQLow.y : 1.0)
+         * ((k & 4) != 0 ? gQLow.z : 1.0) * ((k & 8) != 0 ? gQHigh.x : 1.0)
+         * ((k & 16) != 0 ? gQHigh.y : 1.0) * ((k & 32) != 0 ? gQHigh.z : 1.0);
+}
+
+// The 32-sample path, written out: Mesa unrolls only loops of at most about
+// 26 instructions per iteration, and a loop that stays a loop costs 2x here.
+#define SAMPLE(i) sum += sampleA(kernelDirection(i), base * powBinary((i) + 1));
+#define SHELL(g) SAMPLE(8 * g) SAMPLE(8 * g + 1) SAMPLE(8 * g + 2) SAMPLE(8 * g + 3) \
+                 SAMPLE(8 * g + 4) SAMPLE(8 * g + 5) SAMPLE(8 * g + 6) SAMPLE(8 * g + 7)
+
 void main()
 {
     setupCamera();
-    ivec2 pix = ivec2(gl_FragCoord.xy);
-    vec4 centreTexel = texelFetch(sNormalDepth, pix, 0);
-    float w = centreTexel.w;
-    vec3 ray = normalize(viewRay(gl_FragCoord.xy));
-    float dist = w * gFar;                       // distance of p from the eye
-    vec3 p = ray * dist;
+    vec2 uv = gl_FragCoord.xy * gInvViewport;
+    float z = textureLod(sDepth, uv, 0.0).r;
+    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
+    vec3 p = viewRay(gl_FragCoord.xy) * z;
     // derivatives must be taken before any non-uniform branch
     vec3 face = cross(dFdx(p), dFdy(p));
-    if (!validDepth(w)) {
+    float r = sampleRadius(z);
+    if (!validDepth(z) || !(r > 0.0)) {
         fragColour = vec4(1.0);
         return;
     }
-    float r = sampleRadius(-p.z);
-    if (!(r > 0.0) || isinf(dist)) {
-        fragColour = vec4(1.0);
-        return;
-    }
-    float depthTol = SSAO_DEPTH_EPSILON * dist;
-    float invR = 1.0 / r;
-    // p's tangent plane, to extrapolate the surface past the screen's edge:
-    // the stored normal, else the normal of the pixel quad's surface
-    vec3 np_ = centreTexel.xyz;
-    float nplen = length(np_);
-    bool npOk = nplen > 1.0e-6 && !isinf(nplen) && !any(isnan(np_));
-    if (!npOk) {
-        np_ = face;
-        nplen = length(np_);
-        npOk = nplen > 0.0 && !isinf(nplen) && !any(isnan(np_));
-    }
-    np_ = npOk ? np_ / nplen : vec3(0.0);
-
-    vec3 plane = texelFetch(sRotation, pix & 3, 0).xyz * 2.0 - 1.0;
+    vec3 n = facingNormal(stored, -normalize(p), face);
+    vec3 plane = textureLod(sRotation, (vec2(ivec2(gl_FragCoord.xy) & 3) + 0.5) * 0.25, 0.0).xyz
+                 * 2.0 - 1.0;
     float plen = length(plane);
     plane = plen > 1.0e-3 ? plane / plen : vec3(0.0, 0.0, 1.0);
-    mat3 reflection = mat3(1.0) - 2.0 * outerProduct(plane, plane);
 
-    int n = cSampleCount > 0.5 ? clamp(int(cSampleCount + 0.5), 1, MAX_SAMPLES) : 32;
+    vec3 hScale = vec3(gUvScale, -1.0);
+    gH = p * hScale;
+    gPl = plane;
+    gHpl = plane * hScale;
+    gN = n;
+    gNp = dot(n, p);
+    gNpl = dot(n, plane);
+    vec2 centre0 = 0.5 * gRayScale + gRayBias;   // pixel (0, 0)'s centre ray
+    gPlane = vec3(n.xy * gRayScale, dot(n.xy, centre0) - n.z);
+    gDistantZ = z - r;
+    gInvR = 1.0 / r;
+    gDepthTol = SSAO_DEPTH_EPSILON * z;
+    gDefaultA = clamp(isnan(cDefaultAccessibility) ? 0.5 : cDefaultAccessibility, 0.0, 1.0);
+
+    int count = cSampleCount > 0.5 ? clamp(int(cSampleCount + 0.5), 1, MAX_SAMPLES) : KERNEL_SIZE;
     float s0 = clamp(isnan(cOffsetScale) ? 0.01 : cOffsetScale, 1.0e-6, 1.0);
-    float logS0 = log2(s0);
-    float q = exp2(-logS0 / float(n));
     bool iterative = cIterativeScaling > 0.5;
-    float len = r * s0;                           // iterative state
-    float defaultA = clamp(isnan(cDefaultAccessibility) ? 0.5 : cDefaultAccessibility, 0.0, 1.0);
-    vec2 projScale = 0.5 * gViewport / gTanHalf;
-    vec2 projCentre = 0.5 * gViewport;
+    // llvmpipe runs every side of every branch: the default (32 samples,
+    // closed-form lengths) is computed at the top level, unrolled over the
+    // constant directions, always; other settings add a loop whose trip
+    // count is 0 by default
+    bool fast = count == KERNEL_SIZE && !iterative;
 
+    // l_i = r s0 q^(i+1), q = s0^(-1/32): q by five square roots (exact to
+    // rounding, no log2/exp2 per pixel), q^(i+1) by binary powers
+    float root = sqrt(sqrt(sqrt(sqrt(sqrt(s0)))));
+    float q = 1.0 / root;
+    float q2 = q * q;
+    float q4 = q2 * q2;
+    float q8 = q4 * q4;
+    float q16 = q8 * q8;
+    gQLow = vec3(q, q2, q4);
+    gQHigh = vec3(q8, q16, q16 * q16);
+    float base = r * s0;
     float sum = 0.0;
-    for (int shell = 0; shell < MAX_SAMPLES / 8; ++shell) {
-        if (8 * shell >= n)
-            break;
-        // the shell's four corner directions (the other four are their
-        // antipodes), turned and then reflected: one matrix per shell
-        mat3 m = reflection * shellRotation(shell);
-        vec3 base[4] = vec3[4](m * vec3(1.0, 1.0, 1.0), m * vec3(1.0, 1.0, -1.0),
-                               m * vec3(1.0, -1.0, 1.0), m * vec3(1.0, -1.0, -1.0));
-        for (int c = 0; c < 8; ++c) {
-            int i = 8 * shell + c;
-            if (i >= n)
-                break;
-            len *= q;
-            float l = iterative ? len : r * exp2(logS0 * (1.0 - float(i + 1) / float(n)));
-            vec3 offset = ((c & 1) != 0 ? -base[c >> 1] : base[c >> 1]) * (0.57735027 * l);
-            vec3 s = p + offset;
-            float halfInvBand = 0.5 / (BIAS_OF_LENGTH * l + depthTol);   // ramp slope
-            vec2 sp = s.xy * (projScale / -s.z) + projCentre;
-            bool offScreen = any(lessThan(sp, vec2(0.0))) || any(greaterThanEqual(sp, gViewport));
-            if (!(s.z < 0.0) || offScreen) {
-                // Off screen (or behind the eye): assume p's surface
-                // continues, so the sample is free when above p's tangent
-                // plane. A constant (the default accessibility) would
-                // unbalance the kernel's antipodal pairs and darken planes
-                // along the screen's border.
-                sum += npOk ? clamp(0.5 + dot(np_, offset) * halfInvBand, 0.0, 1.0) : defaultA;
-                continue;
-            }
-            vec4 g = texelFetch(sNormalDepth, ivec2(sp), 0);
-            if (!validDepth(g.w)) {
-                sum += 1.0;                       // background: empty space
-                continue;
-            }
-            float invDs = inversesqrt(dot(s, s));
-            vec3 u = normalize(viewRay(floor(sp) + 0.5));
-            float dq = surfaceDistanceOnRay(g, u, s * invDs, np_);
-            // Visible when in front of the surface, hidden behind it, with a
-            // linear ramp over +-band where the two cannot be told apart: a
-            // sample on the surface counts 1/2, so a sample and its antipode
-            // on a plane still sum to 1 (a one-sided margin would push a
-            // plane's a above 1/2). The band scales with the sample: a band
-            // of the radius would swallow the short samples, which are most
-            // of the kernel.
-            float visible = clamp(0.5 + (dq - dot(s, s) * invDs) * halfInvBand, 0.0, 1.0);
-            // Hidden: by local geometry, or by a distant occluder in front of
-            // the whole sphere whose thickness the depth buffer cannot tell.
-            float distant = clamp((dist - r - dq) * invR, 0.0, 1.0);
-            sum += visible + (1.0 - visible) * distant * defaultA;
-        }
+    SHELL(0) SHELL(1) SHELL(2) SHELL(3)
+
+    // other counts, and Kajalin's iterative lengths l *= q: a loop
+    float other = 0.0;
+    int loops = fast ? 0 : count;
+    float len = base;
+    for (int i = 0; i < loops; ++i) {
+        float logS0 = log2(s0);
+        float qn = exp2(-logS0 / float(count));
+        len *= qn;
+        float l = iterative ? len : r * exp2(logS0 * (1.0 - float(i + 1) / float(count)));
+        other += sampleA(kernelDirection(i), l);
     }
-    float a = sum / float(n);
-    float h = clamp(isnan(cEdgeHighlight) ? 0.0 : cEdgeHighlight, 0.0, 1.0);
-    float mid = 1.0 - 0.5 * h;
+    float a = (fast ? sum : other) / float(count);
+
+    float hl = clamp(isnan(cEdgeHighlight) ? 0.0 : cEdgeHighlight, 0.0, 1.0);
+    float mid = 1.0 - 0.5 * hl;
     float ao = a <= 0.5 ? 2.0 * a * mid : mid + (a - 0.5) * 2.0 * (1.0 - mid);
     ao = saneAO(ao);
     fragColour = vec4(ao, ao, ao, 1.0);

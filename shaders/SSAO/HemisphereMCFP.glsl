@@ -13,14 +13,22 @@
 // e = 1 is the seed's d_i = (i+1) r / n):
 //   A = 1 - (1/n) sum_i O_i,
 //   O_i = 1 if the surface seen through s_i = p + d_i w_i is in front of s_i
-//         and above p's tangent plane, weighted by a range check that fades
-//         occluders farther than r from p (distant occluders do not enclose
-//         the hemisphere), 0 otherwise.
-// Interleaved sampling: the 32x16 kernel texture holds a different set of 32
-// directions for each of the 16 pixels of a 4x4 tile (row = tile pixel),
-// one fetch per sample; counts above 32 continue in the next rows, so up to
-// 512 distinct directions exist per pixel. A 4x4 box filter removes the tile.
-// Positions are rebuilt from the depth of surface 0 (no read of surface 1).
+//         and above p's tangent plane, faded out when that surface lies
+//         between r and 2r in front of the sample (a distant occluder does
+//         not enclose the hemisphere), 0 otherwise.
+// Interleaved sampling: one kernel of 32 cosine-distributed directions (row 0
+// of ssao_hemisphere_kernels_32x16.png, compiled in as constants by
+// SSAOKernels.glsl) turned about the normal by the pixel's angle in the 4x4
+// tile (tileRotation): 16 evenly turned copies, which a 4x4 box filter
+// averages into 512 directions. Counts other than 32 read rows i / 32 of the
+// texture (up to 512 directions, turned the same way): the same directions
+// for the first 32.
+// Positions are rebuilt from the depth of surface 2 (no read of surface 1);
+// the normal is surface 0's.
+//
+// Speed (llvmpipe): the 32-sample path is a loop of constant length over
+// constant directions, unrolled and constant-folded; each sample is one
+// R32F fetch and about 30 operations, with no branch (selects only).
 //
 // Guards: background / NaN / Inf centre depth -> 1; zero or non-finite
 // normal -> the normal of the pixel quad's surface (else the direction to
@@ -31,167 +39,106 @@
 // (depth quantisation and the sub-pixel mismatch between a sample and the
 // pixel centre it reads would otherwise self-occlude slanted planes); radius
 // <= 0 or non-finite -> 1; count clamped to 1..256 (0 = unset -> 32);
-// output NaN -> 1, else clamped to [0, 1].
+// exponent NaN -> 1, clamped to [0, 16]; output NaN -> 1, else clamped to
+// [0, 1].
+
+#include "SSAOCommon.glsl"
+#include "SSAOKernels.glsl"
 
 uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz, depth w
+uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform sampler2D sKernel;           // 32x16 hemisphere directions, 0.5 + 0.5 v
 
-uniform vec4 cViewportSize;          // viewport_size
-uniform float cFov;                  // fov (vertical, radians)
-uniform float farClipDistance;       // far_clip_distance
-
-uniform float cSampleInScreenspace;
-uniform float cSampleLengthScreenSpace;  // fraction of screen height, default 0.06
-uniform float cSampleLengthWorldSpace;   // world units, default 2
 uniform float cSampleLengthExponent;     // 0..5, default 1
 uniform float cSampleCount;              // 1..256, default 32 (0 = unset)
 
 out vec4 fragColour;
 
 #define MAX_SAMPLES 256
-// Relative precision of the stored depth, for the margins that keep a
-// surface from occluding itself: 1e-5 suits float32 G-buffers; define 2e-3
-// for float16 ones (four half-ulps of an 11-bit significand), e.g. with
-// preprocessor_defines SSAO_DEPTH_EPSILON=2e-3.
-#ifndef SSAO_DEPTH_EPSILON
-#define SSAO_DEPTH_EPSILON 1.0e-5
-#endif
+#define KERNEL_SIZE 32
 const float BIAS_OF_RADIUS = 0.02;
 
-// ---- shared conventions (kept identical in every SSAO shader) -------------
-vec2 gViewport;      // viewport size in pixels
-vec2 gTanHalf;       // (tan(fovx/2), tan(fovy/2))
-float gFar;          // far clip distance (depth w = distance / gFar)
-float gFootprint;    // a pixel's size at distance 1 from the eye
+// Per-pixel state of the sample test (set once in main). Points are kept
+// in "h-space", h(v) = (v.x gUvScale.x, v.y gUvScale.y, -v.z), the linear
+// part of the projection: uv = h.xy / h.z + 0.5 and h.z is the view depth,
+// so a sample costs 9 multiply-adds, one reciprocal and two more.
+vec3 gH;             // h(p)
+vec3 gHt, gHb, gHn;  // h of the turned tangent frame, scaled by the radius r
+vec3 gPlane;         // n . (pixel-centre ray) = dot(floor(uv * size), gPlane.xy) + gPlane.z
+float gPlaneLimit;   // n . p + margin: a surface at or below it does not occlude
+float gTol;          // margin in depth
+float gInvR;
 
-void setupCamera()
+// O_i for tangent-space direction k at distance f r (f in (0, 1]).
+float occlusionAt(vec3 k, float f)
 {
-    gViewport = max(cViewportSize.xy, vec2(1.0));
-    float fovy = clamp(cFov, 1.0e-4, 3.1414);
-    float ty = tan(0.5 * fovy);
-    gTanHalf = vec2(ty * gViewport.x / gViewport.y, ty);
-    gFar = (farClipDistance > 0.0 && !isinf(farClipDistance)) ? farClipDistance : 1.0;
-    gFootprint = 2.0 * ty / gViewport.y;
+    vec3 h = gH + gHt * (k.x * f) + gHb * (k.y * f) + gHn * (k.z * f);
+    vec2 uv = h.xy * (1.0 / h.z) + 0.5;
+    // off screen: the border reads 0, background, i.e. no occluder known
+    float zq = textureLod(sDepth, uv, 0.0).r;
+    // the visible surface there, q = (pixel-centre ray) * zq, occludes when
+    // it is in front of the sample and above p's tangent plane
+    // (n . q > n . p + margin); a sample behind the eye has h.z < 0 and
+    // fails gap > 0
+    vec2 cell = floor(uv * gViewport);
+    float nq = (cell.x * gPlane.x + cell.y * gPlane.y + gPlane.z) * zq;
+    float gap = h.z - zq;
+    bool occludes = zq > 0.0 && nq > gPlaneLimit && gap > gTol;
+    // range check: a surface between r and 2r in front of the sample fades out
+    return occludes ? clamp(2.0 - gap * gInvR, 0.0, 1.0) : 0.0;
 }
-
-bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
-
-// Unnormalised view ray (z = -1) through a window position in pixels (y up).
-vec3 viewRay(vec2 pixel)
-{
-    vec2 ndc = pixel / gViewport * 2.0 - 1.0;
-    return vec3(ndc * gTanHalf, -1.0);
-}
-
-float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
-
-// World-space radius for a fragment at view depth z (> 0).
-float sampleRadius(float z)
-{
-    float r = cSampleInScreenspace > 0.5
-        ? cSampleLengthScreenSpace * 2.0 * z * gTanHalf.y
-        : cSampleLengthWorldSpace;
-    return (isnan(r) || isinf(r)) ? 0.0 : min(r, 1.0e30);
-}
-
-// A usable unit normal facing the eye. toEye: unit vector from p to the eye;
-// face: cross(dFdx(p), dFdy(p)), the normal of the surface through the 2x2
-// pixel quad, which replaces a zero or non-finite stored normal (then the
-// direction to the eye, if the quad straddles an edge or the background).
-// A normal leaning away from the eye is mirrored onto the eye's side of the
-// view plane (continuous, unlike a sign flip).
-vec3 facingNormal(vec3 n, vec3 toEye, vec3 face)
-{
-    float len = length(n);
-    if (!(len > 1.0e-6) || isinf(len) || any(isnan(n))) {
-        float flen = length(face);
-        if (!(flen > 0.0) || isinf(flen) || any(isnan(face)))
-            return toEye;
-        n = face / flen;
-        return dot(n, toEye) < 0.0 ? -n : n;
-    }
-    n /= len;
-    float nv = dot(n, toEye);
-    return nv < 0.0 ? normalize(n - 2.0 * nv * toEye) : n;
-}
-
-// Orthonormal tangent frame around unit n (Duff et al. 2017, branchless ONB).
-void tangentFrame(vec3 n, out vec3 t, out vec3 b)
-{
-    float s = n.z >= 0.0 ? 1.0 : -1.0;
-    float a = -1.0 / (s + n.z);
-    float c = n.x * n.y * a;
-    t = vec3(1.0 + s * n.x * n.x * a, s * c, -s * n.x);
-    b = vec3(c, s + n.y * n.y * a, -n.y);
-}
-// ---------------------------------------------------------------------------
 
 void main()
 {
     setupCamera();
-    ivec2 pix = ivec2(gl_FragCoord.xy);
-    vec4 nd = texelFetch(sNormalDepth, pix, 0);
-    vec3 dir = normalize(viewRay(gl_FragCoord.xy));
-    float dist = nd.w * gFar;
-    vec3 p = dir * dist;
+    vec2 uv = gl_FragCoord.xy * gInvViewport;
+    float z = textureLod(sDepth, uv, 0.0).r;
+    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
+    vec3 p = viewRay(gl_FragCoord.xy) * z;
     // derivatives must be taken before any non-uniform branch
     vec3 face = cross(dFdx(p), dFdy(p));
-    if (!validDepth(nd.w)) {
+    if (!validDepth(z)) {
         fragColour = vec4(1.0);
         return;
     }
-    float r = sampleRadius(-p.z);
-    if (!(r > 0.0) || isinf(dist)) {
+    float r = sampleRadius(z);
+    if (!(r > 0.0)) {
         fragColour = vec4(1.0);
         return;
     }
-    vec3 n = facingNormal(nd.xyz, -dir, face);
+    vec3 n = facingNormal(stored, -normalize(p), face);
     vec3 t, b;
     tangentFrame(n, t, b);
-    mat3 tbn = mat3(t, b, n);
-    float tol = BIAS_OF_RADIUS * r + SSAO_DEPTH_EPSILON * dist;
-    float r2 = r * r;
+    vec2 rot = tileRotation(gl_FragCoord.xy);
+    vec3 hScale = vec3(gUvScale, -1.0);
+    gH = p * hScale;
+    gHt = (t * rot.x + b * rot.y) * (r * hScale);
+    gHb = (b * rot.x - t * rot.y) * (r * hScale);
+    gHn = n * (r * hScale);
+    gTol = BIAS_OF_RADIUS * r + SSAO_DEPTH_EPSILON * z;
+    gInvR = 1.0 / r;
+    vec2 centre0 = 0.5 * gRayScale + gRayBias;   // pixel (0, 0)'s centre ray
+    gPlane = vec3(n.xy * gRayScale, dot(n.xy, centre0) - n.z);
+    gPlaneLimit = dot(n, p) + gTol;
 
-    int n_samples = cSampleCount > 0.5 ? clamp(int(cSampleCount + 0.5), 1, MAX_SAMPLES) : 32;
+    int count = cSampleCount > 0.5 ? clamp(int(cSampleCount + 0.5), 1, MAX_SAMPLES) : KERNEL_SIZE;
     float e = clamp(isnan(cSampleLengthExponent) ? 1.0 : cSampleLengthExponent, 0.0, 16.0);
-    bool linear = e == 1.0;                          // the seed's d_i: no pow per sample
-    float step_ = 1.0 / float(n_samples);
-    int tile = (pix.x & 3) + 4 * (pix.y & 3);
-    vec2 projScale = 0.5 * gViewport / gTanHalf;     // view (x/-z, y/-z) -> pixels
-    vec2 projCentre = 0.5 * gViewport;
-
+    // llvmpipe runs every side of every branch, so the default (32 samples,
+    // e = 1) is computed at the top level, unrolled over constants, always;
+    // other settings add a loop whose trip count is 0 by default.
+    bool fast = count == KERNEL_SIZE && e == 1.0;
     float occlusion = 0.0;
-    for (int i = 0; i < MAX_SAMPLES; ++i) {
-        if (i >= n_samples)
-            break;
-        // cosine-distributed, z >= 1/255 by construction (media/textures
-        // README); 8-bit quantisation leaves |k| within 1% of 1, which only
-        // scales the distance: no renormalisation
-        vec3 k = texelFetch(sKernel, ivec2(i & 31, (tile + (i >> 5)) & 15), 0).xyz * 2.0 - 1.0;
-        float ti = float(i + 1) * step_;
-        float d = r * (linear ? ti : pow(ti, e));
-        vec3 s = p + (tbn * k) * d;
-        if (!(s.z < 0.0))
-            continue;                                // behind the eye
-        vec2 sp = s.xy * (projScale / -s.z) + projCentre;
-        if (any(lessThan(sp, vec2(0.0))) || any(greaterThanEqual(sp, gViewport)))
-            continue;                                // off screen: no occluder known
-        vec4 g = texelFetch(sNormalDepth, ivec2(sp), 0);
-        if (!validDepth(g.w))
-            continue;                                // background: nothing there
-        vec3 u = normalize(viewRay(floor(sp) + 0.5));
-        vec3 q = u * (g.w * gFar);                   // the visible surface there
-        // a surface that does not rise above p's tangent plane cannot
-        // occlude p's hemisphere (p's own plane, read off the sample's ray)
-        if (dot(n, q - p) <= tol)
-            continue;
-        float dq = g.w * gFar;
-        vec3 pq = q - p;
-        if (dq + tol < length(s)) {
-            // hidden: fade occluders farther than r from p (range check)
-            occlusion += 1.0 - smoothstep(r2, 4.0 * r2, dot(pq, pq));
-        }
+    for (int i = 0; i < KERNEL_SIZE; ++i)
+        occlusion += occlusionAt(HEMISPHERE_KERNEL[i], float(i + 1) / float(KERNEL_SIZE));
+    float other = 0.0;
+    int loops = fast ? 0 : count;
+    float step_ = 1.0 / float(count);
+    for (int i = 0; i < loops; ++i) {
+        vec3 k = texelFetch(sKernel, ivec2(i & 31, (i >> 5) & 15), 0).xyz * 2.0 - 1.0;
+        // d_i = r ((i+1)/n)^e, to 1e-3 (fastExp2, fastLog2)
+        other += occlusionAt(k, fastExp2(e * fastLog2(float(i + 1) * step_)));
     }
-    float ao = saneAO(1.0 - occlusion * step_);
+    occlusion = fast ? occlusion : other;
+    float ao = saneAO(1.0 - occlusion / float(count));
     fragColour = vec4(ao, ao, ao, 1.0);
 }

@@ -26,27 +26,30 @@
 // fragment, interleaved over the 4x4 tile.
 // Default 4 directions x 7 steps = 28 samples (seed Table 1).
 //
+// Speed (llvmpipe): the default 4 x 7 is written out (macros) and runs with
+// no branch: each step is one R32F fetch of surface 2 and about 35
+// operations; other counts add nested loops whose trip counts are 0 by
+// default (llvmpipe runs every side of every branch, so a fast path cannot
+// be chosen by an if).
+//
 // Guards: background / invalid centre -> 1; bad normal -> toward the eye,
 // normals facing away mirrored; the step length is at least one pixel and the
 // projected radius is clamped to the screen diagonal (a radius below one
-// pixel finds nothing within r and gives 1); the march stops off screen;
-// background or invalid samples and samples farther than r are skipped;
+// pixel finds nothing within r and gives 1); off screen the border reads 0,
+// background, so the march finds nothing there; background or invalid
+// samples and samples farther than r are skipped;
 // the horizon threshold adds the angle that depth quantisation can fake at
 // that distance (SSAO_DEPTH_EPSILON); degenerate slice (n perpendicular to
 // it) -> tangent angle 0; counts clamped (directions 1..32, steps 1..64,
 // 0 = unset -> 4 and 7); output NaN -> 1, else clamped to [0, 1].
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0
+#include "SSAOCommon.glsl"
+
+uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz
+uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 // 4x4: (0.5 + 0.5 cos a, 0.5 + 0.5 sin a, jitter), a in [0, pi/2)
 uniform sampler2D sRand;
 
-uniform vec4 cViewportSize;
-uniform float cFov;
-uniform float farClipDistance;
-
-uniform float cSampleInScreenspace;
-uniform float cSampleLengthScreenSpace;  // default 0.06
-uniform float cSampleLengthWorldSpace;   // default 2
 uniform float cAngleBias;                // radians, 0..pi/2, default 0.2
 uniform float cNumDirections;            // default 4 (0 = unset)
 uniform float cNumSteps;                 // default 7 (0 = unset)
@@ -55,181 +58,167 @@ out vec4 fragColour;
 
 #define MAX_DIRECTIONS 32
 #define MAX_STEPS 64
-// Relative precision of the stored depth, for the margins that keep a
-// surface from occluding itself: 1e-5 suits float32 G-buffers; define 2e-3
-// for float16 ones (four half-ulps of an 11-bit significand), e.g. with
-// preprocessor_defines SSAO_DEPTH_EPSILON=2e-3.
-#ifndef SSAO_DEPTH_EPSILON
-#define SSAO_DEPTH_EPSILON 1.0e-5
-#endif
+#define FAST_DIRECTIONS 4
+#define FAST_STEPS 7
 const float TWO_PI = 6.28318530718;
 const float HALF_PI = 1.57079632679;
 
-// ---- shared conventions (kept identical in every SSAO shader) -------------
-vec2 gViewport;      // viewport size in pixels
-vec2 gTanHalf;       // (tan(fovx/2), tan(fovy/2))
-float gFar;          // far clip distance (depth w = distance / gFar)
-float gFootprint;    // a pixel's size at distance 1 from the eye
+// Per-pixel state (set once in main).
+vec3 gP;             // p, view space
+vec3 gN;             // its unit normal, facing the eye
+vec3 gV;             // unit vector towards the eye
+float gR2;           // r^2
+float gInvR2;
+float gDepthNoise;   // SSAO_DEPTH_EPSILON * distance of p
+float gCosBias, gSinBias;
+float gStepPx;       // step length in pixels
+float gJitter;       // first step at (1 - jitter) steps
 
-void setupCamera()
+// One direction's slice: the tangent elevation (sin t, cos t), the start of
+// the horizon sin(t + bias), 1 / |n in slice|; zero weight when t + bias is
+// at or past the zenith (no horizon can rise above it).
+struct Slice {
+    float sinT, cosT, sinPrev, weight;
+    vec3 nT;             // n / |n in slice|: sin(beta) = (H . nT) / |H|
+    bool zenith;         // sin t >= 0: a steep enough step reaches the zenith
+    vec2 cellStart;      // step j's pixel is floor(cellStart + j * cellStep)
+    vec2 cellStep;
+};
+
+Slice slice(vec2 dir)
 {
-    gViewport = max(cViewportSize.xy, vec2(1.0));
-    float fovy = clamp(cFov, 1.0e-4, 3.1414);
-    float ty = tan(0.5 * fovy);
-    gTanHalf = vec2(ty * gViewport.x / gViewport.y, ty);
-    gFar = (farClipDistance > 0.0 && !isinf(farClipDistance)) ? farClipDistance : 1.0;
-    gFootprint = 2.0 * ty / gViewport.y;
+    Slice s;
+    // the slice: D is the image-plane direction made perpendicular to v
+    vec3 img = vec3(dir, 0.0);
+    vec3 D = img - gV * dot(img, gV);
+    float dlen = length(D);
+    D = dlen > 1.0e-6 ? D / dlen : img;
+    float nD = dot(gN, D);
+    float nv = dot(gN, gV);
+    float tlen = sqrt(nv * nv + nD * nD);        // |n projected into the slice|
+    float invTlen = tlen > 1.0e-6 ? 1.0 / tlen : 0.0;
+    s.sinT = -nD * invTlen;
+    s.cosT = sqrt(max(1.0 - s.sinT * s.sinT, 0.0));
+    s.weight = (s.cosT * gCosBias - s.sinT * gSinBias > 0.0) ? 1.0 : 0.0;
+    s.sinPrev = s.sinT * gCosBias + s.cosT * gSinBias;     // sin(t + bias)
+    s.nT = gN * invTlen;
+    s.zenith = s.sinT >= 0.0;
+    // the first step at (1 - jitter) steps; it may fall in p's own pixel
+    // (H = 0, skipped)
+    s.cellStep = dir * gStepPx;
+    s.cellStart = gl_FragCoord.xy + dir * ((1.0 - gJitter) * gStepPx);
+    return s;
 }
 
-bool validDepth(float w) { return !isnan(w) && w > 0.0 && w < 1.0e30; }
-
-// Unnormalised view ray (z = -1) through a window position in pixels (y up).
-vec3 viewRay(vec2 pixel)
+// Step j (from 0) along the slice's direction: adds to ao the rise of the
+// horizon it makes. About 45 operations with the fetch.
+void marchStep(float j, Slice s, inout float sinPrev, inout float ao)
 {
-    vec2 ndc = pixel / gViewport * 2.0 - 1.0;
-    return vec3(ndc * gTanHalf, -1.0);
+    // the pixel the step lands in, its centre's texture coordinates and view ray
+    vec2 cell = floor(s.cellStart + j * s.cellStep) + 0.5;
+    float zq = textureLod(sDepth, cell * gInvViewport, 0.0).r;
+    vec3 H = viewRay(cell) * zq - gP;
+    float h2 = dot(H, H);
+    float invH = inversesqrt(h2);
+    // Elevation of H in the slice, h = t + beta, from its angle beta above
+    // the tangent line: sin(beta) = (H.n / |H|) / |n in slice|. Steps land on
+    // pixel centres, slightly off the slice; measured this way a step on p's
+    // own plane gives beta = 0 exactly, where dot(H, v) / |H| would read a
+    // slanted plane's off-slice point as raised above its tangent.
+    float sinB = clamp(dot(H, s.nT) * invH, -1.0, 1.0);
+    float cosB = sqrt(max(1.0 - sinB * sinB, 0.0));
+    float sinH = (s.zenith && sinB > s.cosT) ? 1.0     // t + beta past the zenith
+                                             : s.sinT * cosB + s.cosT * sinB;
+    // geometry within r (not background, off screen or p's own pixel) that
+    // raises the horizon by more than depth quantisation can fake
+    bool rises = zq > 0.0 && h2 > 0.0 && h2 < gR2 && sinH > sinPrev + gDepthNoise * invH;
+    ao += rises ? (1.0 - h2 * gInvR2) * (sinH - sinPrev) : 0.0;
+    sinPrev = rises ? sinH : sinPrev;
 }
 
-float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
-
-// World-space radius for a fragment at view depth z (> 0).
-float sampleRadius(float z)
+// The default direction: 7 steps written out.
+float fastDirection(vec2 dir)
 {
-    float r = cSampleInScreenspace > 0.5
-        ? cSampleLengthScreenSpace * 2.0 * z * gTanHalf.y
-        : cSampleLengthWorldSpace;
-    return (isnan(r) || isinf(r)) ? 0.0 : min(r, 1.0e30);
+    Slice s = slice(dir);
+    float sinPrev = s.sinPrev;
+    float ao = 0.0;
+    marchStep(0.0, s, sinPrev, ao);
+    marchStep(1.0, s, sinPrev, ao);
+    marchStep(2.0, s, sinPrev, ao);
+    marchStep(3.0, s, sinPrev, ao);
+    marchStep(4.0, s, sinPrev, ao);
+    marchStep(5.0, s, sinPrev, ao);
+    marchStep(6.0, s, sinPrev, ao);
+    return ao * s.weight;
 }
-
-// A usable unit normal facing the eye. toEye: unit vector from p to the eye;
-// face: cross(dFdx(p), dFdy(p)), the normal of the surface through the 2x2
-// pixel quad, which replaces a zero or non-finite stored normal (then the
-// direction to the eye, if the quad straddles an edge or the background).
-// A normal leaning away from the eye is mirrored onto the eye's side of the
-// view plane (continuous, unlike a sign flip).
-vec3 facingNormal(vec3 n, vec3 toEye, vec3 face)
-{
-    float len = length(n);
-    if (!(len > 1.0e-6) || isinf(len) || any(isnan(n))) {
-        float flen = length(face);
-        if (!(flen > 0.0) || isinf(flen) || any(isnan(face)))
-            return toEye;
-        n = face / flen;
-        return dot(n, toEye) < 0.0 ? -n : n;
-    }
-    n /= len;
-    float nv = dot(n, toEye);
-    return nv < 0.0 ? normalize(n - 2.0 * nv * toEye) : n;
-}
-// ---------------------------------------------------------------------------
 
 void main()
 {
     setupCamera();
-    ivec2 pix = ivec2(gl_FragCoord.xy);
-    vec4 nd = texelFetch(sNormalDepth, pix, 0);
-    vec3 ray = normalize(viewRay(gl_FragCoord.xy));
-    float dist = nd.w * gFar;
-    vec3 p = ray * dist;
+    vec2 uv = gl_FragCoord.xy * gInvViewport;
+    float z = textureLod(sDepth, uv, 0.0).r;
+    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
+    vec3 p = viewRay(gl_FragCoord.xy) * z;
     // derivatives must be taken before any non-uniform branch
     vec3 face = cross(dFdx(p), dFdy(p));
-    if (!validDepth(nd.w)) {
+    float r = sampleRadius(z);
+    if (!validDepth(z) || !(r > 0.0)) {
         fragColour = vec4(1.0);
         return;
     }
-    vec3 v = -ray;                                   // unit, towards the eye
-    float r = sampleRadius(-p.z);
-    if (!(r > 0.0) || isinf(dist)) {
-        fragColour = vec4(1.0);
-        return;
-    }
-    vec3 n = facingNormal(nd.xyz, v, face);
-
-    // projected radius in pixels: focal length in pixels / view depth
-    float focalPx = 0.5 * gViewport.y / gTanHalf.y;
-    float radiusPx = min(r * focalPx / max(-p.z, 1.0e-30), length(gViewport));
-    int nd_dirs = cNumDirections > 0.5 ? clamp(int(cNumDirections + 0.5), 1, MAX_DIRECTIONS) : 4;
-    int ns = cNumSteps > 0.5 ? clamp(int(cNumSteps + 0.5), 1, MAX_STEPS) : 7;
-    float stepPx = max(radiusPx / float(ns), 1.0);
+    float dist = length(p);
+    gP = p;
+    gV = -p / dist;
+    gN = facingNormal(stored, gV, face);
+    gR2 = r * r;
+    gInvR2 = 1.0 / gR2;
+    gDepthNoise = SSAO_DEPTH_EPSILON * dist;
     float bias = clamp(isnan(cAngleBias) ? 0.2 : cAngleBias, 0.0, HALF_PI);
-    float r2 = r * r;
-    float depthNoise = SSAO_DEPTH_EPSILON * dist;
+    vec2 cb = fastCosSin(bias);
+    gCosBias = cb.x;
+    gSinBias = cb.y;
 
-    // The texture's rotation a lies in [0, pi/2), one period of 4 directions;
-    // stretch it to the period 2 pi / N_d of the direction set in use, so that
-    // fewer directions are still turned uniformly.
-    vec3 rnd = texelFetch(sRand, pix & 3, 0).xyz;
-    vec2 cs = rnd.xy * 2.0 - 1.0;
-    float a = (dot(cs, cs) > 1.0e-6) ? atan(cs.y, cs.x) : 0.0;
-    a = clamp(a, 0.0, HALF_PI) * 4.0 / float(nd_dirs);
-    vec2 rot = vec2(cos(a), sin(a));
-    float jitter = clamp(rnd.z, 0.0, 1.0);
+    // projected radius in pixels: r / (pixel footprint at depth z), at most
+    // the screen diagonal
+    float radiusPx = min(r / (z * gFootprint), length(gViewport));
+    int nDirs = cNumDirections > 0.5 ? clamp(int(cNumDirections + 0.5), 1, MAX_DIRECTIONS)
+                                     : FAST_DIRECTIONS;
+    int nSteps = cNumSteps > 0.5 ? clamp(int(cNumSteps + 0.5), 1, MAX_STEPS) : FAST_STEPS;
+    bool fast = nDirs == FAST_DIRECTIONS && nSteps == FAST_STEPS;
 
-    // directions turn by 2 pi / N_d: rotate incrementally, no trig per direction
-    vec2 turn = vec2(cos(TWO_PI / float(nd_dirs)), sin(TWO_PI / float(nd_dirs)));
-    float cosBias = cos(bias), sinBias = sin(bias);
-    float invR2 = 1.0 / r2;
-    float nv = dot(n, v);
+    // The texture's rotation a lies in [0, pi/2), one period of 4 directions:
+    // the default 4 directions are (cos a, sin a) and its quarter turns, read
+    // as they are. Other counts stretch a to the period 2 pi / N_d of their
+    // direction set, so that fewer directions are still turned uniformly.
+    // (Wrap addressing: texel (x & 3, y & 3) at uv = fragCoord / 4.)
+    vec3 rnd = textureLod(sRand, gl_FragCoord.xy * 0.25, 0.0).xyz;
+    vec2 cs = max(rnd.xy * 2.0 - 1.0, vec2(0.0));   // a in [0, pi/2]: the first quadrant
+    float cl2 = dot(cs, cs);
+    vec2 d0 = cl2 > 1.0e-6 ? cs * inversesqrt(cl2) : vec2(1.0, 0.0);
+    gJitter = clamp(rnd.z, 0.0, 1.0);
 
-    float occlusion = 0.0;
-    vec2 d2 = rot;
-    for (int k = 0; k < MAX_DIRECTIONS; ++k) {
-        if (k >= nd_dirs)
-            break;
-        vec2 dirK = d2;
-        d2 = vec2(d2.x * turn.x - d2.y * turn.y, d2.x * turn.y + d2.y * turn.x);
+    // default: 4 directions a quarter turn apart, 7 steps each
+    gStepPx = max(radiusPx / float(FAST_STEPS), 1.0);
+    float occlusion = fastDirection(d0) + fastDirection(vec2(-d0.y, d0.x))
+                    + fastDirection(-d0) + fastDirection(vec2(d0.y, -d0.x));
+    occlusion /= float(FAST_DIRECTIONS);
 
-        // the slice: D is the image-plane direction made perpendicular to v
-        vec3 img = vec3(dirK, 0.0);
-        vec3 D = img - v * dot(img, v);
-        float dlen = length(D);
-        D = dlen > 1.0e-6 ? D / dlen : img;
-        float nD = dot(n, D);
-        float tlen = sqrt(nv * nv + nD * nD);       // |n projected into the slice|
-        float invTlen = tlen > 1.0e-6 ? 1.0 / tlen : 0.0;
-        float sinT = -nD * invTlen;
-        float cosT = sqrt(max(1.0 - sinT * sinT, 0.0));
-        // t + bias at or past the zenith: no horizon can rise above it
-        if (cosT * cosBias - sinT * sinBias <= 0.0)
-            continue;
-        float sinPrev = sinT * cosBias + cosT * sinBias;      // sin(t + bias)
-
+    // other counts: nested loops, 0 trips by default (everything they need
+    // is computed inside, so the default pays for one masked iteration only)
+    float other = 0.0;
+    int loops = fast ? 0 : nDirs;
+    for (int k = 0; k < loops; ++k) {
+        gStepPx = max(radiusPx / float(nSteps), 1.0);
+        float a = (cl2 > 1.0e-6 ? fastAtanQuarter(cs) : 0.0) * 4.0 / float(nDirs);
+        vec2 dk = fastCosSin(a + float(k) * (TWO_PI / float(nDirs)));
+        Slice s = slice(dk);
+        float sinPrev = s.sinPrev;
         float ao = 0.0;
-        for (int j = 0; j < MAX_STEPS; ++j) {
-            if (j >= ns)
-                break;
-            // distance of step j in pixels, jittered; the first may fall in
-            // p's own pixel (H = 0, skipped below)
-            vec2 sp = gl_FragCoord.xy + dirK * ((float(j) + 1.0 - jitter) * stepPx);
-            if (any(lessThan(sp, vec2(0.0))) || any(greaterThanEqual(sp, gViewport)))
-                break;
-            ivec2 spi = ivec2(sp);
-            float wq = texelFetch(sNormalDepth, spi, 0).w;
-            if (!validDepth(wq))
-                continue;
-            vec3 H = normalize(viewRay(vec2(spi) + 0.5)) * (wq * gFar) - p;
-            float h2 = dot(H, H);
-            if (!(h2 < r2) || !(h2 > 0.0))
-                continue;
-            float invH = inversesqrt(h2);
-            // Elevation of H in the slice, h = t + beta, from its angle beta
-            // above the tangent line: sin(beta) = (H.n / |H|) / |n in slice|.
-            // Steps land on pixel centres, slightly off the slice; measured
-            // this way a step on p's own plane gives beta = 0 exactly, where
-            // dot(H, v) / |H| would read a slanted plane's off-slice point as
-            // raised above its tangent (false occlusion on slanted walls).
-            float sinB = clamp(dot(H, n) * invH * invTlen, -1.0, 1.0);
-            float cosB = sqrt(max(1.0 - sinB * sinB, 0.0));
-            float sinH = (sinT >= 0.0 && sinB > cosT) ? 1.0     // t + beta past the zenith
-                                                      : sinT * cosB + cosT * sinB;
-            // depth quantisation can fake this much elevation at this distance
-            if (sinH > sinPrev + depthNoise * invH) {
-                ao += (1.0 - h2 * invR2) * (sinH - sinPrev);
-                sinPrev = sinH;
-            }
-        }
-        occlusion += ao;
+        for (int j = 0; j < nSteps; ++j)
+            marchStep(float(j), s, sinPrev, ao);
+        other += ao * s.weight;
     }
-    float result = saneAO(1.0 - occlusion / float(nd_dirs));
+    occlusion = fast ? occlusion : other / float(nDirs);
+    float result = saneAO(1.0 - occlusion);
     fragColour = vec4(result, result, result, 1.0);
 }

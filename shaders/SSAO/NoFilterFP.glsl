@@ -7,6 +7,7 @@
 // values in [0, 1]; this keeps a broken technique from writing NaN out).
 
 uniform sampler2D sOcclusion;
+uniform vec4 cViewportSize;          // viewport_size (w, h, 1/w, 1/h)
 
 out vec4 fragColour;
 
@@ -14,6 +15,8 @@ float saneAO(float a) { return isnan(a) ? 1.0 : clamp(a, 0.0, 1.0); }
 
 void main()
 {
-    float a = saneAO(texelFetch(sOcclusion, ivec2(gl_FragCoord.xy), 0).r);
+    // textureLod at the pixel centre (NEAREST): half the cost of texelFetch
+    // on llvmpipe
+    float a = saneAO(textureLod(sOcclusion, gl_FragCoord.xy * cViewportSize.zw, 0.0).r);
     fragColour = vec4(a, a, a, 1.0);
 }

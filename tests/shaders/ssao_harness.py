@@ -16,11 +16,18 @@ Conventions match the executor's (see DEVELOPERS.md and docs/ssao.md):
 - the vertex stage is a stand-in for ``Ogre/Compositor/StdQuad_vp``: a
   full-screen triangle with ``out vec2 oUv0`` (0..1 over the viewport, y up);
 - camera auto parameters use the OGRE names the materials bind
-  (``cViewportSize``, ``cFov``, ``farClipDistance``, ``nearClipDistance``).
+  (``cViewportSize``, ``cProjection``, ``cFov``, ``farClipDistance``,
+  ``nearClipDistance``);
+- ``#include "FILE"`` lines are expanded from ``shaders/SSAO`` (as the
+  program loader does through the resource group);
+- a texture's addressing is given per :class:`Texture` (``wrap`` as the
+  kernel units, ``border``: reads 0 off the texture, as the materials bind
+  the G-buffer's depth surface).
 """
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -50,6 +57,17 @@ class ShaderCompileError(AssertionError):
     """A shader of the sample does not compile or link on this GL."""
 
 
+_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$', re.M)
+
+
+def expand_includes(source: str, depth: int = 0) -> str:
+    """``#include "FILE"`` lines replaced by ``shaders/SSAO/FILE`` (recursively)."""
+    if depth > 8:
+        raise ShaderCompileError("includes nest too deep")
+    return _INCLUDE.sub(lambda m: expand_includes((SHADER_DIR / m.group(1)).read_text(),
+                                                  depth + 1), source)
+
+
 def insert_defines(source: str, defines: Mapping[str, object] | None) -> str:
     """Insert ``#define`` lines right after ``#version``, as the executor does."""
     if not defines:
@@ -62,8 +80,11 @@ def insert_defines(source: str, defines: Mapping[str, object] | None) -> str:
 
 def camera_uniforms(camera: Camera, width: int, height: int) -> dict[str, object]:
     """The auto parameters the sample's materials bind, for one camera and viewport."""
+    proj = camera.projection_matrix(width / height)
     return {
         "cViewportSize": (float(width), float(height), 1.0 / width, 1.0 / height),
+        # GL matrices are column-major: the transpose of the row-major array
+        "cProjection": tuple(float(v) for v in proj.T.reshape(-1)),
         "cFov": math.radians(camera.fovy),
         "farClipDistance": float(camera.far),
         "nearClipDistance": float(camera.near),
@@ -86,10 +107,21 @@ class Texture:
 
     ``flip``: the array is an image with row 0 at the top (G-buffers, results);
     False for kernel textures, uploaded row by row as stored.
+    ``address``: ``wrap``, ``clamp`` or ``border`` (border colour 0).
     """
 
     data: np.ndarray
     flip: bool = True
+    address: str = "wrap"
+
+
+def as_texture(tex: "Texture | np.ndarray") -> "Texture":
+    return tex if isinstance(tex, Texture) else Texture(tex)
+
+
+def depth_texture(depth: np.ndarray) -> Texture:
+    """G-buffer surface 2 as the materials bind it: border addressing, border 0."""
+    return Texture(depth, address="border")
 
 
 class ShaderRunner:
@@ -113,9 +145,9 @@ class ShaderRunner:
         key = (fragment, tuple(sorted((defines or {}).items())), vertex)
         prog = self._programs.get(key)
         if prog is None:
-            fs = insert_defines((SHADER_DIR / fragment).read_text(), defines)
+            fs = insert_defines(expand_includes((SHADER_DIR / fragment).read_text()), defines)
             vs = QUAD_VS if vertex is None else insert_defines(
-                (SHADER_DIR / vertex).read_text(), defines)
+                expand_includes((SHADER_DIR / vertex).read_text()), defines)
             try:
                 prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
             except moderngl.Error as exc:
@@ -125,8 +157,7 @@ class ShaderRunner:
 
     # -- textures ----------------------------------------------------------
     def texture(self, tex: Texture | np.ndarray) -> moderngl.Texture:
-        if isinstance(tex, np.ndarray):
-            tex = Texture(tex)
+        tex = as_texture(tex)
         data = np.asarray(tex.data)
         if data.ndim == 2:
             data = data[..., None]
@@ -136,8 +167,17 @@ class ShaderRunner:
         h, w, c = data.shape
         t = self.ctx.texture((w, h), c, data.tobytes(), dtype=_gl_dtype(data))
         t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        t.repeat_x = t.repeat_y = True
+        t.repeat_x = t.repeat_y = tex.address == "wrap"
         return t
+
+    def sampler(self, tex: Texture | np.ndarray, texture: moderngl.Texture) -> moderngl.Sampler:
+        """A sampler with the texture's addressing (border: colour 0)."""
+        tex = as_texture(tex)
+        s = self.ctx.sampler(repeat_x=tex.address == "wrap", repeat_y=tex.address == "wrap",
+                             filter=(moderngl.NEAREST, moderngl.NEAREST), texture=texture)
+        if tex.address == "border":
+            s.border_color = (0.0, 0.0, 0.0, 0.0)
+        return s
 
     # -- passes ------------------------------------------------------------
     def run(self, fragment: str, size: tuple[int, int],
@@ -156,14 +196,17 @@ class ShaderRunner:
         width, height = size
         prog = self.program(fragment, defines)
         gl_textures = []
+        samplers = []
         for unit, (name, tex) in enumerate((textures or {}).items()):
             if name not in prog:
                 raise KeyError(f"{fragment}: no sampler '{name}' in the linked program")
             prog[name].value = unit
             t = self.texture(tex)
-            t.use(location=unit)
+            smp = self.sampler(tex, t)
+            smp.use(location=unit)
             gl_textures.append(t)
-        optional = {"cViewportSize", "cFov", "farClipDistance", "nearClipDistance"}
+            samplers.append(smp)
+        optional = {"cViewportSize", "cProjection", "cFov", "farClipDistance", "nearClipDistance"}
         for name, value in (uniforms or {}).items():
             if name not in prog:
                 if name in optional:
@@ -190,6 +233,9 @@ class ShaderRunner:
             self._idle.use()
             vao.release()
             fbo.release()
+            for unit, smp in enumerate(samplers):
+                smp.clear(location=unit)
+                smp.release()
             for t in targets + gl_textures:
                 t.release()
         return results[0] if outputs == 1 else results
@@ -228,10 +274,11 @@ def kernel_texture(name: str) -> Texture:
 def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int],
                       meshes: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
                       defines: Mapping[str, object] | None = None,
-                      clear_depth: bool = True) -> tuple[np.ndarray, np.ndarray]:
+                      clear_depth: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Draw ``meshes`` ((vertices, normals, faces) in world space) with the
-    G-buffer programs, both faces, depth-tested, into two float32 surfaces
-    cleared to 0. Returns (surface 0, surface 1), (H, W, 4), row 0 at the top.
+    G-buffer programs, both faces, depth-tested, into the three float32
+    surfaces cleared to 0. Returns (surface 0, surface 1) as (H, W, 4) and
+    surface 2 (the view depth) as (H, W), row 0 at the top.
 
     The auto parameters are computed as the executor does: world = identity,
     so worldview = the camera's view matrix, worldviewproj = proj * view,
@@ -256,6 +303,7 @@ def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int
         prog["farClipDistance"].value = float(camera.far)
 
     targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
+    targets.append(ctx.texture((width, height), 1, dtype="f4"))
     depth = ctx.depth_renderbuffer((width, height))
     fbo = ctx.framebuffer(color_attachments=targets, depth_attachment=depth)
     vaos, buffers = [], []
@@ -277,9 +325,10 @@ def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int
             vaos.append(vao)
             buffers += [vbo, nbo, ibo]
         out = []
-        for i in range(2):
-            raw = fbo.read(components=4, attachment=i, dtype="f4")
-            out.append(np.frombuffer(raw, dtype=np.float32).reshape(height, width, 4)[::-1].copy())
+        for i, comps in enumerate((4, 4, 1)):
+            raw = fbo.read(components=comps, attachment=i, dtype="f4")
+            img = np.frombuffer(raw, dtype=np.float32).reshape(height, width, comps)[::-1]
+            out.append(img.copy() if comps > 1 else img[..., 0].copy())
         err = ctx.error
         if err != "GL_NO_ERROR":
             raise AssertionError(f"G-buffer pass: GL error {err}")
@@ -288,4 +337,4 @@ def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int
         runner._idle.use()
         for obj in vaos + buffers + [fbo, depth] + targets:
             obj.release()
-    return out[0], out[1]
+    return out[0], out[1], out[2]

@@ -8,7 +8,11 @@ The encoding is the SSAO G-buffer's (docs/ssao.md):
 - ``normal_depth``: view-space unit normal (facing the eye), w = distance from
   the eye / far clip distance;
 - ``position``: view-space position, w = 1;
-- background pixels are (0, 0, 0, 0) in both.
+- :meth:`GBuffer.view_depth`: surface 2, the view depth -z (world units),
+  derived from ``normal_depth``'s w (so a test that corrupts w corrupts the
+  depth the techniques read, and a float16 ``normal_depth`` gives a float16
+  depth surface);
+- background pixels are (0, 0, 0, 0) in all of them.
 """
 from __future__ import annotations
 
@@ -60,6 +64,17 @@ class GBuffer:
     def depth(self) -> np.ndarray:
         """Distance from the eye (world units), 0 for background."""
         return self.normal_depth[..., 3] * self.camera.far
+
+    def view_depth(self) -> np.ndarray:
+        """Surface 2: view depth -z = distance / |view ray (x, y, -1)|, (H, W),
+        in ``normal_depth``'s dtype; 0 for background, and NaN, Inf or
+        negative wherever w is."""
+        w, h = self.size
+        rays = self.camera.view_rays(w, h)
+        w_ = self.normal_depth[..., 3].astype(np.float64)
+        with np.errstate(invalid="ignore", over="ignore"):
+            z = w_ * self.camera.far / np.linalg.norm(rays, axis=-1)
+            return z.astype(self.normal_depth.dtype)
 
 
 def _to_view(camera: Camera, point, direction=None):

@@ -11,7 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ssao_harness import KERNEL_FILES, ShaderRunner, Texture, camera_uniforms, kernel_texture
+from ssao_harness import (KERNEL_FILES, ShaderRunner, Texture, camera_uniforms, depth_texture,
+                          kernel_texture)
 from ssao_scenes import GBuffer
 
 
@@ -58,7 +59,8 @@ def run_technique(runner: ShaderRunner, name: str, gbuf: GBuffer,
     params = {**tech.params, **overrides}
     if name == "UnsharpMask":
         return run_unsharp_mask(runner, gbuf, params, cam, defines)
-    textures: dict[str, Texture | np.ndarray] = {"sNormalDepth": gbuf.normal_depth}
+    textures: dict[str, Texture | np.ndarray] = {"sNormalDepth": gbuf.normal_depth,
+                                                 "sDepth": depth_texture(gbuf.view_depth())}
     if tech.kernel_sampler:
         textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
     out = runner.run(tech.fragment, size, textures, {**cam, **params}, defines)
@@ -70,14 +72,16 @@ def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dic
     """The three passes of SSAO/UnsharpMask: blur X, blur Y, depth darkening."""
     size = gbuf.size
     blur = {"cKernelWidthBias": params["cKernelWidthBias"],
-            "cViewportSize": cam["cViewportSize"], "cFov": cam["cFov"]}
-    bx = runner.run("GaussianBlurXFP.glsl", size, {"sNormalDepth": gbuf.normal_depth},
-                    blur, defines)
+            "cViewportSize": cam["cViewportSize"], "farClipDistance": cam["farClipDistance"]}
+    depth = Texture(gbuf.view_depth(), address="clamp")
+    bx = runner.run("GaussianBlurXFP.glsl", size, {"sDepth": depth}, blur, defines)
+    # the blur textures are PF_FLOAT32_R: only red survives
+    bx = Texture(np.ascontiguousarray(bx[..., 0]), address="clamp")
     by = runner.run("GaussianBlurYFP.glsl", size, {"sBlurX": bx}, blur, defines)
-    out = runner.run("UnsharpMaskFP.glsl", size,
-                     {"sBlurred": by, "sNormalDepth": gbuf.normal_depth},
-                     {"cLambda": params["cLambda"], "cViewportSize": cam["cViewportSize"],
-                      "cFov": cam["cFov"]}, defines)
+    by = Texture(np.ascontiguousarray(by[..., 0]), address="clamp")
+    out = runner.run("UnsharpMaskFP.glsl", size, {"sBlurred": by, "sDepth": depth},
+                     {"cLambda": params["cLambda"], "cViewportSize": cam["cViewportSize"]},
+                     defines)
     return out[..., 0]
 
 
@@ -98,26 +102,31 @@ def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBu
     """What SSAO/Post/<name> renders for an occlusion image (H, W)."""
     size = gbuf.size
     cam = camera_uniforms(gbuf.camera, *size)
-    occ = np.repeat(np.asarray(occlusion, dtype=np.float32)[..., None], 4, axis=-1)
-    occ[..., 3] = 1.0
+    # the occlusion texture is PF_FLOAT32_R, clamp-addressed
+    occ = Texture(np.asarray(occlusion, dtype=np.float32), address="clamp")
     params = {**FILTER_DEFAULTS.get(name, {}), **overrides}
+    depth = depth_texture(gbuf.view_depth())
+    view = {"cViewportSize": cam["cViewportSize"]}
+    # the depth-difference variant reads no normal: the sampler is not in the program
+    normals = {} if defines and "SSAO_FILTER_DEPTH_DIFFERENCE" in defines else \
+        {"sNormalDepth": gbuf.normal_depth}
     if name == "NoFilter":
-        out = runner.run("NoFilterFP.glsl", size, {"sOcclusion": occ}, {}, defines)
+        out = runner.run("NoFilterFP.glsl", size, {"sOcclusion": occ}, view, defines)
     elif name == "BoxFilter":
-        out = runner.run("BoxFilterFP.glsl", size, {"sOcclusion": occ},
-                         {"cViewportSize": cam["cViewportSize"]}, defines)
+        out = runner.run("BoxFilterFP.glsl", size, {"sOcclusion": occ}, view, defines)
     elif name == "SmartBoxFilter":
         out = runner.run("SmartBoxFilterFP.glsl", size,
-                         {"sOcclusion": occ, "sNormalDepth": gbuf.normal_depth},
+                         {"sOcclusion": occ, **normals, "sDepth": depth},
                          {**cam, **params}, defines)
     elif name == "CrossBilateralFilter":
         x = runner.run("CrossBilateralFilterFP.glsl", size,
-                       {"sAccessibility": occ, "sNormalDepth": gbuf.normal_depth},
+                       {"sAccessibility": occ, **normals, "sDepth": depth},
                        {**cam, **params, "cDirection": (1.0, 0.0)}, defines)
         # the intermediate texture is PF_FLOAT32_R: only red survives
         out = runner.run("CrossBilateralFilterFP.glsl", size,
-                         {"sAccessibility": np.ascontiguousarray(x[..., :1]),
-                          "sNormalDepth": gbuf.normal_depth},
+                         {"sAccessibility": Texture(np.ascontiguousarray(x[..., 0]),
+                                                    address="clamp"),
+                          **normals, "sDepth": depth},
                          {**cam, **params, "cDirection": (0.0, 1.0)}, defines)
     else:
         raise KeyError(name)

@@ -40,7 +40,7 @@ def room_meshes():
 
 
 def test_matches_analytic_gbuffer(runner, room_meshes):
-    s0, s1 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes)
+    s0, s1, s2 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes)
     ref = render(CORNELL_CAMERA, *SIZE, room())
     ok = _interior(_same_surface(s0, ref.normal_depth))
     assert ok.sum() > 0.3 * ok.size    # the room fills about half the view
@@ -50,16 +50,20 @@ def test_matches_analytic_gbuffer(runner, room_meshes):
                                ref.normal_depth[ok][:, 3] * CORNELL_CAMERA.far, rtol=1e-4)
     np.testing.assert_allclose(s1[ok][:, :3], ref.position[ok][:, :3], rtol=1e-4, atol=1e-4)
     assert np.all(s1[ok][:, 3] == 1.0)
+    # surface 2: the view depth -z, what the techniques sample
+    np.testing.assert_allclose(s2[ok], -ref.position[ok][:, 2], rtol=1e-4)
+    np.testing.assert_allclose(s2[ok], ref.view_depth()[ok], rtol=1e-4)
 
 
 def test_background_is_zero_and_geometry_positive(runner, room_meshes):
-    s0, s1 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes)
+    s0, s1, s2 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes)
     ref = render(CORNELL_CAMERA, *SIZE, room())
     bg = _interior(~ref.hit, 1)
     assert bg.any()
-    assert np.all(s0[bg] == 0.0) and np.all(s1[bg] == 0.0)
+    assert np.all(s0[bg] == 0.0) and np.all(s1[bg] == 0.0) and np.all(s2[bg] == 0.0)
     geo = s0[..., 3] > 0
     assert np.all(s1[geo][:, 3] == 1.0)
+    np.testing.assert_array_equal(s2 > 0, geo)
     n = np.linalg.norm(s0[geo][:, :3], axis=-1)
     np.testing.assert_allclose(n, 1.0, atol=1e-5)
 
@@ -73,7 +77,7 @@ def test_background_is_zero_and_geometry_positive(runner, room_meshes):
 def test_bad_mesh_normals_are_repaired(runner, flip_winding, normal_scale):
     meshes = [quad_mesh(q, flip_winding=flip_winding, normal_scale=normal_scale)
               for q in room()]
-    s0, _ = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, meshes)
+    s0, _, _ = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, meshes)
     ref = render(CORNELL_CAMERA, *SIZE, room())
     geo = _interior((s0[..., 3] > 0) & ref.hit, 1)
     # same geometry seen, with normals facing the viewer and equal to the true ones
@@ -87,17 +91,17 @@ def test_open_mesh_seen_from_behind(runner):
     # gets a normal towards the camera
     cam = Camera(position=(0.0, 0.0, 10.0), target=(0.0, 0.0, 0.0))
     q = Quad((0.0, 0.0, 0.0), (3.0, 0.0, 0.0), (0.0, -3.0, 0.0))   # u x v = -z
-    s0, _ = rasterise_gbuffer(runner, cam, SIZE, [quad_mesh(q)])
+    s0, _, _ = rasterise_gbuffer(runner, cam, SIZE, [quad_mesh(q)])
     geo = s0[..., 3] > 0
     assert geo.sum() > 100
     assert np.all(s0[geo][:, 2] > 0.999)      # view-space +z: towards the eye
 
 
-@pytest.mark.parametrize("mask", [1, 2, 3])
+@pytest.mark.parametrize("mask", [1, 2, 3, 4, 5, 6, 7])
 def test_mrt_mask_skips_unused_surfaces(runner, room_meshes, mask):
-    full0, full1 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes)
-    s0, s1 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes,
-                               defines={"COMPOSITOR_MRT_MASK": mask})
+    full0, full1, full2 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes)
+    s0, s1, s2 = rasterise_gbuffer(runner, CORNELL_CAMERA, SIZE, room_meshes,
+                                   defines={"COMPOSITOR_MRT_MASK": mask})
     if mask & 1:
         np.testing.assert_array_equal(s0, full0)
     else:
@@ -106,14 +110,19 @@ def test_mrt_mask_skips_unused_surfaces(runner, room_meshes, mask):
         np.testing.assert_array_equal(s1, full1)
     else:
         assert np.all(s1 == 0.0)
+    if mask & 4:
+        np.testing.assert_array_equal(s2, full2)
+    else:
+        assert np.all(s2 == 0.0)
 
 
 def test_extreme_near_far_ratio(runner):
     # near/far = 1e-6: depth w spans 1e-6..1 and stays exact in float32
     cam = Camera(position=(0.0, 5.0, 20.0), target=(0.0, 5.0, 0.0), near=1e-3, far=1e3)
     meshes = [quad_mesh(q) for q in room()]
-    s0, _ = rasterise_gbuffer(runner, cam, SIZE, meshes)
+    s0, _, s2 = rasterise_gbuffer(runner, cam, SIZE, meshes)
     ref = render(cam, *SIZE, room())
     ok = _interior(_same_surface(s0, ref.normal_depth))
     assert ok.sum() > 0.3 * ok.size
     np.testing.assert_allclose(s0[ok][:, 3], ref.normal_depth[ok][:, 3], rtol=1e-4)
+    np.testing.assert_allclose(s2[ok], ref.view_depth()[ok], rtol=1e-4)

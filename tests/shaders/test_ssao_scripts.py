@@ -18,7 +18,7 @@ import pytest
 
 from compositor.defs.model import MaterialDef
 from compositor.resources import ResourceConfig, default_resources_cfg
-from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR
+from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, expand_includes
 from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES
 
 SCRIPT_DIR = REPO / "materials" / "SSAO"
@@ -39,7 +39,8 @@ def _mine(path: str) -> bool:
 
 
 def _uniforms(source: str) -> dict[str, str]:
-    """uniform name -> GLSL type, from a shader's text."""
+    """uniform name -> GLSL type, from a shader's text (includes expanded)."""
+    source = expand_includes(source)
     return {m.group(2): m.group(1)
             for m in re.finditer(r"^\s*uniform\s+(\w+)\s+(\w+)\s*;", source, re.M)}
 
@@ -117,7 +118,13 @@ def test_texture_files_exist(library):
                         assert (TEXTURE_DIR / tu.texture).is_file(), f"{mat.name}: {tu.texture}"
                         assert tu.filtering[:2] == ("none", "none") or tu.filtering[0] == "point"
                     if tu.content_type == "compositor":
-                        assert tu.address_mode[0] == "clamp"
+                        ref = tu.compositor_ref
+                        if ref is not None and ref.texture == "mrt" and ref.mrt == 2 \
+                                and tu.address_mode[0] == "border":
+                            # the depth surface reads 0 (background) off screen
+                            assert tu.border_colour[0] == 0.0, mat.name
+                        else:
+                            assert tu.address_mode[0] == "clamp", mat.name
 
 
 def test_kernel_textures_are_the_ones_the_tests_bind(library):
@@ -184,8 +191,8 @@ def test_compositors_have_ogre_names(library):
 def test_gbuffer_layout(library):
     tech = library.compositors["SSAO/GBuffer"].techniques[0]
     tex = {t.name: t for t in tech.textures}
-    assert tex["mrt"].formats == ("PF_FLOAT32_RGBA", "PF_FLOAT32_RGBA")
-    assert tex["occlusion"].formats == ("PF_FLOAT32_RGBA",)
+    assert tex["mrt"].formats == ("PF_FLOAT32_RGBA", "PF_FLOAT32_RGBA", "PF_FLOAT32_R")
+    assert tex["occlusion"].formats == ("PF_FLOAT32_R",)
     assert tex["scene"].formats == ("PF_BYTE_RGBA",)
     assert all(t.scope == "chain" for t in tex.values())
     mrt = next(t for t in tech.targets if t.output == "mrt")

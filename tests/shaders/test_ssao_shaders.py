@@ -7,10 +7,19 @@ import re
 import numpy as np
 import pytest
 
-from ssao_harness import SHADER_DIR
+from ssao_harness import SHADER_DIR, expand_includes
 from ssao_scenes import CORNELL_CAMERA, facing_plane, render, room
 
 FRAGMENTS = sorted(p.name for p in SHADER_DIR.glob("*FP.glsl") if p.name != "GBufferFP.glsl")
+#: Stages (a #version line first) and includes (shared code, no #version).
+STAGES = sorted(p.name for p in SHADER_DIR.glob("*.glsl") if p.name.endswith(("FP.glsl", "VP.glsl")))
+INCLUDES = sorted(p.name for p in SHADER_DIR.glob("*.glsl") if p.name not in STAGES)
+#: Shaders that rebuild positions from the depth surface: they must use the
+#: shared conventions of SSAOCommon.glsl, not copies.
+COMMON_USERS = ["CrytekFP.glsl", "HemisphereMCFP.glsl", "HorizonBasedFP.glsl", "VolumetricFP.glsl",
+                "CreaseShadingFP.glsl", "GaussianBlurXFP.glsl", "GaussianBlurYFP.glsl",
+                "UnsharpMaskFP.glsl", "BoxFilterFP.glsl", "SmartBoxFilterFP.glsl",
+                "CrossBilateralFilterFP.glsl"]
 
 #: Defines the shaders understand, with values to try.
 VARIANTS = {
@@ -36,7 +45,7 @@ CITATIONS = {
 def _header(name: str) -> str:
     lines = (SHADER_DIR / name).read_text().splitlines()
     out = []
-    for ln in lines[1:]:
+    for ln in lines[1 if lines[0].startswith("#version") else 0:]:
         if not ln.startswith("//"):
             break
         out.append(ln)
@@ -44,10 +53,31 @@ def _header(name: str) -> str:
 
 
 def test_every_shader_is_glsl_330_core():
-    files = sorted(SHADER_DIR.glob("*.glsl"))
-    assert len(files) >= 18
-    for f in files:
-        assert f.read_text().splitlines()[0] == "#version 330 core", f.name
+    assert len(STAGES) >= 18
+    for name in STAGES:
+        assert (SHADER_DIR / name).read_text().splitlines()[0] == "#version 330 core", name
+
+
+@pytest.mark.parametrize("name", INCLUDES)
+def test_includes_have_no_version_and_are_guarded_or_used_once(name):
+    """An include is pasted into a stage after its #version: it must not
+    carry one; the shared conventions are guarded against double inclusion."""
+    text = (SHADER_DIR / name).read_text()
+    assert "#version" not in text, name
+    users = [s for s in STAGES if f'#include "{name}"' in (SHADER_DIR / s).read_text()]
+    assert users, f"{name} is included by no shader"
+    if name in ("SSAOCommon.glsl", "SSAOKernels.glsl"):
+        guard = re.search(r"^#ifndef (\w+)\n#define \1$", text, re.M)
+        assert guard, f"{name}: include guard missing"
+
+
+def test_no_include_directive_in_comments():
+    """moderngl expands `#include "X"` anywhere in the text, comments included,
+    and fails on names it does not know: keep the directive out of comments."""
+    for f in SHADER_DIR.glob("*.glsl"):
+        for ln in f.read_text().splitlines():
+            if "#include" in ln:
+                assert ln.lstrip().startswith("#include"), f"{f.name}: {ln}"
 
 
 @pytest.mark.parametrize("name", FRAGMENTS)
@@ -57,14 +87,14 @@ def test_fragment_shader_compiles(runner, name):
 
 @pytest.mark.parametrize("name", FRAGMENTS)
 def test_fragment_shader_compiles_with_every_define(runner, name):
-    src = (SHADER_DIR / name).read_text()
+    src = expand_includes((SHADER_DIR / name).read_text())
     used = [d for d in VARIANTS if re.search(rf"\b{d}\b", src)]
     for d in used:
         for value in VARIANTS[d]:
             runner.program(name, {d: value})
 
 
-@pytest.mark.parametrize("mask", [None, 1, 2, 3])
+@pytest.mark.parametrize("mask", [None, 1, 2, 3, 4, 5, 6, 7])
 def test_gbuffer_program_links(runner, mask):
     runner.program("GBufferFP.glsl", None if mask is None else {"COMPOSITOR_MRT_MASK": mask},
                    vertex="GBufferVP.glsl")
@@ -95,27 +125,36 @@ def _function_text(text: str, signature: str) -> str | None:
     raise AssertionError(f"unbalanced braces after {signature!r}")
 
 
-def test_shared_helpers_are_identical():
-    """GLSL 3.30 has no #include: the shared block is copied into each shader
-    and must stay identical wherever it appears."""
-    helpers = ["void setupCamera()", "bool validDepth(float w)", "vec3 viewRay(vec2 pixel)",
-               "float sampleRadius(float z)",
-               "vec3 facingNormal(vec3 n, vec3 toEye, vec3 face)",
-               "void tangentFrame(vec3 n, out vec3 t, out vec3 b)",
-               "float saneAO(float a)", "bool unitNormal(inout vec3 n)",
-               "float photometric(ivec2 s, vec4 g, vec3 pc, vec3 nc, bool ncOk, float dc,",
-               "float surfaceDistanceOnRay(vec4 g, vec3 u, vec3 e, vec3 fallbackNormal)"]
-    seen = 0
-    for sig in helpers:
-        bodies = {}
-        for f in SHADER_DIR.glob("*.glsl"):
-            body = _function_text(f.read_text(), sig)
-            if body is not None:
-                bodies[f.name] = body
-        assert bodies, sig
-        seen += len(bodies)
-        assert len(set(bodies.values())) == 1, f"{sig} differs between {sorted(bodies)}"
-    assert seen > 30
+#: Helpers SSAOCommon.glsl defines; no stage may define its own copy.
+COMMON_HELPERS = ["void setupCamera()", "bool validDepth(float z)", "vec3 viewRay(vec2 pixel)",
+                  "vec2 projectToUv(vec3 s)", "vec3 pixelCentreRay(vec2 uv)",
+                  "float sampleRadius(float z)",
+                  "vec3 facingNormal(vec3 n, vec3 toEye, vec3 face)",
+                  "void tangentFrame(vec3 n, out vec3 t, out vec3 b)",
+                  "vec2 tileRotation(vec2 fragCoord)"]
+
+
+def test_shared_helpers_live_in_one_include():
+    """The conventions are written once (SSAOCommon.glsl) and included, not
+    copied: every shader that rebuilds positions includes it and defines
+    none of its helpers itself."""
+    common = (SHADER_DIR / "SSAOCommon.glsl").read_text()
+    for sig in COMMON_HELPERS:
+        assert _function_text(common, sig) is not None, sig
+    for name in COMMON_USERS:
+        text = (SHADER_DIR / name).read_text()
+        assert '#include "SSAOCommon.glsl"' in text, name
+        for sig in COMMON_HELPERS:
+            assert sig not in text, f"{name} defines its own {sig}"
+
+
+def test_kernel_include_matches_the_textures():
+    """SSAOKernels.glsl is generated from the kernel textures; a stale copy
+    would make the 32-sample path and the texture path disagree."""
+    from compositor.ssao.kernels import include_path, render_include
+
+    assert include_path().read_text() == render_include(), \
+        "run python -m compositor.ssao.kernels"
 
 
 # --------------------------------------------------------------------------

@@ -1,0 +1,96 @@
+"""``compositor sheet``: every SSAO technique x filter in one labelled image.
+
+    compositor sheet --sample cornell -o sheet.png
+    compositor sheet --sample nave --size 400x300 --filters NoFilter,CrossBilateralFilter \\
+        --reference --rays 256 -o nave.png
+    compositor sheet --mesh model.glb --camera 0,1,5,0,1,0 --modulate -o lit.png
+
+One row per technique, one column per filter (the seed's Figures 3 and 4),
+each cell the chain's output at ``--size`` (default 320x240 per cell).
+``--modulate`` shows the lit scene darkened by the accessibility;
+``--set NAME=VALUE`` overrides a parameter in every chain; ``--reference``
+adds the ray-traced reference as a last column (baked with ``--radius``,
+default the world-space sample length, and ``--rays``; the bake cache makes
+it cheap the second time).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from compositor.errors import UsageError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    from compositor.scene.args import add_scene_arguments
+
+    p = subparsers.add_parser(
+        "sheet", help="every SSAO technique x filter in one labelled image",
+        description="Render every SSAO technique x filter of the sample on a scene and lay "
+                    "them out in one labelled contact sheet (PNG).")
+    p.add_argument("--resources", metavar="CFG", default=None,
+                   help="a resources.cfg (default: the project's own)")
+    p.add_argument("--location", metavar="DIR", action="append", default=[],
+                   help="add a folder of your own scripts and shaders (repeatable)")
+    add_scene_arguments(p)
+    p.add_argument("--size", metavar="WxH", default="320x240",
+                   help="size of each cell (default 320x240)")
+    p.add_argument("--techniques", metavar="A,B", default=None,
+                   help="rows: techniques (default: all the scripts have)")
+    p.add_argument("--filters", metavar="A,B", default=None,
+                   help="columns: filters (default: all the scripts have)")
+    p.add_argument("--modulate", action="store_true",
+                   help="show the lit scene darkened by the accessibility")
+    p.add_argument("--set", metavar="NAME=VALUE", action="append", default=[], dest="sets",
+                   help="override a material parameter in every chain (repeatable)")
+    p.add_argument("--reference", action="store_true",
+                   help="add the ray-traced reference AO as a last column")
+    p.add_argument("--radius", type=float, default=None, metavar="R",
+                   help="reference radius (default: cSampleLengthWorldSpace, 2)")
+    p.add_argument("--rays", type=int, default=256, metavar="N",
+                   help="reference rays per pixel (default 256)")
+    p.add_argument("-o", "--output", metavar="FILE", type=Path, required=True,
+                   help="the sheet, .png")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from PIL import Image
+
+    from compositor.commands.render import parse_sets, parse_size, resources_from_args
+    from compositor.scene.args import scene_from_args
+    from compositor.ssao.chains import grid, parameter_values
+    from compositor.ssao.sheet import make_sheet
+
+    if args.output.suffix.lower() != ".png":
+        raise UsageError(f"-o must end in .png, got '{args.output}'")
+    if not args.output.parent.is_dir():
+        raise UsageError(f"-o: folder '{args.output.parent}' does not exist")
+    if args.rays < 1:
+        raise UsageError("--rays must be at least 1")
+    size = parse_size(args.size)
+    sets = parse_sets(args.sets)
+    radius = args.radius
+    if radius is None:
+        radius = parameter_values(sets).get("cSampleLengthWorldSpace", 2.0)
+    args.resources = Path(args.resources) if args.resources else None
+    args.location = [Path(p) for p in args.location]
+    res = resources_from_args(args)
+    scene = scene_from_args(args)
+    title = f"{scene.name}  {size[0]}x{size[1]} per cell" + (
+        "  " + " ".join(f"{n}={v}" for n, v in sets) if sets else "")
+    with res:
+        cells = grid(res.catalog, args.techniques, args.filters, args.modulate)
+        sheet = make_sheet(res, scene, cells, size, sets=sets, reference=args.reference,
+                           radius=radius, rays=args.rays, title=title,
+                           progress=lambda label: print(f"  {label} ...", file=sys.stderr,
+                                                        flush=True))
+    try:
+        Image.fromarray(sheet.image).save(args.output)
+    except OSError as exc:
+        raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
+    h, w = sheet.image.shape[:2]
+    print(f"wrote {args.output} ({w}x{h}: {len(sheet.techniques)} techniques x "
+          f"{len(sheet.columns)} columns)")
+    return 0

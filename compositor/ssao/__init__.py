@@ -1,0 +1,6 @@
+"""What the SSAO sample's commands share: the techniques' texture fetches
+(:mod:`compositor.ssao.fetches`), the constant kernels compiled into the
+shaders (:mod:`compositor.ssao.kernels`), the fetch-floor pass
+(:mod:`compositor.ssao.floor`) and the chains a bench or a sheet runs
+(:mod:`compositor.ssao.chains`).
+"""

@@ -1,0 +1,257 @@
+"""The texture fetches each SSAO pass makes per pixel, as a function of its parameters.
+
+A pass's *fetch floor* (:mod:`compositor.ssao.floor`) repeats exactly these
+fetches -- same textures, same formats, a similar pixel footprint -- with no
+arithmetic; the ratio of the pass's time to its floor's is what the shader's
+arithmetic and control flow cost on top of its memory traffic.
+
+Counts are the fetches of an interior pixel that the estimator uses, read
+from the shaders (``shaders/SSAO``):
+
+=========================  ==========================================================
+pass (material)            fetches per pixel
+=========================  ==========================================================
+SSAO/HemisphereMC          normal 1, depth 1 + n, kernel n (0 for n = 32: constants)
+SSAO/Crytek                normal 1, depth 1 + n, rotation 1
+SSAO/HorizonBased          normal 1, depth 1 + d s, rotation 1
+SSAO/Volumetric            normal 1, depth 1 + n, kernel n (0 for n = 32)
+SSAO/CreaseShading         normal 1, depth 1 + 4 R (R + 1)   (R = CREASE_RINGS, 2)
+UnsharpMask blur X / Y     depth 19 / blur 19
+SSAO/UnsharpMask           depth 1, blur 1
+SSAO/Post/NoFilter         occlusion 1
+SSAO/Post/BoxFilter        occlusion 25
+SSAO/Post/SmartBoxFilter   normal 1, depth 26, occlusion 26
+CrossBilateralFilter X, Y  normal 1, depth 14, occlusion (or the X result) 14
+SSAO/BackgroundMask        depth 1
+SSAO/Post/Modulate         two RGBA8 fetches
+=========================  ==========================================================
+
+Every technique but UnsharpMask, and the bilateral filter's X pass, first
+draw SSAO/BackgroundMask (one depth fetch) and then run on geometry only.
+
+"normal" is G-buffer surface 0 (PF_FLOAT32_RGBA), "depth" surface 2
+(PF_FLOAT32_R), "occlusion" and "blur" PF_FLOAT32_R textures, "kernel" and
+"rotation" the small 8-bit kernel textures. Footprints are in pixels: a disk
+of the projected sample radius (interleaved: turned per pixel of the 4x4
+tile, as the techniques turn their kernels), HBAO's four rays, the crease
+diamond, a filter's line or box.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping
+
+from compositor.errors import UsageError
+
+#: Texture roles and the pixel format each has in the sample.
+FORMATS = {
+    "normal": "PF_FLOAT32_RGBA",
+    "depth": "PF_FLOAT32_R",
+    "occlusion": "PF_FLOAT32_R",
+    "blur": "PF_FLOAT32_R",
+    "kernel": "PF_BYTE_RGBA",
+    "rotation": "PF_BYTE_RGBA",
+    "scene": "PF_BYTE_RGBA",
+}
+
+#: Footprint patterns the fetch-floor shader knows (FetchFloorFP.glsl).
+PATTERNS = ("point", "disk", "rays", "diamond", "line_x", "line_y", "box", "tile")
+
+#: The sample's material defaults (materials/SSAO/*.material), which follow the
+#: OGRE sample's sliders; --set values override them.
+DEFAULTS: dict[str, float] = {
+    "cSampleInScreenspace": 0.0, "cSampleLengthScreenSpace": 0.06,
+    "cSampleLengthWorldSpace": 2.0, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0,
+    "cNumDirections": 4.0, "cNumSteps": 7.0, "cKernelSize": 3.0, "cKernelWidthBias": 1.0,
+    "CREASE_RINGS": 2.0,
+}
+
+
+@dataclass(frozen=True)
+class Fetch:
+    """``count`` fetches per pixel from the texture of ``role`` over a footprint."""
+
+    role: str
+    count: int
+    pattern: str = "point"
+    spread_px: float = 0.0          # footprint radius (or half length) in pixels
+    interleaved: bool = False       # the pattern turns per pixel of the 4x4 tile
+
+    def __post_init__(self) -> None:
+        if self.role not in FORMATS:
+            raise ValueError(f"unknown texture role '{self.role}'")
+        if self.pattern not in PATTERNS:
+            raise ValueError(f"unknown footprint pattern '{self.pattern}'")
+
+    @property
+    def format(self) -> str:
+        return FORMATS[self.role]
+
+
+@dataclass(frozen=True)
+class View:
+    """What a footprint in pixels depends on: the viewport height, the
+    vertical field of view and a typical view depth of the scene's pixels."""
+
+    height: int
+    fovy_degrees: float
+    depth: float
+
+    def pixels(self, world_length: float, depth: float | None = None) -> float:
+        """Projected size in pixels of ``world_length`` at ``depth``."""
+        z = max(depth if depth is not None else self.depth, 1e-30)
+        footprint = 2.0 * math.tan(math.radians(self.fovy_degrees) / 2.0) / self.height
+        return world_length / (z * footprint)
+
+
+@dataclass
+class PassFetches:
+    """The fetches of one pass (by its compositor and material) and the
+    format of the target it writes (None: the chain's output, whatever its
+    format). ``masked``: the pass runs on geometry only (its target's
+    background mask, SSAO/BackgroundMask, fails the depth test on
+    background), so its fetches are made on geometry pixels only."""
+
+    material: str
+    fetches: list[Fetch] = field(default_factory=list)
+    target_format: str | None = "PF_FLOAT32_R"
+    compositor: str = ""
+    masked: bool = False
+
+    @property
+    def key(self) -> tuple[str, str]:
+        return self.compositor, self.material
+
+    @property
+    def total(self) -> int:
+        return sum(f.count for f in self.fetches)
+
+    def count(self, role: str) -> int:
+        return sum(f.count for f in self.fetches if f.role == role)
+
+
+def _count(params: Mapping[str, float], name: str, default: int, hi: int) -> int:
+    """A count uniform as the shaders read it: 0 (unset) is the default."""
+    v = float(params.get(name, default))
+    if not math.isfinite(v) or v <= 0.5:
+        return default
+    return max(1, min(hi, int(v + 0.5)))
+
+
+def _radius_px(params: Mapping[str, float], view: View) -> float:
+    if float(params.get("cSampleInScreenspace", 0.0)) > 0.5:
+        r = float(params.get("cSampleLengthScreenSpace", 0.06)) * view.height
+    else:
+        r = view.pixels(float(params.get("cSampleLengthWorldSpace", 2.0)))
+    diagonal = view.height * 2.0
+    return max(0.0, min(r, diagonal)) if math.isfinite(r) else 0.0
+
+
+def _mask(compositor: str) -> PassFetches:
+    return PassFetches(MASK_MATERIAL, [Fetch("depth", 1)], compositor=compositor)
+
+
+MASK_MATERIAL = "SSAO/BackgroundMask"
+
+
+def technique_fetches(technique: str, params: Mapping[str, float] | None = None,
+                      view: View | None = None) -> list[PassFetches]:
+    """The passes of ``SSAO/<technique>`` with their fetches, for the
+    parameter values ``params`` (material defaults for the rest)."""
+    passes = _technique_passes(technique, params, view)
+    comp = f"SSAO/{technique}"
+    for pf in passes:
+        pf.compositor = comp
+    if technique != "UnsharpMask":
+        passes[0].masked = True
+        passes.insert(0, _mask(comp))
+    return passes
+
+
+def _technique_passes(technique: str, params: Mapping[str, float] | None,
+                      view: View | None) -> list[PassFetches]:
+    p = {**DEFAULTS, **(params or {})}
+    view = view or View(600, 45.0, 20.0)
+    r = _radius_px(p, view)
+    normal = Fetch("normal", 1)
+    if technique == "HemisphereMC":
+        n = _count(p, "cSampleCount", 32, 256)
+        f = [normal, Fetch("depth", 1), Fetch("depth", n, "disk", r, True)]
+        if n != 32:
+            f.append(Fetch("kernel", n, "point"))
+        return [PassFetches("SSAO/HemisphereMC", f)]
+    if technique == "Crytek":
+        n = _count(p, "cSampleCount", 32, 256)
+        return [PassFetches("SSAO/Crytek", [normal, Fetch("depth", 1), Fetch("rotation", 1),
+                                            Fetch("depth", n, "disk", r, True)])]
+    if technique == "HorizonBased":
+        d = _count(p, "cNumDirections", 4, 32)
+        s = _count(p, "cNumSteps", 7, 64)
+        return [PassFetches("SSAO/HorizonBased", [normal, Fetch("depth", 1),
+                                                  Fetch("rotation", 1),
+                                                  Fetch("depth", d * s, "rays", r, True)])]
+    if technique == "Volumetric":
+        n = _count(p, "cSampleCount", 32, 256)
+        f = [normal, Fetch("depth", 1), Fetch("depth", n, "disk", 0.5 * r, True)]
+        if n != 32:
+            f.append(Fetch("kernel", n, "point"))
+        return [PassFetches("SSAO/Volumetric", f)]
+    if technique == "CreaseShading":
+        rings = max(1, min(7, int(p.get("CREASE_RINGS", 2))))
+        spacing = max(0.0, min(64.0, float(p.get("cKernelSize", 3.0))))
+        n = 4 * rings * (rings + 1)
+        return [PassFetches("SSAO/CreaseShading", [normal, Fetch("depth", 1),
+                                                   Fetch("depth", n, "diamond",
+                                                         2.0 * rings * spacing)])]
+    if technique == "UnsharpMask":
+        spacing = max(0.0, min(16.0, float(p.get("cKernelWidthBias", 1.0))))
+        return [PassFetches("SSAO/UnsharpMask/GaussianBlurX",
+                            [Fetch("depth", 19, "line_x", 9.0 * spacing)]),
+                PassFetches("SSAO/UnsharpMask/GaussianBlurY",
+                            [Fetch("blur", 19, "line_y", 9.0 * spacing)]),
+                PassFetches("SSAO/UnsharpMask", [Fetch("depth", 1), Fetch("blur", 1)])]
+    raise UsageError(f"no fetch declaration for technique '{technique}'; known: "
+                     + ", ".join(TECHNIQUES))
+
+
+def filter_fetches(filter: str, params: Mapping[str, float] | None = None) -> list[PassFetches]:
+    """The passes of ``SSAO/Post/<filter>`` with their fetches."""
+    comp = f"SSAO/Post/{filter}"
+    if filter == "NoFilter":
+        return [PassFetches("SSAO/Post/NoFilter", [Fetch("occlusion", 1)], None, comp)]
+    if filter == "BoxFilter":
+        return [PassFetches("SSAO/Post/BoxFilter", [Fetch("occlusion", 25, "box", 2.0)], None,
+                            comp)]
+    if filter == "SmartBoxFilter":
+        return [PassFetches("SSAO/Post/SmartBoxFilter",
+                            [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
+                             Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
+                            None, comp)]
+    if filter == "CrossBilateralFilter":
+        out = [_mask(comp)]
+        for axis, pattern in (("X", "line_x"), ("Y", "line_y")):
+            out.append(PassFetches(f"SSAO/HorizonBased/CrossBilateralFilter/{axis}",
+                                   [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
+                                    Fetch("depth", 13, pattern, 6.0),
+                                    Fetch("occlusion", 13, pattern, 6.0)],
+                                   "PF_FLOAT32_R" if axis == "X" else None, comp,
+                                   masked=axis == "X"))
+        return out
+    raise UsageError(f"no fetch declaration for filter '{filter}'; known: " + ", ".join(FILTERS))
+
+
+MODULATE = PassFetches("SSAO/Post/Modulate", [Fetch("scene", 2)], None, "SSAO/Post/Modulate")
+
+#: What this module declares (the sample's own techniques and filters).
+TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
+              "UnsharpMask")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+
+
+def chain_fetches(technique: str, filter: str, params: Mapping[str, float] | None = None,
+                  view: View | None = None) -> dict[tuple[str, str], PassFetches]:
+    """Every quad pass of the chain ``SSAO/GBuffer -> technique -> filter``,
+    by (compositor, material)."""
+    passes = technique_fetches(technique, params, view) + filter_fetches(filter, params)
+    return {pf.key: pf for pf in passes}

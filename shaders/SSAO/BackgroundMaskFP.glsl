@@ -1,0 +1,30 @@
+#version 330 core
+// SSAO/BackgroundMask_fp: marks the geometry in the target's depth buffer,
+// so that the next full-screen pass of the target runs on geometry only.
+//
+// What it computes: colour 1 everywhere (accessibility 1: what a technique
+// writes for background, and so what background keeps), and a depth of 1
+// where G-buffer surface 2 holds geometry, 0 where it holds background. A
+// full-screen quad is drawn at depth 0 (OGRE's quad, in front of
+// everything), so a following quad with `depth_func less` passes where the
+// mask is 1 and fails where it is 0: the rasteriser's early depth test
+// rejects background before the fragment shader runs. On llvmpipe this is
+// the only way to skip work: a shader's own return or discard still pays
+// for the whole shader on every pixel of an 8-pixel group (measured: a pass
+// with half its pixels failing the depth test takes 0.58x the time; with
+// half of them returning early, 0.93x).
+//
+// Guards: NaN, Inf or non-positive depth is background (nothing to compute:
+// the technique writes 1 there anyway).
+
+uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
+uniform vec4 cViewportSize;          // viewport_size (w, h, 1/w, 1/h)
+
+out vec4 fragColour;
+
+void main()
+{
+    float z = textureLod(sDepth, gl_FragCoord.xy * cViewportSize.zw, 0.0).r;
+    fragColour = vec4(1.0);
+    gl_FragDepth = (z > 0.0 && z < 1.0e30) ? 1.0 : 0.0;
+}

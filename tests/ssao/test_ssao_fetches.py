@@ -1,0 +1,129 @@
+"""The fetch declarations (compositor.ssao.fetches) and the fetch-floor
+shader they specialise (shaders/Bench/FetchFloorFP.glsl)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from compositor.errors import UsageError
+from compositor.ssao.fetches import (FORMATS, View, chain_fetches, filter_fetches,
+                                     technique_fetches)
+from compositor.ssao.floor import FloorBench, floor_defines, floor_source
+from ssao_run import FILTERS, TECHNIQUES
+
+
+def _by_material(passes):
+    return {p.material: p for p in passes}
+
+
+def _main(technique, params=None, view=None):
+    """The technique's own pass (after its background mask)."""
+    return _by_material(technique_fetches(technique, params, view))[f"SSAO/{technique}"]
+
+
+def test_default_counts_are_the_shaders():
+    t = {n: technique_fetches(n) for n in TECHNIQUES}
+    hmc = _main("HemisphereMC")
+    assert (hmc.count("normal"), hmc.count("depth"), hmc.count("kernel")) == (1, 33, 0)
+    cry = _main("Crytek")
+    assert (cry.count("depth"), cry.count("rotation")) == (33, 1)
+    assert _main("HorizonBased").count("depth") == 1 + 4 * 7
+    assert _main("Volumetric").count("depth") == 33
+    assert _main("CreaseShading").count("depth") == 1 + 24
+    # every technique but UnsharpMask first draws the background mask (one
+    # depth fetch) and then runs on geometry only
+    for name in TECHNIQUES:
+        first = t[name][0]
+        if name == "UnsharpMask":
+            assert not any(p.masked for p in t[name])
+        else:
+            assert first.material == "SSAO/BackgroundMask" and first.total == 1
+            assert _main(name).masked and first.compositor == f"SSAO/{name}"
+    um = _by_material(t["UnsharpMask"])
+    assert um["SSAO/UnsharpMask/GaussianBlurX"].count("depth") == 19
+    assert um["SSAO/UnsharpMask/GaussianBlurY"].count("blur") == 19
+    assert um["SSAO/UnsharpMask"].total == 2
+    f = {n: filter_fetches(n) for n in FILTERS}
+    assert f["NoFilter"][0].total == 1 and f["BoxFilter"][0].total == 25
+    assert f["SmartBoxFilter"][0].count("depth") == 26
+    cbf = _by_material(f["CrossBilateralFilter"])
+    x, y = (cbf[f"SSAO/HorizonBased/CrossBilateralFilter/{a}"] for a in "XY")
+    assert [x.count("occlusion"), y.count("occlusion")] == [14, 14]
+    assert x.masked and not y.masked and "SSAO/BackgroundMask" in cbf
+
+
+def test_counts_follow_the_parameters():
+    hmc = _main("HemisphereMC", {"cSampleCount": 64})
+    # other counts read the kernel texture, 64 directions
+    assert hmc.count("depth") == 65 and hmc.count("kernel") == 64
+    # 0 = unset = the default, and counts are clamped as the shaders clamp them
+    assert _main("Crytek", {"cSampleCount": 0}).count("depth") == 33
+    assert _main("Crytek", {"cSampleCount": 1e6}).count("depth") == 257
+    hb = _main("HorizonBased", {"cNumDirections": 8, "cNumSteps": 3})
+    assert hb.count("depth") == 1 + 24
+    assert _main("CreaseShading", {"CREASE_RINGS": 3}).count("depth") == 49
+
+
+def test_footprints_follow_the_radius():
+    view = View(600, 45.0, 20.0)
+    r1 = _main("HemisphereMC", {"cSampleLengthWorldSpace": 1.0}, view)
+    r2 = _main("HemisphereMC", {"cSampleLengthWorldSpace": 2.0}, view)
+    disk1 = next(f for f in r1.fetches if f.pattern == "disk")
+    disk2 = next(f for f in r2.fetches if f.pattern == "disk")
+    assert disk2.spread_px == pytest.approx(2 * disk1.spread_px)
+    # 2 units at depth 20 with a 45 degree field of view, 600 pixels high
+    assert disk2.spread_px == pytest.approx(2.0 / (20.0 * 2 * np.tan(np.radians(22.5)) / 600))
+    screen = _main("HemisphereMC", {"cSampleInScreenspace": 1.0}, view)
+    assert next(f for f in screen.fetches if f.pattern == "disk").spread_px == \
+        pytest.approx(0.06 * 600)
+    assert disk2.interleaved
+
+
+def test_unknown_names_are_usage_errors():
+    with pytest.raises(UsageError, match="MyTechnique"):
+        technique_fetches("MyTechnique")
+    with pytest.raises(UsageError, match="MyFilter"):
+        filter_fetches("MyFilter")
+
+
+def test_floor_defines():
+    pf = _main("HemisphereMC")
+    d = floor_defines(pf)
+    streams = [k for k in d if k.endswith("_COUNT")]
+    assert len(streams) == len([f for f in pf.fetches if f.count])
+    assert sum(int(d[k]) for k in streams) == pf.total
+    # one-channel textures sum one channel, RGBA ones four
+    for k, f in enumerate(x for x in pf.fetches if x.count):
+        assert d[f"FLOOR{k}_CHANNELS"] == ("1" if FORMATS[f.role].endswith("_R") else "4")
+    text = floor_source(d)
+    assert text.splitlines()[0] == "#version 330 core"
+    assert "#define FLOOR0_COUNT" in text
+
+
+@pytest.mark.parametrize("technique", TECHNIQUES)
+def test_every_declared_pass_has_a_working_floor(glctx, technique):
+    """Each declared pass's floor compiles, reads every stream's texture and
+    runs; its result is the sum of what it fetched, so constant images give
+    a known value."""
+    w, h = 32, 24
+    images = {"normal": np.full((h, w, 4), 0.25, np.float32),
+              "depth": np.full((h, w), 2.0, np.float32),
+              "occlusion": np.full((h, w), 0.5, np.float32)}
+    passes = list(chain_fetches(technique, "CrossBilateralFilter").values())
+    with FloorBench(glctx, (w, h), images) as bench:
+        for pf in passes:
+            fp = bench.floor(pf, pf.target_format or "PF_FLOAT32_RGBA")
+            assert fp.time_ms() >= 0.0
+            fp.run()
+            raw = np.frombuffer(fp.target.read(), dtype=np.float32 if
+                                fp.target.dtype == "f4" else np.uint8)
+            assert raw.size > 0 and np.all(np.isfinite(raw.astype(np.float64)))
+            if pf.target_format == "PF_FLOAT32_R" and all(
+                    f.role in ("normal", "depth", "occlusion", "blur") for f in pf.fetches):
+                # interior pixels: every fetch on screen reads the constant
+                value = raw.reshape(h, w)[h // 2, w // 2]
+                expected = sum(f.count * {"normal": 1.0, "depth": 2.0, "occlusion": 0.5,
+                                          "blur": 2.0}[f.role] for f in pf.fetches)
+                assert value <= expected + 1e-3
+                assert value > 0.0
+        bench.ctx_home()
