@@ -14,8 +14,10 @@ What a pass reads and writes, by type:
   tests against.
 - ``render_quad``: reads the surfaces its texture units sample; writes the
   colour surfaces, fully unless its first material pass blends, masks colour
-  writes or rejects by alpha (a quad covers every texel); with a depth
-  surface it reads depth when depth checking and writes it when depth writing.
+  writes, rejects by alpha or tests against the target's depth (then texels
+  failing the test keep what was there: a quad covers every texel only when
+  nothing can stop a fragment); with a depth surface it reads depth when
+  depth checking and writes it when depth writing.
 """
 from __future__ import annotations
 
@@ -57,12 +59,14 @@ def _write(p: PassNode, s: Surface, partial: bool) -> Version:
     return v
 
 
-def _quad_is_opaque(p: PassNode) -> bool:
+def _quad_is_opaque(p: PassNode, depth_tested: bool) -> bool:
+    """Whether the quad replaces every texel of its target."""
     if not p.material_passes:
         return True
     first = p.material_passes[0].defn
     return (not first.scene_blend.enabled and first.colour_write
-            and first.alpha_rejection[0] == "always_pass")
+            and first.alpha_rejection[0] == "always_pass"
+            and (not depth_tested or first.depth_func == "always_pass"))
 
 
 def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
@@ -98,7 +102,7 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
     p.uses_depth = depth is not None and (checks or writes_depth)
     if checks:
         _read(p, depth)
-    opaque = _quad_is_opaque(p)
+    opaque = _quad_is_opaque(p, checks)
     for s in colour:
         if s in sampled and not opaque:
             graph.warnings.append(GraphWarning(

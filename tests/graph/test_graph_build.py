@@ -242,6 +242,22 @@ def test_blending_pass_keeps_what_it_blends_onto():
     assert not g.culled_passes
 
 
+def test_depth_tested_quad_keeps_what_its_depth_test_rejects():
+    # A mask pass writes colour and depth; a quad testing against that depth
+    # draws only where the test passes, so the mask's colour must survive.
+    from graph_defs import material
+    masked = material("T/Masked", "T/Fill_fp", depth_check=True)
+    c = compositor("A", target("rt", quad("T/Fill")), target("rt", quad("T/Masked")),
+                   output(quad("T/Copy", (0, "rt"))),
+                   textures=[tex("rt", depth="PF_DEPTH16")])
+    g = build(catalog(c, masked), ["A"])
+    assert not g.culled_passes
+    # the same quad without the depth test replaces every texel
+    unmasked = material("T/Masked", "T/Fill_fp", depth_check=False)
+    g = build(catalog(c, unmasked), ["A"])
+    assert names(g, live=False) == ["A:rt#0:render_quad"]
+
+
 def test_read_before_write_makes_texture_persistent():
     # Motion-blur style: 'sum' is read (last frame's) before it is rewritten.
     c = compositor("M", target("tmp", quad("T/Add", (0, "scene"), (1, "sum"))),
