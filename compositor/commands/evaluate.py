@@ -120,7 +120,7 @@ def _names(text: str | None) -> list[str] | None:
 def radius_from_args(args: argparse.Namespace):
     """The :class:`~compositor.eval.radius.RadiusSpec` of --radius / --screen-radius."""
     from compositor.eval.radius import RadiusSpec, WORLD_LENGTH
-    from compositor.viewer.sample import SPECS
+    from compositor.ssao.sample import SPECS
 
     if args.screen_radius is not None:
         return RadiusSpec.screen(args.screen_radius)
@@ -145,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.eval.radius import bake_matching_reference
     from compositor.eval.report import markdown_table, write_report
     from compositor.scene.args import scene_from_args
-    from compositor.viewer.sample import SampleChoices
+    from compositor.ssao.sample import SampleChoices
 
     size = parse_size(args.size)
     if args.rays < 1:

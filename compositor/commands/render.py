@@ -68,8 +68,10 @@ def resources_from_args(args: argparse.Namespace):
     return res
 
 
-def chain_from_args(args: argparse.Namespace) -> str:
-    """``--chain``, or the SSAO sample's chain of ``--technique/--filter/--modulate``."""
+def chain_from_args(args: argparse.Namespace, res):
+    """``--chain``, or the SSAO sample's chain of ``--technique/--filter/--modulate``
+    (the scripts' declared ``chain SSAO/T/F`` when there is one, as the viewer
+    and the bench take it)."""
     technique = getattr(args, "technique", None)
     if technique is None:
         if getattr(args, "filter", None) or getattr(args, "modulate", False):
@@ -77,10 +79,8 @@ def chain_from_args(args: argparse.Namespace) -> str:
         return args.chain or ""
     if args.chain:
         raise UsageError("give --chain or --technique, not both")
-    parts = ["SSAO/GBuffer", f"SSAO/{technique}", f"SSAO/Post/{args.filter or 'NoFilter'}"]
-    if args.modulate:
-        parts.append("SSAO/Post/Modulate")
-    return ",".join(parts)
+    from compositor.ssao.sample import sample_chain
+    return sample_chain(res.catalog, technique, args.filter or "NoFilter", args.modulate)
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -174,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
         tex = _texture_arg(args.texture)
         keep.append(tex[0])
     with res:
-        graph = res.compile(chain_from_args(args), size_from_args(args), keep=keep,
+        graph = res.compile(chain_from_args(args, res), size_from_args(args), keep=keep,
                             timing=args.timing, output_format=args.output_format)
         for name, value in sets:
             graph.set_param(name, value)

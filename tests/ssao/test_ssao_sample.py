@@ -11,9 +11,9 @@ from compositor.api import Resources
 from compositor.defs.model import CompositorDef
 from compositor.graph.catalog import Catalog
 from compositor.library import Library
-from compositor.viewer.sample import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, SPECS,
-                                      TECHNIQUES, SampleChoices, generic_spec, sample_chain,
-                                      spec_for, split_chain)
+from compositor.ssao.sample import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, SPECS,
+                                    TECHNIQUES, SampleChoices, generic_spec, sample_chain,
+                                    spec_for, split_chain)
 
 REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "notes" / "ssao-sample-reference.md"
 
