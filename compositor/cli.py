@@ -56,6 +56,11 @@ def main(argv: list[str] | None = None) -> int:
     except CompositorError as exc:
         print(f"compositor {args.command}: {exc}", file=sys.stderr)
         return 1
+    except OSError as exc:
+        # A file the user named could not be read or written: say which and why.
+        what = f"'{exc.filename}': " if exc.filename else ""
+        print(f"compositor {args.command}: error: {what}{exc.strerror or exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         return 130
 

@@ -15,6 +15,7 @@ from pathlib import Path
 from compositor.commands import _scripts
 from compositor.defs.dump import dump_libraries, outline
 from compositor.errors import UsageError
+from compositor.commands._output import made
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -34,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
     text = json.dumps(dump_libraries(libs), indent=1) if args.json else outline(libs)
     if args.output is not None:
         try:
-            args.output.write_text(text + "\n", encoding="utf-8")
+            made(args.output).write_text(text + "\n", encoding="utf-8")
         except OSError as exc:
             raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
     else:

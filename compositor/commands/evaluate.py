@@ -36,6 +36,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from compositor.commands._output import check
 from compositor.errors import UsageError
 
 DEFAULT_SIZE = "400x300"
@@ -147,6 +148,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.scene.args import scene_from_args
     from compositor.ssao.sample import SampleChoices
 
+    check(args.output, folder=True)
     size = parse_size(args.size)
     if args.rays < 1:
         raise UsageError("--rays must be at least 1")

@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 from compositor.commands.render import resources_from_args, size_from_args
+from compositor.commands._output import made
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -54,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         text = format_graph(describe(graph))
     if args.output is not None:
-        args.output.write_text(text, encoding="utf-8")
+        made(args.output).write_text(text, encoding="utf-8")
     else:
         sys.stdout.write(text)
     return 0

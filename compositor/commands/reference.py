@@ -14,13 +14,13 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 import numpy as np
 
 from compositor.errors import UsageError
 from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference, parse_size
 from compositor.scene.args import add_scene_arguments, scene_from_args
+from compositor.commands._output import check, made
 
 
 def register(subparsers) -> None:
@@ -59,21 +59,16 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def run(args: argparse.Namespace) -> int:
-    out = Path(args.output)
+    out = check(args.output, (".npy", ".png"))
     suffix = out.suffix.lower()
-    if suffix not in (".npy", ".png"):
-        raise UsageError(f"-o must end in .npy or .png, got '{args.output}'")
     npy = out.with_suffix(".npy")
-    for target in {out, npy}:
-        if not target.parent.is_dir():
-            raise UsageError(f"-o: folder '{target.parent}' does not exist")
     scene = scene_from_args(args)
     result = bake_reference(scene, args.size, args.radius, args.rays,
                             falloff=args.falloff, seed=args.seed,
                             threads=args.threads, progress=args.progress,
                             cache=not args.no_cache)
     try:
-        np.save(npy, result.ao, allow_pickle=False)
+        np.save(made(npy), result.ao, allow_pickle=False)
     except OSError as exc:
         raise UsageError(f"cannot write '{npy}': {exc.strerror or exc}") from None
     written = [npy]

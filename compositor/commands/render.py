@@ -163,8 +163,8 @@ def run(args: argparse.Namespace) -> int:
     from compositor.gl.readback import save_image
     if args.frames < 1:
         raise UsageError("--frames must be at least 1")
-    if args.output.suffix.lower() not in (".png", ".npy"):
-        raise UsageError(f"output '{args.output}' must end in .png or .npy")
+    from compositor.commands._output import check
+    check(args.output, (".png", ".npy"))
     res = resources_from_args(args)
     scene = scene_or_empty(args)
     sets = parse_sets(args.sets)

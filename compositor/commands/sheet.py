@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 from compositor.errors import UsageError
+from compositor.commands._output import check, made
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -63,10 +64,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.ssao.chains import grid, parameter_values
     from compositor.ssao.sheet import make_sheet
 
-    if args.output.suffix.lower() != ".png":
-        raise UsageError(f"-o must end in .png, got '{args.output}'")
-    if not args.output.parent.is_dir():
-        raise UsageError(f"-o: folder '{args.output.parent}' does not exist")
+    check(args.output, (".png",))
     if args.rays < 1:
         raise UsageError("--rays must be at least 1")
     size = parse_size(args.size)
@@ -87,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
                            progress=lambda label: print(f"  {label} ...", file=sys.stderr,
                                                         flush=True))
     try:
-        Image.fromarray(sheet.image).save(args.output)
+        Image.fromarray(sheet.image).save(made(args.output))
     except OSError as exc:
         raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
     h, w = sheet.image.shape[:2]

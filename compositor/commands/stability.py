@@ -23,6 +23,8 @@ import json
 import sys
 from pathlib import Path
 
+from compositor.commands._output import made
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
@@ -151,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
         text += [markdown_summary(result, chosen), "", "```", format_table(result.records),
                  "```", ""]
         try:
-            args.output.write_text("\n".join(text), encoding="utf-8")
+            made(args.output).write_text("\n".join(text), encoding="utf-8")
         except OSError as exc:
             raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
     summary = (f"{len(result.records)} records, {len(failed)} failed "

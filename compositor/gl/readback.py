@@ -75,11 +75,12 @@ def save_image(image: np.ndarray, path: str | Path) -> Path:
     """``.png`` (8-bit, clamped; 1, 2, 3 or 4 channels) or ``.npy`` (float32 as is)."""
     path = Path(path)
     suffix = path.suffix.lower()
+    if suffix not in (".npy", ".png"):
+        raise UsageError(f"output '{path}' must end in .png or .npy")
+    path.parent.mkdir(parents=True, exist_ok=True)
     if suffix == ".npy":
         np.save(path, np.asarray(image, dtype=np.float32))
         return path
-    if suffix != ".png":
-        raise UsageError(f"output '{path}' must end in .png or .npy")
     from PIL import Image
     img = to_8bit(image)
     if img.ndim == 3 and img.shape[2] == 1:

@@ -70,19 +70,27 @@ def test_the_command_agrees_with_the_library(tmp_path):
 
 @pytest.mark.parametrize("argv,message", [
     (["-o", "x.txt"], "must end in .npy or .png"),
-    (["-o", "{tmp}/no/such/ref.npy"], "does not exist"),
+    (["-o", "{tmp}/a-file/ref.npy"], "cannot make folder"),
     (["--radius", "0", "-o", "{tmp}/r.npy"], "radius must be a positive number"),
     (["--radius", "nan", "-o", "{tmp}/r.npy"], "radius must be a positive number"),
     (["--rays", "0", "-o", "{tmp}/r.npy"], "rays per pixel"),
     (["--sample", "nosuch", "-o", "{tmp}/r.npy"], "unknown sample"),
 ])
 def test_user_errors_are_messages_not_tracebacks(argv, message, tmp_path, capsys):
+    (tmp_path / "a-file").write_text("not a folder")
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
     if "--radius" not in argv:
         argv = ["--radius", "1"] + argv
     rc = main(["reference", "--size", "8x6", "--rays", "4"] + argv)
     err = capsys.readouterr().err
     assert rc == 2 and message in err and "Traceback" not in err
+
+
+def test_a_missing_output_folder_is_made(tmp_path):
+    out = tmp_path / "new" / "folder" / "r.npy"
+    assert main(["reference", "--size", "8x6", "--rays", "4", "--radius", "1",
+                 "-o", str(out)]) == 0
+    assert np.load(out).shape == (6, 8)
 
 
 def test_a_missing_mesh_is_an_error(tmp_path, capsys):

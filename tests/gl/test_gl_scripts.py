@@ -163,6 +163,21 @@ def test_cli_render_errors_are_messages(tmp_path, capsys):
     code = main(["render", "--resources", str(CFG), "--chain", "Test/Branch", "--set",
                  "nothing=1", "-o", str(tmp_path / "x.png")])
     assert code == 1 and "unknown parameter 'nothing'" in capsys.readouterr().err
+    # a bad chain into a folder that does not exist yet leaves no folder behind
+    code = main(["render", "--resources", str(CFG), "--chain", "Test/Nope", "-o",
+                 str(tmp_path / "new" / "x.png")])
+    assert code == 1 and not (tmp_path / "new").exists()
+    (tmp_path / "file").write_text("")
+    code = main(["render", "--resources", str(CFG), "--chain", "Test/Copy", "-o",
+                 str(tmp_path / "file" / "x.png")])
+    assert code == 2 and "cannot make folder" in capsys.readouterr().err
+
+
+def test_cli_render_makes_the_output_folder(tmp_path):
+    out = tmp_path / "out" / "deeper" / "x.npy"
+    assert main(["render", "--resources", str(CFG), "--chain", "Test/Copy", "--size", "4x2",
+                 "-o", str(out)]) == 0
+    assert np.load(out).shape[:2] == (2, 4)
 
 
 def test_cli_graph_json_and_dot(tmp_path, capsys):
