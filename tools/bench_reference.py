@@ -39,7 +39,7 @@ import numpy as np  # noqa: E402
 from compositor.eval.primary import primary_hits  # noqa: E402
 from compositor.eval.raycast import RayScene  # noqa: E402
 from compositor.eval.reference import (DEFAULT_BATCH_RAYS, AOIntegrator, AOSettings,  # noqa: E402
-                                       bake_reference, default_threads, parse_size)
+                                       bake_reference, default_threads)
 
 
 def load_cornell():
@@ -88,6 +88,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--skip-full", action="store_true", help="skip the full Cornell bake")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args(argv)
+
+    from compositor.commands._common import parse_size
 
     width, height = parse_size(args.size)
     threads = args.threads or default_threads()

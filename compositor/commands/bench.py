@@ -25,6 +25,7 @@ import json
 import sys
 
 from compositor.errors import UsageError
+from compositor.commands._common import add_resource_arguments
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -34,10 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "bench", help="time the SSAO techniques x filters against their fetch floors",
         description="Benchmark the SSAO sample: per technique x filter, pass and frame times "
                     "next to the fetch floor of each pass.")
-    p.add_argument("--resources", metavar="CFG", default=None,
-                   help="a resources.cfg (default: the project's own)")
-    p.add_argument("--location", metavar="DIR", action="append", default=[],
-                   help="add a folder of your own scripts and shaders (repeatable)")
+    add_resource_arguments(p)
     add_scene_arguments(p)
     p.add_argument("--size", metavar="WxH", default="800x600", help="viewport size (800x600)")
     p.add_argument("--techniques", metavar="A,B", default=None,
@@ -59,7 +57,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from compositor.commands.render import parse_sets, parse_size, resources_from_args
+    from compositor.commands._common import parse_sets, parse_size, resources_from_args
     from compositor.scene.args import scene_from_args
     from compositor.ssao.bench import format_report, run_bench
     from compositor.ssao.chains import grid

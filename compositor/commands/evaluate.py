@@ -38,6 +38,7 @@ from typing import Any
 
 from compositor.commands._output import check
 from compositor.errors import UsageError
+from compositor.commands._common import add_resource_arguments
 
 DEFAULT_SIZE = "400x300"
 DEFAULT_RAYS = 256
@@ -53,10 +54,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Render every SSAO technique x filter (or any --chain), time it, and "
                     "measure it against the ray-traced reference AO baked with the same "
                     "camera, size and radius: report.json, report.md, pareto.png, sheet.png.")
-    p.add_argument("--resources", metavar="CFG", type=Path, default=None,
-                   help="a resources.cfg (default: the project's own)")
-    p.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
-                   help="add a folder of your own scripts and shaders (repeatable)")
+    add_resource_arguments(p)
     add_scene_arguments(p, default_sample="cornell")
     p.add_argument("--techniques", metavar="A,B", default=None,
                    help="SSAO techniques (default: all; none when --chain is given)")
@@ -109,15 +107,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _names(text: str | None) -> list[str] | None:
-    if text is None:
-        return None
-    names = [t.strip() for t in text.split(",") if t.strip()]
-    if not names:
-        raise UsageError(f"expected names separated by commas, got '{text}'")
-    return names
-
-
 def radius_from_args(args: argparse.Namespace):
     """The :class:`~compositor.eval.radius.RadiusSpec` of --radius / --screen-radius."""
     from compositor.eval.radius import RadiusSpec, WORLD_LENGTH
@@ -140,7 +129,8 @@ def _check_sets(sets: list[tuple[str, Any]]) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from compositor.commands.render import parse_sets, parse_size, resources_from_args
+    from compositor.commands._common import (parse_names, parse_sets, parse_size,
+                                             resources_from_args)
     from compositor.eval.evaluate import (Rendered, Target, chain_targets, check_sets,
                                           evaluate_targets, sample_targets, settable_names)
     from compositor.eval.radius import bake_matching_reference
@@ -169,10 +159,10 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
-        techniques = _names(args.techniques)
+        techniques = parse_names(args.techniques, "--techniques")
         if techniques is None:
             techniques = [] if args.chain else list(choices.techniques)
-        filters = _names(args.filters) or list(choices.filters)
+        filters = parse_names(args.filters, "--filters") or list(choices.filters)
         targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
         targets += chain_targets(args.chain)
         if not targets and not args.tune:
@@ -194,7 +184,7 @@ def run(args: argparse.Namespace) -> int:
 
             say(f"tuning {args.tune} / {args.tune_filter}")
             tuned = tune_technique(res, scene, ref.ao, args.tune, args.tune_filter, size,
-                                   radius=spec, sets=sets, names=_names(args.tune_params),
+                                   radius=spec, sets=sets, names=parse_names(args.tune_params, "--tune-params"),
                                    budget=args.tune_renders or DEFAULT_BUDGET,
                                    frames=args.frames, timing=args.timing,
                                    log=say if progress else None)

@@ -17,8 +17,9 @@ import json
 import sys
 from pathlib import Path
 
-from compositor.commands.render import resources_from_args, size_from_args
+from compositor.commands._common import resources_from_args, size_from_args
 from compositor.commands._output import made
+from compositor.commands._common import add_resource_arguments
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -28,11 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "with culled ones marked and why.")
     p.add_argument("chain", metavar="CHAIN",
                    help="compositors separated by commas, or a script chain's name")
-    p.add_argument("--resources", metavar="CFG", type=Path, default=None,
-                   help="a resources.cfg (default: the project's own)")
-    p.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
-                   help="add a folder of your own scripts and shaders to the General group "
-                        "(repeatable)")
+    add_resource_arguments(p)
     p.add_argument("--size", metavar="WxH", default="800x600", help="viewport size (800x600)")
     p.add_argument("--keep", metavar="TEX", action="append", default=[],
                    help="keep a texture for readback, as render --texture does")

@@ -18,7 +18,8 @@ import sys
 import numpy as np
 
 from compositor.errors import UsageError
-from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference, parse_size
+from compositor.commands._common import size_type
+from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference
 from compositor.scene.args import add_scene_arguments, scene_from_args
 from compositor.commands._output import check, made
 
@@ -31,7 +32,7 @@ def register(subparsers) -> None:
         "within the radius. Writes float32 H x W (NaN = no geometry); with -o NAME.png also "
         "an 8-bit preview. Bakes are cached.")
     add_scene_arguments(p, default_sample="cornell")
-    p.add_argument("--size", metavar="WxH", type=_size, default=(800, 600),
+    p.add_argument("--size", metavar="WxH", type=size_type, default=(800, 600),
                    help="image size (default 800x600)")
     p.add_argument("--radius", metavar="R", type=float, required=True,
                    help="radius of influence, scene units (inf: unlimited)")
@@ -49,13 +50,6 @@ def register(subparsers) -> None:
     p.add_argument("-o", "--output", metavar="FILE", required=True,
                    help="output .npy (float32) or .png (preview, plus the .npy beside it)")
     p.set_defaults(func=run)
-
-
-def _size(text: str) -> tuple[int, int]:
-    try:
-        return parse_size(text)
-    except UsageError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def run(args: argparse.Namespace) -> int:

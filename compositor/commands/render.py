@@ -19,7 +19,8 @@ table. ``--set NAME=VALUE`` overrides a material parameter (``NAME`` or
 NoFilter).
 
 The helpers here (:func:`add_chain_arguments`, :func:`chain_from_args`,
-:func:`scene_or_empty`, :func:`parse_sets`) are shared with other commands.
+:func:`scene_or_empty`) are shared with other commands; the options every
+command takes are in :mod:`compositor.commands._common`.
 """
 from __future__ import annotations
 
@@ -27,17 +28,14 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
 
+from compositor.commands._common import (add_resource_arguments, parse_sets,
+                                         resources_from_args, size_from_args)
 from compositor.errors import UsageError
 
 
 def add_chain_arguments(p: argparse.ArgumentParser, required: bool = False) -> None:
-    p.add_argument("--resources", metavar="CFG", type=Path, default=None,
-                   help="a resources.cfg (default: the project's own)")
-    p.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
-                   help="add a folder of your own scripts and shaders to the General group "
-                        "(repeatable)")
+    add_resource_arguments(p)
     p.add_argument("--chain", metavar="A,B,C", default=None if required else "",
                    required=required,
                    help="compositors separated by commas, or a script chain's name "
@@ -56,18 +54,6 @@ def add_chain_arguments(p: argparse.ArgumentParser, required: bool = False) -> N
                    help="how passes are timed (auto: fenced on software GL, query elsewhere)")
 
 
-def resources_from_args(args: argparse.Namespace):
-    from compositor.api import Resources
-    from compositor.resources import default_resources_cfg
-    cfg = args.resources if args.resources is not None else default_resources_cfg()
-    if not Path(cfg).is_file():
-        raise UsageError(f"resource config '{cfg}' does not exist")
-    res = Resources.from_cfg(cfg)
-    for loc in getattr(args, "location", []) or []:
-        res.add_location(loc)
-    return res
-
-
 def chain_from_args(args: argparse.Namespace, res):
     """``--chain``, or the SSAO sample's chain of ``--technique/--filter/--modulate``
     (the scripts' declared ``chain SSAO/T/F`` when there is one, as the viewer
@@ -81,41 +67,6 @@ def chain_from_args(args: argparse.Namespace, res):
         raise UsageError("give --chain or --technique, not both")
     from compositor.ssao.sample import sample_chain
     return sample_chain(res.catalog, technique, args.filter or "NoFilter", args.modulate)
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """``WxH`` -> (W, H), both positive."""
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise UsageError(f"--size expects WIDTHxHEIGHT such as 800x600, got '{text}'") from None
-    if w <= 0 or h <= 0:
-        raise UsageError(f"--size must be positive, got '{text}'")
-    return w, h
-
-
-def size_from_args(args: argparse.Namespace) -> tuple[int, int]:
-    return parse_size(args.size)
-
-
-def parse_value(text: str) -> Any:
-    parts = [t.strip() for t in text.split(",")]
-    try:
-        values = [float(t) for t in parts]
-    except ValueError:
-        raise UsageError(f"--set value must be numbers separated by commas, got '{text}'") \
-            from None
-    return values[0] if len(values) == 1 else tuple(values)
-
-
-def parse_sets(items: list[str]) -> list[tuple[str, Any]]:
-    out = []
-    for item in items:
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise UsageError(f"--set expects NAME=VALUE, got '{item}'")
-        out.append((name.strip(), parse_value(value)))
-    return out
 
 
 def scene_or_empty(args: argparse.Namespace):

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from compositor.errors import UsageError
 from compositor.commands._output import check, made
+from compositor.commands._common import add_resource_arguments
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -30,10 +31,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "sheet", help="every SSAO technique x filter in one labelled image",
         description="Render every SSAO technique x filter of the sample on a scene and lay "
                     "them out in one labelled contact sheet (PNG).")
-    p.add_argument("--resources", metavar="CFG", default=None,
-                   help="a resources.cfg (default: the project's own)")
-    p.add_argument("--location", metavar="DIR", action="append", default=[],
-                   help="add a folder of your own scripts and shaders (repeatable)")
+    add_resource_arguments(p)
     add_scene_arguments(p)
     p.add_argument("--size", metavar="WxH", default="320x240",
                    help="size of each cell (default 320x240)")
@@ -59,7 +57,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from PIL import Image
 
-    from compositor.commands.render import parse_sets, parse_size, resources_from_args
+    from compositor.commands._common import parse_sets, parse_size, resources_from_args
     from compositor.scene.args import scene_from_args
     from compositor.ssao.chains import grid, parameter_values
     from compositor.ssao.sheet import make_sheet

@@ -24,6 +24,7 @@ import sys
 from pathlib import Path
 
 from compositor.commands._output import made
+from compositor.commands._common import add_resource_arguments
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -34,10 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "near/far, grazing angles, background, discontinuities, broken normals, "
                     "float16 G-buffer, sample counts, viewports, screen-space radius, "
                     "Crytek's sample scaling) and check each output.")
-    p.add_argument("--resources", metavar="CFG", type=Path, default=None,
-                   help="a resources.cfg (default: the project's own)")
-    p.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
-                   help="add a folder of your own scripts and shaders (repeatable)")
+    add_resource_arguments(p)
     p.add_argument("--techniques", metavar="A,B", default=None,
                    help="SSAO techniques (default: all)")
     p.add_argument("--filters", metavar="A,B", default=None,
@@ -71,19 +69,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _names(text: str | None, what: str) -> list[str] | None:
-    from compositor.errors import UsageError
-
-    if text is None:
-        return None
-    names = [t.strip() for t in text.split(",") if t.strip()]
-    if not names:
-        raise UsageError(f"--{what} expects names separated by commas, got '{text}'")
-    return names
-
-
 def run(args: argparse.Namespace) -> int:
-    from compositor.commands.render import parse_size, resources_from_args
+    from compositor.commands._common import parse_names, parse_size, resources_from_args
     from compositor.errors import UsageError
     from compositor.eval.stability import (SweepSettings, format_table, markdown_summary,
                                            run_sweep)
@@ -125,8 +112,8 @@ def run(args: argparse.Namespace) -> int:
     res = resources_from_args(args)
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
-        techniques = _names(args.techniques, "techniques") or list(choices.techniques)
-        filters = _names(args.filters, "filters") or list(choices.filters)
+        techniques = parse_names(args.techniques, "--techniques") or list(choices.techniques)
+        filters = parse_names(args.filters, "--filters") or list(choices.filters)
         result = run_sweep(res, chosen, techniques, filters, settings,
                            log=log if progress else None)
     failed = result.failed

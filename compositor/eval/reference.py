@@ -371,17 +371,6 @@ def reference_fields(scene: Scene, camera: Camera, size: tuple[int, int],
             **settings.key_fields()}
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    """``WxH`` -> (width, height)."""
-    parts = text.lower().split("x")
-    try:
-        w, h = (int(p) for p in parts)
-    except ValueError:
-        raise UsageError(f"size must be WIDTHxHEIGHT (e.g. 800x600), got '{text}'") from None
-    _check_size((w, h))
-    return w, h
-
-
 def _check_size(size: tuple[int, int]) -> None:
     w, h = size
     if w < 1 or h < 1 or w * h > 1 << 28:
