@@ -16,8 +16,8 @@ SSAO/Crytek                normal 1, depth 1 + n, rotation 1
 SSAO/HorizonBased          normal 1, depth 1 + d s, rotation 1
 SSAO/Volumetric            normal 1, depth 1 + n, kernel n (0 for n = 32)
 SSAO/CreaseShading         normal 1, depth 1 + 4 R (R + 1)   (R = CREASE_RINGS, 2)
-UnsharpMask blur X / Y     depth 19 / blur 19
-SSAO/UnsharpMask           depth 1, blur 1
+UnsharpMask blur X         depth 19
+SSAO/UnsharpMask           blur 19 (the vertical blur), depth 1
 SSAO/Post/NoFilter         occlusion 1
 SSAO/Post/BoxFilter        occlusion 25
 SSAO/Post/SmartBoxFilter   normal 1, depth 26, occlusion 26
@@ -30,8 +30,9 @@ Every technique but UnsharpMask, and the bilateral filter's X pass, first
 draw SSAO/BackgroundMask (one depth fetch) and then run on geometry only.
 
 "normal" is G-buffer surface 0 (PF_FLOAT32_RGBA), "depth" surface 2
-(PF_FLOAT32_R), "occlusion" and "blur" PF_FLOAT32_R textures, "kernel" and
-"rotation" the small 8-bit kernel textures. Footprints are in pixels: a disk
+(PF_FLOAT32_R), "occlusion" the chain's occlusion texture and "blur"
+UnsharpMask's horizontal blur (PF_FLOAT32_R both), "kernel" and "rotation"
+the small 8-bit kernel textures. Footprints are in pixels: a disk
 of the projected sample radius (interleaved: turned per pixel of the 4x4
 tile, as the techniques turn their kernels), HBAO's four rays, the crease
 diamond, a filter's line or box.
@@ -208,9 +209,9 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
         spacing = max(0.0, min(16.0, float(p.get("cKernelWidthBias", 1.0))))
         return [PassFetches("SSAO/UnsharpMask/GaussianBlurX",
                             [Fetch("depth", 19, "line_x", 9.0 * spacing)]),
-                PassFetches("SSAO/UnsharpMask/GaussianBlurY",
-                            [Fetch("blur", 19, "line_y", 9.0 * spacing)]),
-                PassFetches("SSAO/UnsharpMask", [Fetch("depth", 1), Fetch("blur", 1)])]
+                # the vertical blur and the darkening in one pass
+                PassFetches("SSAO/UnsharpMask", [Fetch("blur", 19, "line_y", 9.0 * spacing),
+                                                 Fetch("depth", 1)])]
     raise UsageError(f"no fetch declaration for technique '{technique}'; known: "
                      + ", ".join(TECHNIQUES))
 

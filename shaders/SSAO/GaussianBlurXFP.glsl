@@ -2,7 +2,8 @@
 // SSAO/UnsharpMask/GaussianBlurX_fp: horizontal half of the separable
 // Gaussian blur of the depth buffer for unsharp masking (Luft, Colditz and
 // Deussen, "Image Enhancement by Unsharp Masking the Depth Buffer",
-// SIGGRAPH 2006); see UnsharpMaskFP.glsl for the whole technique.
+// SIGGRAPH 2006); the vertical half runs in UnsharpMaskFP.glsl, which uses
+// it where it computes it (see there for the whole technique).
 //
 // What it computes: the normalised 19-tap Gaussian (SSAOGaussianBlur.glsl)
 // along x of the view depth z = -p.z of surface 2 (the paper's linear depth

@@ -1,6 +1,8 @@
 // SSAOGaussianBlur.glsl: the 19-tap Gaussian of SSAO/UnsharpMask's separable
-// depth blur, shared by GaussianBlurXFP.glsl and GaussianBlurYFP.glsl (which
-// define BLUR_AXIS 0 or 1 and include it after SSAOCommon.glsl).
+// depth blur, shared by GaussianBlurXFP.glsl (the horizontal half, into a
+// texture) and UnsharpMaskFP.glsl (the vertical half, used where it is
+// computed), which define BLUR_AXIS 0 or 1 and include it after
+// SSAOCommon.glsl.
 //
 // What it computes: B(p) = sum_k g_k d(p + off_k e) / sum_k g_k along axis e,
 // 19 taps k = -9..9 at pixel offsets off_k = round(k * cKernelWidthBias),
@@ -8,11 +10,16 @@
 // channel. The support is kept symmetric at the screen's border (a tap is
 // used only if its mirror tap is on screen too), so the weights depend on
 // the pixel's position alone and the normalisation of the two passes
-// multiplies to the 2D one: normalising each pass is exact, and both write
-// one float (PF_FLOAT32_R).
+// multiplies to the 2D one: normalising each pass is exact (the horizontal
+// pass writes one float, PF_FLOAT32_R).
 //
-// Speed (llvmpipe): taps written out with constant weights; one R32F fetch
-// and about 10 operations each, no branch.
+// Speed (llvmpipe): a loop of constant length, which Mesa unrolls (written
+// out by macros it runs no faster, measured), weights folded to constants;
+// one R32F fetch and about 10 operations per tap, no branch. Fewer fetches
+// do not pay here: the linear-sampling trick (pairs of taps merged into one
+// bilinear fetch at the weighted offset) takes 10 LINEAR fetches that cost
+// more than the 19 NEAREST ones, and so does textureGather
+// (tests/shaders/bench_fetch_costs.py; docs/ssao.md "Speed").
 //
 // Guards: kernel width bias NaN -> 1, clamped to [0, 16] (0 = all taps on
 // the pixel: no blur); the weight sum is at least g_0 = 1 (the centre tap is

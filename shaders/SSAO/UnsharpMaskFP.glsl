@@ -4,10 +4,11 @@
 // Depth Buffer", SIGGRAPH 2006.
 //
 // What it computes: the spatial importance function dD = G*D - D, the
-// difference between the Gaussian-blurred depth (two separable passes,
-// 19 x 19 taps, GaussianBlurX/YFP.glsl) and the depth itself. Where dD < 0
-// the pixel lies behind its neighbourhood (behind the silhouette of a closer
-// object, in a concave corner): the paper's depth darkening
+// difference between the Gaussian-blurred depth (19 x 19 taps, separable:
+// GaussianBlurXFP.glsl blurs along x, this pass along y,
+// SSAOGaussianBlur.glsl) and the depth itself. Where dD < 0 the pixel lies
+// behind its neighbourhood (behind the silhouette of a closer object, in a
+// concave corner): the paper's depth darkening
 //   A = 1 + lambda * min(dD, 0)
 // darkens it; dD > 0 (in front of the neighbourhood) is left alone.
 // D is the view-space depth z = -p.z of surface 2 (a plane's z is
@@ -19,25 +20,40 @@
 // Not an ambient-occlusion estimate: a drop shadow from depth discontinuities
 // (seed 5.1), with false occlusion from distant occluders.
 //
+// Speed (llvmpipe): the vertical half of the blur runs here, in the pass
+// that needs its result, instead of in a pass of its own that writes it to
+// a texture for this one to read: the same sums, one full-screen pass (and
+// one texture) fewer. The linear-sampling trick (two taps in one bilinear
+// fetch) does not pay on llvmpipe: 10 bilinear R32F fetches cost more than
+// 19 nearest ones (tests/shaders/bench_fetch_costs.py, docs/ssao.md).
+//
 // Guards: background / NaN / Inf depth -> 1; a blur that is not a positive
-// finite depth -> 1;
-// |dD| below the depth precision (SSAO_DEPTH_EPSILON) counts as 0;
-// NaN in the blur -> 1; lambda NaN -> 0; output clamped to [0, 1].
+// finite depth -> 1; |dD| below the depth precision (SSAO_DEPTH_EPSILON)
+// counts as 0; lambda NaN -> 0; output clamped to [0, 1]. The blur's own
+// guards are SSAOGaussianBlur.glsl's; the horizontal pass writes a finite
+// positive depth everywhere (the far plane for background), so its taps are
+// used as read.
 
 #include "SSAOCommon.glsl"
 
-uniform sampler2D sBlurred;          // G*D from the vertical blur (one float)
+uniform sampler2D sBlurX;            // the horizontal pass's blurred depth (one float)
 uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform float cLambda;               // 0..10, default 5
 
 out vec4 fragColour;
+
+#define BLUR_AXIS 1
+
+float blurInputDepth(vec2 uv) { return textureLod(sBlurX, uv, 0.0).r; }
+
+#include "SSAOGaussianBlur.glsl"
 
 void main()
 {
     setupCamera();
     vec2 uv = gl_FragCoord.xy * gInvViewport;
     float z = textureLod(sDepth, uv, 0.0).r;
-    float blurred = textureLod(sBlurred, uv, 0.0).r;
+    float blurred = gaussianBlur();
     float lambda = isnan(cLambda) ? 0.0 : cLambda;
     // relative difference, less the float rounding of a 19x19 weighted sum,
     // so that a flat neighbourhood reads exactly 0

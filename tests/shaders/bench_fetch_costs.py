@@ -18,6 +18,10 @@ Questions:
 * ``linear``: a 19-tap line (UnsharpMask's Gaussian) as 19 NEAREST R32F
   fetches against 10 LINEAR ones at the merged offsets (the linear-sampling
   trick), and against 10 ``textureGather``s (2 of the 4 texels used).
+* ``address``: 13 taps of R32F and of RG32F, clamp against border
+  addressing (the edge-aware filters bind the occlusion with border 0).
+* ``red``: what an RG32F occlusion costs the filters that read red only
+  (NoFilter's 1 fetch, BoxFilter's 25), written to RGBA8 as the output.
 
 Not a test: nothing here asserts a speed.
 """
@@ -57,8 +61,16 @@ def _shader(taps: list[str], write: str = "vec4(acc)") -> str:
     return _HEAD + "".join(f"    {t}\n" for t in taps) + f"    fragColour = {write};\n}}\n"
 
 
-def cases_pair() -> dict[str, tuple[str, dict, int]]:
-    """name -> (fragment source, {sampler: (components, linear)}, target comps)."""
+# Each question gives its cases as name -> (fragment source, {sampler:
+# (components, linear[, address])}, target components): a random float32
+# texture per sampler, NEAREST unless linear, address "clamp" (the default)
+# or "border" (border colour 0); a target of 4 components is RGBA8 (the
+# chain's output), others float32.
+Cases = dict[str, tuple[str, dict, int]]
+
+
+def cases_pair() -> Cases:
+    """The bilateral's taps: two R32F textures against one RG32F."""
     ks = range(-6, 7)
     two = [f"acc += textureLod(sA, uv0 + vec2({k}.0, 0.0) * cInv, 0.0).r"
            f" * textureLod(sB, uv0 + vec2({k}.0, 0.0) * cInv, 0.0).r;" for k in ks]
@@ -66,15 +78,22 @@ def cases_pair() -> dict[str, tuple[str, dict, int]]:
            f" acc += t.x * t.y; }}" for k in ks]
     write1 = ["acc = textureLod(sA, uv0, 0.0).r;"]
     return {
-        "13 taps: R32F + R32F (26 fetches)": (_shader(two), {"sA": (1, False), "sB": (1, False)}, 1),
+        "13 taps: R32F + R32F (26 fetches)": (_shader(two), {"sA": (1, False),
+                                                             "sB": (1, False)}, 1),
         "13 taps: RG32F (13 fetches)": (_shader(one), {"sA": (2, False)}, 1),
+        # as the filters bind them: the accessibility clamp-addressed and the
+        # depth with border 0 (before), the pair with border 0 (after)
+        "13 taps: R32F clamp + R32F border": (_shader(two), {"sA": (1, False, "clamp"),
+                                                             "sB": (1, False, "border")}, 1),
+        "13 taps: RG32F border": (_shader(one), {"sA": (2, False, "border")}, 1),
         "1 fetch, write R32F": (_shader(write1), {"sA": (1, False)}, 1),
         "1 fetch, write RG32F": (_shader(write1, "vec4(acc, acc, 0.0, 1.0)"),
                                  {"sA": (1, False)}, 2),
     }
 
 
-def cases_linear() -> dict[str, tuple[str, dict, int]]:
+def cases_linear() -> Cases:
+    """UnsharpMask's 19-tap line: nearest taps, merged bilinear pairs, gathers."""
     nearest = [f"acc += {1.0 + abs(k) * 0.01:.3f} * "
                f"textureLod(sA, uv0 + vec2({k}.0, 0.0) * cInv, 0.0).r;" for k in range(-9, 10)]
     # pairs (-9,-8) (-7,-6) ... (7,8) and 9 alone: 10 fetches, each between
@@ -96,7 +115,36 @@ def cases_linear() -> dict[str, tuple[str, dict, int]]:
     }
 
 
-QUESTIONS = {"pair": cases_pair, "linear": cases_linear}
+def cases_address() -> Cases:
+    """13 taps of one texture, clamp against border addressing."""
+    ks = range(-6, 7)
+    one = [f"acc += textureLod(sA, uv0 + vec2({k}.0, 0.0) * cInv, 0.0).r;" for k in ks]
+    two = [f"{{ vec2 t = textureLod(sA, uv0 + vec2({k}.0, 0.0) * cInv, 0.0).rg;"
+           f" acc += t.x * t.y; }}" for k in ks]
+    return {
+        "13 R32F, clamp": (_shader(one), {"sA": (1, False, "clamp")}, 1),
+        "13 R32F, border": (_shader(one), {"sA": (1, False, "border")}, 1),
+        "13 RG32F, clamp": (_shader(two), {"sA": (2, False, "clamp")}, 1),
+        "13 RG32F, border": (_shader(two), {"sA": (2, False, "border")}, 1),
+    }
+
+
+def cases_red() -> Cases:
+    """Filters that need only red (NoFilter, BoxFilter): 1 and 25 fetches of
+    an R32F against an RG32F texture, writing RGBA8 as the output."""
+    one = ["acc = textureLod(sA, uv0, 0.0).r;"]
+    box = [f"acc += textureLod(sA, uv0 + vec2({x}.0, {y}.0) * cInv, 0.0).r;"
+           for y in range(-2, 3) for x in range(-2, 3)]
+    return {
+        "1 fetch of R32F": (_shader(one), {"sA": (1, False)}, 4),
+        "1 fetch of RG32F": (_shader(one), {"sA": (2, False)}, 4),
+        "25 fetches of R32F": (_shader(box), {"sA": (1, False)}, 4),
+        "25 fetches of RG32F": (_shader(box), {"sA": (2, False)}, 4),
+    }
+
+
+QUESTIONS = {"pair": cases_pair, "linear": cases_linear, "address": cases_address,
+             "red": cases_red}
 
 
 class _Case:
@@ -107,22 +155,27 @@ class _Case:
         self.prog = ctx.program(vertex_shader=_VS, fragment_shader=source)
         self.prog["cInv"].value = (1.0 / w, 1.0 / h)
         self.textures = []
-        for unit, (name, (comps, linear)) in enumerate(samplers.items()):
+        self.samplers = []
+        for unit, (name, spec) in enumerate(samplers.items()):
+            comps, linear, address = (spec + ("clamp",))[:3]
             data = rng.random((h, w, comps), dtype=np.float32)
             tex = ctx.texture((w, h), comps, data.tobytes(), dtype="f4")
             f = moderngl.LINEAR if linear else moderngl.NEAREST
-            tex.filter = (f, f)
-            tex.repeat_x = tex.repeat_y = False
+            smp = ctx.sampler(repeat_x=False, repeat_y=False, filter=(f, f), texture=tex)
+            if address == "border":
+                smp.border_color = (0.0, 0.0, 0.0, 0.0)
             self.prog[name].value = unit
             self.textures.append(tex)
-        self.target = ctx.texture((w, h), target_comps, dtype="f4")
+            self.samplers.append(smp)
+        # 4 components: RGBA8, as the chain's output; else float
+        self.target = ctx.texture((w, h), target_comps, dtype="f1" if target_comps == 4 else "f4")
         self.fbo = ctx.framebuffer([self.target])
         self.vao = ctx.vertex_array(self.prog, [])
 
     def ms(self) -> float:
         ctx = self.ctx
-        for unit, tex in enumerate(self.textures):
-            tex.use(unit)
+        for unit, smp in enumerate(self.samplers):
+            smp.use(unit)
         self.fbo.use()
         ctx.finish()
         t = time.perf_counter()
@@ -131,11 +184,15 @@ class _Case:
         return (time.perf_counter() - t) * 1e3
 
     def release(self) -> None:
-        for obj in [self.vao, self.fbo, self.target, self.prog] + self.textures:
+        for unit, smp in enumerate(self.samplers):
+            smp.clear(unit)
+        for obj in [self.vao, self.fbo, self.target, self.prog] + self.samplers + self.textures:
             obj.release()
 
 
-def measure(ctx: moderngl.Context, size, question: str, repeat: int) -> dict[str, float]:
+def measure(glctx, size, question: str, repeat: int) -> dict[str, float]:
+    """Median ms of each case of ``question`` on ``glctx`` (compositor.gl.context)."""
+    ctx = glctx.ctx
     rng = np.random.default_rng(7)
     cases = {name: _Case(ctx, size, *spec, rng) for name, spec in QUESTIONS[question]().items()}
     try:
@@ -149,22 +206,30 @@ def measure(ctx: moderngl.Context, size, question: str, repeat: int) -> dict[str
     finally:
         for case in cases.values():
             case.release()
+        # leave the context on its home framebuffer (moderngl rebinds the
+        # current one when it makes objects: a released one would fail)
+        glctx.go_home()
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", default="800x600")
     ap.add_argument("--repeat", type=int, default=9)
-    ap.add_argument("--questions", default=",".join(QUESTIONS))
+    ap.add_argument("--questions", default=",".join(QUESTIONS),
+                    help="comma-separated, of: " + ", ".join(QUESTIONS))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
+    unknown = [q for q in args.questions.split(",") if q not in QUESTIONS]
+    if unknown:
+        ap.error(f"unknown question(s) {', '.join(unknown)}; known: {', '.join(QUESTIONS)}")
     w, h = (int(v) for v in args.size.split("x"))
     from compositor.gl.context import shared_context
 
-    ctx = shared_context().ctx
+    glctx = shared_context()
+    ctx = glctx.ctx
     out = {}
     for q in args.questions.split(","):
-        out[q] = measure(ctx, (w, h), q, args.repeat)
+        out[q] = measure(glctx, (w, h), q, args.repeat)
         if not args.json:
             print(f"[{q}] {ctx.info['GL_RENDERER']}, {w}x{h}, median of {args.repeat}")
             for name, ms in out[q].items():

@@ -44,8 +44,7 @@ MATERIALS = {
     "HorizonBased": "SSAO/HorizonBased", "Volumetric": "SSAO/Volumetric",
     "CreaseShading": "SSAO/CreaseShading",
     "UnsharpMask/BlurX": "SSAO/UnsharpMask/GaussianBlurX",
-    "UnsharpMask/BlurY": "SSAO/UnsharpMask/GaussianBlurY",
-    "UnsharpMask/Mask": "SSAO/UnsharpMask",
+    "UnsharpMask/BlurY+Mask": "SSAO/UnsharpMask",
     "BoxFilter": "SSAO/Post/BoxFilter", "SmartBoxFilter": "SSAO/Post/SmartBoxFilter",
     "CrossBilateralFilter/X": "SSAO/HorizonBased/CrossBilateralFilter/X",
     "CrossBilateralFilter/Y": "SSAO/HorizonBased/CrossBilateralFilter/Y",
@@ -136,9 +135,9 @@ def main(argv: list[str] | None = None) -> int:
     clamped = Texture(z, address="clamp")
     passes["UnsharpMask/BlurX"] = technique_pass("", "GaussianBlurXFP.glsl", {"sDepth": clamped},
                                                  um)
-    passes["UnsharpMask/BlurY"] = technique_pass("", "GaussianBlurYFP.glsl", {"sBlurX": blur}, um)
-    passes["UnsharpMask/Mask"] = technique_pass("", "UnsharpMaskFP.glsl",
-                                                {"sBlurred": blur, "sDepth": clamped}, um)
+    # the vertical blur and the darkening, one pass
+    passes["UnsharpMask/BlurY+Mask"] = technique_pass("", "UnsharpMaskFP.glsl",
+                                                      {"sBlurX": blur, "sDepth": clamped}, um)
     passes["BoxFilter"] = technique_pass("", "BoxFilterFP.glsl", {"sOcclusion": occ}, {})
     passes["SmartBoxFilter"] = technique_pass("", "SmartBoxFilterFP.glsl",
                                               {"sOcclusion": occ, "sNormalDepth": nd,

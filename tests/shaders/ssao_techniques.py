@@ -58,31 +58,49 @@ def run_technique(runner: ShaderRunner, name: str, gbuf: GBuffer,
     cam = camera_uniforms(gbuf.camera, *size)
     params = {**tech.params, **overrides}
     if name == "UnsharpMask":
-        return run_unsharp_mask(runner, gbuf, params, cam, defines)
-    textures: dict[str, Texture | np.ndarray] = {"sNormalDepth": gbuf.normal_depth,
-                                                 "sDepth": depth_texture(gbuf.view_depth())}
-    if tech.kernel_sampler:
-        textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
-    out = runner.run(tech.fragment, size, textures, {**cam, **params}, defines)
+        out = run_unsharp_mask(runner, gbuf, params, cam, defines)
+    else:
+        textures: dict[str, Texture | np.ndarray] = {
+            "sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
+        if tech.kernel_sampler:
+            textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
+        out = runner.run(tech.fragment, size, textures, {**cam, **params}, defines)
+    # the occlusion texture is PF_FLOAT32_R: only red survives
     return out[..., 0]
+
+
+def unsharp_blur_x(runner: ShaderRunner, depth: np.ndarray, size: tuple[int, int],
+                   params: dict, cam: dict, defines: dict | None = None) -> np.ndarray:
+    """SSAO/UnsharpMask's first pass: the horizontal blur (H, W) of ``depth``
+    (surface 2, clamp-addressed as its material binds it)."""
+    blur = {"cKernelWidthBias": params["cKernelWidthBias"],
+            "cViewportSize": cam["cViewportSize"], "farClipDistance": cam["farClipDistance"]}
+    bx = runner.run("GaussianBlurXFP.glsl", size, {"sDepth": Texture(depth, address="clamp")},
+                    blur, defines)
+    # the blurX texture is PF_FLOAT32_R: only red survives
+    return np.ascontiguousarray(bx[..., 0])
+
+
+def unsharp_darken(runner: ShaderRunner, blur_x: np.ndarray, depth: np.ndarray,
+                   size: tuple[int, int], params: dict, cam: dict,
+                   defines: dict | None = None) -> np.ndarray:
+    """SSAO/UnsharpMask's second pass: the vertical blur of ``blur_x`` and
+    the darkening against ``depth``; the RGBA result (H, W, 4)."""
+    return runner.run("UnsharpMaskFP.glsl", size,
+                      {"sBlurX": Texture(blur_x, address="clamp"),
+                       "sDepth": Texture(depth, address="clamp")},
+                      {"cKernelWidthBias": params["cKernelWidthBias"],
+                       "cLambda": params["cLambda"], "cViewportSize": cam["cViewportSize"]},
+                      defines)
 
 
 def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dict,
                      defines: dict | None = None) -> np.ndarray:
-    """The three passes of SSAO/UnsharpMask: blur X, blur Y, depth darkening."""
-    size = gbuf.size
-    blur = {"cKernelWidthBias": params["cKernelWidthBias"],
-            "cViewportSize": cam["cViewportSize"], "farClipDistance": cam["farClipDistance"]}
-    depth = Texture(gbuf.view_depth(), address="clamp")
-    bx = runner.run("GaussianBlurXFP.glsl", size, {"sDepth": depth}, blur, defines)
-    # the blur textures are PF_FLOAT32_R: only red survives
-    bx = Texture(np.ascontiguousarray(bx[..., 0]), address="clamp")
-    by = runner.run("GaussianBlurYFP.glsl", size, {"sBlurX": bx}, blur, defines)
-    by = Texture(np.ascontiguousarray(by[..., 0]), address="clamp")
-    out = runner.run("UnsharpMaskFP.glsl", size, {"sBlurred": by, "sDepth": depth},
-                     {"cLambda": params["cLambda"], "cViewportSize": cam["cViewportSize"]},
-                     defines)
-    return out[..., 0]
+    """The two passes of SSAO/UnsharpMask: blur X, then blur Y with the depth
+    darkening; the RGBA result (H, W, 4)."""
+    z = gbuf.view_depth()
+    bx = unsharp_blur_x(runner, z, gbuf.size, params, cam, defines)
+    return unsharp_darken(runner, bx, z, gbuf.size, params, cam, defines)
 
 
 # --------------------------------------------------------------------------

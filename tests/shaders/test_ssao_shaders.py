@@ -17,9 +17,8 @@ INCLUDES = sorted(p.name for p in SHADER_DIR.glob("*.glsl") if p.name not in STA
 #: Shaders that rebuild positions from the depth surface: they must use the
 #: shared conventions of SSAOCommon.glsl, not copies.
 COMMON_USERS = ["CrytekFP.glsl", "HemisphereMCFP.glsl", "HorizonBasedFP.glsl", "VolumetricFP.glsl",
-                "CreaseShadingFP.glsl", "GaussianBlurXFP.glsl", "GaussianBlurYFP.glsl",
-                "UnsharpMaskFP.glsl", "BoxFilterFP.glsl", "SmartBoxFilterFP.glsl",
-                "CrossBilateralFilterFP.glsl"]
+                "CreaseShadingFP.glsl", "GaussianBlurXFP.glsl", "UnsharpMaskFP.glsl",
+                "BoxFilterFP.glsl", "SmartBoxFilterFP.glsl", "CrossBilateralFilterFP.glsl"]
 
 #: Defines the shaders understand, with values to try.
 VARIANTS = {
@@ -37,7 +36,6 @@ CITATIONS = {
     "CreaseShadingFP.glsl": "Fox",
     "UnsharpMaskFP.glsl": "Luft",
     "GaussianBlurXFP.glsl": "Luft",
-    "GaussianBlurYFP.glsl": "Luft",
     "CrossBilateralFilterFP.glsl": "Tomasi",
 }
 

@@ -43,9 +43,10 @@ def test_record_figures_are_consistent(report):
     # the background mask and the technique's pass, then the filter's
     assert sorted(v for k, v in hmc.fetches.items() if "HemisphereMC" in k) == [1, 34]
     um = [r for r in report.records if r.technique == "UnsharpMask"][0]
-    # three passes of the technique (blur X, blur Y, mask), one of NoFilter
-    assert len(um.floors) == 4
-    assert sorted(um.fetches.values()) == [1, 2, 19, 19]
+    # two passes of the technique (blur X; blur Y with the darkening), one of
+    # NoFilter
+    assert len(um.floors) == 3
+    assert sorted(um.fetches.values()) == [1, 19, 20]
 
 
 def test_json_record_has_the_issue_fields(report):

@@ -40,9 +40,12 @@ def test_default_counts_are_the_shaders():
             assert first.material == "SSAO/BackgroundMask" and first.total == 1
             assert _main(name).masked and first.compositor == f"SSAO/{name}"
     um = _by_material(t["UnsharpMask"])
+    assert list(um) == ["SSAO/UnsharpMask/GaussianBlurX", "SSAO/UnsharpMask"]
     assert um["SSAO/UnsharpMask/GaussianBlurX"].count("depth") == 19
-    assert um["SSAO/UnsharpMask/GaussianBlurY"].count("blur") == 19
-    assert um["SSAO/UnsharpMask"].total == 2
+    assert um["SSAO/UnsharpMask/GaussianBlurX"].target_format == "PF_FLOAT32_R"
+    # the vertical blur and the darkening in one pass
+    assert (um["SSAO/UnsharpMask"].count("blur"), um["SSAO/UnsharpMask"].count("depth")) == \
+        (19, 1)
     f = {n: filter_fetches(n) for n in FILTERS}
     assert f["NoFilter"][0].total == 1 and f["BoxFilter"][0].total == 25
     assert f["SmartBoxFilter"][0].count("depth") == 26
@@ -50,6 +53,25 @@ def test_default_counts_are_the_shaders():
     x, y = (cbf[f"SSAO/HorizonBased/CrossBilateralFilter/{a}"] for a in "XY")
     assert [x.count("occlusion"), y.count("occlusion")] == [14, 14]
     assert x.masked and not y.masked and "SSAO/BackgroundMask" in cbf
+
+
+def test_formats_are_the_scripts(res):
+    """The floors read and write the formats the scripts declare: the
+    occlusion texture, the bilateral's intermediate and UnsharpMask's
+    horizontal blur, and the targets of the passes that write them."""
+    comps = res.libraries["General"].compositors
+    formats = {(c, t.name): t.formats[0] for c in ("SSAO/GBuffer", "SSAO/UnsharpMask",
+                                                   "SSAO/Post/CrossBilateralFilter")
+               for t in comps[c].techniques[0].textures}
+    assert formats[("SSAO/GBuffer", "occlusion")] == FORMATS["occlusion"]
+    assert formats[("SSAO/Post/CrossBilateralFilter", "accessibility")] == FORMATS["occlusion"]
+    assert formats[("SSAO/UnsharpMask", "blurX")] == FORMATS["blur"]
+    assert set(formats) == {("SSAO/GBuffer", "mrt"), ("SSAO/GBuffer", "occlusion"),
+                            ("SSAO/GBuffer", "scene"), ("SSAO/UnsharpMask", "blurX"),
+                            ("SSAO/Post/CrossBilateralFilter", "accessibility")}
+    for name in TECHNIQUES:
+        for pf in technique_fetches(name):
+            assert pf.target_format == FORMATS["occlusion"], (name, pf.material)
 
 
 def test_counts_follow_the_parameters():
@@ -109,7 +131,10 @@ def test_every_declared_pass_has_a_working_floor(glctx, technique):
     images = {"normal": np.full((h, w, 4), 0.25, np.float32),
               "depth": np.full((h, w), 2.0, np.float32),
               "occlusion": np.full((h, w), 0.5, np.float32)}
+    # what one fetch sums: every channel of RGBA, red of a one-channel texture
+    per_fetch = {"normal": 1.0, "depth": 2.0, "occlusion": 0.5, "blur": 2.0}
     passes = list(chain_fetches(technique, "CrossBilateralFilter").values())
+    checked = 0
     with FloorBench(glctx, (w, h), images) as bench:
         for pf in passes:
             fp = bench.floor(pf, pf.target_format or "PF_FLOAT32_RGBA")
@@ -118,12 +143,18 @@ def test_every_declared_pass_has_a_working_floor(glctx, technique):
             raw = np.frombuffer(fp.target.read(), dtype=np.float32 if
                                 fp.target.dtype == "f4" else np.uint8)
             assert raw.size > 0 and np.all(np.isfinite(raw.astype(np.float64)))
-            if pf.target_format == "PF_FLOAT32_R" and all(
-                    f.role in ("normal", "depth", "occlusion", "blur") for f in pf.fetches):
+            if pf.target_format == "PF_FLOAT32_R" and all(f.role in per_fetch
+                                                          for f in pf.fetches):
+                # the target has the pass's own format
+                assert fp.target.components == 1 and fp.target.dtype == "f4"
                 # interior pixels: every fetch on screen reads the constant
                 value = raw.reshape(h, w)[h // 2, w // 2]
-                expected = sum(f.count * {"normal": 1.0, "depth": 2.0, "occlusion": 0.5,
-                                          "blur": 2.0}[f.role] for f in pf.fetches)
+                expected = sum(f.count * per_fetch[f.role] for f in pf.fetches)
                 assert value <= expected + 1e-3
                 assert value > 0.0
+                if all(f.pattern in ("point", "line_x", "line_y", "box") for f in pf.fetches):
+                    # footprints within 9 pixels of the centre: all on screen
+                    assert value == pytest.approx(expected, rel=1e-5), pf.material
+                checked += 1
         bench.ctx_home()
+    assert checked >= 1
