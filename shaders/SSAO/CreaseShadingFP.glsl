@@ -30,9 +30,8 @@
 // output NaN -> 1, else clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 
 uniform float cMinimumCrease;        // 0..1, default 0.2
 uniform float cRange;                // world units, 0..10, default 1
@@ -80,19 +79,16 @@ float creaseAt(vec2 o)
 
 void main()
 {
-    setupCamera();
-    vec2 uv = gl_FragCoord.xy * gInvViewport;
-    float z = textureLod(sDepth, uv, 0.0).r;
-    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
-    vec3 p = viewRay(gl_FragCoord.xy) * z;
-    // derivatives must be taken before any non-uniform branch
-    vec3 face = cross(dFdx(p), dFdy(p));
+    SurfacePoint s = surfacePoint();     // before any branch: it takes derivatives
+    vec2 uv = s.uv;
+    float z = s.z;
+    vec3 p = s.p;
     if (!validDepth(z)) {
         fragColour = vec4(1.0);
         return;
     }
     gP = p;
-    gN = facingNormal(stored, -normalize(p), face);
+    gN = facingNormal(s.stored, -normalize(p), s.face);
     gUv = uv;
     float spacing = clamp(isnan(cKernelSize) ? 3.0 : cKernelSize, 0.0, 64.0);
     gStepUv = spacing * gInvViewport;

@@ -56,9 +56,8 @@
 // clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform sampler2D sRotation;         // 4x4 unit vectors, 0.5 + 0.5 v, wrap
 
 uniform float cOffsetScale;              // first sample length / r, default 0.01
@@ -159,19 +158,15 @@ float powBinary(int k)
 
 void main()
 {
-    setupCamera();
-    vec2 uv = gl_FragCoord.xy * gInvViewport;
-    float z = textureLod(sDepth, uv, 0.0).r;
-    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
-    vec3 p = viewRay(gl_FragCoord.xy) * z;
-    // derivatives must be taken before any non-uniform branch
-    vec3 face = cross(dFdx(p), dFdy(p));
+    SurfacePoint s = surfacePoint();     // before any branch: it takes derivatives
+    float z = s.z;
+    vec3 p = s.p;
     float r = sampleRadius(z);
     if (!validDepth(z) || !(r > 0.0)) {
         fragColour = vec4(1.0);
         return;
     }
-    vec3 n = facingNormal(stored, -normalize(p), face);
+    vec3 n = facingNormal(s.stored, -normalize(p), s.face);
     vec3 plane = textureLod(sRotation, (vec2(ivec2(gl_FragCoord.xy) & 3) + 0.5) * 0.25, 0.0).xyz
                  * 2.0 - 1.0;
     float plen = length(plane);

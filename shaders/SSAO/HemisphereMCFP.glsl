@@ -43,10 +43,9 @@
 // [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOKernels.glsl"
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz, depth w
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform sampler2D sKernel;           // 32x16 hemisphere directions, 0.5 + 0.5 v
 
 uniform float cSampleLengthExponent;     // 0..5, default 1
@@ -90,13 +89,9 @@ float occlusionAt(vec3 k, float f)
 
 void main()
 {
-    setupCamera();
-    vec2 uv = gl_FragCoord.xy * gInvViewport;
-    float z = textureLod(sDepth, uv, 0.0).r;
-    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
-    vec3 p = viewRay(gl_FragCoord.xy) * z;
-    // derivatives must be taken before any non-uniform branch
-    vec3 face = cross(dFdx(p), dFdy(p));
+    SurfacePoint s = surfacePoint();     // before any branch: it takes derivatives
+    float z = s.z;
+    vec3 p = s.p;
     if (!validDepth(z)) {
         fragColour = vec4(1.0);
         return;
@@ -106,7 +101,7 @@ void main()
         fragColour = vec4(1.0);
         return;
     }
-    vec3 n = facingNormal(stored, -normalize(p), face);
+    vec3 n = facingNormal(s.stored, -normalize(p), s.face);
     vec3 t, b;
     tangentFrame(n, t, b);
     vec2 rot = tileRotation(gl_FragCoord.xy);

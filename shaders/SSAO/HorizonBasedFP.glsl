@@ -44,9 +44,8 @@
 // 0 = unset -> 4 and 7); output NaN -> 1, else clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 // 4x4: (0.5 + 0.5 cos a, 0.5 + 0.5 sin a, jitter), a in [0, pi/2)
 uniform sampler2D sRand;
 
@@ -154,13 +153,9 @@ float fastDirection(vec2 dir)
 
 void main()
 {
-    setupCamera();
-    vec2 uv = gl_FragCoord.xy * gInvViewport;
-    float z = textureLod(sDepth, uv, 0.0).r;
-    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
-    vec3 p = viewRay(gl_FragCoord.xy) * z;
-    // derivatives must be taken before any non-uniform branch
-    vec3 face = cross(dFdx(p), dFdy(p));
+    SurfacePoint s = surfacePoint();     // before any branch: it takes derivatives
+    float z = s.z;
+    vec3 p = s.p;
     float r = sampleRadius(z);
     if (!validDepth(z) || !(r > 0.0)) {
         fragColour = vec4(1.0);
@@ -169,7 +164,7 @@ void main()
     float dist = length(p);
     gP = p;
     gV = -p / dist;
-    gN = facingNormal(stored, gV, face);
+    gN = facingNormal(s.stored, gV, s.face);
     gR2 = r * r;
     gInvR2 = 1.0 / gR2;
     gDepthNoise = SSAO_DEPTH_EPSILON * dist;

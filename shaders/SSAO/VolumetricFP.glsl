@@ -37,10 +37,9 @@
 // to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOKernels.glsl"
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform sampler2D sKernel;           // 32x16: xy in the unit disk (0.5 + 0.5 v), a = weight / 2
 
 uniform float cSampleCount;          // 1..256, default 32 (0 = unset)
@@ -82,19 +81,15 @@ float freeChord(vec2 xy, float h)
 
 void main()
 {
-    setupCamera();
-    vec2 uv = gl_FragCoord.xy * gInvViewport;
-    float z = textureLod(sDepth, uv, 0.0).r;
-    vec3 stored = textureLod(sNormalDepth, uv, 0.0).xyz;
-    vec3 p = viewRay(gl_FragCoord.xy) * z;
-    // derivatives must be taken before any non-uniform branch
-    vec3 face = cross(dFdx(p), dFdy(p));
+    SurfacePoint s = surfacePoint();     // before any branch: it takes derivatives
+    float z = s.z;
+    vec3 p = s.p;
     float r = sampleRadius(z);
     if (!validDepth(z) || !(r > 0.0)) {
         fragColour = vec4(1.0);
         return;
     }
-    vec3 n = facingNormal(stored, -normalize(p), face);
+    vec3 n = facingNormal(s.stored, -normalize(p), s.face);
     float R = 0.5 * r;
     vec3 c = p + n * R;
     float clen = length(c);
