@@ -218,6 +218,17 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _baseline(ref, space: str) -> dict[str, float]:
+    """The metrics of "no occlusion found" (accessibility 1 everywhere): the
+    score a technique must beat to have found any occlusion at all."""
+    import numpy as np
+
+    from compositor.eval.metrics import compare
+
+    m = compare(np.ones_like(ref.ao, dtype=np.float32), ref.ao, space=space)
+    return {"rmse": m.rmse, "mae": m.mae, "psnr": m.psnr, "ssim": m.ssim, "flip": m.flip}
+
+
 def _settings(args: argparse.Namespace, scene, size, spec, ref) -> dict[str, Any]:
     cam = scene.camera
     return {
@@ -229,6 +240,7 @@ def _settings(args: argparse.Namespace, scene, size, spec, ref) -> dict[str, Any
                    "up": list(cam.up), "fovy": cam.fovy, "near": cam.near, "far": cam.far},
         "reference": {"cached": ref.cached, "seconds": ref.seconds, "key": ref.key,
                       "pixels": int(ref.mask.sum())},
+        "no_occlusion": _baseline(ref, args.space),
     }
 
 
@@ -256,7 +268,10 @@ def _augment_markdown(path: Path, settings: dict[str, Any], tuned) -> None:
               "(cSampleInScreenspace 1, cSampleLengthScreenSpace = the fraction); ")
            + "CreaseShading and UnsharpMask have no radius and keep their own scale. "
            f"Time: median of {settings['frames']} frames after a warm-up, summed over the "
-           "chain's passes (G-buffer included).", ""]
+           "chain's passes (G-buffer included).", "",
+           "No occlusion found (accessibility 1 everywhere) would score "
+           + ", ".join(f"{k.upper()} {v:.4f}" for k, v in settings["no_occlusion"].items())
+           + ": the bar a technique has to clear.", ""]
     extra = "\n".join(how)
     if tuned is not None:
         extra += "\n" + tuned.markdown()

@@ -82,10 +82,15 @@ def test_evaluate_writes_the_report(tmp_path, capsys):
     hmc = recs[0]["params"]
     assert hmc["cSampleLengthWorldSpace"] == 2.0 and hmc["cSampleInScreenspace"] == 0.0
     assert data["settings"]["radius_mode"] == "world" and data["settings"]["falloff"] == "none"
+    # the "no occlusion found" bar: an all-1 image; HemisphereMC must clear it
+    bar = data["settings"]["no_occlusion"]
+    assert set(bar) == {"rmse", "mae", "psnr", "ssim", "flip"} and bar["rmse"] > 0.05
+    assert recs[0]["rmse"] < bar["rmse"] and recs[0]["ssim"] > bar["ssim"]
     # the records read back with the project's reader
     assert len(read_report_json(out / "report.json")) == 4
     md = (out / "report.md").read_text()
     assert "| HemisphereMC | BoxFilter |" in md and "How this was measured" in md
+    assert f"No occlusion found (accessibility 1 everywhere) would score RMSE {bar['rmse']:.4f}" in md
     assert "![pareto](pareto.png)" in md and "![sheet](sheet.png)" in md
     for png in ("pareto.png", "sheet.png"):
         with Image.open(out / png) as im:
