@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 import time
-from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -35,11 +34,10 @@ import numpy as np
 from compositor.errors import UsageError
 from compositor.eval.cache import ArrayCache, fields_key
 from compositor.eval.primary import primary_hits
-from compositor.eval.progress import Progress
 from compositor.eval.raycast import RayScene
 from compositor.eval.reference import (DEFAULT_BATCH_RAYS, DEFAULT_OFFSET, DEFAULT_RAYS,
                                        AOIntegrator, AOSettings, BakeResult, _check_size,
-                                       bake_reference, default_threads, reference_fields)
+                                       bake_reference, reference_fields)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -158,7 +156,9 @@ def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
                           offset=offset)
     integrator = AOIntegrator(rs, settings, batch_rays)
     job = integrator.prepare(prim.position, prim.normal, prim.geometric_normal, prim.view_dir)
-    values = _integrate_per_point(integrator, job, radii, threads, progress)
+    job.radii = np.minimum(radii, float(np.finfo(np.float32).max)).astype(np.float32)
+    values = integrator.integrate(job, threads, progress,
+                                  desc="reference AO (screen-space radius)")
     ao = np.full(width * height, np.nan, dtype=np.float32)
     ao[prim.pixel] = values
     ao = ao.reshape(height, width)
@@ -176,52 +176,3 @@ def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
     return BakeResult(ao, settings, camera, key, False, seconds, int(prim.count) * rays,
                       path, error, info)
 
-
-def _integrate_per_point(integrator: AOIntegrator, job, radii: np.ndarray,
-                         threads: int | None, progress: bool | None) -> np.ndarray:
-    """The integrator's estimate with each point's rays ending at its own radius."""
-    out = np.empty(job.count, dtype=np.float64)
-    if job.count == 0:
-        return out
-    settings = integrator.settings
-    n = settings.rays
-    tfar = np.minimum(radii, float(np.finfo(np.float32).max)).astype(np.float32)
-
-    def estimate(lo: int, hi: int) -> None:
-        origins, dirs, _ = integrator.rays(job, lo, hi)
-        m = hi - lo
-        # A fresh array: Embree writes hit distances into tfar for DISTANCE.
-        far = np.repeat(tfar[lo:hi], n)
-        if settings.falloff == "none":
-            hit = integrator.scene.occluded(origins, dirs, far)
-            out[lo:hi] = -np.right_shift(hit, 31).reshape(m, n).sum(axis=1) / n
-            return
-        t = integrator.scene.hit_distance(origins, dirs, far).reshape(m, n)
-        s = np.minimum(t / np.maximum(tfar[lo:hi, None], np.float32(1e-30)), np.float32(1.0))
-        v = s if settings.falloff == "linear" else s * s
-        out[lo:hi] = v.mean(axis=1, dtype=np.float64)
-
-    threads = default_threads() if threads is None else int(threads)
-    if threads < 1:
-        raise UsageError(f"threads must be >= 1, got {threads}")
-    batches = integrator.batches(job.count)
-    with Progress(job.count, "reference AO (screen-space radius)", unit="px",
-                  enabled=progress) as bar:
-        if threads == 1 or len(batches) == 1:
-            for lo, hi in batches:
-                estimate(lo, hi)
-                bar.update(hi - lo)
-            return out
-        with ThreadPoolExecutor(max_workers=threads, thread_name_prefix="ao-bake") as pool:
-            pending = {pool.submit(estimate, lo, hi): hi - lo for lo, hi in batches}
-            try:
-                while pending:
-                    done, _ = wait(pending, timeout=0.25, return_when=FIRST_EXCEPTION)
-                    for fut in done:
-                        fut.result()
-                        bar.update(pending.pop(fut))
-            except BaseException:
-                for fut in pending:
-                    fut.cancel()
-                raise
-    return out

@@ -160,6 +160,9 @@ class AOJob:
     frames: np.ndarray     # (P, 3, 3) float32, rows T', B', N (turned about N)
     starts: np.ndarray     # (P,) int64, first sequence index of each point
     offset: float          # the lift used, world units
+    #: (P,) float32 radius of each point, when it has its own (a screen-space
+    #: radius grows with depth); None: every point uses the settings' radius.
+    radii: np.ndarray | None = None
 
     @property
     def count(self) -> int:
@@ -259,6 +262,12 @@ class AOIntegrator:
         s = self._scratch()
         origins, dirs, tfar = self.rays(job, lo, hi, s)
         m, n = hi - lo, self.settings.rays
+        if job.radii is None:
+            radius = np.float32(self.settings.radius)
+        else:
+            # each point's rays end at its own radius
+            tfar = np.repeat(job.radii[lo:hi], n)
+            radius = np.maximum(job.radii[lo:hi, None], np.float32(1e-30))
         if self.settings.falloff == "none":
             hit = self.scene.occluded(origins, dirs, tfar)
             # -1 = nothing hit, >= 0 = hit: the sign bit counts the open rays.
@@ -267,7 +276,7 @@ class AOIntegrator:
         dist = s.dist[:m * n]
         dist[...] = tfar  # Embree overwrites tfar with the hit distance
         t = self.scene.hit_distance(origins, dirs, dist).reshape(m, n)
-        s_ = np.minimum(t / np.float32(self.settings.radius), np.float32(1.0))
+        s_ = np.minimum(t / radius, np.float32(1.0))
         # V = 1 - W(s): linear W = 1 - s gives V = s; quadratic W = 1 - s^2 gives s^2.
         v = s_ if self.settings.falloff == "linear" else s_ * s_
         out[lo:hi] = v.mean(axis=1, dtype=np.float64)
