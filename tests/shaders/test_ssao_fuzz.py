@@ -18,8 +18,11 @@ from ssao_techniques import FILTERS, TECHNIQUES, run_filter, run_technique
 
 SIZE = (16, 12)
 
-_special = st.sampled_from([np.nan, np.inf, -np.inf, 0.0, -0.0, 1e-40, -1e-40, 1e38, -1e38,
-                            1.0, -1.0, 0.05, 1e-7])
+# Every special value is exactly a float32 (hypothesis rejects array elements that
+# change when stored, since 6.1xx); the subnormals +-1e-40 are kept on purpose, as
+# the float32 subnormals nearest to them.
+_SPECIAL = [np.nan, np.inf, -np.inf, 0.0, -0.0, 1e-40, -1e-40, 1e38, -1e38, 1.0, -1.0, 0.05, 1e-7]
+_special = st.sampled_from([float(np.float32(v)) for v in _SPECIAL])
 _values = st.one_of(_special, st.floats(width=32, allow_nan=True, allow_infinity=True))
 
 
