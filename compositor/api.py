@@ -113,7 +113,9 @@ class Resources:
     @property
     def catalog(self) -> Catalog:
         if self._catalog is None:
-            self._catalog = Catalog(self.libraries, self.groups, self.scheme_materials)
+            from compositor.builtin import with_builtins
+            libraries, groups = with_builtins(self.libraries, self.groups)
+            self._catalog = Catalog(libraries, groups, self.scheme_materials)
         return self._catalog
 
     def reload(self) -> None:

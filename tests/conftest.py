@@ -15,8 +15,10 @@ from compositor.library import Library
 from compositor.resources import ResourceConfig, ResourceGroup
 from compositor.script.load import compile_text
 
+from shared_paths import SHARED  # noqa: E402  (tests/ is on sys.path)
+
 #: OGRE's sample scripts (read-only, outside the repository).
-CORPUS = Path(__file__).resolve().parents[1].parent / "shared" / "ogre-scripts"
+CORPUS = SHARED / "ogre-scripts"
 
 
 @pytest.fixture(autouse=True)

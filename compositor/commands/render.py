@@ -135,6 +135,10 @@ def run(args: argparse.Namespace) -> int:
         for _ in range(args.frames):
             frame = graph.render(scene)
         assert frame is not None
+        for w in graph.executor.scene_warnings:
+            print(f"warning: {w}", file=sys.stderr)
+        for note in getattr(scene, "notes", []) if scene is not None else []:
+            print(f"note: {note}", file=sys.stderr)
         image = frame.texture(*tex) if tex else frame.image
         save_image(image, args.output)
         stats = frame.stats

@@ -63,6 +63,8 @@ from compositor.scene.model import Scene
 
 #: OGRE's main render queue, where every mesh of a scene is.
 RENDER_QUEUE_MAIN = 50
+#: The material of a mesh whose material no script defines (OGRE's choice).
+FALLBACK_MATERIAL = "BaseWhite"
 _NO_COLOUR = (False, False, False, False)
 
 
@@ -116,6 +118,8 @@ class Executor:
         self.tracker = glctx.tracker
         self.timing = choose_mode(timing, glctx.is_software)
         self.autos = AutoTable()
+        #: Warnings of the scenes drawn so far (a material no script defines).
+        self.scene_warnings: list[str] = []
         self.preparer = Preparer(self.ctx, glctx.raw, catalog, caches.programs, self.tracker,
                                  self.autos)
         self._screen = target
@@ -421,6 +425,17 @@ class Executor:
 
     def _scene_material(self, scene: Scene, mesh: str, name: str, p: PassNode) -> str:
         mat = self.catalog.materials.get(name)
+        if mat is None and name != FALLBACK_MATERIAL:
+            # A scene's material names map to script materials by name; one
+            # no script defines is drawn as OGRE draws it, with BaseWhite.
+            from compositor.graph.lookup import suggest
+            warning = (f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', which "
+                       f"is not defined{suggest(name, self.catalog.materials)}; drawn with "
+                       f"{FALLBACK_MATERIAL}")
+            if warning not in self.scene_warnings:
+                self.scene_warnings.append(warning)
+            name = FALLBACK_MATERIAL
+            mat = self.catalog.materials.get(name)
         if mat is None:
             from compositor.graph.lookup import suggest
             raise GraphError(f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', "

@@ -19,8 +19,11 @@ A program that declares none of these (a ``gl_VertexID`` triangle) still
 works: attributes it lacks are skipped.
 
 Scene meshes: ``vertex`` (vec3, world space), ``normal`` (vec3), ``uv0``
-(vec2, zero when the mesh has none); ``tangent`` and ``colour`` are left to
-GL's default attribute values (0, 0, 0, 1).
+(vec2, zero when the mesh has none), and the further attributes a mesh
+carries (``tangent``, ``binormal``, ``colour``, ``secondary_colour``,
+``uv1``..``uv7``: OGRE meshes), each from its own buffer when a program
+declares it; what a mesh lacks is left to GL's default attribute value
+(0, 0, 0, 1).
 """
 from __future__ import annotations
 
@@ -128,14 +131,26 @@ class MeshBuffers:
         self.vbo = tracker.add("buffer", ctx.buffer(data.tobytes()), data.nbytes)
         self.ibo = tracker.add("buffer", ctx.buffer(faces.tobytes()), faces.nbytes)
         self.index_count = int(faces.size)
+        #: name -> (buffer, components) of the mesh's further attributes
+        self.extra: dict[str, tuple[moderngl.Buffer, int]] = {}
+        for name, values in mesh.attributes.items():
+            a = np.ascontiguousarray(values, dtype=np.float32).reshape(n, -1)
+            self.extra[name] = (tracker.add("buffer", ctx.buffer(a.tobytes()), a.nbytes),
+                                a.shape[1])
 
     def vertex_array(self, program: moderngl.Program, attributes: set[str]
                      ) -> moderngl.VertexArray:
         fmt, names = _layout([("vertex", 3), ("normal", 3), ("uv0", 2)], attributes)
         content = [(self.vbo, fmt, *names)] if names else []
+        for name, (buf, comps) in self.extra.items():
+            if name in attributes:
+                content.append((buf, f"{comps}f", name))
         vao = self.ctx.vertex_array(program, content, index_buffer=self.ibo, index_element_size=4)
         return self.tracker.add("vertex_array", vao)
 
     def release(self) -> None:
         self.tracker.release(self.vbo)
         self.tracker.release(self.ibo)
+        for buf, _ in self.extra.values():
+            self.tracker.release(buf)
+        self.extra.clear()

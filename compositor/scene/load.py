@@ -12,6 +12,15 @@
   mirroring transform re-winds the faces so counter-clockwise stays the front.
   Each geometry a node places becomes one Mesh, named after the node.
 - Without a camera the scene is framed (:func:`compositor.scene.framing.frame_bounds`).
+- OGRE's ``.mesh`` and ``.mesh.xml`` are read by :mod:`compositor.scene.ogremesh`
+  (not trimesh): one Mesh per submesh, named after the submesh name table.
+
+Materials: every Mesh keeps the material name its file gives (an OGRE
+submesh's material, a glTF primitive's or an OBJ ``usemtl``'s material name;
+``BaseWhite`` where the file names none), unless ``material`` names one for
+all. At render time the names map to script materials of the same name; a
+name no script defines is a warning naming it, and the mesh is drawn with
+``BaseWhite`` (``Executor.scene_warnings``, printed by ``render``).
 
 Every problem with the file is a :class:`MeshError` naming it.
 """
@@ -65,17 +74,19 @@ def _file_type(name: str) -> str:
 
 
 def load_mesh(path: str | Path, camera: Camera | None = None,
-              material: str = "BaseWhite") -> Scene:
-    """Load a mesh file into a Scene drawn with ``material``.
+              material: str | None = None) -> Scene:
+    """Load a mesh file into a Scene.
 
-    ``camera`` None frames the whole scene (fovy 45, near/far from its bounds).
+    ``material`` None keeps the material names of the file (see the module
+    notes); a name draws every mesh with it. ``camera`` None frames the whole
+    scene (fovy 45, near/far from its bounds).
     """
     path = Path(path)
     if not path.exists():
         raise MeshError(path, "no such file")
     if not path.is_file():
         raise MeshError(path, "not a file")
-    fmt = _check_format(path, path.name)
+    fmt = None if _is_ogre(path.name) else _check_format(path, path.name)
     try:
         with path.open("rb") as fh:
             empty = not fh.read(4096).strip()
@@ -83,18 +94,94 @@ def load_mesh(path: str | Path, camera: Camera | None = None,
         raise MeshError(path, f"cannot read it: {exc.strerror or exc}") from None
     if empty:
         raise MeshError(path, "the file is empty")
+    if fmt is None:
+        return _load_ogre(path.read_bytes(), path, camera, material)
     return _load(str(path), fmt, path, camera, material)
 
 
 def load_mesh_bytes(data: bytes, name: str, camera: Camera | None = None,
-                    material: str = "BaseWhite", display: str | None = None) -> Scene:
+                    material: str | None = None, display: str | None = None) -> Scene:
     """Load a mesh from memory (a zip resource); ``name`` gives the format,
     ``display`` how messages name it. A glTF's external buffers cannot be
     resolved this way: use GLB in zips."""
-    fmt = _check_format(display or name, name)
+    fmt = None if _is_ogre(name) else _check_format(display or name, name)
     if not data.strip():
         raise MeshError(display or name, "the file is empty")
+    if fmt is None:
+        return _load_ogre(data, Path(display or name), camera, material)
     return _load(io.BytesIO(data), fmt, Path(display or name), camera, material)
+
+
+def _is_ogre(name: str) -> bool:
+    lower = name.lower()
+    return lower.endswith(".mesh") or lower.endswith(".mesh.xml")
+
+
+def _load_ogre(data: bytes, path: Path, camera: Camera | None, material: str | None
+               ) -> Scene:
+    from compositor.scene.ogremesh import OgreMeshFormatError, read_mesh, read_mesh_xml
+
+    try:
+        om = (read_mesh_xml(data) if path.name.lower().endswith(".xml") else read_mesh(data))
+    except OgreMeshFormatError as exc:
+        raise MeshError(path, str(exc)) from None
+    meshes: list[Mesh] = []
+    for i, sm in enumerate(om.submeshes):
+        vd = om.vertex_data(sm)
+        if vd is None or "vertex" not in vd.attributes:
+            continue
+        tris = sm.triangles()
+        if len(tris) == 0:
+            continue
+        name = sm.name or f"submesh{i}"
+        if tris.max() >= vd.count:
+            raise MeshError(path, f"submesh '{name}': an index refers to vertex "
+                                  f"{int(tris.max())} of {vd.count}")
+        mesh = _mesh_from_arrays(vd.attributes, tris, name, path,
+                                 material if material is not None else sm.material)
+        if mesh is not None:
+            meshes.append(mesh)
+    if not meshes:
+        raise MeshError(path, "no triangles: no submesh holds a triangle list, strip or fan")
+    scene = Scene(name=path.name.split(".")[0], meshes=meshes, source=str(path))
+    scene.notes = list(om.notes)
+    scene.camera = camera if camera is not None else frame_bounds(*scene.bounds())
+    return scene
+
+
+def _mesh_from_arrays(attrs: dict[str, np.ndarray], tris: np.ndarray, name: str, path: Path,
+                      material: str) -> Mesh | None:
+    """A Mesh of the vertices the triangles use, in the file's (world) space."""
+    used = np.unique(tris)
+    remap = np.full(int(used.max()) + 1, -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    f = remap[tris]
+    v = attrs["vertex"][used, :3].astype(np.float64)
+    if not np.all(np.isfinite(v)):
+        raise MeshError(path, f"mesh '{name}': vertex positions are not finite (NaN or Inf)")
+    uvs = attrs["uv0"][used, :2] if "uv0" in attrs else None
+    extra = {k: a[used] for k, a in attrs.items() if k not in ("vertex", "normal", "uv0")}
+    if "normal" in attrs:
+        normals = attrs["normal"][used, :3].astype(np.float64)
+        length = np.linalg.norm(normals, axis=1)
+        bad = ~np.isfinite(length) | (length < 1e-12)
+        normals = normals / np.where(bad, 1.0, length)[:, None]
+        if np.any(bad):
+            normals[bad] = smooth_normals(v, f)[bad]
+    else:
+        # crease-angle normals split vertices: carry every attribute along
+        wf, first = weld(v, f, uvs)
+        src, normals, f = crease_normals(v[first], wf)
+        pick = first[src]
+        v = v[pick]
+        uvs = None if uvs is None else uvs[pick]
+        extra = {k: a[pick] for k, a in extra.items()}
+    return Mesh(name=name, vertices=v.astype(np.float32), normals=_unit32(normals),
+                faces=f.astype(np.uint32),
+                uvs=None if uvs is None else np.ascontiguousarray(uvs, dtype=np.float32),
+                material=material,
+                attributes={k: np.ascontiguousarray(a, dtype=np.float32)
+                            for k, a in extra.items()})
 
 
 def _check_format(display: str | Path, name: str) -> str:
@@ -106,7 +193,7 @@ def _check_format(display: str | Path, name: str) -> str:
 
 
 def _load(source: str | io.BytesIO, fmt: str, path: Path, camera: Camera | None,
-          material: str) -> Scene:
+          material: str | None) -> Scene:
     import trimesh
 
     options = dict(_LOAD_OPTIONS.get(fmt, {}))
@@ -133,7 +220,7 @@ def _load(source: str | io.BytesIO, fmt: str, path: Path, camera: Camera | None,
     return scene
 
 
-def _flatten(loaded, path: Path, material: str) -> tuple[list[Mesh], set[str]]:
+def _flatten(loaded, path: Path, material: str | None) -> tuple[list[Mesh], set[str]]:
     import trimesh
 
     meshes: list[Mesh] = []
@@ -144,7 +231,7 @@ def _flatten(loaded, path: Path, material: str) -> tuple[list[Mesh], set[str]]:
         geom = loaded.geometry.get(geom_name)
         if isinstance(geom, trimesh.Trimesh):
             mesh = _world_mesh(geom, np.asarray(matrix, dtype=np.float64), str(node),
-                               path, material)
+                               path, material if material is not None else _file_material(geom))
             if mesh is not None:
                 meshes.append(mesh)
         elif isinstance(geom, trimesh.PointCloud):
@@ -152,6 +239,13 @@ def _flatten(loaded, path: Path, material: str) -> tuple[list[Mesh], set[str]]:
         elif geom is not None:
             others.add("lines" if "path" in type(geom).__module__ else type(geom).__name__)
     return meshes, others
+
+
+def _file_material(geom) -> str:
+    """The material name a glTF primitive or an OBJ ``usemtl`` gives, else BaseWhite."""
+    mat = getattr(getattr(geom, "visual", None), "material", None)
+    name = getattr(mat, "name", None)
+    return name if isinstance(name, str) and name.strip() else "BaseWhite"
 
 
 def _authored_normals(geom) -> np.ndarray | None:

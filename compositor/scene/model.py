@@ -21,6 +21,9 @@ class Mesh:
     faces: np.ndarray             # (M, 3) uint32, counter-clockwise = front
     uvs: np.ndarray | None = None  # (N, 2) float32
     material: str = "BaseWhite"   # the material script name it is drawn with
+    #: Further vertex attributes by OGRE's GLSL names (``tangent``, ``binormal``,
+    #: ``colour``, ``secondary_colour``, ``uv1``..``uv7``): (N, k) float32.
+    attributes: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -50,6 +53,8 @@ class Scene:
     source: str = ""              # file it came from, for messages and cache keys
     light: Light = field(default_factory=Light)
     ambient: tuple[float, float, float] = (0.2, 0.2, 0.2)
+    #: What loading left out on purpose (an OGRE mesh's skeleton), for listings.
+    notes: list[str] = field(default_factory=list)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         if not self.meshes:

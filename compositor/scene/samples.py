@@ -6,13 +6,15 @@
 ``Scene=``, describe it:
 
 ==============  ================================================================
-``Mesh``        the mesh file: a path relative to samples.cfg, else a name
+``Mesh``        the mesh file (any format trimesh reads, or OGRE's ``.mesh`` and
+                ``.mesh.xml``): a path relative to samples.cfg, else a name
                 looked up in the resource group (``resources.cfg``); required
 ``Camera``      ``px,py,pz,tx,ty,tz[,fovy[,near,far]]`` as ``--camera`` takes it;
                 without it the scene is framed
 ``Up``          the camera's up vector (default ``0,1,0``)
 ``Background``  ``r,g,b[,a]`` in [0, 1] (default ``0.5,0.5,0.5``)
-``Material``    the material every mesh is drawn with (default ``BaseWhite``)
+``Material``    the material every mesh is drawn with (default: the materials
+                the mesh file names, BaseWhite where it names none)
 ``Group``       the resource group to look the mesh up in (default ``General``)
 ``Description`` one line for listings
 ==============  ================================================================
@@ -46,7 +48,7 @@ class SampleSpec:
     mesh: str
     camera: Camera | None = None
     background: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
-    material: str = "BaseWhite"
+    material: str | None = None
     group: str = DEFAULT_GROUP
     description: str = ""
     loc: SourceLoc = field(default_factory=lambda: SourceLoc("<samples.cfg>"))

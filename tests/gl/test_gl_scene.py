@@ -132,16 +132,19 @@ def test_scene_is_uploaded_once_and_again_when_changed(make_resources):
         assert res.context.tracker.counts()["buffer"] == buffers + 2
 
 
-def test_mesh_with_unknown_material_is_named(make_resources):
+def test_mesh_with_unknown_material_is_named_and_drawn_basewhite(make_resources):
+    # OGRE draws a mesh whose material is unknown with BaseWhite; so does this,
+    # with a warning naming the mesh, the scene and the material
     res = make_resources()
-    scene = Scene("mine", [quad_mesh(material="Nope/White", name="floor")])
+    scene = Scene("mine", [quad_mesh(material="Nope/White", name="floor")],
+                  camera=simple_scene().camera)
     with res.compile([], (8, 8)) as g:
-        with pytest.raises(GraphError, match="mesh 'floor' of scene 'mine' uses material "
-                                             "'Nope/White'"):
-            g.render(scene)
-        # The graph is still usable: a good scene renders.
+        img = g.render(scene).image
+        (warning,) = g.executor.scene_warnings
+        assert warning.startswith("mesh 'floor' of scene 'mine' uses material 'Nope/White'")
         good = simple_scene()
-        assert not np.allclose(g.render(good).image[4, 4], good.background)
+        assert np.allclose(img[4, 4], g.render(good).image[4, 4])
+        assert not np.allclose(img[4, 4], good.background)
 
 
 def test_default_camera_comes_from_the_scene(make_resources):

@@ -1,0 +1,109 @@
+"""OGRE's media as OGRE's users bring it: cornell.mesh drawn with OGRE's
+built-in BaseWhite (no script of OGRE's media defines it), and a scene's
+material names mapped to script materials by name."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from graph_defs import material, named, simple_scene
+
+from compositor.builtin import BUILTIN_GROUP
+from compositor.scene.load import load_mesh
+from ogre_scene import MEDIA, ogre_resources, ogre_scene, psnr, reference
+
+
+@pytest.fixture
+def media():
+    if not MEDIA.is_dir():
+        pytest.skip(f"OGRE's media is not at {MEDIA} (../shared is absent)")
+    return MEDIA
+
+
+def test_cornell_mesh_with_builtin_basewhite_looks_as_ogre_draws_it(glctx, media):
+    res = ogre_resources(glctx)
+    try:
+        assert BUILTIN_GROUP in res.catalog.libraries
+        assert {"BaseWhite", "BaseWhiteNoLighting"} <= set(res.catalog.materials)
+        scene = ogre_scene()
+        assert [m.material for m in scene.meshes] == ["BaseWhite"]
+        with res.compile([], (800, 600)) as g:
+            frame = g.render(scene)
+            assert g.executor.scene_warnings == []
+            image = frame.image
+        # measured 68.2 dB: OGRE's BaseWhite under its RTSS and ours agree
+        assert psnr(image, reference("none.png")) > 45.0
+    finally:
+        res.release()
+
+
+def test_basewhite_nolighting_is_unlit_white(glctx, media):
+    res = ogre_resources(glctx)
+    try:
+        with res.compile([], (80, 60)) as g:
+            img = g.render(ogre_scene("BaseWhiteNoLighting")).image
+        assert np.allclose(img[30, 40, :3], 1.0)           # the back wall, unlit white
+        assert np.allclose(img[0, 0, :3], 0.5)             # background
+    finally:
+        res.release()
+
+
+def test_a_users_basewhite_wins(make_resources):
+    red = material("BaseWhite", "T/Fill_fp", vp="T/GBuf_vp", cull="none",
+                     params=[named("colour", "float4", 1, 0, 0, 1)])
+    res = make_resources(red)
+    with res.compile([], (16, 16)) as g:
+        img = g.render(simple_scene()).image
+    assert np.allclose(img[8, 8], [1, 0, 0, 1])
+    # the built-in group still brings BaseWhiteNoLighting, which the user lacks
+    assert res.catalog.group_of_material("BaseWhite") == "General"
+    assert res.catalog.group_of_material("BaseWhiteNoLighting") == BUILTIN_GROUP
+
+
+def _gltf_quad(tmp_path, material_name: str):
+    quad = trimesh.Trimesh([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]],
+                           [[0, 1, 2], [0, 2, 3]], process=False)
+    quad.visual = trimesh.visual.TextureVisuals(
+        material=trimesh.visual.material.PBRMaterial(name=material_name))
+    path = tmp_path / "quad.glb"
+    quad.export(path)
+    return path
+
+
+def test_gltf_material_names_map_to_script_materials(tmp_path, make_resources):
+    path = _gltf_quad(tmp_path, "My/Green")
+    scene = load_mesh(path)
+    assert [m.material for m in scene.meshes] == ["My/Green"]
+    scene.camera = simple_scene().camera
+    green = material("My/Green", "T/Fill_fp", vp="T/GBuf_vp", cull="none",
+                     params=[named("colour", "float4", 0, 1, 0, 1)])
+    res = make_resources(green)
+    with res.compile([], (16, 16)) as g:
+        img = g.render(scene).image
+        assert g.executor.scene_warnings == []
+    assert np.allclose(img[8, 8], [0, 1, 0, 1])
+
+
+def test_missing_material_is_a_warning_then_basewhite(tmp_path, make_resources):
+    path = _gltf_quad(tmp_path, "My/Gren")
+    scene = load_mesh(path)
+    scene.camera = simple_scene().camera
+    green = material("My/Green", "T/Fill_fp", vp="T/GBuf_vp", cull="none",
+                     params=[named("colour", "float4", 0, 1, 0, 1)])
+    res = make_resources(green)
+    with res.compile([], (16, 16)) as g:
+        img = g.render(scene).image
+        (warning,) = g.executor.scene_warnings
+    assert "material 'My/Gren', which is not defined" in warning
+    assert "My/Green" in warning and "drawn with BaseWhite" in warning
+    # BaseWhite: lit white, not green
+    assert img[8, 8, 0] > 0.5 and np.allclose(img[8, 8, 0], img[8, 8, 1])
+
+
+def test_render_cli_prints_the_material_warning(tmp_path, capsys):
+    from compositor.cli import main
+    path = _gltf_quad(tmp_path, "Nowhere/Material")
+    rc = main(["render", "--mesh", str(path), "--size", "16x16", "-o", str(tmp_path / "o.png")])
+    assert rc == 0
+    err = capsys.readouterr().err
+    assert "uses material 'Nowhere/Material', which is not defined" in err

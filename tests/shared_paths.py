@@ -1,0 +1,16 @@
+"""Where ../shared is: beside the checkout, or one further up for a git
+worktree under wt/ (read-only reference material; tests skip without it)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def _shared() -> Path:
+    repo = Path(__file__).resolve().parents[1]
+    for base in (repo.parent, repo.parent.parent):
+        if (base / "shared").is_dir():
+            return base / "shared"
+    return repo.parent / "shared"
+
+
+SHARED = _shared()
