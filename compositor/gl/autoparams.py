@@ -22,8 +22,15 @@ Conventions (documented because shaders depend on them):
   the camera).
 - ``viewport_size`` is (w, h, 1/w, 1/h) of the target being rendered (a
   half-resolution target gives its own size); ``fov`` is the vertical field
-  of view in radians; ``render_target_flipping`` is 1 (textures here are not
-  stored upside down).
+  of view in radians; ``render_target_flipping`` is 1, or -1 for a target
+  stored top row first.
+- OGRE's v convention (geometry ``scene/flip``, ``quad/flip``: a graph of
+  OGRE's quad programs, see :func:`compositor.gl.executor.uses_ogre_convention`):
+  a render target other than the output is stored top row first, as OGRE's
+  GL render systems store it, so every matrix that ends in clip space
+  (``projection``, ``viewproj``, ``worldviewproj``; the quad's
+  ``worldviewproj`` becomes diag(1, -1, 1, 1)) mirrors y, as OGRE's GL3+
+  does for render textures.
 - The light (``light_position``, ``light_direction``, their ``_view_space``
   forms, ``light_diffuse_colour``, ...) is the scene's one light, index 0;
   other indices give a black light far away. A directional light's
@@ -83,13 +90,20 @@ _BASES = ("world", "view", "projection", "viewproj", "worldview", "worldviewproj
 _MODS = ("", "inverse_", "transpose_", "inverse_transpose_")
 
 
+#: y mirrored in clip space: rendering into a target stored top row first.
+FLIP_Y = np.diag([1.0, -1.0, 1.0, 1.0])
+
+
 def _base_matrix(base: str, key: AutoKey, f: FrameValues) -> np.ndarray:
     w, h = key.target
-    if key.geometry == "quad" and ("world" in base or base == "viewproj"):
-        return np.identity(4)
+    flip = key.geometry.endswith("/flip")
+    if key.geometry.startswith("quad") and ("world" in base or base == "viewproj"):
+        return FLIP_Y.copy() if flip and base in ("worldviewproj", "viewproj") else np.identity(4)
     if base == "world":
         return np.identity(4)
     view, proj = f.matrices(w / h)
+    if flip:
+        proj = FLIP_Y @ proj
     return {"view": view, "projection": proj, "viewproj": proj @ view,
             "worldview": view, "worldviewproj": proj @ view}[base]
 
@@ -194,7 +208,7 @@ _FRAME: dict[str, Callable[[AutoKey, FrameValues], object]] = {
     "view_direction": lambda k, f: np.append(-f.camera.basis()[2], 0.0),
     "view_side_vector": lambda k, f: np.append(f.camera.basis()[0], 0.0),
     "view_up_vector": lambda k, f: np.append(f.camera.basis()[1], 0.0),
-    "render_target_flipping": lambda k, f: 1.0,
+    "render_target_flipping": lambda k, f: -1.0 if k.geometry.endswith("/flip") else 1.0,
     "time": _time,
     "time_0_x": lambda k, f: math.fmod(f.time, _cycle(k, 1.0)),
     "costime_0_x": lambda k, f: math.cos(math.fmod(f.time, _cycle(k, 1.0))),
@@ -253,7 +267,7 @@ def _invariant(key: AutoKey) -> bool:
     """True when a value is the same every frame of a build (written once)."""
     if key.name in _TARGET_ONLY:
         return True
-    if key.geometry == "quad" and key.name.endswith("_matrix"):
+    if key.geometry.startswith("quad") and key.name.endswith("_matrix"):
         base = key.name.removeprefix("inverse_").removeprefix("transpose_")
         base = base.removesuffix("_matrix")
         return "world" in base or base in ("viewproj", "normal")

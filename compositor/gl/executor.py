@@ -38,6 +38,7 @@ graph that sets it) or as ``material:name``.
 """
 from __future__ import annotations
 
+import re
 import time
 import weakref
 from dataclasses import dataclass, field
@@ -45,13 +46,13 @@ from typing import Callable
 
 import moderngl
 
-from compositor.errors import GraphError
+from compositor.errors import CompositorError, GraphError
 from compositor.gl import renderstate
 from compositor.gl.autoparams import FrameValues
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext
 from compositor.gl.formats import create_texture, texture_args
-from compositor.gl.geometry import FullScreenTriangle, MeshBuffers
+from compositor.gl.geometry import FullScreenQuad, FullScreenTriangle, MeshBuffers
 from compositor.gl.prepare import AutoTable, PreparedPass, Preparer, UnitTexture
 from compositor.gl.renderstate import RenderState
 from compositor.gl.timing import choose_mode
@@ -146,7 +147,9 @@ class Executor:
         self._owned: list = []
         try:
             self._allocate(borrow_from)
-            self.tri = FullScreenTriangle(self.ctx, self.tracker)
+            self.ogre_v = uses_ogre_convention(graph, catalog)
+            self.tri = (FullScreenQuad if self.ogre_v else FullScreenTriangle)(self.ctx,
+                                                                              self.tracker)
             self._null = self._own("texture", self.ctx.texture((1, 1), 4, bytes(4)), 4)
             self.records = [self._record(p) for p in graph.live_passes]
             if self.timing == "query":
@@ -350,7 +353,8 @@ class Executor:
         aspect = target[0] / target[1]
         draws = []
         for rp in p.material_passes:
-            pp = self.preparer.prepare(rp, "quad", target, has_depth, self._unit_textures(rp))
+            pp = self.preparer.prepare(rp, self._geometry("quad", p), target, has_depth,
+                                       self._unit_textures(rp))
             self._prepared.append(pp)
             self._apply_overrides(pp)
             key = (id(pp.cp), p.quad_normals, aspect)
@@ -405,7 +409,8 @@ class Executor:
                 if passes is None:
                     passes = []
                     for rp in resolve_material(self.catalog, material, p.scheme, p.loc):
-                        pp = self.preparer.prepare(rp, "scene", target, has_depth,
+                        pp = self.preparer.prepare(rp, self._geometry("scene", p), target,
+                                                   has_depth,
                                                    self._unit_textures(rp), defines)
                         self._scene_prepared.append(pp)
                         self._apply_overrides(pp)
@@ -422,6 +427,11 @@ class Executor:
                                            (pp.state.colour_mask, pp.state.depth_mask)))
         self._scene_ref = weakref.ref(scene)
         self._scene_key = _scene_key(scene)
+
+    def _geometry(self, kind: str, p: PassNode) -> str:
+        """``scene``/``quad``, with ``/flip`` for a target stored top row first
+        (OGRE's convention: every render target but the output)."""
+        return f"{kind}/flip" if self.ogre_v and not p.target_texture.is_output else kind
 
     def _scene_material(self, scene: Scene, mesh: str, name: str, p: PassNode) -> str:
         mat = self.catalog.materials.get(name)
@@ -604,6 +614,45 @@ class Executor:
                 r.query = None
         self.caches.pool.release(self)
         self.records = []
+
+
+def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
+    """Whether the graph runs in OGRE's v convention, where v = 0 is the top
+    row of images and of render targets (OGRE's GL render systems render into
+    textures upside down): true when some full-screen pass's vertex program
+    reads the quad's ``vertex`` and does not declare
+    ``#pragma compositor_convention(gl)``, as the project's own quad programs
+    (``shaders/Common``) do. OGRE's own quad programs, and any written for
+    OGRE, run unchanged and see what OGRE gives them.
+
+    In OGRE's convention every render target except the output is stored top
+    row first: passes into them get a projection with y negated and their
+    culling swapped, as OGRE's GL3+ does, and quads are OGRE's (corners at
+    +-1, ``uv0`` with v = 0 at the top). In GL's convention (v = 0 at the
+    bottom row) the quad is one full-screen triangle, which measures faster."""
+    for p in graph.live_passes:
+        if p.type != "render_quad":
+            continue
+        for rp in p.material_passes:
+            prog = rp.programs.get("vertex")
+            if prog is None:
+                continue
+            try:
+                text = catalog.find_file(prog.source, prog.group, prog.defn.loc,
+                                         what="program source").read_text()
+            except (CompositorError, OSError, UnicodeDecodeError):
+                continue
+            code = _COMMENTS.sub(" ", text)
+            if _DECLARES_VERTEX.search(code) and not _GL_PRAGMA.search(code):
+                return True
+    return False
+
+
+_COMMENTS = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+_DECLARES_VERTEX = re.compile(r"\b(?:in|attribute)\s+(?:(?:highp|mediump|lowp)\s+)?"
+                              r"vec[234]\s+vertex\b")
+_GL_PRAGMA = re.compile(r"^[ \t]*#[ \t]*pragma[ \t]+compositor_convention[ \t]*\([ \t]*gl"
+                        r"[ \t]*\)", re.M)
 
 
 def _scene_key(scene: Scene) -> tuple:

@@ -89,7 +89,10 @@ class Frame:
             phys = self._ex.slot_textures[seg.slot]
         if phys is None:
             raise GraphError(f"'{s.name}' has no texture to read (a window's depth buffer)")
-        return read_texture(phys, s.desc.storage, s.format.channels)
+        img = read_texture(phys, s.desc.storage, s.format.channels)
+        if self._ex.ogre_v and not tex.is_output:
+            img = img[::-1]          # stored top row first (OGRE's convention)
+        return img
 
     def save(self, path: str | Path) -> Path:
         """Write the output image: ``.png`` (8-bit) or ``.npy`` (float32)."""

@@ -38,16 +38,20 @@ from compositor.scene.model import Mesh
 
 #: NDC of the three vertices.
 TRIANGLE_NDC = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]])
+#: OGRE's quad: corners at (+-1, +-1), as two triangles (counter-clockwise).
+QUAD_NDC = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0],
+                     [-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
 
 
-def far_corner_rays(camera: Camera, aspect: float, space: str) -> np.ndarray:
-    """(3, 3) float32 ``normal`` values at the triangle's vertices."""
+def far_corner_rays(camera: Camera, aspect: float, space: str,
+                    ndc: np.ndarray = TRIANGLE_NDC) -> np.ndarray:
+    """(n, 3) float32 ``normal`` values at the vertices ``ndc`` (the triangle's)."""
     tan_y = math.tan(math.radians(camera.fovy) / 2.0)
     tan_x = tan_y * aspect
     far = camera.far
-    v = np.empty((3, 3))
-    v[:, 0] = TRIANGLE_NDC[:, 0] * tan_x * far
-    v[:, 1] = TRIANGLE_NDC[:, 1] * tan_y * far
+    v = np.empty((len(ndc), 3))
+    v[:, 0] = ndc[:, 0] * tan_x * far
+    v[:, 1] = ndc[:, 1] * tan_y * far
     v[:, 2] = -far
     if space == "camera_far_corners_world_space":
         r, u, b = camera.basis()
@@ -68,18 +72,28 @@ def _layout(available: list[tuple[str, int]], wanted: set[str]) -> tuple[str, li
 
 
 class FullScreenTriangle:
-    """The triangle's buffers; far-corner normals are rewritten per frame."""
+    """The triangle's buffers; far-corner normals are rewritten per frame.
+
+    ``ndc`` :data:`QUAD_NDC` makes OGRE's quad instead, whose ``uv0`` has
+    v = 0 at the top (y = +1), as OGRE's (see :class:`FullScreenQuad`).
+    """
+
+    ndc = TRIANGLE_NDC
+    uv_top_down = False
 
     def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker) -> None:
         self.ctx = ctx
         self.tracker = tracker
-        data = np.zeros((3, 6), dtype=np.float32)
-        data[:, 0:2] = TRIANGLE_NDC
+        ndc = self.ndc
+        n = len(ndc)
+        data = np.zeros((n, 6), dtype=np.float32)
+        data[:, 0:2] = ndc
         data[:, 2] = -1.0
         data[:, 3] = 1.0
-        data[:, 4:6] = (TRIANGLE_NDC + 1.0) / 2.0
+        data[:, 4] = (ndc[:, 0] + 1.0) / 2.0
+        data[:, 5] = (1.0 - ndc[:, 1] if self.uv_top_down else ndc[:, 1] + 1.0) / 2.0
         self.static = tracker.add("buffer", ctx.buffer(data.tobytes()), data.nbytes)
-        flat = np.tile(np.array([0.0, 0.0, 1.0], dtype=np.float32), (3, 1))
+        flat = np.tile(np.array([0.0, 0.0, 1.0], dtype=np.float32), (n, 1))
         self.flat_normals = tracker.add("buffer", ctx.buffer(flat.tobytes()), flat.nbytes)
         #: (space, aspect) -> buffer of far-corner rays, updated per frame.
         self.ray_buffers: dict[tuple[str, float], moderngl.Buffer] = {}
@@ -88,13 +102,14 @@ class FullScreenTriangle:
         key = (space, aspect)
         buf = self.ray_buffers.get(key)
         if buf is None:
-            buf = self.tracker.add("buffer", self.ctx.buffer(reserve=36, dynamic=True), 36)
+            size = 12 * len(self.ndc)
+            buf = self.tracker.add("buffer", self.ctx.buffer(reserve=size, dynamic=True), size)
             self.ray_buffers[key] = buf
         return buf
 
     def update_rays(self, camera: Camera) -> None:
         for (space, aspect), buf in self.ray_buffers.items():
-            buf.write(far_corner_rays(camera, aspect, space).tobytes())
+            buf.write(far_corner_rays(camera, aspect, space, self.ndc).tobytes())
 
     def vertex_array(self, program: moderngl.Program, attributes: set[str],
                      quad_normals: str, aspect: float) -> moderngl.VertexArray:
@@ -112,6 +127,16 @@ class FullScreenTriangle:
         for buf in [self.static, self.flat_normals, *self.ray_buffers.values()]:
             self.tracker.release(buf)
         self.ray_buffers.clear()
+
+
+class FullScreenQuad(FullScreenTriangle):
+    """OGRE's full-screen quad, for OGRE's quad vertex programs: corners at
+    (+-1, +-1) (``StdQuad_vp.glsl`` derives uv from ``sign(vertex.xy)``, which
+    a triangle's corners at 3 would break), ``uv0`` with v = 0 at the top, as
+    OGRE's Rectangle2D gives it."""
+
+    ndc = QUAD_NDC
+    uv_top_down = True
 
 
 class MeshBuffers:

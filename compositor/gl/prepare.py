@@ -125,7 +125,8 @@ class Preparer:
         stages = {stage: load_source(self.catalog, prog, defines)
                   for stage, prog in rp.programs.items()}
         cp = self.programs.get(stages, material=rp.material.name, loc=rp.defn.loc)
-        pp = PreparedPass(rp.label, rp.material.name, state_for(rp.defn, has_depth), cp)
+        pp = PreparedPass(rp.label, rp.material.name,
+                          state_for(rp.defn, has_depth, geometry.endswith("/flip")), cp)
         try:
             self._params(pp, rp, geometry, target, units)
             for unit, ut in enumerate(units):

@@ -67,7 +67,10 @@ def _blend(b: BlendDef) -> tuple[tuple[int, ...], tuple[int, ...]]:
     return func, (eq,)
 
 
-def state_for(p: PassDef, has_depth: bool) -> RenderState:
+def state_for(p: PassDef, has_depth: bool, flipped: bool = False) -> RenderState:
+    """``flipped``: the target is stored top row first (OGRE's convention), so
+    the projection mirrors y and what was clockwise on screen is
+    anticlockwise in GL: the culled winding swaps, as OGRE's GL3+ swaps it."""
     flags = 0
     depth_func = _DEPTH_FUNC.get(p.depth_func, "<=")
     depth_mask = bool(p.depth_write and has_depth)
@@ -81,9 +84,10 @@ def state_for(p: PassDef, has_depth: bool) -> RenderState:
     cull = "back"
     if p.cull_hardware == "clockwise":
         flags |= moderngl.CULL_FACE
+        cull = "front" if flipped else "back"
     elif p.cull_hardware == "anticlockwise":
         flags |= moderngl.CULL_FACE
-        cull = "front"
+        cull = "back" if flipped else "front"
     const, slope = p.depth_bias
     mask = (True, True, True, True) if p.colour_write else (False, False, False, False)
     return RenderState(flags, depth_func, blend_func, blend_eq, cull,

@@ -1,4 +1,7 @@
 #version 330 core
+// GL's convention (v = 0 at the bottom row of render targets; see
+// compositor.gl.executor.uses_ogre_convention): this project's own quads.
+#pragma compositor_convention(gl)
 // Ogre/Compositor/StdQuad_vp: the vertex stage of every full-screen pass.
 //
 // The executor draws one triangle covering the viewport (see

@@ -197,8 +197,15 @@ def test_ogre_glsl_120_shaders_run(make_resources):
     m = material("T/Old", "T/Old_fp", unit(), vp="T/Old_vp", params=[named("gain", "float", 3)])
     c = compositor("A", target("rt", quad("T/Gradient")), output(quad("T/Old", (0, "rt"))),
                    textures=[tex("rt")])
-    img, _ = run(make_resources(vp, fp, m, c), ["A"], (8, 4))
-    np.testing.assert_allclose(img, gradient(8, 4) * 3, rtol=1e-6)
+    res = make_resources(vp, fp, m, c)
+    img, _ = run(res, ["A"], (8, 4))
+    # A quad vertex program written for OGRE (no compositor_convention(gl)
+    # pragma) runs in OGRE's v convention: render targets are stored top row
+    # first, and the gradient, drawn by the project's quad into one, reads
+    # back upside down through OGRE's quad, as in OGRE.
+    with res.compile(["A"], (8, 4)) as g:
+        assert g.executor.ogre_v
+    np.testing.assert_allclose(img, gradient(8, 4)[::-1] * 3, rtol=1e-6)
 
 
 def test_include_resolves_through_the_resource_group(make_resources):
