@@ -55,6 +55,7 @@ from compositor.gl.formats import create_texture, texture_args
 from compositor.gl.geometry import FullScreenQuad, FullScreenTriangle, MeshBuffers
 from compositor.gl.prepare import AutoTable, PreparedPass, Preparer, UnitTexture
 from compositor.gl.renderstate import RenderState
+from compositor.gl.textures import cube_face_files
 from compositor.gl.timing import choose_mode
 from compositor.graph.catalog import Catalog
 from compositor.graph.materials import resolve_material
@@ -97,6 +98,7 @@ class _Draw:
     vao: moderngl.VertexArray
     state: RenderState
     masks: tuple
+    mode: int = moderngl.TRIANGLES
 
 
 @dataclass(eq=False)
@@ -301,7 +303,6 @@ class Executor:
         ctx = self.ctx
         apply = renderstate.apply
         fbo = f.fbo
-        triangles = moderngl.TRIANGLES
 
         def run() -> None:
             fbo.use()
@@ -325,7 +326,7 @@ class Executor:
                     cp.auto_frame = fnum
                 for unit, s in pp.samplers:
                     s.use(unit)
-                d.vao.render(triangles)
+                d.vao.render(d.mode)
         return run
 
     def _unit_textures(self, rp) -> list[UnitTexture | None]:
@@ -338,10 +339,14 @@ class Executor:
                 units.append(UnitTexture(tex, (s.desc.width, s.desc.height), False, integer)
                              if tex is not None else None)
             elif u.kind == "file":
-                rf = self.catalog.find_file(u.file, u.group, u.loc, what="texture")
+                ttype = getattr(u.defn, "texture_type", "2d")
+                faces = cube_face_files(u.defn) if ttype == "cubic" else None
+                rf = ([self.catalog.find_file(n, u.group, u.loc, what="cube map face")
+                       for n in faces] if faces else
+                      self.catalog.find_file(u.file, u.group, u.loc, what="texture"))
                 # ``texture FILE 2d 0``: no mipmaps; otherwise OGRE's full chain.
                 mipmaps = getattr(u.defn, "mipmaps", None) != 0
-                ci = self.caches.images.get(rf, u.loc, mipmaps=mipmaps)
+                ci = self.caches.images.get(rf, u.loc, mipmaps=mipmaps, texture_type=ttype)
                 self._images.append(ci)
                 units.append(UnitTexture(ci.texture, ci.size, mipmaps, False))
             else:
@@ -363,7 +368,8 @@ class Executor:
                 vao = self.tri.vertex_array(pp.cp.program, pp.cp.attributes, p.quad_normals,
                                             aspect)
                 self._quad_vaos[key] = vao
-            draws.append(_Draw(pp, vao, pp.state, (pp.state.colour_mask, pp.state.depth_mask)))
+            draws.append(_Draw(pp, vao, pp.state, (pp.state.colour_mask, pp.state.depth_mask),
+                               self.tri.mode))
         return draws
 
     # ------------------------------------------------------------------

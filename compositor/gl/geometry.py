@@ -38,9 +38,11 @@ from compositor.scene.model import Mesh
 
 #: NDC of the three vertices.
 TRIANGLE_NDC = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]])
-#: OGRE's quad: corners at (+-1, +-1), as two triangles (counter-clockwise).
-QUAD_NDC = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0],
-                     [-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+#: OGRE's quad: corners at (+-1, +-1) as OGRE's Rectangle2D draws them, one
+#: strip top-left, bottom-left, top-right, bottom-right (the same strip, not
+#: two triangles: llvmpipe interpolates from each triangle's first vertex, so
+#: texel-boundary cases such as ASCII's mod(uv, tile) round as in OGRE).
+QUAD_NDC = np.array([[-1.0, 1.0], [-1.0, -1.0], [1.0, 1.0], [1.0, -1.0]])
 
 
 def far_corner_rays(camera: Camera, aspect: float, space: str,
@@ -80,6 +82,7 @@ class FullScreenTriangle:
 
     ndc = TRIANGLE_NDC
     uv_top_down = False
+    mode = moderngl.TRIANGLES
 
     def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker) -> None:
         self.ctx = ctx
@@ -137,6 +140,7 @@ class FullScreenQuad(FullScreenTriangle):
 
     ndc = QUAD_NDC
     uv_top_down = True
+    mode = moderngl.TRIANGLE_STRIP
 
 
 class MeshBuffers:

@@ -65,7 +65,7 @@ class AutoTable:
     def compute(self, frame: FrameValues) -> list[bytes]:
         values = self.values
         for i, (ra, uniform) in enumerate(self.entries):
-            values[i] = pack(uniform, autoparams.evaluate(ra, frame))
+            values[i] = pack(uniform, autoparams.evaluate(ra, frame), truncate=True)
         return values
 
 
@@ -178,8 +178,8 @@ class Preparer:
                 ra = autoparams.resolve(p.auto or "", tuple(p.extra), geometry, target, rp.defn,
                                         sizes, p.loc)
                 if ra.constant is not None:
-                    pp.constants.append([writer(u), self._pack(u, ra.constant, p.loc, name),
-                                         name])
+                    pp.constants.append([writer(u), self._pack(u, ra.constant, p.loc, name,
+                                                               truncate=True), name])
                 else:
                     pp.autos.append((writer(u), self.autos.index(ra, u)))
             else:
@@ -196,8 +196,8 @@ class Preparer:
         return [q for q in shared.params if q.kind == "named"]
 
     @staticmethod
-    def _pack(u, value, loc: SourceLoc | None, name: str) -> bytes:
+    def _pack(u, value, loc: SourceLoc | None, name: str, truncate: bool = False) -> bytes:
         try:
-            return pack(u, value)
+            return pack(u, value, truncate=truncate)
         except (PackError, ValueError, TypeError) as exc:
             raise GraphError(f"parameter '{name}': {exc}", loc) from None

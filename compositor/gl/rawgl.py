@@ -26,6 +26,7 @@ GL_COLOR_BUFFER_BIT = 0x4000
 GL_NEAREST = 0x2600
 GL_TEXTURE_WRAP_S = 0x2802
 GL_TEXTURE_WRAP_T = 0x2803
+GL_TEXTURE_WRAP_R = 0x8072
 GL_MIRRORED_REPEAT = 0x8370
 
 _u = ctypes.c_uint
@@ -120,12 +121,11 @@ class RawGL:
         self._bind_framebuffer(GL_READ_FRAMEBUFFER, read0)
         self._bind_framebuffer(GL_DRAW_FRAMEBUFFER, draw0)
 
-    def mirror(self, sampler_glo: int, axes: tuple[bool, bool]) -> None:
-        """Mirrored-repeat addressing, which moderngl's Sampler cannot set."""
-        if axes[0]:
-            self.sampler_parameteri(sampler_glo, GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT)
-        if axes[1]:
-            self.sampler_parameteri(sampler_glo, GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT)
+    def mirror(self, sampler_glo: int, axes: tuple[bool, ...]) -> None:
+        """Mirrored-repeat addressing (u, v[, w]), which moderngl's Sampler cannot set."""
+        for on, wrap in zip(axes, (GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R)):
+            if on:
+                self.sampler_parameteri(sampler_glo, wrap, GL_MIRRORED_REPEAT)
 
     def count_names(self, kind: str, upto: int) -> int:
         """How many names in 1..upto are live objects of ``kind`` for the driver."""

@@ -1,9 +1,14 @@
 """Textures from image files (Pillow) and the sampler state of texture units.
 
 Image files are found by name in the material's resource group, decoded with
-Pillow and uploaded with a full mipmap chain (OGRE's default). Rows are
-uploaded in file order, so texture coordinate v = 0 samples the top row of
-the file, as in OGRE. 8-bit images upload as 8-bit, 16-bit greyscale as
+Pillow (DDS by :mod:`compositor.gl.dds`: 2D, volume and cube, DXT1/3/5) and
+uploaded with a full mipmap chain (OGRE's default). Rows are uploaded in
+file order, so texture coordinate v = 0 samples the top row of the file, as
+in OGRE. A unit's ``texture FILE 3d`` is a 3D texture (a volume DDS, or a 2D
+image as one slice), ``texture FILE cubic`` / ``cubic_texture`` a cube map
+(a cube DDS, or six images: OGRE's ``NAME_rt/_lf/_up/_dn/_fr/_bk.EXT`` for
+one name with ``combinedUVW``, or the six names front, back, left, right,
+up, down). 8-bit images upload as 8-bit, 16-bit greyscale as
 16-bit, floating-point (mode ``F``) as 32-bit float; palette, bilevel and
 CMYK images are converted to RGBA/RGB first. Uploaded images are cached by
 file and content and shared, with reference counts.
@@ -26,6 +31,7 @@ from compositor.defs.model import TextureUnitDef
 from compositor.errors import CompositorError, SourceLoc
 from compositor.gl.rawgl import RawGL
 from compositor.gl.tracker import ObjectTracker
+from compositor.gl.dds import DDSError, is_dds, read_dds
 from compositor.resources import ResourceFile
 
 
@@ -33,13 +39,27 @@ class ImageError(CompositorError):
     """An image file that Pillow cannot read."""
 
 
-def decode_image(rf: ResourceFile, loc: SourceLoc | None = None) -> np.ndarray:
+def decode_texture(rf: ResourceFile, loc: SourceLoc | None = None) -> tuple[str, np.ndarray]:
+    """(kind, pixels) of an image file: ``2d`` H x W x C, ``3d`` D x H x W x C,
+    ``cube`` 6 x H x W x C (uint8, uint16 or float32), top row first."""
+    data = rf.read_bytes()
+    if is_dds(data):
+        try:
+            d = read_dds(data)
+        except DDSError as exc:
+            raise ImageError(f"cannot read image '{rf.display}': {exc}", loc) from None
+        return d.kind, np.ascontiguousarray(d.pixels)
+    return "2d", decode_image(rf, loc, data)
+
+
+def decode_image(rf: ResourceFile, loc: SourceLoc | None = None, data: bytes | None = None
+                 ) -> np.ndarray:
     """Pixels as H x W x C (uint8, uint16 or float32), top row first."""
     import io
 
     from PIL import Image, UnidentifiedImageError
     try:
-        img = Image.open(io.BytesIO(rf.read_bytes()))
+        img = Image.open(io.BytesIO(rf.read_bytes() if data is None else data))
         img.load()
     except (UnidentifiedImageError, OSError, ValueError) as exc:
         raise ImageError(f"cannot read image '{rf.display}': {exc}", loc) from None
@@ -60,12 +80,19 @@ def decode_image(rf: ResourceFile, loc: SourceLoc | None = None) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
-def upload_image(ctx: moderngl.Context, pixels: np.ndarray, mipmaps: bool = True
-                 ) -> moderngl.Texture:
-    h, w, c = pixels.shape
+def upload_image(ctx: moderngl.Context, pixels: np.ndarray, mipmaps: bool = True,
+                 kind: str = "2d") -> moderngl.Texture:
+    h, w, c = pixels.shape[-3:]
     dtype = {np.dtype(np.uint8): "f1", np.dtype(np.uint16): "nu2",
              np.dtype(np.float32): "f4"}[pixels.dtype]
-    tex = ctx.texture((w, h), c, data=pixels.tobytes(), dtype=dtype, alignment=1)
+    data = np.ascontiguousarray(pixels).tobytes()
+    if kind == "3d":
+        tex = ctx.texture3d((w, h, pixels.shape[0] if pixels.ndim == 4 else 1), c, data=data,
+                            dtype=dtype, alignment=1)
+    elif kind == "cube":
+        tex = ctx.texture_cube((w, h), c, data=data, dtype=dtype, alignment=1)
+    else:
+        tex = ctx.texture((w, h), c, data=data, dtype=dtype, alignment=1)
     if c == 1:
         # OGRE reads a one-channel image as luminance: (L, L, L, 1).
         tex.swizzle = "RRR1"
@@ -97,22 +124,50 @@ class ImageCache:
         self._cache: dict[tuple, CachedImage] = {}
         self._idle: dict[tuple, None] = {}
 
-    def get(self, rf: ResourceFile, loc: SourceLoc | None = None,
-            mipmaps: bool = True) -> CachedImage:
-        key = (rf.display, rf.digest(), mipmaps)
+    def get(self, rf: ResourceFile | list[ResourceFile], loc: SourceLoc | None = None,
+            mipmaps: bool = True, texture_type: str = "2d") -> CachedImage:
+        """The texture of an image file for a unit of ``texture_type``
+        (``1d``/``2d``, ``3d``, ``cubic``); a list of six files is a cube's
+        faces in GL's order (+x, -x, +y, -y, +z, -z)."""
+        files = rf if isinstance(rf, list) else [rf]
+        key = (tuple((f.display, f.digest()) for f in files), mipmaps, texture_type)
         ci = self._cache.get(key)
         if ci is None:
-            pixels = decode_image(rf, loc)
-            tex = upload_image(self.ctx, pixels, mipmaps)
-            h, w, c = pixels.shape
+            kind, pixels = self._decode(files, loc, texture_type)
+            tex = upload_image(self.ctx, pixels, mipmaps, kind)
+            h, w, c = pixels.shape[-3:]
+            layers = pixels.shape[0] if pixels.ndim == 4 else 1
             # With mipmaps a texture takes about 4/3 of its top level.
-            nbytes = int(w * h * c * pixels.dtype.itemsize * (4 / 3 if mipmaps else 1))
+            nbytes = int(w * h * c * layers * pixels.dtype.itemsize * (4 / 3 if mipmaps else 1))
             self.tracker.add("texture", tex, nbytes)
             ci = CachedImage(key, tex, (w, h), nbytes)
             self._cache[key] = ci
         ci.refs += 1
         self._idle.pop(key, None)
         return ci
+
+    @staticmethod
+    def _decode(files: list[ResourceFile], loc: SourceLoc | None, texture_type: str
+                ) -> tuple[str, np.ndarray]:
+        want = {"3d": "3d", "cubic": "cube"}.get(texture_type, "2d")
+        if len(files) == 6:
+            faces = [decode_texture(f, loc) for f in files]
+            shapes = {p.shape for _, p in faces}
+            if any(k != "2d" for k, _ in faces) or len(shapes) != 1:
+                raise ImageError(f"the six faces of cube map '{files[0].display}' and the "
+                                 f"others must be 2D images of one size and format (got "
+                                 f"{', '.join(str(p.shape) for _, p in faces)})", loc)
+            return "cube", np.stack([p for _, p in faces])
+        kind, pixels = decode_texture(files[0], loc)
+        if kind == want:
+            return kind, pixels
+        if want == "3d" and kind == "2d":
+            return "3d", pixels[None]                 # a 2D image is a volume of one slice
+        if want == "2d" and kind == "3d":
+            raise ImageError(f"image '{files[0].display}' is a volume texture; the texture "
+                             f"unit must say 'texture {files[0].name} 3d'", loc)
+        raise ImageError(f"image '{files[0].display}' is a {kind} texture, the unit asks for "
+                         f"'{texture_type}'", loc)
 
     def release(self, ci: CachedImage) -> None:
         ci.refs -= 1
@@ -163,6 +218,7 @@ def make_sampler(ctx: moderngl.Context, raw: RawGL | None, tu: TextureUnitDef | 
     modes = tu.address_mode if tu is not None else ("clamp", "clamp", "clamp")
     sampler = ctx.sampler(repeat_x=modes[0] in ("wrap", "mirror"),
                           repeat_y=modes[1] in ("wrap", "mirror"),
+                          repeat_z=modes[2] in ("wrap", "mirror"),
                           filter=sampler_filter(tu, mipmapped, integer),
                           compare_func="", texture=texture)
     if tu is not None:
@@ -170,6 +226,34 @@ def make_sampler(ctx: moderngl.Context, raw: RawGL | None, tu: TextureUnitDef | 
             sampler.anisotropy = float(tu.max_anisotropy)
         if "border" in modes[:2]:
             sampler.border_color = tuple(tu.border_colour)
-        if "mirror" in modes[:2] and raw is not None and raw.available:
-            raw.mirror(sampler.glo, (modes[0] == "mirror", modes[1] == "mirror"))
+        if "mirror" in modes and raw is not None and raw.available:
+            raw.mirror(_sampler_name(sampler), tuple(m == "mirror" for m in modes))
     return sampler
+
+
+#: OGRE's file suffixes of a cube map's faces, in GL's face order.
+CUBE_SUFFIXES = ("_rt", "_lf", "_up", "_dn", "_fr", "_bk")
+
+
+def cube_face_files(tu: TextureUnitDef) -> list[str] | None:
+    """The six face files of a cube map unit in GL's order, or None when the
+    unit names one file (a cube DDS). OGRE's six names come as front, back,
+    left, right, up, down; one name of a non-DDS image stands for its six
+    suffixed files."""
+    args = tu.attributes.get("cubic_texture")
+    if args and len(args) == 7:
+        front, back, left, right, up, down = args[:6]
+        return [right, left, up, down, front, back]
+    name = tu.texture or ""
+    if name.lower().endswith(".dds"):
+        return None
+    stem, dot, ext = name.rpartition(".")
+    if not dot:
+        stem, ext = name, ""
+    return [f"{stem}{suffix}{dot}{ext}" for suffix in CUBE_SUFFIXES]
+
+
+def _sampler_name(sampler: moderngl.Sampler) -> int:
+    """The GL name of a sampler: moderngl 5.13 keeps it private (``_glo``)."""
+    glo = getattr(sampler, "glo", None)
+    return int(glo if glo is not None else sampler._glo)

@@ -4,7 +4,9 @@ Matrices arrive row-major (numpy ``M @ v`` convention, and OGRE's
 ``param_named ... matrix4x4`` order) and are uploaded column-major, as GL
 expects without transposition; a ``mat3`` or ``mat2`` uniform takes the
 upper-left block. Vectors and arrays are zero-padded when given fewer
-values than the uniform holds; more values than it holds is an error.
+values than the uniform holds; more values than it holds is an error, except
+for auto constants (``truncate``), which OGRE cuts to the uniform's size
+(``inverse_texture_size``, four values, on a ``vec2`` gives its first two).
 """
 from __future__ import annotations
 
@@ -36,8 +38,9 @@ def describe(uniform) -> str:
     return f"{base}{f'[{n}]' if n > 1 else ''}"
 
 
-def pack(uniform, value, row_major_matrices: bool = True) -> bytes:
-    """The bytes of ``value`` for ``uniform`` (a moderngl Uniform)."""
+def pack(uniform, value, row_major_matrices: bool = True, truncate: bool = False) -> bytes:
+    """The bytes of ``value`` for ``uniform`` (a moderngl Uniform); ``truncate``
+    drops the values beyond the uniform's size instead of refusing them."""
     fmt = uniform.fmt or "1f"
     kind = fmt[-1]
     dtype = {"f": np.float32, "i": np.int32, "I": np.uint32, "d": np.float64}.get(kind, np.float32)
@@ -56,6 +59,8 @@ def pack(uniform, value, row_major_matrices: bool = True) -> bytes:
         flat = arr.reshape(-1)
     else:
         flat = arr.reshape(-1)
+    if flat.size > count and truncate:
+        flat = flat[:count]
     if flat.size > count:
         raise PackError(f"uniform {uniform.name} ({describe(uniform)}) takes {count} "
                         f"value{'s' if count != 1 else ''}, got {flat.size}")

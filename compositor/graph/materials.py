@@ -177,9 +177,16 @@ def _resolve_unit(catalog: Catalog, material: MaterialDef, unit: int, tu: Textur
         raise GraphError(f"material '{material.name}': shadow texture units are not supported",
                          tu.loc)
     if tu.texture:
-        if tu.texture_type not in ("2d", "1d"):
+        if tu.texture_type not in ("2d", "1d", "3d", "cubic"):
             raise GraphError(f"material '{material.name}': {tu.texture_type} textures are not "
-                             f"supported (only 1d and 2d images)", tu.loc)
+                             f"supported (1d, 2d, 3d and cubic images are)", tu.loc)
+        if tu.texture_type == "cubic":
+            from compositor.gl.textures import cube_face_files
+            faces = cube_face_files(tu)
+            for name in faces or [tu.texture]:
+                catalog.find_file(name, group, tu.loc, what="cube map face" if faces else
+                                  "texture")
+            return UnitBinding(unit, tu, "file", file=tu.texture, group=group, loc=tu.loc)
         catalog.find_file(tu.texture, group, tu.loc, what="texture")
         return UnitBinding(unit, tu, "file", file=tu.texture, group=group, loc=tu.loc)
     return UnitBinding(unit, tu, "none", loc=tu.loc)
