@@ -1,0 +1,101 @@
+"""OGRE's own compositors, from OGRE's scripts and GLSL unchanged, on the scene
+of ../shared/ogre-renders (OGRE's cornell.mesh loaded directly, Compat/White,
+time frozen at 0), compared with OGRE 1.12.10's own renders.
+
+Each compositor that renders here is held to 30 dB PSNR where it reaches it;
+the ones that do not yet are held to the figure they reach (a floor a little
+under it, so it cannot regress) with the reason in ``BLOCKED``. Those that do
+not render at all are asserted to fail with the error that blocks them, so
+the day one starts working the test says so.
+"""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from compositor.errors import CompositorError
+from ogre_scene import RENDERS, SIZE, ogre_resources, ogre_scene, psnr, reference
+
+#: The bar of issue 12.
+MATCH_DB = 30.0
+
+#: compositor -> (PSNR floor in dB, why it is below 30 dB). Measured figures
+#: are in README's table; the floor sits about 1 dB under each.
+BELOW = {
+    "ASCII": (23.0, "24.0 dB: texel-boundary ties in mod(uv, tile) (rows 1, 4, 7, 10 of "
+                    "each 12-pixel tile) round the other way than in OGRE's render"),
+    "HDR": (18.3, "19.3 dB: needs the Compositor sample's C++ logic (bloom and tone-map "
+                  "parameters set per frame), issue 12 item 4"),
+    "Gaussian Blur": (4.4, "5.4 dB: needs the Compositor sample's C++ logic "
+                           "(sampleOffsets/sampleWeights), issue 12 item 4"),
+    "Halftone": (2.9, "3.9 dB: needs the texture OGRE's Compositor sample makes in code "
+                      "(HalftoneVolume), issue 12 item 4"),
+    "Dither": (1.8, "2.9 dB: needs the texture OGRE's Compositor sample makes in code "
+                    "(DitherTex), issue 12 item 4"),
+}
+
+#: compositor -> (error text that blocks it, which item of issue 12 lifts it).
+FAILS = {
+    "Compute": ("pass compute is not supported", "compute passes, item 8"),
+    "SSAO/GBuffer": ("fixed-function passes are not supported",
+                     "the RTSS G-buffer, item 1"),
+    "DeferredShading/GBuffer": ("unknown compositor 'DeferredShading/GBuffer'",
+                                "its scripts are not in ../shared/ogre-scripts"),
+    "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/CrossBilateralFilter": (
+        "fixed-function passes are not supported", "the RTSS G-buffer, item 1"),
+}
+
+
+def _entries() -> list[dict]:
+    index = RENDERS / "index.json"
+    if not index.is_file():
+        return []
+    return json.loads(index.read_text())
+
+
+ENTRIES = _entries()
+
+
+def _id(e: dict) -> str:
+    return e["compositor"] or "none"
+
+
+@pytest.fixture(scope="module")
+def ogre_res(glctx):
+    res = ogre_resources(glctx, with_scene_scripts=True)
+    yield res
+    res.release()
+
+
+def render(res, compositor: str | None):
+    chain = [] if compositor is None else compositor.split(",")
+    with res.compile(chain, SIZE) as g:
+        return g.render(ogre_scene("Compat/White"), time=0.0).image, g.executor.ogre_v
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+def test_every_reference_is_covered():
+    known = {_id(e) for e in ENTRIES}
+    assert set(BELOW) | set(FAILS) <= known
+    assert len(ENTRIES) == 24
+
+
+@pytest.mark.parametrize("entry", ENTRIES, ids=[_id(e) for e in ENTRIES])
+def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
+    name = entry["compositor"]
+    if name in FAILS:
+        text, why = FAILS[name]
+        with pytest.raises(CompositorError, match=text):
+            render(ogre_res, name)
+        return
+    image, ogre_v = render(ogre_res, name)
+    got = psnr(image, reference(entry["file"]))
+    if name is not None:
+        # OGRE's quad programs run in OGRE's v convention
+        assert ogre_v
+    floor, why = BELOW.get(name, (MATCH_DB, ""))
+    assert got > floor, f"{_id(entry)}: {got:.2f} dB (floor {floor} dB) {why}"
+    if name in BELOW:
+        # still below the bar: the day it passes, move it out of BELOW
+        assert got < MATCH_DB, f"{_id(entry)} now reaches {got:.2f} dB: take it out of BELOW"
