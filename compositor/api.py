@@ -148,31 +148,35 @@ class Resources:
         return chain_spec(spec, self.catalog)
 
     def plan(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
-             output_format: str = "PF_FLOAT32_RGBA", limits: Limits | None = None
-             ) -> RenderGraph:
+             output_format: str = "PF_FLOAT32_RGBA", limits: Limits | None = None,
+             allow_ignored: bool = False) -> RenderGraph:
         """The render graph of ``chain`` without any GL (for inspection); the
-        limits checked are the context's if one exists, else generous defaults."""
+        limits checked are the context's if one exists, else generous defaults.
+        ``allow_ignored``: build even when the scripts ask for what is ignored
+        here (compositor logic, a texture unit with no texture), with warnings."""
         if limits is None:
             limits = self._context.limits if self._context is not None else Limits()
         try:
             return build_graph(self.catalog, chain, size,
                                BuildOptions(output_format=output_format, keep=tuple(keep),
-                                            limits=limits))
+                                            limits=limits, allow_ignored=allow_ignored))
         except GraphError as exc:
             raise self._with_script_errors(exc) from None
 
     def compile(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
                 output_format: str = "PF_FLOAT32_RGBA", timing: str = "auto",
-                target: moderngl.Framebuffer | None = None) -> "Graph":
+                target: moderngl.Framebuffer | None = None,
+                allow_ignored: bool = False) -> "Graph":
         """``chain`` compiled for ``size`` and made ready to render.
 
         ``keep``: textures to read back after a frame (not shared with
         others); ``output_format``: the offscreen output's pixel format;
         ``timing``: auto|query|fenced|off; ``target``: render the output into
-        this framebuffer (a window's ``ctx.screen``) instead of a texture.
+        this framebuffer (a window's ``ctx.screen``) instead of a texture;
+        ``allow_ignored``: see :meth:`plan`.
         """
         graph = Graph(self, chain, tuple(size), keep=tuple(keep), output_format=output_format,
-                      timing=timing, target=target)
+                      timing=timing, target=target, allow_ignored=allow_ignored)
         self._graphs.append(graph)
         return graph
 
@@ -210,13 +214,14 @@ class Graph:
 
     def __init__(self, resources: Resources, chain: ChainLike, size: tuple[int, int], *,
                  keep: tuple[str, ...], output_format: str, timing: str,
-                 target: moderngl.Framebuffer | None) -> None:
+                 target: moderngl.Framebuffer | None, allow_ignored: bool = False) -> None:
         self.resources = resources
         self._chain = chain
         self._keep = keep
         self._output_format = output_format
         self._timing = timing
         self._target = target
+        self._allow_ignored = allow_ignored
         self._overrides: dict[str, Any] = {}
         self.warnings: list[str] = []
         self.plan, self._executor = self._make(chain, size, None)
@@ -225,7 +230,7 @@ class Graph:
               ) -> tuple[RenderGraph, Executor]:
         res = self.resources
         plan = res.plan(chain, size, keep=self._keep, output_format=self._output_format,
-                        limits=res.context.limits)
+                        limits=res.context.limits, allow_ignored=self._allow_ignored)
         try:
             ex = Executor(res.context, plan, res.catalog, res.caches, target=self._target,
                           timing=self._timing, borrow_from=old)

@@ -151,6 +151,9 @@ class ResourceGroup:
     #: Duplicate-name warnings found while indexing.
     diagnostics: list[ScriptError] = field(default_factory=list)
     _index: dict[str, ResourceFile] | None = field(default=None, repr=False)
+    #: Scripts whose flat name an earlier location already has: OGRE parses
+    #: every script file of a group, so these are parsed too.
+    _shadowed_scripts: list[ResourceFile] = field(default_factory=list, repr=False)
 
     def add_location(self, kind: str, path: Path | str, recursive: bool = False,
                      loc: SourceLoc | None = None) -> None:
@@ -164,6 +167,7 @@ class ResourceGroup:
     def _build_index(self) -> dict[str, ResourceFile]:
         index: dict[str, ResourceFile] = {}
         self.diagnostics = []
+        self._shadowed_scripts = []
         for location in self.locations:
             for member in location.members():
                 name = PurePosixPath(member).name
@@ -171,6 +175,9 @@ class ResourceGroup:
                     continue
                 rf = ResourceFile(name, location, member)
                 first = index.get(name)
+                if first is not None and Path(name).suffix.lower() in SCRIPT_EXTENSIONS:
+                    self._shadowed_scripts.append(rf)
+                    continue
                 if first is not None:
                     self.diagnostics.append(ScriptError(
                         f"duplicate resource '{name}' in group '{self.name}': "
@@ -216,7 +223,7 @@ class ResourceGroup:
     def script_files(self) -> list[ResourceFile]:
         """The group's scripts in OGRE's load order (by extension, then name)."""
         order = {ext: i for i, ext in enumerate(SCRIPT_ORDER + (".chain",))}
-        scripts = self.files(SCRIPT_EXTENSIONS)
+        scripts = self.files(SCRIPT_EXTENSIONS) + list(self._shadowed_scripts)
         return sorted(scripts, key=lambda f: (order.get(Path(f.name).suffix.lower(), 99),
                                               f.name))
 

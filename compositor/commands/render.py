@@ -98,6 +98,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="render N frames, write and report the last (default 1)")
     p.add_argument("--stats", action="store_true", help="print per-pass times and memory")
     p.add_argument("--json", action="store_true", help="print the frame stats as JSON")
+    p.add_argument("--allow-ignored", action="store_true",
+                   help="render even when the scripts use what is ignored here (compositor "
+                        "logic, a texture unit with no texture), with a warning each")
     p.add_argument("--output-format", default="PF_FLOAT32_RGBA", metavar="PF",
                    help="pixel format of the output (default PF_FLOAT32_RGBA)")
     p.set_defaults(func=run)
@@ -126,7 +129,8 @@ def run(args: argparse.Namespace) -> int:
         keep.append(tex[0])
     with res:
         graph = res.compile(chain_from_args(args, res), size_from_args(args), keep=keep,
-                            timing=args.timing, output_format=args.output_format)
+                            timing=args.timing, output_format=args.output_format,
+                            allow_ignored=args.allow_ignored)
         for name, value in sets:
             graph.set_param(name, value)
         for w in graph.plan.warnings:

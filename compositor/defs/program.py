@@ -55,7 +55,9 @@ _CHECKED_LANGUAGES = frozenset({"glsl", "glsles", "glslvk", "unified"})
 # parameters
 # --------------------------------------------------------------------------
 
-_TYPE = re.compile(r"(float|double|uint|int|bool)(\d*)((?:\[\d+\])*)\Z")
+# OGRE reads the count with strtol, which stops at the first non-digit: a
+# ``float4x4`` (HardwareSkinningShadow.material) is a float4 to OGRE.
+_TYPE = re.compile(r"(float|double|uint|int|bool)(\d*)((?:\[\d+\])*)(?:x\d+)?\Z")
 _MATRIX = re.compile(r"matrix([234])x([234])\Z")
 
 

@@ -44,6 +44,10 @@ class BuildOptions:
     #: readback (``Comp:tex`` or a unique local name).
     keep: Sequence[str] = ()
     limits: Limits = field(default_factory=Limits)
+    #: Render what OGRE's scripts ask for that is ignored here (compositor
+    #: logic, a texture unit with no texture), with a warning each; otherwise
+    #: each is a build error, since the picture would be silently wrong.
+    allow_ignored: bool = False
 
 
 def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
@@ -119,10 +123,10 @@ class _Emitter:
                 if not t.is_output:
                     self._emit_texture_target(inst, t)
             if inst.technique.compositor_logic:
-                self.warnings.append(GraphWarning(
+                self._ignored(
                     f"compositor '{inst.name}': compositor_logic "
                     f"'{inst.technique.compositor_logic}' is C++ code in OGRE and is ignored "
-                    f"here (set its parameters with set_param)", inst.technique.loc))
+                    f"here (set its parameters with set_param)", inst.technique.loc)
         last = self.instances[-1] if self.instances else scene
         self._emit_output_of(last, self.output, scheme="", mask=0xFFFFFFFF, only_initial=False)
         graph = RenderGraph(chain=[i.name for i in self.instances], chain_name=self.spec.name,
@@ -383,10 +387,17 @@ class _Emitter:
                                  f"this GL has {self.limits.max_texture_units}", rp.defn.loc)
             for u in rp.units:
                 if u.kind == "none":
-                    self.warnings.append(GraphWarning(
-                        f"material '{p.material}': texture unit {u.unit} has no texture",
-                        u.loc))
+                    self._ignored(f"material '{p.material}': texture unit {u.unit} has no "
+                                  f"texture (it samples black)", u.loc)
         node.material_passes = passes
+
+    def _ignored(self, message: str, loc: SourceLoc | None) -> None:
+        """Something the script asks for that is left out: an error unless the
+        caller asked to go on (``allow_ignored``), then a warning."""
+        if not self.options.allow_ignored:
+            raise GraphError(f"{message}; the output would be wrong: pass allow_ignored=True "
+                             f"(compositor render --allow-ignored) to render without it", loc)
+        self.warnings.append(GraphWarning(message, loc))
 
     def _surface(self, tex: LogicalTexture, mrt: int, loc: SourceLoc | None) -> Surface:
         if not tex.surfaces and tex.depth is not None and mrt == 0:

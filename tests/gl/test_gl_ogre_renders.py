@@ -35,6 +35,11 @@ BELOW = {
                     "(DitherTex), issue 12 item 4"),
 }
 
+#: Compositors whose scripts use what is ignored here (compositor logic, a
+#: texture unit whose texture OGRE's sample makes in code): they fail unless
+#: the caller asks to go on (allow_ignored), and are compared when it does.
+IGNORED = {"HDR", "Gaussian Blur", "Halftone", "Dither"}
+
 #: compositor -> (error text that blocks it, which item of issue 12 lifts it).
 FAILS = {
     "Compute": ("pass compute is not supported", "compute passes, item 8"),
@@ -68,9 +73,9 @@ def ogre_res(glctx):
     res.release()
 
 
-def render(res, compositor: str | None):
+def render(res, compositor: str | None, allow_ignored: bool = False):
     chain = [] if compositor is None else compositor.split(",")
-    with res.compile(chain, SIZE) as g:
+    with res.compile(chain, SIZE, allow_ignored=allow_ignored) as g:
         return g.render(ogre_scene("Compat/White"), time=0.0).image, g.executor.ogre_v
 
 
@@ -89,7 +94,11 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
         with pytest.raises(CompositorError, match=text):
             render(ogre_res, name)
         return
-    image, ogre_v = render(ogre_res, name)
+    if name in IGNORED:
+        with pytest.raises(CompositorError, match="the output would be wrong: pass "
+                                                  "allow_ignored=True"):
+            render(ogre_res, name)
+    image, ogre_v = render(ogre_res, name, allow_ignored=name in IGNORED)
     got = psnr(image, reference(entry["file"]))
     if name is not None:
         # OGRE's quad programs run in OGRE's v convention
