@@ -45,8 +45,9 @@ def reference(file: str) -> np.ndarray:
 
 
 def psnr(image: np.ndarray, ref: np.ndarray) -> float:
-    """PSNR in dB of an image (float, top row first, clamped and quantised to
-    8 bits as a PNG would be) against a reference in [0, 1]."""
-    img = np.round(np.clip(image[..., :3], 0.0, 1.0) * 255.0) / 255.0
-    mse = float(np.mean((img - ref) ** 2))
-    return float("inf") if mse == 0.0 else 10.0 * np.log10(1.0 / mse)
+    """PSNR in dB of an image (float, top row first) against a reference in
+    [0, 1], both as the 8-bit PNG values they are written as: inf when every
+    pixel is the same."""
+    img = np.round(np.clip(image[..., :3], 0.0, 1.0) * 255.0)
+    mse = float(np.mean((img - np.round(ref * 255.0)) ** 2))
+    return float("inf") if mse == 0.0 else 10.0 * np.log10(255.0 ** 2 / mse)
