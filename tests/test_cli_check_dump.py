@@ -12,7 +12,9 @@ import pytest
 from compositor.cli import COMMANDS, main
 
 ROOT = Path(__file__).resolve().parents[1]
-CORPUS = ROOT.parent / "shared" / "ogre-scripts"
+from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
+
+CORPUS = SHARED / "ogre-scripts"
 
 
 @pytest.fixture

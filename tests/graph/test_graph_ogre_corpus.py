@@ -9,17 +9,23 @@ import pytest
 
 from compositor.errors import GraphError
 from compositor.graph import Catalog, build_graph
+from compositor.graph.build import BuildOptions
 from compositor.graph.model import SCENE_COMPOSITOR
 from compositor.resources import ResourceConfig
 
-CORPUS = Path(__file__).resolve().parents[3] / "shared" / "ogre-scripts"
+from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
+
+CORPUS = SHARED / "ogre-scripts"
 
 pytestmark = pytest.mark.skipif(not CORPUS.is_dir(),
                                 reason=f"OGRE script corpus not found at {CORPUS}")
 
-BUILDS = ["B&W", "Bloom", "Dither", "Embossed", "Gaussian Blur", "Glass", "HDR", "Halftone",
-          "Invert", "Laplace", "Old Movie", "Posterize", "Radial Blur", "Sharpen Edges",
-          "TestMRT", "Tiling"]
+BUILDS = ["ASCII", "B&W", "Bloom", "Dither", "Embossed", "Gaussian Blur", "Glass", "HDR",
+          "Halftone", "Invert", "Laplace", "Night Vision", "Old Movie", "Old TV", "Posterize",
+          "Radial Blur", "Sharpen Edges", "TestMRT", "Tiling"]
+#: What these use is ignored here (compositor logic, a texture unit whose
+#: texture OGRE's sample makes in code): they build only when asked to go on.
+IGNORED = {"Dither", "Gaussian Blur", "HDR", "Halftone"}
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +39,10 @@ def catalog() -> Catalog:
 
 @pytest.mark.parametrize("name", BUILDS)
 def test_ogre_compositors_build(catalog, name):
-    g = build_graph(catalog, [name], (800, 600))
+    if name in IGNORED:
+        with pytest.raises(GraphError, match="allow_ignored=True"):
+            build_graph(catalog, [name], (800, 600))
+    g = build_graph(catalog, [name], (800, 600), BuildOptions(allow_ignored=name in IGNORED))
     assert g.live_passes and g.live_passes[-1].target == "<output>"
     assert g.allocated_bytes() <= g.declared_bytes()
 
@@ -58,7 +67,7 @@ def test_chained_ogre_effects_cull_nothing_needed(catalog):
 
 
 def test_hdr_logic_is_reported_and_luminance_chain_built(catalog):
-    g = build_graph(catalog, ["HDR"], (800, 600))
+    g = build_graph(catalog, ["HDR"], (800, 600), BuildOptions(allow_ignored=True))
     assert any("compositor_logic 'HDR'" in str(w) for w in g.warnings)
     sizes = {s.name: (s.desc.width, s.desc.height) for s in g.surfaces}
     assert sizes["HDR:rt_lum0"] == (1, 1) and sizes["HDR:rt_lum4"] == (128, 128)
@@ -72,7 +81,6 @@ def test_mrt_scheme_of_ogre_testmrt(catalog):
 
 @pytest.mark.parametrize("name, where, what", [
     ("Compute", "Examples.compositor", "pass compute is not supported"),
-    ("ASCII", "ASCII.material", "3d textures are not supported"),
     ("SSAO/Crytek", "SSAO.compositor", "not in the chain"),
 ])
 def test_what_is_not_supported_is_named_at_its_line(catalog, name, where, what):

@@ -20,7 +20,9 @@ from compositor.errors import ScriptError
 from compositor.script.load import compile_text, decode
 from compositor.script.report import Reporter
 
-CORPUS = Path(__file__).resolve().parents[2].parent / "shared" / "ogre-scripts"
+from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
+
+CORPUS = SHARED / "ogre-scripts"
 
 #: Seconds one mutated script may take (the largest corpus file compiles in
 #: about 0.03 s; the bound leaves room for a loaded machine).

@@ -15,7 +15,9 @@ from compositor.ssao.sample import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PA
                                     TECHNIQUES, SampleChoices, generic_spec, sample_chain,
                                     spec_for, split_chain)
 
-REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "notes" / "ssao-sample-reference.md"
+from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
+
+REFERENCE = SHARED / "notes" / "ssao-sample-reference.md"
 
 
 @pytest.fixture(scope="module")
