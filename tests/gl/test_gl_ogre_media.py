@@ -107,3 +107,22 @@ def test_render_cli_prints_the_material_warning(tmp_path, capsys):
     assert rc == 0
     err = capsys.readouterr().err
     assert "uses material 'Nowhere/Material', which is not defined" in err
+
+
+def test_obj_usemtl_names_map_to_script_materials(tmp_path, make_resources):
+    (tmp_path / "two.mtl").write_text("newmtl My/Red\nKd 1 0 0\nnewmtl My/Blue\nKd 0 0 1\n")
+    (tmp_path / "two.obj").write_text(
+        "mtllib two.mtl\no left\nv -1 -1 0\nv 0 -1 0\nv 0 1 0\nv -1 1 0\nusemtl My/Red\n"
+        "f 1 2 3\nf 1 3 4\no right\nv 0 -1 0\nv 1 -1 0\nv 1 1 0\nv 0 1 0\nusemtl My/Blue\n"
+        "f 5 6 7\nf 5 7 8\n")
+    scene = load_mesh(tmp_path / "two.obj")
+    assert sorted(m.material for m in scene.meshes) == ["My/Blue", "My/Red"]
+    scene.camera = simple_scene().camera
+    red = material("My/Red", "T/Fill_fp", vp="T/GBuf_vp", cull="none",
+                   params=[named("colour", "float4", 1, 0, 0, 1)])
+    blue = material("My/Blue", "T/Fill_fp", vp="T/GBuf_vp", cull="none",
+                    params=[named("colour", "float4", 0, 0, 1, 1)])
+    res = make_resources(red, blue)
+    with res.compile([], (32, 32)) as g:
+        img = g.render(scene).image
+    assert np.allclose(img[16, 12], [1, 0, 0, 1]) and np.allclose(img[16, 20], [0, 0, 1, 1])
