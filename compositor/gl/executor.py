@@ -410,12 +410,14 @@ class Executor:
                        if n > 1 and p.mrt_mask != full else None)
             for mi, mesh in enumerate(scene.meshes):
                 material = self._scene_material(scene, mesh.name, mesh.material, p)
-                key = (material, p.scheme, p.mrt_mask if defines else -1, target, has_depth)
+                geometry = self._geometry("scene", p)
+                key = (material, p.scheme, p.mrt_mask if defines else -1, target, has_depth,
+                       geometry)
                 passes = cache.get(key)
                 if passes is None:
                     passes = []
                     for rp in resolve_material(self.catalog, material, p.scheme, p.loc):
-                        pp = self.preparer.prepare(rp, self._geometry("scene", p), target,
+                        pp = self.preparer.prepare(rp, geometry, target,
                                                    has_depth,
                                                    self._unit_textures(rp), defines)
                         self._scene_prepared.append(pp)
