@@ -31,6 +31,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="compositors separated by commas, or a script chain's name")
     add_resource_arguments(p)
     p.add_argument("--size", metavar="WxH", default="800x600", help="viewport size (800x600)")
+    p.add_argument("--allow-ignored", action="store_true",
+                   help="plan even when the scripts use what is ignored here (compositor "
+                        "logic, a texture unit with no texture); they become warnings")
     p.add_argument("--keep", metavar="TEX", action="append", default=[],
                    help="keep a texture for readback, as render --texture does")
     fmt = p.add_mutually_exclusive_group()
@@ -44,7 +47,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from compositor.graph.describe import describe, to_dot
     res = resources_from_args(args)
-    graph = res.plan(args.chain, size_from_args(args), keep=args.keep)
+    graph = res.plan(args.chain, size_from_args(args), keep=args.keep,
+                     allow_ignored=args.allow_ignored)
     if args.json:
         text = json.dumps(describe(graph), indent=2) + "\n"
     elif args.dot:

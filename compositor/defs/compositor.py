@@ -169,6 +169,7 @@ def _scheme(t: CompositorTechniqueDef, p: Prop, c: Ctx) -> None:
 
 def _logic(t: CompositorTechniqueDef, p: Prop, c: Ctx) -> None:
     t.compositor_logic = p.values[0].value
+    t.compositor_logic_loc = p.loc()
 
 
 TECHNIQUE = KeywordTable("compositor technique", {

@@ -397,6 +397,8 @@ class CompositorTechniqueDef:
     #: Targets in script order; the ``target_output`` (if any) is last.
     targets: list[TargetDef] = field(default_factory=list)
     loc: SourceLoc = _NOWHERE
+    #: Where ``compositor_logic`` is written (for the error that it is ignored).
+    compositor_logic_loc: SourceLoc | None = None
 
     @property
     def output_target(self) -> TargetDef | None:

@@ -126,7 +126,8 @@ class _Emitter:
                 self._ignored(
                     f"compositor '{inst.name}': compositor_logic "
                     f"'{inst.technique.compositor_logic}' is C++ code in OGRE and is ignored "
-                    f"here (set its parameters with set_param)", inst.technique.loc)
+                    f"here (set its parameters with set_param)",
+                    getattr(inst.technique, "compositor_logic_loc", None) or inst.technique.loc)
         last = self.instances[-1] if self.instances else scene
         self._emit_output_of(last, self.output, scheme="", mask=0xFFFFFFFF, only_initial=False)
         graph = RenderGraph(chain=[i.name for i in self.instances], chain_name=self.spec.name,

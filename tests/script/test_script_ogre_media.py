@@ -87,7 +87,7 @@ def test_ignored_features_fail_unless_asked(tmp_path):
         "void main() { c = vec4(0.5) + texture(empty, vec2(0.5)); }\n")
     from compositor.resources import data_root
     res = Resources.from_paths(tmp_path, data_root() / "materials", data_root() / "shaders")
-    with pytest.raises(GraphError, match=r"t.compositor:4:5: error: .*compositor_logic 'MyLogic' "
+    with pytest.raises(GraphError, match=r"t.compositor:6:9: error: .*compositor_logic 'MyLogic' "
                                          r"is C\+\+ code in OGRE and is ignored here.*"
                                          r"allow_ignored=True"):
         res.plan(["WithLogic"], (8, 8))
@@ -110,3 +110,13 @@ def test_render_cli_allow_ignored(tmp_path, capsys):
     assert main(["render", "--location", str(tmp_path), "--chain", "WithLogic",
                  "--size", "8x8", "--allow-ignored", "-o", str(out)]) == 0
     assert "compositor_logic 'MyLogic'" in capsys.readouterr().err and out.exists()
+
+
+def test_graph_cli_allow_ignored(tmp_path, capsys):
+    from compositor.cli import main
+    (tmp_path / "t.compositor").write_text(LOGIC)
+    (tmp_path / "flat_fp.glsl").write_text(
+        "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1); }\n")
+    assert main(["graph", "--location", str(tmp_path), "WithLogic"]) != 0
+    assert "t.compositor:6:9" in capsys.readouterr().err
+    assert main(["graph", "--location", str(tmp_path), "WithLogic", "--allow-ignored"]) == 0
