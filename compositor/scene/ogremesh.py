@@ -216,9 +216,10 @@ class _Reader:
                 return
             cid, length, start = head
             if length < 6 or start + length > parent_end:
+                where = ("the end of the file: truncated" if parent_end == len(self.data)
+                         else f"the end of the chunk it is in (byte {parent_end})")
                 raise OgreMeshFormatError(f"chunk 0x{cid:04x} at byte {start} claims {length} "
-                                          f"bytes, past the end of the chunk it is in "
-                                          f"(byte {parent_end})")
+                                          f"bytes, past {where}")
             yield head
 
 
@@ -246,10 +247,9 @@ def read_mesh(data: bytes) -> OgreMesh:
             break
         cid, length, start = head
         if cid == M_MESH and mesh is None:
-            if start + length > len(data):
-                raise OgreMeshFormatError(f"truncated: the mesh chunk claims {length} bytes, "
-                                          f"the file has {len(data) - start} from byte {start}")
-            mesh = _read_mesh_chunk(r, version, start + length)
+            # OGRE never uses the mesh chunk's own length; its children must
+            # still lie inside the file
+            mesh = _read_mesh_chunk(r, version, min(start + length, len(data)))
         else:
             r.skip(length, start, f"0x{cid:04x}")
     if mesh is None:

@@ -199,7 +199,7 @@ def test_mesh_material_override(tmp_path):
     (mesh_file(submesh("A", [0, 1, 2], False, False, geometry(
         4, QUAD_ELEMENTS[:1], {0: (12, QUAD.tobytes())})))[:-40], "truncated"),
     (mesh_file(submesh("A", [0, 1, 2], False, False, geometry(
-        4, QUAD_ELEMENTS[:1], {0: (12, QUAD.tobytes())}))[:-40]), "past the end of the chunk"),
+        4, QUAD_ELEMENTS[:1], {0: (12, QUAD.tobytes())}))[:-40]), "chunk 0x4000 at byte 33 claims 124 bytes, past"),
     (mesh_file(submesh("A", [0, 1, 9], False, False, geometry(
         4, QUAD_ELEMENTS[:1], {0: (12, QUAD.tobytes())}))), "refers to vertex 9 of 4"),
 ])
