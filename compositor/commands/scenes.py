@@ -36,7 +36,9 @@ def describe(scene: Scene) -> dict:
         "background": list(scene.background),
         "meshes": [{"name": m.name, "triangles": int(len(m.faces)),
                     "vertices": int(len(m.vertices)), "material": m.material,
-                    "uvs": m.uvs is not None} for m in scene.meshes],
+                    "uvs": m.uvs is not None, "attributes": sorted(m.attributes)}
+                   for m in scene.meshes],
+        "notes": list(scene.notes),
     }
 
 
@@ -81,5 +83,8 @@ def run(args) -> int:
           f"fovy {c['fovy']:g} near {c['near']:g} far {c['far']:g}")
     for m in d["meshes"]:
         print(f"  {m['name']:24s} {m['triangles']:7d} triangles {m['vertices']:7d} vertices"
-              f"  {m['material']}" + ("  uv" if m["uvs"] else ""))
+              f"  {m['material']}" + ("  uv" if m["uvs"] else "")
+              + "".join(f"  {a}" for a in m["attributes"]))
+    for note in d["notes"]:
+        print(f"  note: {note}")
     return 0

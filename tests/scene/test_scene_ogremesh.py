@@ -273,3 +273,14 @@ def test_samples_cfg_names_a_mesh_scene(tmp_path, models):
     res = ResourceConfig.from_paths([models])
     heads = load_sample("heads", cfg, resources=res)                  # found in the group
     assert {m.material for m in heads.meshes} == {"BaseWhiteNoLighting"}
+
+
+def test_scenes_cli_lists_submeshes_materials_and_notes(models, capsys):
+    from compositor.cli import main
+    assert main(["scenes", "--mesh", str(models / "fish.mesh")]) == 0
+    out = capsys.readouterr().out
+    assert "Examples/Fish" in out and "note: skeleton 'fish.skeleton' ignored" in out
+    assert main(["scenes", "--mesh", str(models / "athene.mesh"), "--json"]) == 0
+    import json
+    d = json.loads(capsys.readouterr().out)
+    assert d["meshes"][0]["attributes"] == ["tangent"] and d["notes"] == []
