@@ -1,7 +1,10 @@
 """The scene options shared by ``render``, ``sheet``, ``bench`` (and ``scenes``).
 
     --sample NAME        a built-in scene of samples.cfg (default: cornell)
-    --mesh FILE          any mesh file trimesh reads, instead of --sample
+    --mesh FILE          any mesh file trimesh reads, or OGRE's .mesh/.mesh.xml,
+                         instead of --sample
+    --material NAME      draw every mesh with this material (default: the
+                         materials the file names, BaseWhite where it names none)
     --camera PX,PY,PZ,TX,TY,TZ[,FOVY[,NEAR,FAR]]
                          the camera (with --mesh: default frames the scene;
                          with --sample: replaces the sample's camera)
@@ -38,7 +41,11 @@ def add_scene_arguments(parser: argparse.ArgumentParser,
                        help="a built-in scene from samples.cfg"
                             + (f" (default: {default_sample})" if default_sample else ""))
     which.add_argument("--mesh", metavar="FILE", type=Path, default=None,
-                       help="a mesh file (OBJ, PLY, GLB/glTF, STL, OFF, ...) instead of --sample")
+                       help="a mesh file (OBJ, PLY, GLB/glTF, STL, OFF, OGRE .mesh, ...) "
+                            "instead of --sample")
+    group.add_argument("--material", metavar="NAME", default=None,
+                       help="draw every mesh with this material (default: the materials the "
+                            "mesh file names, BaseWhite where it names none)")
     group.add_argument("--camera", metavar=CAMERA_METAVAR, type=parse_camera, default=None,
                        help="camera position and target (and vertical field of view in "
                             "degrees, near and far); default: the sample's, or one that "
@@ -56,12 +63,16 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
 
     camera = getattr(args, "camera", None)
     mesh = getattr(args, "mesh", None)
+    material = getattr(args, "material", None)
     if mesh is not None:
-        return load_mesh(mesh, camera=camera)
+        return load_mesh(mesh, camera=camera, material=material)
     name = getattr(args, "sample", None) or getattr(args, "_default_sample", None)
     if not name:
         raise UsageError("give a scene: --sample NAME or --mesh FILE")
     scene = load_sample(name, getattr(args, "samples_cfg", None))
     if camera is not None:
         scene.camera = camera
+    if material is not None:
+        for m in scene.meshes:
+            m.material = material
     return scene

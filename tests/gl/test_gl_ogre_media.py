@@ -126,3 +126,14 @@ def test_obj_usemtl_names_map_to_script_materials(tmp_path, make_resources):
     with res.compile([], (32, 32)) as g:
         img = g.render(scene).image
     assert np.allclose(img[16, 12], [1, 0, 0, 1]) and np.allclose(img[16, 20], [0, 0, 1, 1])
+
+
+def test_render_cli_mesh_material_override(media, tmp_path, capsys):
+    from compositor.cli import main
+    base = ["render", "--resources", str(media / "resources.cfg"),
+            "--mesh", str(media / "models" / "ogrehead.mesh"), "--size", "40x30"]
+    out = tmp_path / "head.png"
+    # ogrehead's own materials (Ogre/Eyes, ...) are fixed-function: a located error
+    assert main(base + ["-o", str(out)]) != 0
+    assert "Ogre.material:" in capsys.readouterr().err and not out.exists()
+    assert main(base + ["--material", "BaseWhite", "-o", str(out)]) == 0 and out.exists()
