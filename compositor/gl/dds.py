@@ -82,7 +82,9 @@ def read_dds(data: bytes) -> DDSImage:
     volume = bool(caps2 & DDSCAPS2_VOLUME) and flags & DDSD_DEPTH and depth > 1
     cube = bool(caps2 & DDSCAPS2_CUBEMAP)
     layers = depth if volume else 6 if cube else 1
-    mips = max(1, _mips) if cube else 1
+    # a chain never has more levels than halvings to 1x1 (a corrupt count
+    # would otherwise walk billions of empty levels)
+    mips = min(max(1, _mips), max(width, height).bit_length()) if cube else 1
     images = []
     pos = offset
     for _ in range(layers):
@@ -139,6 +141,8 @@ def _decode_level(data: bytes, pos: int, w: int, h: int, fmt: str | None, pf_fla
 
 
 def _channel(words: np.ndarray, mask: int) -> np.ndarray:
+    if mask == 0:
+        return np.zeros(words.shape, np.uint8)
     shift = (mask & -mask).bit_length() - 1
     top = mask >> shift
     v = (words >> np.uint32(shift)) & np.uint32(top)

@@ -180,3 +180,28 @@ def test_auto_constant_wider_than_its_uniform_is_truncated(make_resources, tmp_p
     img = _run(res, "T", (1, 1))
     # inverse_texture_size is (1/w, 1/h, 1, 1); a vec2 takes (1/4, 1/2)
     np.testing.assert_allclose(img[0, 0, :2], [0.25, 0.5], atol=1e-7)
+
+
+def test_corrupt_dds_are_dds_errors_never_tracebacks():
+    rng = np.random.default_rng(7)
+    good = dds(4, 4, bytes(range(64)))
+    cube = dds(2, 2, b"\0" * 96, caps2=0x200 | 0xFC00)
+    huge_mips = bytearray(cube)
+    huge_mips[28:32] = struct.pack("<I", 0xFFFFFFFF)      # mip count: 4 billion
+    cases = [bytes(huge_mips)] + [good[:n] for n in rng.integers(4, len(good), 20)]
+    for _ in range(40):
+        b = bytearray(good)
+        for i in rng.integers(4, 128, 3):
+            b[i] = int(rng.integers(0, 256))
+        cases.append(bytes(b))
+    for case in cases:
+        try:
+            read_dds(case)
+        except DDSError:
+            pass
+
+
+def test_zero_colour_mask_reads_zero():
+    d = read_dds(dds(1, 1, bytes([9, 8, 7, 6]), masks=(0xFF0000, 0, 0xFF, 0)))
+    # the little-endian word 0x06070809: red (0xFF0000) 7, green (no mask) 0, blue 9
+    assert d.pixels[0, 0].tolist() == [7, 0, 9]

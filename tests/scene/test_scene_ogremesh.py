@@ -284,3 +284,22 @@ def test_scenes_cli_lists_submeshes_materials_and_notes(models, capsys):
     import json
     d = json.loads(capsys.readouterr().out)
     assert d["meshes"][0]["attributes"] == ["tangent"] and d["notes"] == []
+
+
+def test_corrupt_meshes_are_mesh_errors_never_tracebacks(models):
+    """Truncations and flipped bytes of a real mesh: loaded or a MeshError."""
+    data = (models / "cornell.mesh").read_bytes()
+    rng = np.random.default_rng(12)
+    cases = [data[:n] for n in rng.integers(2, len(data), 40)]
+    for _ in range(60):
+        b = bytearray(data)
+        for i in rng.integers(0, len(b), 4):
+            b[i] = int(rng.integers(0, 256))
+        cases.append(bytes(b))
+    failures = 0
+    for case in cases:
+        try:
+            load_mesh_bytes(case, "c.mesh")
+        except MeshError:
+            failures += 1
+    assert failures >= 40          # every truncation at least
