@@ -101,3 +101,25 @@ def test_the_gl_pragma_decides(make_resources, tmp_path, pragma, ogre):
     res = make_resources(vp, m, compositor("S", output(quad("T/Mine"))), locations=[tmp_path])
     with res.compile(["S"], (W, H)) as g:
         assert g.executor.ogre_v is ogre
+
+
+@pytest.mark.parametrize("through_target", [False, True])
+def test_quad_normals_of_ogres_quad_are_far_corner_rays(make_resources, through_target):
+    vp = program("T/OgreRay_vp", "vertex", "ogre_ray_vp.glsl",
+                 auto("worldViewProj", "worldviewproj_matrix"))
+    ray = material("T/ORay", "T/Ray_fp", vp="T/OgreRay_vp")
+    copy = material("T/OCopy2", "T/Copy_fp", unit(), vp="T/OgreQuad_vp")
+    space = "camera_far_corners_view_space"
+    if through_target:       # the rays drawn into a target stored top row first, then shown
+        comp = compositor("R", target("rt", quad("T/ORay", quad_normals=space)),
+                          output(quad("T/OCopy2", (0, "rt"))), textures=[tex("rt")])
+    else:
+        comp = compositor("R", output(quad("T/ORay", quad_normals=space)))
+    res = make_resources(vp, ogre_defs()[0], ray, copy, comp)
+    scene = simple_scene()
+    cam = scene.camera.with_(position=(1.0, 2.0, 5.0), target=(0.0, 0.5, 0.0))
+    w, h = 12, 8
+    with res.compile(["R"], (w, h)) as g:
+        assert g.executor.ogre_v
+        img = g.render(scene, cam).image[..., :3]
+    np.testing.assert_allclose(img, cam.view_rays(w, h) * cam.far, rtol=1e-4, atol=1e-3)
