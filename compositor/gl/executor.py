@@ -628,16 +628,20 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
     """Whether the graph runs in OGRE's v convention, where v = 0 is the top
     row of images and of render targets (OGRE's GL render systems render into
     textures upside down): true when some full-screen pass's vertex program
-    reads the quad's ``vertex`` and does not declare
-    ``#pragma compositor_convention(gl)``, as the project's own quad programs
-    (``shaders/Common``) do. OGRE's own quad programs, and any written for
-    OGRE, run unchanged and see what OGRE gives them.
+    reads the quad's ``vertex``, is not one of the project's own shaders
+    (``shaders/`` of the package) and does not declare
+    ``#pragma compositor_convention(gl)`` (the project's quad programs declare
+    it, so copies of them elsewhere keep GL's convention too). OGRE's own quad
+    programs, and any written for OGRE, run unchanged and see what OGRE gives
+    them.
 
     In OGRE's convention every render target except the output is stored top
     row first: passes into them get a projection with y negated and their
     culling swapped, as OGRE's GL3+ does, and quads are OGRE's (corners at
     +-1, ``uv0`` with v = 0 at the top). In GL's convention (v = 0 at the
     bottom row) the quad is one full-screen triangle, which measures faster."""
+    from compositor.resources import data_root
+    own = (data_root() / "shaders").resolve()
     for p in graph.live_passes:
         if p.type != "render_quad":
             continue
@@ -646,10 +650,13 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
             if prog is None:
                 continue
             try:
-                text = catalog.find_file(prog.source, prog.group, prog.defn.loc,
-                                         what="program source").read_text()
+                rf = catalog.find_file(prog.source, prog.group, prog.defn.loc,
+                                       what="program source")
+                text = rf.read_text()
             except (CompositorError, OSError, UnicodeDecodeError):
                 continue
+            if rf.path is not None and own in rf.path.resolve().parents:
+                continue                 # the project's own shaders: GL's convention
             code = _COMMENTS.sub(" ", text)
             if _DECLARES_VERTEX.search(code) and not _GL_PRAGMA.search(code):
                 return True

@@ -123,3 +123,24 @@ def test_quad_normals_of_ogres_quad_are_far_corner_rays(make_resources, through_
         assert g.executor.ogre_v
         img = g.render(scene, cam).image[..., :3]
     np.testing.assert_allclose(img, cam.view_rays(w, h) * cam.far, rtol=1e-4, atol=1e-3)
+
+
+def test_a_project_shader_keeps_gls_convention_without_the_pragma(make_resources, tmp_path,
+                                                                  monkeypatch):
+    import importlib
+    resources_module = importlib.import_module("compositor.resources")
+    (tmp_path / "shaders").mkdir()
+    (tmp_path / "shaders" / "plain_vp.glsl").write_text(
+        "#version 330 core\nuniform mat4 worldViewProj;\nin vec4 vertex;\nin vec2 uv0;\n"
+        "out vec2 oUv0;\nvoid main() { gl_Position = worldViewProj * vertex; oUv0 = uv0; }\n")
+    vp = program("T/Plain_vp", "vertex", "plain_vp.glsl",
+                 auto("worldViewProj", "worldviewproj_matrix"))
+    up_image(tmp_path / "up.png")
+    m = material("T/Plain", "T/Copy_fp", unit("up.png"), vp="T/Plain_vp")
+    res = make_resources(vp, m, compositor("S", output(quad("T/Plain"))),
+                         locations=[tmp_path / "shaders", tmp_path])
+    with res.compile(["S"], (W, H)) as g:
+        assert g.executor.ogre_v                   # outside the project: OGRE's
+    monkeypatch.setattr(resources_module, "data_root", lambda: tmp_path)
+    with res.compile(["S"], (W, H)) as g:
+        assert not g.executor.ogre_v               # the project's own shaders/: GL's
