@@ -38,6 +38,7 @@ graph that sets it) or as ``material:name``.
 """
 from __future__ import annotations
 
+import re
 import time
 import weakref
 from dataclasses import dataclass, field
@@ -45,15 +46,16 @@ from typing import Callable
 
 import moderngl
 
-from compositor.errors import GraphError
+from compositor.errors import CompositorError, GraphError
 from compositor.gl import renderstate
 from compositor.gl.autoparams import FrameValues
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext
 from compositor.gl.formats import create_texture, texture_args
-from compositor.gl.geometry import FullScreenTriangle, MeshBuffers
+from compositor.gl.geometry import FullScreenQuad, FullScreenTriangle, MeshBuffers
 from compositor.gl.prepare import AutoTable, PreparedPass, Preparer, UnitTexture
 from compositor.gl.renderstate import RenderState
+from compositor.gl.textures import cube_face_files
 from compositor.gl.timing import choose_mode
 from compositor.graph.catalog import Catalog
 from compositor.graph.materials import resolve_material
@@ -63,6 +65,8 @@ from compositor.scene.model import Scene
 
 #: OGRE's main render queue, where every mesh of a scene is.
 RENDER_QUEUE_MAIN = 50
+#: The material of a mesh whose material no script defines (OGRE's choice).
+FALLBACK_MATERIAL = "BaseWhite"
 _NO_COLOUR = (False, False, False, False)
 
 
@@ -94,6 +98,7 @@ class _Draw:
     vao: moderngl.VertexArray
     state: RenderState
     masks: tuple
+    mode: int = moderngl.TRIANGLES
 
 
 @dataclass(eq=False)
@@ -116,6 +121,8 @@ class Executor:
         self.tracker = glctx.tracker
         self.timing = choose_mode(timing, glctx.is_software)
         self.autos = AutoTable()
+        #: Warnings of the scenes drawn so far (a material no script defines).
+        self.scene_warnings: list[str] = []
         self.preparer = Preparer(self.ctx, glctx.raw, catalog, caches.programs, self.tracker,
                                  self.autos)
         self._screen = target
@@ -142,7 +149,9 @@ class Executor:
         self._owned: list = []
         try:
             self._allocate(borrow_from)
-            self.tri = FullScreenTriangle(self.ctx, self.tracker)
+            self.ogre_v = uses_ogre_convention(graph, catalog)
+            self.tri = (FullScreenQuad if self.ogre_v else FullScreenTriangle)(self.ctx,
+                                                                              self.tracker)
             self._null = self._own("texture", self.ctx.texture((1, 1), 4, bytes(4)), 4)
             self.records = [self._record(p) for p in graph.live_passes]
             if self.timing == "query":
@@ -294,7 +303,6 @@ class Executor:
         ctx = self.ctx
         apply = renderstate.apply
         fbo = f.fbo
-        triangles = moderngl.TRIANGLES
 
         def run() -> None:
             fbo.use()
@@ -318,7 +326,7 @@ class Executor:
                     cp.auto_frame = fnum
                 for unit, s in pp.samplers:
                     s.use(unit)
-                d.vao.render(triangles)
+                d.vao.render(d.mode)
         return run
 
     def _unit_textures(self, rp) -> list[UnitTexture | None]:
@@ -331,10 +339,14 @@ class Executor:
                 units.append(UnitTexture(tex, (s.desc.width, s.desc.height), False, integer)
                              if tex is not None else None)
             elif u.kind == "file":
-                rf = self.catalog.find_file(u.file, u.group, u.loc, what="texture")
+                ttype = getattr(u.defn, "texture_type", "2d")
+                faces = cube_face_files(u.defn) if ttype == "cubic" else None
+                rf = ([self.catalog.find_file(n, u.group, u.loc, what="cube map face")
+                       for n in faces] if faces else
+                      self.catalog.find_file(u.file, u.group, u.loc, what="texture"))
                 # ``texture FILE 2d 0``: no mipmaps; otherwise OGRE's full chain.
                 mipmaps = getattr(u.defn, "mipmaps", None) != 0
-                ci = self.caches.images.get(rf, u.loc, mipmaps=mipmaps)
+                ci = self.caches.images.get(rf, u.loc, mipmaps=mipmaps, texture_type=ttype)
                 self._images.append(ci)
                 units.append(UnitTexture(ci.texture, ci.size, mipmaps, False))
             else:
@@ -346,7 +358,8 @@ class Executor:
         aspect = target[0] / target[1]
         draws = []
         for rp in p.material_passes:
-            pp = self.preparer.prepare(rp, "quad", target, has_depth, self._unit_textures(rp))
+            pp = self.preparer.prepare(rp, self._geometry("quad", p), target, has_depth,
+                                       self._unit_textures(rp))
             self._prepared.append(pp)
             self._apply_overrides(pp)
             key = (id(pp.cp), p.quad_normals, aspect)
@@ -355,7 +368,8 @@ class Executor:
                 vao = self.tri.vertex_array(pp.cp.program, pp.cp.attributes, p.quad_normals,
                                             aspect)
                 self._quad_vaos[key] = vao
-            draws.append(_Draw(pp, vao, pp.state, (pp.state.colour_mask, pp.state.depth_mask)))
+            draws.append(_Draw(pp, vao, pp.state, (pp.state.colour_mask, pp.state.depth_mask),
+                               self.tri.mode))
         return draws
 
     # ------------------------------------------------------------------
@@ -396,12 +410,15 @@ class Executor:
                        if n > 1 and p.mrt_mask != full else None)
             for mi, mesh in enumerate(scene.meshes):
                 material = self._scene_material(scene, mesh.name, mesh.material, p)
-                key = (material, p.scheme, p.mrt_mask if defines else -1, target, has_depth)
+                geometry = self._geometry("scene", p)
+                key = (material, p.scheme, p.mrt_mask if defines else -1, target, has_depth,
+                       geometry)
                 passes = cache.get(key)
                 if passes is None:
                     passes = []
                     for rp in resolve_material(self.catalog, material, p.scheme, p.loc):
-                        pp = self.preparer.prepare(rp, "scene", target, has_depth,
+                        pp = self.preparer.prepare(rp, geometry, target,
+                                                   has_depth,
                                                    self._unit_textures(rp), defines)
                         self._scene_prepared.append(pp)
                         self._apply_overrides(pp)
@@ -419,8 +436,24 @@ class Executor:
         self._scene_ref = weakref.ref(scene)
         self._scene_key = _scene_key(scene)
 
+    def _geometry(self, kind: str, p: PassNode) -> str:
+        """``scene``/``quad``, with ``/flip`` for a target stored top row first
+        (OGRE's convention: every render target but the output)."""
+        return f"{kind}/flip" if self.ogre_v and not p.target_texture.is_output else kind
+
     def _scene_material(self, scene: Scene, mesh: str, name: str, p: PassNode) -> str:
         mat = self.catalog.materials.get(name)
+        if mat is None and name != FALLBACK_MATERIAL:
+            # A scene's material names map to script materials by name; one
+            # no script defines is drawn as OGRE draws it, with BaseWhite.
+            from compositor.graph.lookup import suggest
+            warning = (f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', which "
+                       f"is not defined{suggest(name, self.catalog.materials)}; drawn with "
+                       f"{FALLBACK_MATERIAL}")
+            if warning not in self.scene_warnings:
+                self.scene_warnings.append(warning)
+            name = FALLBACK_MATERIAL
+            mat = self.catalog.materials.get(name)
         if mat is None:
             from compositor.graph.lookup import suggest
             raise GraphError(f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', "
@@ -589,6 +622,52 @@ class Executor:
                 r.query = None
         self.caches.pool.release(self)
         self.records = []
+
+
+def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
+    """Whether the graph runs in OGRE's v convention, where v = 0 is the top
+    row of images and of render targets (OGRE's GL render systems render into
+    textures upside down): true when some full-screen pass's vertex program
+    reads the quad's ``vertex``, is not one of the project's own shaders
+    (``shaders/`` of the package) and does not declare
+    ``#pragma compositor_convention(gl)`` (the project's quad programs declare
+    it, so copies of them elsewhere keep GL's convention too). OGRE's own quad
+    programs, and any written for OGRE, run unchanged and see what OGRE gives
+    them.
+
+    In OGRE's convention every render target except the output is stored top
+    row first: passes into them get a projection with y negated and their
+    culling swapped, as OGRE's GL3+ does, and quads are OGRE's (corners at
+    +-1, ``uv0`` with v = 0 at the top). In GL's convention (v = 0 at the
+    bottom row) the quad is one full-screen triangle, which measures faster."""
+    from compositor.resources import data_root
+    own = (data_root() / "shaders").resolve()
+    for p in graph.live_passes:
+        if p.type != "render_quad":
+            continue
+        for rp in p.material_passes:
+            prog = rp.programs.get("vertex")
+            if prog is None:
+                continue
+            try:
+                rf = catalog.find_file(prog.source, prog.group, prog.defn.loc,
+                                       what="program source")
+                text = rf.read_text()
+            except (CompositorError, OSError, UnicodeDecodeError):
+                continue
+            if rf.path is not None and own in rf.path.resolve().parents:
+                continue                 # the project's own shaders: GL's convention
+            code = _COMMENTS.sub(" ", text)
+            if _DECLARES_VERTEX.search(code) and not _GL_PRAGMA.search(code):
+                return True
+    return False
+
+
+_COMMENTS = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+_DECLARES_VERTEX = re.compile(r"\b(?:in|attribute)\s+(?:(?:highp|mediump|lowp)\s+)?"
+                              r"vec[234]\s+vertex\b")
+_GL_PRAGMA = re.compile(r"^[ \t]*#[ \t]*pragma[ \t]+compositor_convention[ \t]*\([ \t]*gl"
+                        r"[ \t]*\)", re.M)
 
 
 def _scene_key(scene: Scene) -> tuple:
