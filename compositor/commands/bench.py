@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     with res:
         cells = grid(res.catalog, args.techniques, args.filters)
-        progress = None if args.json else (lambda label: print(f"  {label} ...",
+        progress = None if args.json or args.quiet else (lambda label: print(f"  {label} ...",
                                                                file=sys.stderr, flush=True))
         report = run_bench(res, scene, cells, size, frames=args.frames, sets=sets,
                            timing=args.timing, output_format=args.output_format,

@@ -40,6 +40,8 @@ from compositor.commands._output import check
 from compositor.errors import UsageError
 from compositor.commands._common import add_resource_arguments
 
+EXTRAS = ("eval",)
+
 DEFAULT_SIZE = "400x300"
 DEFAULT_RAYS = 256
 
@@ -90,8 +92,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     tune = p.add_argument_group("tuning")
     tune.add_argument("--tune", metavar="TECHNIQUE", default=None,
                       help="search this technique's parameters for the least MSE")
-    tune.add_argument("--tune-filter", metavar="FILTER", default="CrossBilateralFilter",
-                      help="the filter it is tuned with (default CrossBilateralFilter)")
+    tune.add_argument("--tune-filter", metavar="FILTER", default=None,
+                      help="the filter it is tuned with (default: the first of --filters, "
+                           "else CrossBilateralFilter)")
     tune.add_argument("--tune-params", metavar="A,B", default=None,
                       help="the uniforms to tune (default: the technique's shape parameters "
                            "of the OGRE sample)")
@@ -162,7 +165,12 @@ def run(args: argparse.Namespace) -> int:
         techniques = parse_names(args.techniques, "--techniques")
         if techniques is None:
             techniques = [] if args.chain else list(choices.techniques)
-        filters = parse_names(args.filters, "--filters") or list(choices.filters)
+        asked = parse_names(args.filters, "--filters")
+        filters = asked or list(choices.filters)
+        if args.tune_filter is None:
+            # Tuned with a filter the user did not ask for, the tuned row would not
+            # compare with the rows beside it.
+            args.tune_filter = asked[0] if asked else "CrossBilateralFilter"
         targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
         targets += chain_targets(args.chain)
         if not targets and not args.tune:
@@ -209,6 +217,8 @@ def run(args: argparse.Namespace) -> int:
     settings = _settings(args, scene, size, spec, ref)
     _augment_json(files.json, settings, tuned)
     _augment_markdown(files.markdown, settings, tuned)
+    if args.quiet:
+        return 0
     print(markdown_table(records, args.metric))
     if tuned is not None:
         print(tuned.summary())

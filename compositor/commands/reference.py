@@ -23,6 +23,8 @@ from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference
 from compositor.scene.args import add_scene_arguments, scene_from_args
 from compositor.commands._output import check, made
 
+EXTRAS = ("eval",)
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -34,8 +36,9 @@ def register(subparsers) -> None:
     add_scene_arguments(p, default_sample="cornell")
     p.add_argument("--size", metavar="WxH", type=size_type, default=(800, 600),
                    help="image size (default 800x600)")
-    p.add_argument("--radius", metavar="R", type=float, required=True,
-                   help="radius of influence, scene units (inf: unlimited)")
+    p.add_argument("--radius", metavar="R", type=float, default=None,
+                   help="radius of influence, scene units (inf: unlimited; default: the SSAO "
+                        "sample's cSampleLengthWorldSpace, as evaluate)")
     p.add_argument("--rays", metavar="N", type=int, default=DEFAULT_RAYS,
                    help=f"rays per pixel (default {DEFAULT_RAYS})")
     p.add_argument("--falloff", choices=FALLOFFS, default="none",
@@ -57,6 +60,11 @@ def run(args: argparse.Namespace) -> int:
     suffix = out.suffix.lower()
     npy = out.with_suffix(".npy")
     scene = scene_from_args(args)
+    if args.radius is None:
+        from compositor.eval.radius import WORLD_LENGTH
+        from compositor.ssao.sample import SPECS
+
+        args.radius = float(SPECS[WORLD_LENGTH].default_uniform)
     result = bake_reference(scene, args.size, args.radius, args.rays,
                             falloff=args.falloff, seed=args.seed,
                             threads=args.threads, progress=args.progress,
@@ -74,6 +82,8 @@ def run(args: argparse.Namespace) -> int:
     pixels = int(result.mask.sum())
     how = ("from the cache" if result.cached else
            f"{result.rays_cast / 1e6:.1f} Mrays in {result.seconds:.2f} s")
+    if args.quiet:
+        return 0
     print(f"reference AO of '{scene.name}': {w}x{h}, {args.rays} rays/px, radius "
           f"{args.radius:g}, falloff {args.falloff}: {pixels} pixels with geometry, {how}")
     if result.cache_error:

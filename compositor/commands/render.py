@@ -129,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
                             timing=args.timing, output_format=args.output_format)
         for name, value in sets:
             graph.set_param(name, value)
-        for w in graph.plan.warnings:
+        for w in () if args.quiet else graph.plan.warnings:
             print(str(w), file=sys.stderr)
         frame = None
         for _ in range(args.frames):

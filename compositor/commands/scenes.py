@@ -2,12 +2,13 @@
 
     compositor scenes [--json]                       every scene of samples.cfg
     compositor scenes --sample NAME [--json]         one scene, mesh by mesh
-    compositor scenes --mesh FILE [--camera ...]     what load_mesh makes of a file
+    compositor scenes FILE | --mesh FILE [--camera ...]   what load_mesh makes of a file
 """
 from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 from compositor.scene.args import add_scene_arguments, scene_from_args
 from compositor.scene.model import Scene
@@ -17,6 +18,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("scenes", help="list the built-in scenes or inspect a mesh file",
                               description=__doc__.split("\n\n")[0])
     add_scene_arguments(p, default_sample=None)
+    p.add_argument("file", nargs="?", metavar="FILE", type=Path, default=None,
+                   help="a mesh file to inspect (the same as --mesh FILE)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
 
@@ -45,8 +48,13 @@ def _fmt(v) -> str:
 
 
 def run(args) -> int:
+    from compositor.errors import UsageError
     from compositor.scene.samples import load_sample, sample_names, sample_spec
 
+    if args.file is not None:
+        if args.sample is not None or args.mesh is not None:
+            raise UsageError("give a mesh FILE, --mesh FILE or --sample NAME, not two")
+        args.mesh = args.file
     if args.sample is None and args.mesh is None:
         rows = []
         for name in sample_names(args.samples_cfg):

@@ -51,6 +51,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="reference rays per pixel (default 256)")
     p.add_argument("-o", "--output", metavar="FILE", type=Path, required=True,
                    help="the sheet, .png")
+    prog = p.add_mutually_exclusive_group()
+    prog.add_argument("--progress", dest="progress", action="store_true", default=None,
+                      help="one line per chain on stderr (default: when stderr is a terminal)")
+    prog.add_argument("--no-progress", dest="progress", action="store_false")
     p.set_defaults(func=run)
 
 
@@ -63,6 +67,10 @@ def run(args: argparse.Namespace) -> int:
     from compositor.ssao.sheet import make_sheet
 
     check(args.output, (".png",))
+    if args.reference:
+        from compositor.extras import require
+
+        require("sheet --reference", "eval")
     if args.rays < 1:
         raise UsageError("--rays must be at least 1")
     size = parse_size(args.size)
@@ -76,17 +84,19 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     title = f"{scene.name}  {size[0]}x{size[1]} per cell" + (
         "  " + " ".join(f"{n}={v}" for n, v in sets) if sets else "")
+    progress = sys.stderr.isatty() if args.progress is None else args.progress
     with res:
         cells = grid(res.catalog, args.techniques, args.filters, args.modulate)
         sheet = make_sheet(res, scene, cells, size, sets=sets, reference=args.reference,
                            radius=radius, rays=args.rays, title=title,
-                           progress=lambda label: print(f"  {label} ...", file=sys.stderr,
-                                                        flush=True))
+                           progress=(lambda label: print(f"  {label} ...", file=sys.stderr,
+                                                         flush=True)) if progress else None)
     try:
         Image.fromarray(sheet.image).save(made(args.output))
     except OSError as exc:
         raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
     h, w = sheet.image.shape[:2]
-    print(f"wrote {args.output} ({w}x{h}: {len(sheet.techniques)} techniques x "
+    if not args.quiet:
+        print(f"wrote {args.output} ({w}x{h}: {len(sheet.techniques)} techniques x "
           f"{len(sheet.columns)} columns)")
     return 0

@@ -26,6 +26,8 @@ from pathlib import Path
 from compositor.commands._output import made
 from compositor.commands._common import add_resource_arguments
 
+EXTRAS = ("eval",)
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
@@ -125,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
                "seconds": result.seconds}
         json.dump(out, sys.stdout, indent=1, allow_nan=False)
         print()
-    else:
+    elif not args.quiet:
         print(format_table(result.records))
         print()
         if result.viewport:
@@ -145,7 +147,8 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
     summary = (f"{len(result.records)} records, {len(failed)} failed "
                f"({result.seconds:.1f} s)")
-    print(summary, file=sys.stderr if args.json else sys.stdout)
+    if not args.quiet:
+        print(summary, file=sys.stderr if args.json else sys.stdout)
     for r in failed:
         print(f"FAILED: {r.case}: {r.technique} / {r.filter}: nan {r.nan}, inf {r.inf}, "
               f"out of range {r.out_of_range}, error {r.error}, bound {r.bound}"

@@ -18,6 +18,8 @@ import json
 import sys
 from pathlib import Path
 
+EXTRAS = ("viewer",)
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     from compositor.commands.render import add_chain_arguments

@@ -15,8 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from embreex import rtcore_scene
-from embreex.mesh_construction import TriangleMesh
 
 from compositor.errors import UsageError
 from compositor.scene.model import Mesh, Scene
@@ -86,6 +84,11 @@ class RayScene:
         self._vertices: list[np.ndarray] = []
         self._normals: list[np.ndarray] = []
         self._faces: list[np.ndarray] = []
+        # Imported here, so that the modules importing this one (the commands'
+        # options among them) load without the 'eval' extra installed.
+        from embreex import rtcore_scene
+        from embreex.mesh_construction import TriangleMesh
+
         self._keep: list[TriangleMesh] = []
         self._embree = rtcore_scene.EmbreeScene(robust=robust)
         geom_to_mesh = []

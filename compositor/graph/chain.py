@@ -56,8 +56,12 @@ def chain_spec(spec: ChainLike, catalog: Catalog) -> ChainSpec:
         if e.compositor not in catalog.compositors:
             where = f" in chain '{out.name}'" if out.name else ""
             loc = e.loc if e.loc.line else out.loc
+            # A part of a command-line chain may name a script chain too, and a
+            # misspelt chain is closer to another chain than to any compositor.
+            typed = not e.loc.line
+            names = list(catalog.compositors) + (list(catalog.chains) if typed else [])
             raise GraphError(f"unknown compositor '{e.compositor}'{where}"
-                             f"{suggest(e.compositor, catalog.compositors)}", loc)
+                             f"{suggest(e.compositor, names)}", loc)
     return out
 
 

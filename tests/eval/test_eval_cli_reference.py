@@ -108,10 +108,17 @@ def test_bad_options_are_argparse_errors(argv, tmp_path, capsys):
     assert "error" in capsys.readouterr().err
 
 
-def test_radius_is_required(tmp_path, capsys):
-    with pytest.raises(SystemExit):
-        main(["reference", "-o", str(tmp_path / "r.npy")])
-    assert "--radius" in capsys.readouterr().err
+def test_radius_defaults_as_evaluate(room_obj, tmp_path):
+    # evaluate's default radius is the sample's cSampleLengthWorldSpace (2); a
+    # reference baked without --radius must be the one evaluate compares against.
+    common = ["reference", "--mesh", str(room_obj), "--camera", CAMERA, "--size", "8x6",
+              "--rays", "8", "--no-cache"]
+    assert main(common + ["-o", str(tmp_path / "default.npy")]) == 0
+    assert main(common + ["--radius", "2", "-o", str(tmp_path / "two.npy")]) == 0
+    assert main(common + ["--radius", "0.5", "-o", str(tmp_path / "half.npy")]) == 0
+    default = np.load(tmp_path / "default.npy")
+    assert np.array_equal(default, np.load(tmp_path / "two.npy"), equal_nan=True)
+    assert not np.array_equal(default, np.load(tmp_path / "half.npy"), equal_nan=True)
 
 
 def test_infinite_radius_from_the_command_line(room_obj, tmp_path):
