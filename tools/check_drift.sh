@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Drift check: install the newest releases of every dependency (ignoring
+# requirements.lock) into a scratch venv and run the test suite with them, so
+# that a release that breaks us is seen before the lock is refreshed.
+#
+#     tools/check_drift.sh [PYTEST ARGS...]      # e.g. -x -q tests/ssao
+#
+# Prints the packages whose newest release differs from the lock, then
+# pytest's result; the exit status is pytest's. DRIFT_VENV picks the scratch
+# venv (default: a fresh one under $TMPDIR, removed afterwards).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv=${DRIFT_VENV:-$(mktemp -d "${TMPDIR:-/tmp}/ogre-compositor-drift.XXXXXX")}
+[ -n "${DRIFT_VENV:-}" ] || trap 'rm -rf "$venv"' EXIT
+python3 -m venv "$venv"
+"$venv/bin/pip" install -q --upgrade --upgrade-strategy eager -e '.[all]'
+
+echo "newest releases that differ from requirements.lock:"
+"$venv/bin/python" - <<'PY'
+import re
+from importlib import metadata
+
+def norm(name):
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+locked = dict(re.findall(r"^([A-Za-z0-9_.-]+)==([^ ;\\]+)", open("requirements.lock").read(), re.M))
+locked = {norm(k): v for k, v in locked.items()}
+installed = {norm(d.metadata["Name"]): d.version for d in metadata.distributions()}
+drift = [(n, locked.get(n, "-"), v) for n, v in sorted(installed.items())
+         if n in locked and locked[n] != v]
+for name, old, new in drift:
+    print(f"  {name}: {old} -> {new}")
+print(f"  ({len(drift)} of {len(locked)} locked packages)")
+PY
+"$venv/bin/python" -m pytest -p no:cacheprovider "$@"
