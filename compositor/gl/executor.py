@@ -45,6 +45,7 @@ from typing import Callable
 
 import moderngl
 
+from compositor.compat import query_begin, query_end
 from compositor.errors import GraphError
 from compositor.gl import renderstate
 from compositor.gl.autoparams import FrameValues
@@ -538,9 +539,9 @@ class Executor:
             if mode == "query":
                 q = r.query
                 t0 = perf()
-                q.mglo.begin()
+                query_begin(q)
                 r.run()
-                q.mglo.end()
+                query_end(q)
                 cpu[i] = perf() - t0
             elif mode == "fenced":
                 t0 = perf()

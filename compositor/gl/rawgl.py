@@ -34,9 +34,11 @@ _IS = ctypes.CFUNCTYPE(ctypes.c_ubyte, _u)
 
 
 def _loader(ctx) -> Callable[[str], int] | None:
-    inner = getattr(getattr(ctx, "mglo", None), "_context", None)
-    if inner is not None and hasattr(inner, "load"):
-        return inner.load
+    from compositor.compat import gl_loader
+
+    load = gl_loader(ctx)
+    if load is not None:
+        return load
     try:
         import glfw
         if glfw.get_current_context():

@@ -171,5 +171,7 @@ def make_sampler(ctx: moderngl.Context, raw: RawGL | None, tu: TextureUnitDef | 
         if "border" in modes[:2]:
             sampler.border_color = tuple(tu.border_colour)
         if "mirror" in modes[:2] and raw is not None and raw.available:
-            raw.mirror(sampler.glo, (modes[0] == "mirror", modes[1] == "mirror"))
+            from compositor.compat import sampler_name
+
+            raw.mirror(sampler_name(sampler), (modes[0] == "mirror", modes[1] == "mirror"))
     return sampler

@@ -8,7 +8,6 @@ values than the uniform holds; more values than it holds is an error.
 """
 from __future__ import annotations
 
-from functools import partial
 from typing import Callable
 
 import numpy as np
@@ -68,5 +67,6 @@ def pack(uniform, value, row_major_matrices: bool = True) -> bytes:
 
 def writer(uniform) -> Callable[[bytes], None]:
     """A function writing raw bytes to ``uniform`` with no per-call lookups."""
-    return partial(uniform.ctx._write_uniform, uniform.program_obj, uniform.location,
-                   uniform.gl_type, uniform.array_length, uniform.element_size)
+    from compositor.compat import uniform_writer
+
+    return uniform_writer(uniform)

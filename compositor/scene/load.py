@@ -158,10 +158,9 @@ def _authored_normals(geom) -> np.ndarray | None:
     """The normals the file gave, or None. trimesh keeps loaded normals in its
     cache and computes them on demand otherwise; only the cache tells which
     (there is no public flag), so look there and never trigger a computation."""
-    try:
-        cached = geom._cache.cache.get("vertex_normals")
-    except AttributeError:
-        return None
+    from compositor.compat import cached_vertex_normals
+
+    cached = cached_vertex_normals(geom)
     if cached is None:
         return None
     n = np.asarray(cached, dtype=np.float64)

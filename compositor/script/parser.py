@@ -25,6 +25,7 @@ from pathlib import Path
 from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
+from compositor.compat import line_counter, value_stack
 from compositor.errors import ScriptError, SourceLoc
 from compositor.script.nodes import Node, Obj, Prop, Source, is_synthetic
 from compositor.script.report import show
@@ -247,26 +248,26 @@ class _Recovery:
                  f"too many errors ({MAX_ERRORS}); the rest of the file is skipped")
 
     def _skip_rest(self, ip) -> None:
-        state = ip.lexer_thread.state
-        pos = state.line_ctr.char_pos
-        state.line_ctr.feed(self.text[pos:])
+        counter = line_counter(ip)
+        pos = counter.char_pos
+        counter.feed(self.text[pos:])
 
     def _skip_line(self, ip, newline: bool) -> None:
         """Drop the rest of the current line (the statement is beyond repair);
         with ``newline`` also the line break, so no statement is left open."""
-        state = ip.lexer_thread.state
-        pos = state.line_ctr.char_pos
+        counter = line_counter(ip)
+        pos = counter.char_pos
         end = self.text.find("\n", pos)
         if end < 0:
             end = len(self.text)
         elif newline:
             end += 1
-        state.line_ctr.feed(self.text[pos:end])
+        counter.feed(self.text[pos:end])
 
     def _bad_characters(self, e: UnexpectedCharacters) -> bool:
         ip = e.interactive_parser
-        state = ip.lexer_thread.state
-        pos = state.line_ctr.char_pos
+        counter = line_counter(ip)
+        pos = counter.char_pos
         rest = self.text[pos:pos + 2]
         if rest.startswith("/*"):
             self.report(e.line, e.column, "unterminated comment: '/*' has no closing '*/'")
@@ -279,13 +280,13 @@ class _Recovery:
         else:
             ch = self.text[pos:pos + 1]
             self.report(e.line, e.column, f"unexpected character '{show(ch)}'")
-            state.line_ctr.feed(ch)
+            counter.feed(ch)
         return True
 
     def _header(self, ip) -> list[Token]:
         """The words of the header being parsed, from the parser's value
         stack: ``[... words, COLON, bases]`` or ``[... words]``."""
-        stack = ip.parser_state.value_stack
+        stack = value_stack(ip)
         for i in range(len(stack) - 1, 0, -1):
             v = stack[i]
             if isinstance(v, Token) and v.type == "COLON" and isinstance(stack[i - 1], list):
@@ -298,7 +299,7 @@ class _Recovery:
     @staticmethod
     def _header_end(ip) -> tuple[int, int] | None:
         """Where the header's last word ends (where its '{' belongs)."""
-        for v in reversed(ip.parser_state.value_stack):
+        for v in reversed(value_stack(ip)):
             if isinstance(v, list) and v and isinstance(v[-1], Token):
                 t = v[-1]
                 if t.end_line is not None:
@@ -308,7 +309,7 @@ class _Recovery:
 
     @staticmethod
     def _header_text(ip) -> str:
-        stack = ip.parser_state.value_stack
+        stack = value_stack(ip)
         for i in range(len(stack) - 1, 0, -1):
             v = stack[i]
             if isinstance(v, Token) and v.type == "COLON" and isinstance(stack[i - 1], list):

@@ -299,6 +299,24 @@ def test_filtering_and_addressing_of_a_unit(make_resources, tmp_path):
     np.testing.assert_allclose(out["LW"], expected, atol=2 / 255)
 
 
+def test_mirrored_addressing_of_a_unit(make_resources, tmp_path):
+    # Mirror is set through raw GL on the sampler's GL name (compositor.compat);
+    # moderngl 5.13's Sampler has no public glo, and this render raised before.
+    _png(tmp_path / "two.png", np.array([[[0, 0, 0, 255], [255, 255, 255, 255]]], np.uint8))
+    shift = named("shift", "float2", 0.75, 0.0)
+    point = ("point", "point", "none")
+    mats = {mode: material(f"T/P{mode}", "T/Shift_fp",
+                           unit("two.png", filtering=point, address=(mode, mode, mode)),
+                           params=[shift]) for mode in ("mirror", "wrap", "clamp")}
+    comps = [compositor(k, output(quad(m.name))) for k, m in mats.items()]
+    res = make_resources(*mats.values(), *comps, locations=[tmp_path])
+    out = {k: run(res, [k], (4, 1))[0][0, :, 0] for k in mats}
+    # u + 0.75 at texel centres: 0.875, 1.125, 1.375, 1.625.
+    np.testing.assert_array_equal(out["mirror"], [1, 1, 1, 0])   # 1.625 -> 0.375
+    np.testing.assert_array_equal(out["wrap"], [1, 0, 0, 1])
+    np.testing.assert_array_equal(out["clamp"], [1, 1, 1, 1])
+
+
 def test_set_param_changes_following_frames(make_resources):
     res = make_resources(compositor("A", output(quad("T/Fill"))))
     with res.compile(["A"], (4, 4)) as g:
