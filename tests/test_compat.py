@@ -58,16 +58,15 @@ def test_moderngl_gl_loader(ctx):
 
 def test_moderngl_query_begin_end(ctx):
     """moderngl 5.13.0: Query.mglo.begin()/end() outside the context manager."""
-    q = ctx.query(samples=True)
-    fbo = ctx.simple_framebuffer((4, 4))
-    try:
-        fbo.use()
-        compat.query_begin(q)
-        fbo.clear(1.0, 0.0, 0.0, 1.0)
-        compat.query_end(q)
-        assert isinstance(q.samples, int)     # the query ended and has a result
-    finally:
-        fbo.release()
+    q = ctx.query(time=True)
+    compat.query_begin(q)
+    ctx.finish()
+    compat.query_end(q)
+    assert isinstance(q.elapsed, int) and q.elapsed >= 0    # ended, with a result
+    # Ended means a new one can begin (GL refuses a second active time query).
+    compat.query_begin(q)
+    compat.query_end(q)
+    assert ctx.error == "GL_NO_ERROR"
 
 
 def test_moderngl_sampler_name(ctx):
