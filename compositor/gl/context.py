@@ -27,6 +27,11 @@ from compositor.graph.textures import Limits
 _SOFTWARE = ("llvmpipe", "softpipe", "swrast", "swiftshader", "software rasterizer")
 
 
+def is_software_renderer(renderer: str) -> bool:
+    """True for a ``GL_RENDERER`` string of a software rasteriser (see above)."""
+    return any(s in renderer.lower() for s in _SOFTWARE)
+
+
 class GLContextError(CompositorError):
     """No GL context could be made (no EGL, no display, too old a GL)."""
 
@@ -38,7 +43,7 @@ class GLContext:
         info = ctx.info
         self.renderer: str = str(info.get("GL_RENDERER", "?"))
         self.version: str = str(info.get("GL_VERSION", "?"))
-        self.is_software = any(s in self.renderer.lower() for s in _SOFTWARE)
+        self.is_software = is_software_renderer(self.renderer)
         self.limits = Limits(
             max_texture_size=int(info.get("GL_MAX_TEXTURE_SIZE", 4096)),
             max_color_attachments=min(int(info.get("GL_MAX_COLOR_ATTACHMENTS", 4)),

@@ -7,6 +7,7 @@ import json
 import pytest
 
 from compositor.cli import main
+from compositor.gl.context import shared_context
 from compositor.ssao.bench import ogre_target, run_bench
 from compositor.ssao.chains import grid
 
@@ -21,8 +22,11 @@ def test_one_record_per_cell(report):
     assert [(r.technique, r.filter) for r in report.records] == [
         ("HemisphereMC", "NoFilter"), ("HemisphereMC", "CrossBilateralFilter"),
         ("UnsharpMask", "NoFilter"), ("UnsharpMask", "CrossBilateralFilter")]
-    assert report.timing == "fenced"          # llvmpipe: fenced wall clock
-    assert "llvmpipe" in report.renderer
+    # fenced wall clock on a software rasteriser (its timer queries lie), GL
+    # queries on a GPU; the report names the renderer that ran it
+    glctx = shared_context()
+    assert report.timing == ("fenced" if glctx.is_software else "query")
+    assert report.renderer == glctx.renderer
     assert report.baseline_frame_ms > 0
     assert report.view_depth > 0
 
@@ -51,7 +55,7 @@ def test_record_figures_are_consistent(report):
 
 def test_json_record_has_the_issue_fields(report):
     d = report.as_json()
-    assert d["timing"] == "fenced" and d["renderer"]
+    assert d["timing"] == report.timing and d["renderer"] == shared_context().renderer
     assert d["baseline"]["frame_ms"] > 0
     for rec in d["records"]:
         for key in ("technique", "filter", "chain_ms", "frame_ms", "passes", "fetch_floor_ms",

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from compositor.api import Resources
+from compositor.gl.context import is_software_renderer
 from compositor.scene.camera import Camera
 from compositor.scene.samples import load_sample
 from compositor.viewer.screenshot import read_metadata
@@ -248,7 +249,10 @@ def test_cli_frames_screenshot(display_env, tmp_path):
     report = json.loads(done.stdout)
     assert report["frames"] == 3 and report["screenshots"] == [str(shot)]
     assert report["shutdown"]["clean"], report["shutdown"]
-    assert report["stats"]["timing"] == "fenced"        # llvmpipe: timer queries lie
+    # fenced on a software rasteriser (its timer queries lie), GL queries on a GPU
+    renderer = report["stats"]["renderer"]
+    assert report["stats"]["timing"] == ("fenced" if is_software_renderer(renderer)
+                                         else "query")
     meta = read_metadata(shot)
     assert meta["chain"] == "SSAO/Crytek/BoxFilter"
     assert meta["compositors"] == "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/BoxFilter"
