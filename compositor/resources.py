@@ -50,6 +50,21 @@ def data_root() -> Path:
     return here.parent
 
 
+#: The token a user's resources.cfg writes for the package's own data folder
+#: (``FileSystem=$COMPOSITOR_DATA/materials/**``), wherever pip put it.
+DATA_TOKEN = "COMPOSITOR_DATA"
+
+
+def expand_location(value: str) -> str:
+    """A location path of resources.cfg with ``$COMPOSITOR_DATA`` (or
+    ``${COMPOSITOR_DATA}``) replaced by :func:`data_root`, then environment
+    variables and ``~`` expanded."""
+    root = str(data_root())
+    for token in ("${" + DATA_TOKEN + "}", "$" + DATA_TOKEN):
+        value = value.replace(token, root)
+    return os.path.expanduser(os.path.expandvars(value))
+
+
 def default_resources_cfg() -> Path:
     return data_root() / "resources.cfg"
 
@@ -259,7 +274,7 @@ class ResourceConfig:
             recursive = value.endswith("/**")
             if recursive:
                 value = value[:-3]
-            loc_path = Path(value)
+            loc_path = Path(expand_location(value))
             if not loc_path.is_absolute():
                 loc_path = base / loc_path
             groups.setdefault(current, ResourceGroup(current)).add_location(

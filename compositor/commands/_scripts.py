@@ -3,7 +3,8 @@
 ``[PATHS...]`` make one resource group (folders recursively, zip files,
 single scripts: their folder, so that imports and references resolve);
 ``--resources CFG`` reads a ``resources.cfg``; with neither, the project's
-own ``resources.cfg`` is used.
+own ``resources.cfg`` is used. ``--location DIR`` adds a folder (searched
+recursively) or zip file to the General group of either, as for ``render``.
 """
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ from pathlib import Path
 
 from compositor.errors import UsageError
 from compositor.library import Library
-from compositor.resources import ResourceConfig, default_resources_cfg
+from compositor.resources import (DEFAULT_GROUP, ResourceConfig, ResourceGroup,
+                                  default_resources_cfg)
 from compositor.script.load import load_config
 
 
@@ -23,11 +25,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resources", metavar="CFG", type=Path,
                         help="a resources.cfg (default: the project's own, when no PATH is "
                              "given)")
+    parser.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
+                        help="add a folder of your own scripts and shaders to the General "
+                             "group (repeatable)")
     parser.add_argument("--no-cache", action="store_true",
                         help="compile every script, ignoring the cache of compiled scripts")
 
 
 def resource_config(args: argparse.Namespace) -> ResourceConfig:
+    cfg = _base_config(args)
+    for loc in getattr(args, "location", []) or []:
+        path = Path(loc).resolve()
+        if not path.exists():
+            raise UsageError(f"--location '{loc}' does not exist")
+        group = cfg.groups.setdefault(DEFAULT_GROUP, ResourceGroup(DEFAULT_GROUP))
+        if path.is_file() and path.suffix.lower() == ".zip":
+            group.add_location("Zip", path)
+        else:
+            group.add_location("FileSystem", path, recursive=True)
+    return cfg
+
+
+def _base_config(args: argparse.Namespace) -> ResourceConfig:
     if args.paths and args.resources is not None:
         raise UsageError("give script PATHs or --resources CFG, not both")
     if args.paths:
