@@ -19,6 +19,7 @@ the old one running when the new one fails.
 """
 from __future__ import annotations
 
+import weakref
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -54,7 +55,9 @@ class Resources:
         self._caches: GLCaches | None = None
         self._catalog: Catalog | None = None
         self.scheme_materials = dict(scheme_materials or {})
-        self._graphs: list[Graph] = []
+        # Weak: a graph nobody holds is garbage collected, and its finalizer
+        # hands its GL objects to the context to release (Graph.__init__).
+        self._graphs: weakref.WeakSet[Graph] = weakref.WeakSet()
 
     # -- construction ------------------------------------------------------
     @classmethod
@@ -169,9 +172,10 @@ class Resources:
         ``timing``: auto|query|fenced|off; ``target``: render the output into
         this framebuffer (a window's ``ctx.screen``) instead of a texture.
         """
+        self.context.collect()
         graph = Graph(self, chain, tuple(size), keep=tuple(keep), output_format=output_format,
                       timing=timing, target=target)
-        self._graphs.append(graph)
+        self._graphs.add(graph)
         return graph
 
     def render(self, chain: ChainLike, size: tuple[int, int], scene: Scene | None = None,
@@ -190,6 +194,8 @@ class Resources:
         return GraphError(exc.message + note, exc.loc)
 
     def release(self) -> None:
+        if self._context is not None:
+            self._context.collect()
         for g in list(self._graphs):
             g.release()
         if self._caches is not None:
@@ -218,6 +224,10 @@ class Graph:
         self._overrides: dict[str, Any] = {}
         self.warnings: list[str] = []
         self.plan, self._executor = self._make(chain, size, None)
+        # The executor of the moment, for the finalizer, which must not hold the graph.
+        self._current: list[Executor] = [self._executor]
+        self._finalizer = weakref.finalize(self, _release_current,
+                                           resources.context, self._current)
 
     def _make(self, chain: ChainLike, size: tuple[int, int], old: Executor | None
               ) -> tuple[RenderGraph, Executor]:
@@ -262,7 +272,11 @@ class Graph:
     def render(self, scene: Scene | None = None, camera: Camera | None = None, *,
                time: float | None = None, finish: bool = True) -> Frame:
         """Render one frame of ``scene`` (its own camera unless ``camera``)."""
-        return self._executor.render(scene, camera, time_s=time, finish=finish)
+        self.resources.context.collect()
+        frame = self._executor.render(scene, camera, time_s=time, finish=finish)
+        # A frame reads its textures from this graph: it keeps the graph alive.
+        frame._graph = self
+        return frame
 
     def set_param(self, name: str, value: Any) -> None:
         """Set a ``param_named`` uniform for the following frames (no rebuild)."""
@@ -281,6 +295,7 @@ class Graph:
         self.resources.caches.pool.commit(ex)
         old.release()
         self.plan, self._executor, self._chain = plan, ex, chain
+        self._current[0] = ex
 
     def resize(self, size: tuple[int, int]) -> None:
         self.rebuild(size=size)
@@ -302,13 +317,18 @@ class Graph:
         return to_dot(self.plan)
 
     def release(self) -> None:
+        self._finalizer.detach()
         if self._executor is not None:
             self._executor.release()
-        if self in self.resources._graphs:
-            self.resources._graphs.remove(self)
+        self.resources._graphs.discard(self)
 
     def __enter__(self) -> "Graph":
         return self
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def _release_current(context: GLContext, current: list[Executor]) -> None:
+    """A garbage-collected graph's executor goes to its context's next collect()."""
+    context.defer_release(current[0])

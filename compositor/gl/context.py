@@ -16,6 +16,7 @@ measure the work: the executor then times passes by fencing (see
 from __future__ import annotations
 
 import threading
+from typing import Any
 
 import moderngl
 
@@ -62,6 +63,8 @@ class GLContext:
             self.home = ctx.framebuffer([self._home_rb])
         self.home.use()
         self._released = False
+        # Objects whose owner was garbage collected, released by collect().
+        self._orphans: list[Any] = []
 
     # -- construction ------------------------------------------------------
     @classmethod
@@ -104,6 +107,24 @@ class GLContext:
         self.home.use()
         if self.raw.available:
             self.raw.use_program(0)
+
+    def defer_release(self, obj: Any) -> None:
+        """Release ``obj`` (anything with ``release()``) at the next :meth:`collect`.
+
+        For finalizers: the garbage collector runs them at any point on any
+        thread, in the middle of another graph's frame too, where GL calls
+        would disturb the bound state; list.append is atomic, GL waits.
+        """
+        self._orphans.append(obj)
+
+    def collect(self) -> int:
+        """Release what :meth:`defer_release` was given; the number released.
+        Called where GL state is ours: before compiling and rendering."""
+        n = 0
+        while self._orphans:
+            self._orphans.pop().release()
+            n += 1
+        return n
 
     def release(self) -> None:
         if not self._released:
