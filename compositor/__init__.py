@@ -3,11 +3,16 @@
 The public API is imported lazily, so ``import compositor`` stays cheap for
 commands that never render::
 
-    from compositor import Resources, Scene, Camera
-    res = Resources.from_cfg()
-    with res.compile("B&W", (640, 480)) as graph:
-        frame = graph.render(scene)
+    from compositor import Resources
+    from compositor.scene.samples import load_sample
+
+    res = Resources.from_cfg()                    # the package's own scripts
+    with res.compile("SSAO/HemisphereMC/CrossBilateralFilter", (640, 480)) as graph:
+        frame = graph.render(load_sample("cornell"))
         frame.save("out.png")
+
+``Scene``, ``Mesh`` and ``Camera`` build a scene of your own; ``compositor.testing``
+is the pytest plugin for golden images.
 """
 from __future__ import annotations
 

@@ -1,14 +1,17 @@
 """The Python API: resources, compiled graphs, frames.
 
     from compositor import Resources
+    from compositor.scene.samples import load_sample
+
     res = Resources.from_cfg()                        # the project's resources.cfg
-    graph = res.compile("SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600))
-    frame = graph.render(scene, camera)
+    graph = res.compile("SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600),
+                        keep=["mrt"])
+    frame = graph.render(load_sample("cornell"))
     frame.image                   # H x W x 4 float32, top row first
-    frame.texture("mrt", 1)       # any surface of the graph (see Frame.texture)
+    frame.texture("mrt", 1)       # a kept surface of the graph (see Frame.texture)
     frame.stats                   # per-pass gpu_ms/cpu_ms, culled passes, bytes
     graph.set_param("cSampleLengthScreenSpace", 0.1)
-    graph.release()
+    graph.release()               # or ``with res.compile(...) as graph:``
 
 :class:`Resources` owns the resource groups, the compiled scripts (loaded on
 first use through the script compiler and reloaded by :meth:`Resources.reload`)
