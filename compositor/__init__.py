@@ -37,10 +37,18 @@ _EXPORTS = {
     "ResourceNotFound": "compositor.errors",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = sorted(_EXPORTS) + ["__version__"]
+
+
+def __dir__() -> list[str]:
+    # The lazily imported names are part of the module (tab completion, help()).
+    return sorted(set(__all__) | {n for n in globals() if n.startswith("__")})
 
 
 def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        from compositor.cli import version
+        return version()
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'compositor' has no attribute '{name}'")

@@ -113,6 +113,7 @@ def test_non_editable_install_finds_its_packaged_resources(tmp_path):
     assert pip.returncode == 0, pip.stderr[-2000:]
     data = target / "compositor" / "_data"
     assert (data / "resources.cfg").is_file() and (data / "materials").is_dir()
+    assert (target / "compositor" / "py.typed").is_file()       # type checkers read hints
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env["PYTHONPATH"] = str(target)
     env["COMPOSITOR_CACHE_DIR"] = str(tmp_path / "cache")
@@ -124,3 +125,16 @@ def test_non_editable_install_finds_its_packaged_resources(tmp_path):
     assert Path(first) == data / "resources.cfg", run.stdout + run.stderr
     assert run.returncode == 0, run.stdout + run.stderr
     assert rest[-1].startswith("checked ") and "0 errors" in rest[-1]
+    # A user's resources.cfg elsewhere reaches the installed scripts through
+    # $COMPOSITOR_DATA, wherever pip put them.
+    cfg = tmp_path / "mine" / "resources.cfg"
+    cfg.parent.mkdir()
+    cfg.write_text("[General]\nFileSystem=$COMPOSITOR_DATA/materials/**\n"
+                   "FileSystem=$COMPOSITOR_DATA/shaders/**\n"
+                   "FileSystem=$COMPOSITOR_DATA/media/textures\n", encoding="utf-8")
+    probe = ("import sys; from compositor.cli import main; "
+             f"sys.exit(main(['check', '--resources', {str(cfg)!r}]))")
+    run = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert run.stdout.splitlines()[-1] == rest[-1]     # the same scripts, the same counts

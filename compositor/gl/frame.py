@@ -25,6 +25,18 @@ if TYPE_CHECKING:
 
 
 class Frame:
+    """One rendered frame of a :class:`~compositor.api.Graph` (what ``graph.render``
+    returns).
+
+    :attr:`image` is the chain's output (H x W x C float32, top row first),
+    :meth:`texture` any surface the graph kept (``keep=[...]`` at compile
+    time: the others share memory and are overwritten within the frame),
+    :attr:`stats` the per-pass times, culled passes and texture bytes, and
+    :meth:`save` writes the output as ``.png`` or ``.npy``. Read textures
+    before the graph's next render: a frame is stale after it (its
+    :attr:`image`, once read, stays).
+    """
+
     def __init__(self, executor: "Executor", number: int, records: list, frame_ms: float) -> None:
         self._ex = executor
         self.number = number

@@ -15,6 +15,17 @@ from compositor.scene.camera import Camera
 
 @dataclass
 class Mesh:
+    """One mesh of a :class:`Scene`: triangles in world space and the material
+    script they are drawn with.
+
+    Arrays are per vertex (``vertices``, ``normals``, optional ``uvs``) and per
+    face (``faces``: three vertex indices, counter-clockwise seen from the
+    front). ``material`` names a ``material`` of the resource group; the
+    G-buffer pass of a chain draws it with that material's technique of the
+    pass's scheme. Build one from numpy arrays, or load files with
+    :func:`compositor.scene.load.load_mesh`.
+    """
+
     name: str
     vertices: np.ndarray          # (N, 3) float32, world space
     normals: np.ndarray           # (N, 3) float32, unit
