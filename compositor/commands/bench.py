@@ -3,6 +3,8 @@
     compositor bench --sample cornell
     compositor bench --sample nave --techniques HemisphereMC,Crytek --filters NoFilter --json
     compositor bench --mesh model.glb --camera 0,1,5,0,1,0 --size 640x480 --frames 9
+    compositor bench --sample cornell --json > before.json    # ... change something, then
+    compositor bench --sample cornell --baseline before.json   # frame, base, ours / base
 
 For every technique x filter: median per pass and per chain (the render
 graph's timing mode: fenced wall clock on llvmpipe, GL queries on GPUs),
@@ -12,6 +14,12 @@ floor of each pass (the same texture fetches with no arithmetic,
 any compositor as the baseline. ``--json`` prints one record per technique x
 filter (``technique``, ``filter``, ``chain_ms``, ``frame_ms``, ``passes``,
 ``fetch_floor_ms``, ``ratio``, and more) with the timing mode and renderer.
+
+``--baseline FILE`` compares with frame times measured elsewhere (an earlier
+``--json``, another machine's, or another renderer's figures written in that
+shape, see :func:`compositor.ssao.bench.load_baseline`): each record gains
+``baseline_frame_ms`` and ``vs_baseline`` (ours / theirs). The file must be
+of the same scene and size. Without it nothing is compared.
 
 The output is PF_BYTE_RGBA by default, as a window's framebuffer (what
 OGRE's frame writes); ``--output-format PF_FLOAT32_RGBA`` times the float
@@ -23,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from compositor.errors import UsageError
 from compositor.commands._common import add_resource_arguments
@@ -50,16 +59,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="how passes are timed (auto: fenced on software GL, query elsewhere)")
     p.add_argument("--output-format", default="PF_BYTE_RGBA", metavar="PF",
                    help="pixel format of the chain's output (default PF_BYTE_RGBA, a window's)")
+    p.add_argument("--baseline", metavar="FILE", type=Path, default=None,
+                   help="compare each frame with this bench --json report (same scene and "
+                        "size): an earlier run, another machine's or another renderer's")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from compositor.commands._common import parse_sets, parse_size, resources_from_args
     from compositor.scene.args import scene_from_args
-    from compositor.ssao.bench import format_report, run_bench
+    from compositor.ssao.bench import (check_baseline, compare, format_report, load_baseline,
+                                       run_bench)
     from compositor.ssao.chains import grid
 
     if args.frames < 1:
@@ -68,8 +79,11 @@ def run(args: argparse.Namespace) -> int:
     sets = parse_sets(args.sets)
     args.resources = Path(args.resources) if args.resources else None
     args.location = [Path(p) for p in args.location]
+    baseline = load_baseline(args.baseline) if args.baseline is not None else None
     res = resources_from_args(args)
     scene = scene_from_args(args)
+    if baseline is not None:
+        check_baseline(baseline, scene.name, size)      # before the work, not after
     with res:
         cells = grid(res.catalog, args.techniques, args.filters)
         progress = None if args.json or args.quiet else (lambda label: print(f"  {label} ...",
@@ -77,6 +91,8 @@ def run(args: argparse.Namespace) -> int:
         report = run_bench(res, scene, cells, size, frames=args.frames, sets=sets,
                            timing=args.timing, output_format=args.output_format,
                            progress=progress)
+    if baseline is not None:
+        compare(report, baseline)
     if args.json:
         json.dump(report.as_json(), sys.stdout, indent=1)
         print()

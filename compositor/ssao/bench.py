@@ -8,7 +8,13 @@ command to ``finish``, scene included, as OGRE's frame time is). Each frame
 round renders both and then runs each technique pass's fetch floor once, so
 that a change in machine load hits all of them alike; the figures are
 medians over the rounds. The plain scene (no compositor) is measured the
-same way: the baseline OGRE quotes.
+same way: the figure a plain renderer quotes.
+
+A comparison with other figures (OGRE's, another machine's, an earlier run's)
+reads them from a baseline file in the shape ``--json`` prints
+(:func:`load_baseline`): each record then carries the baseline's frame time
+and the ratio, matched by technique and filter. Without one, nothing is
+compared: no figure measured elsewhere is printed as this run's.
 
 The floor of a pass (:mod:`compositor.ssao.floor`) makes the pass's declared
 fetches (:mod:`compositor.ssao.fetches`) from this frame's own G-buffer and
@@ -20,16 +26,17 @@ wall clock and is marked so (``ratio_timing``).
 """
 from __future__ import annotations
 
+import json
 import statistics
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
 
 from compositor.scene.model import Scene
-from compositor.ssao.chains import (FLOOR_RATIO_TARGET, OGRE_BILATERAL_ADDS_MS,
-                                    OGRE_CORNELL_FRAME_MS, OGRE_SCENE_ONLY_MS, TARGET_FACTOR,
-                                    Cell)
+from compositor.errors import UsageError
+from compositor.ssao.chains import FLOOR_RATIO_TARGET, Cell
 from compositor.ssao.fetches import View, filter_fetches, technique_fetches
 
 GBUFFER_TEXTURE = "SSAO/GBuffer:mrt"
@@ -54,8 +61,7 @@ class BenchRecord:
     filter_ratio: float | None = None
     floors: dict[str, float] = field(default_factory=dict)    # pass name -> floor ms
     fetches: dict[str, int] = field(default_factory=dict)     # pass name -> fetches per pixel
-    ogre_frame_ms: float | None = None
-    target_frame_ms: float | None = None
+    baseline_frame_ms: float | None = None     # the baseline file's frame, if any
 
     def as_json(self) -> dict[str, Any]:
         d = {"technique": self.technique, "filter": self.filter, "chain": self.chain,
@@ -69,9 +75,9 @@ class BenchRecord:
              "filter_ratio": None if self.filter_ratio is None else round(self.filter_ratio, 3),
              "floors": {k: round(v, 3) for k, v in self.floors.items()},
              "fetches": dict(self.fetches)}
-        if self.ogre_frame_ms is not None:
-            d["ogre_frame_ms"] = self.ogre_frame_ms
-            d["target_frame_ms"] = round(self.target_frame_ms, 3)
+        if self.baseline_frame_ms is not None:
+            d["baseline_frame_ms"] = self.baseline_frame_ms
+            d["vs_baseline"] = round(self.frame_ms / self.baseline_frame_ms, 3)
         return d
 
 
@@ -86,18 +92,24 @@ class BenchReport:
     scene: str
     output_format: str
     view_depth: float                   # median view depth of the geometry (footprints)
+    compared: "Baseline | None" = None  # set by compare()
 
     def as_json(self) -> dict[str, Any]:
+        base: dict[str, Any] = {"frame_ms": round(self.baseline_frame_ms, 3)}
+        if self.compared is not None:
+            base["file"] = str(self.compared.path)
+            base["label"] = self.compared.label
+            if self.compared.scene_only_ms is not None:
+                base["file_frame_ms"] = self.compared.scene_only_ms
         return {"scene": self.scene, "size": list(self.size), "frames": self.frames,
                 "timing": self.timing, "renderer": self.renderer,
                 "output_format": self.output_format,
                 "floor_timing": "fenced wall clock",
                 "ratio_timing": "like for like" if self.timing == "fenced"
                                 else f"{self.timing} pass times over fenced floors",
-                "baseline": {"frame_ms": round(self.baseline_frame_ms, 3),
-                             "ogre_frame_ms": OGRE_SCENE_ONLY_MS},
+                "baseline": base,
                 "median_view_depth": round(self.view_depth, 4),
-                "floor_ratio_target": FLOOR_RATIO_TARGET, "target_factor": TARGET_FACTOR,
+                "floor_ratio_target": FLOOR_RATIO_TARGET,
                 "records": [r.as_json() for r in self.records]}
 
 
@@ -105,21 +117,76 @@ def _median(values: Sequence[float]) -> float:
     return float(statistics.median(values)) if values else float("nan")
 
 
-def ogre_target(scene: str, size: tuple[int, int], technique: str, filter: str,
-                nofilter_ms: float | None = None) -> tuple[float | None, float | None]:
-    """(OGRE's frame ms, our target ms) where issue 4 gives one: the Cornell
-    box at 800x600 without filter, and with the cross bilateral filter (the
-    NoFilter frame plus 0.6x OGRE's 20-25 ms, taking the upper end)."""
-    if scene != "cornell" or tuple(size) != (800, 600) or technique not in OGRE_CORNELL_FRAME_MS:
-        return None, None
-    ogre = OGRE_CORNELL_FRAME_MS[technique]
-    if filter == "NoFilter":
-        return ogre, TARGET_FACTOR * ogre
-    if filter == "CrossBilateralFilter":
-        lo, hi = OGRE_BILATERAL_ADDS_MS
-        base = nofilter_ms if nofilter_ms is not None else TARGET_FACTOR * ogre
-        return ogre + 0.5 * (lo + hi), base + TARGET_FACTOR * hi
-    return None, None
+@dataclass
+class Baseline:
+    """Frame times to compare with, read from a file (:func:`load_baseline`)."""
+
+    path: Path
+    label: str                                  # who measured what, as the file says
+    scene: str | None
+    size: tuple[int, int] | None
+    scene_only_ms: float | None                 # the plain scene, if the file has it
+    frames: dict[tuple[str, str], float]        # (technique, filter) -> frame ms
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0
+
+
+def load_baseline(path: str | Path) -> Baseline:
+    """A ``bench --json`` report (ours from another run or machine, or a peer's
+    figures written in that shape: ``scene``, ``size``, optional ``label`` and
+    ``baseline.frame_ms``, and ``records`` of ``technique``, ``filter``,
+    ``frame_ms``). Errors are one line naming the file (and the JSON position)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise UsageError(f"--baseline '{path}': {exc.strerror or exc}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"{path}:{exc.lineno}:{exc.colno}: error: not JSON: {exc.msg}") \
+            from None
+    if not isinstance(data, dict) or not isinstance(data.get("records"), list):
+        raise UsageError(f"{path}: error: expected a 'compositor bench --json' report "
+                         f"(an object with 'records')")
+    frames: dict[tuple[str, str], float] = {}
+    for i, rec in enumerate(data["records"]):
+        if not (isinstance(rec, dict) and isinstance(rec.get("technique"), str)
+                and isinstance(rec.get("filter"), str) and _number(rec.get("frame_ms"))):
+            raise UsageError(f"{path}: error: record {i} needs 'technique', 'filter' and a "
+                             f"positive 'frame_ms'")
+        frames[(rec["technique"], rec["filter"])] = float(rec["frame_ms"])
+    size = data.get("size")
+    size_t = (int(size[0]), int(size[1])) if (isinstance(size, list) and len(size) == 2
+                                            and all(_number(v) for v in size)) else None
+    plain = data["baseline"].get("frame_ms") if isinstance(data.get("baseline"), dict) else None
+    label = data.get("label") or data.get("renderer") or path.name
+    scene = data.get("scene")
+    return Baseline(path, str(label), scene if isinstance(scene, str) else None, size_t,
+                    float(plain) if _number(plain) else None, frames)
+
+
+def check_baseline(baseline: Baseline, scene: str, size: tuple[int, int]) -> None:
+    """Refuse a baseline of another scene or size: its ratios would mean nothing."""
+    if baseline.scene is not None and baseline.scene != scene:
+        raise UsageError(f"--baseline '{baseline.path}' was measured on scene "
+                         f"'{baseline.scene}'; this run renders '{scene}'")
+    if baseline.size is not None and tuple(baseline.size) != tuple(size):
+        raise UsageError(f"--baseline '{baseline.path}' was measured at "
+                         f"{baseline.size[0]}x{baseline.size[1]}; this run is "
+                         f"{size[0]}x{size[1]}")
+
+
+def compare(report: BenchReport, baseline: Baseline) -> BenchReport:
+    """``report`` with each record's baseline frame (where the file has that
+    technique x filter) and the baseline attached (see :func:`check_baseline`)."""
+    check_baseline(baseline, report.scene, report.size)
+    for r in report.records:
+        r.baseline_frame_ms = baseline.frames.get((r.technique, r.filter))
+    report.compared = baseline
+    return report
 
 
 def _declared(declare, name: str, *args) -> list:
@@ -157,7 +224,6 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
     renderer = res.context.renderer
     mode = "off"
     depth_median = float("nan")
-    nofilter_frame: dict[str, float] = {}
     for cell, cell_names in zip(cells, names):
         if progress:
             progress(cell.label)
@@ -217,16 +283,12 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
             technique_ms, floor_total = sums["own"]
             filter_ms, filter_floor = sums["post"]
             frame = _median(frame_ms)
-            if cell.filter == "NoFilter":
-                nofilter_frame[cell.technique] = frame
-            ogre, target = ogre_target(scene.name, size, cell.technique, cell.filter,
-                                       nofilter_frame.get(cell.technique))
             records.append(BenchRecord(
                 cell.technique, cell.filter, cell.chain.name, sum(passes.values()), frame,
                 passes, technique_ms, floor_total,
                 technique_ms / floor_total if floor_total > 0 else None,
                 filter_ms, filter_floor, filter_ms / filter_floor if filter_floor > 0 else None,
-                floor_by_pass, fetch_by_pass, ogre, target))
+                floor_by_pass, fetch_by_pass))
         finally:
             if floors is not None:
                 floors.release()
@@ -239,24 +301,34 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
 def format_report(report: BenchReport) -> str:
     """The report as a table for people."""
     w, h = report.size
+    base = report.compared
+    plain = (f" (baseline: {base.scene_only_ms:.2f} ms)"
+             if base is not None and base.scene_only_ms is not None else "")
     lines = [f"{report.renderer}, {report.scene} {w}x{h}, median of {report.frames} frames; "
              f"passes timed {report.timing}, frames wall clock (finished), output "
              f"{report.output_format}",
-             f"scene only (no compositor): {report.baseline_frame_ms:.2f} ms "
-             f"(OGRE: {OGRE_SCENE_ONLY_MS:.1f} ms)",
-             f"{'technique':14s} {'filter':22s} {'frame':>7s} {'target':>7s} {'chain':>7s} "
-             f"{'tech':>7s} {'floor':>7s} {'ratio':>6s} {'filter':>7s} {'floor':>7s} "
-             f"{'ratio':>6s}"]
+             f"scene only (no compositor): {report.baseline_frame_ms:.2f} ms{plain}"]
+    if base is not None:
+        lines.append(f"baseline: {base.label} ({base.path})")
+    head = f"{'technique':14s} {'filter':22s} {'frame':>7s} "
+    if base is not None:
+        head += f"{'base':>7s} {'x base':>6s} "
+    lines.append(head + f"{'chain':>7s} {'tech':>7s} {'floor':>7s} {'ratio':>6s} "
+                        f"{'filter':>7s} {'floor':>7s} {'ratio':>6s}")
 
     def ratio(v: float | None) -> str:
         return f"{v:6.2f}" if v is not None else f"{'-':>6s}"
     for r in report.records:
-        target = f"{r.target_frame_ms:7.1f}" if r.target_frame_ms is not None else f"{'-':>7s}"
-        lines.append(f"{r.technique:14s} {r.filter:22s} {r.frame_ms:7.2f} {target} "
-                     f"{r.chain_ms:7.2f} {r.technique_ms:7.2f} {r.fetch_floor_ms:7.2f} "
-                     f"{ratio(r.ratio)} {r.filter_ms:7.2f} {r.filter_floor_ms:7.2f} "
-                     f"{ratio(r.filter_ratio)}")
-    lines.append("frame: whole frame, scene included; target: 0.6x OGRE's frame on this "
-                 "machine (issue 4); tech / filter: their passes; floor: the same fetches "
-                 f"with no arithmetic (technique target ratio <= {FLOOR_RATIO_TARGET})")
+        row = f"{r.technique:14s} {r.filter:22s} {r.frame_ms:7.2f} "
+        if base is not None:
+            b = r.baseline_frame_ms
+            row += (f"{b:7.1f} {r.frame_ms / b:6.2f} " if b is not None
+                    else f"{'-':>7s} {'-':>6s} ")
+        lines.append(row + f"{r.chain_ms:7.2f} {r.technique_ms:7.2f} {r.fetch_floor_ms:7.2f} "
+                           f"{ratio(r.ratio)} {r.filter_ms:7.2f} {r.filter_floor_ms:7.2f} "
+                           f"{ratio(r.filter_ratio)}")
+    lines.append("frame: whole frame, scene included"
+                 + ("; base: the baseline file's frame, x base: ours / base" if base else "")
+                 + "; tech / filter: their passes; floor: the same fetches with no "
+                   f"arithmetic (technique target ratio <= {FLOOR_RATIO_TARGET})")
     return "\n".join(lines)

@@ -14,15 +14,10 @@ from compositor.errors import UsageError
 from compositor.graph.catalog import Catalog
 from compositor.graph.chain import ChainSpec
 
-#: OGRE 1.12 (Debian's build) running the original sample on this machine's
-#: llvmpipe, 800x600, Cornell box, whole frame wall clock without filter
-#: (issue 4, "Targets"); 2.0 ms without any compositor; its cross bilateral
-#: filter adds 20-25 ms. Ours must be at most 0.6x these.
-OGRE_CORNELL_FRAME_MS = {"HemisphereMC": 43.5, "Crytek": 38.6, "HorizonBased": 39.8,
-                         "Volumetric": 29.1, "UnsharpMask": 23.9}
-OGRE_SCENE_ONLY_MS = 2.0
-OGRE_BILATERAL_ADDS_MS = (20.0, 25.0)
-TARGET_FACTOR = 0.6
+#: A technique pass should be within this factor of its fetch floor (our own
+#: target, not a measurement). Comparisons with another renderer's figures
+#: come from a baseline file (``compositor bench --baseline FILE``), never
+#: from constants here: a figure measured elsewhere is not this run's.
 FLOOR_RATIO_TARGET = 1.3
 
 

@@ -8,7 +8,8 @@ import pytest
 
 from compositor.cli import main
 from compositor.gl.context import shared_context
-from compositor.ssao.bench import ogre_target, run_bench
+from compositor.errors import UsageError
+from compositor.ssao.bench import compare, load_baseline, run_bench
 from compositor.ssao.chains import grid
 
 
@@ -65,13 +66,72 @@ def test_json_record_has_the_issue_fields(report):
     json.dumps(d)
 
 
-def test_ogre_targets():
-    assert ogre_target("cornell", (800, 600), "HemisphereMC", "NoFilter") == \
-        (43.5, pytest.approx(26.1))
-    ogre, target = ogre_target("cornell", (800, 600), "Crytek", "CrossBilateralFilter", 20.0)
-    assert target == pytest.approx(20.0 + 0.6 * 25.0)
-    assert ogre_target("nave", (800, 600), "HemisphereMC", "NoFilter") == (None, None)
-    assert ogre_target("cornell", (200, 150), "HemisphereMC", "NoFilter") == (None, None)
+def test_no_figure_from_elsewhere_without_a_baseline(report):
+    # A figure measured on another renderer or machine is never printed as
+    # this run's (issue 14: an OGRE Cornell figure appeared for any scene).
+    text = json.dumps(report.as_json()).lower()
+    assert "ogre" not in text and "target_frame" not in text
+    assert all(r.baseline_frame_ms is None for r in report.records)
+
+
+def test_a_baseline_file_compares_by_technique_and_filter(report, tmp_path):
+    peer = report.as_json()
+    peer["label"] = "a peer's machine"
+    peer["records"] = [dict(r, frame_ms=r["frame_ms"] * 2) for r in peer["records"]
+                       if r["filter"] == "NoFilter"]
+    path = tmp_path / "peer.json"
+    path.write_text(json.dumps(peer))
+    base = load_baseline(path)
+    assert base.label == "a peer's machine" and base.size == (64, 48)
+    compare(report, base)
+    for r in report.records:
+        if r.filter == "NoFilter":
+            assert r.baseline_frame_ms == pytest.approx(2 * r.frame_ms, rel=1e-3)
+            assert r.as_json()["vs_baseline"] == pytest.approx(0.5, abs=2e-3)
+        else:
+            assert r.baseline_frame_ms is None and "vs_baseline" not in r.as_json()
+    assert report.as_json()["baseline"]["file"] == str(path)
+    for r in report.records:          # the module-scoped report serves other tests
+        r.baseline_frame_ms = None
+    report.compared = None
+
+
+@pytest.mark.parametrize("text, message", [
+    ("{\n  \"records\": [,]\n}", ":2:15: error: not JSON"),
+    ("[1, 2]", "expected a 'compositor bench --json' report"),
+    ('{"records": [{"technique": "Crytek", "filter": "NoFilter"}]}', "record 0 needs"),
+])
+def test_a_bad_baseline_file_is_one_located_line(tmp_path, text, message):
+    path = tmp_path / "bad.json"
+    path.write_text(text)
+    with pytest.raises(UsageError) as info:
+        load_baseline(path)
+    assert message in str(info.value) and str(path) in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_a_baseline_of_another_scene_or_size_is_refused(report, tmp_path):
+    for change, message in (({"scene": "nave"}, "scene 'nave'"),
+                            ({"size": [800, 600]}, "800x600")):
+        path = tmp_path / "other.json"
+        path.write_text(json.dumps(dict(report.as_json(), **change)))
+        with pytest.raises(UsageError, match=message):
+            compare(report, load_baseline(path))
+
+
+def test_cli_baseline(tmp_path, capsys):
+    argv = ["bench", "--sample", "cornell", "--size", "48x32", "--frames", "1",
+            "--techniques", "Crytek", "--filters", "NoFilter"]
+    assert main(argv + ["--json"]) == 0
+    before = tmp_path / "before.json"
+    before.write_text(capsys.readouterr().out)
+    assert main(argv + ["--baseline", str(before)]) == 0
+    out = capsys.readouterr().out
+    assert "x base" in out and f"baseline: " in out and str(before) in out
+    # another size: refused before any frame is rendered
+    rc = main(["bench", "--sample", "cornell", "--size", "40x30", "--frames", "1",
+               "--techniques", "Crytek", "--filters", "NoFilter", "--baseline", str(before)])
+    assert rc == 2 and "48x32" in capsys.readouterr().err
 
 
 def test_cli_json(capsys):
@@ -144,3 +204,15 @@ compositor SSAO/Flat
     (rec,) = json.loads(capsys.readouterr().out)["records"]
     assert rec["technique"] == "Flat" and rec["ratio"] is None and rec["fetch_floor_ms"] == 0
     assert rec["filter_ratio"] is not None and rec["frame_ms"] > 0
+
+
+def test_the_documented_ogre_baseline_loads():
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "docs" / "baselines" / \
+        "ogre-1.12-cornell-800x600.json"
+    base = load_baseline(path)
+    assert base.scene == "cornell" and base.size == (800, 600)
+    assert set(base.frames) == {(t, "NoFilter") for t in ("HemisphereMC", "Crytek",
+                                                          "HorizonBased", "Volumetric",
+                                                          "UnsharpMask")}
