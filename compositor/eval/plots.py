@@ -36,17 +36,18 @@ def _axis_label(metric: str) -> str:
             "flip": "FLIP"}.get(metric, metric)
 
 
-def pareto_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "rmse",
-                title: str | None = None) -> Path:
-    """Error against GPU time, one labelled point per record, the Pareto front drawn.
+def pareto_figure(records: Sequence[EvalRecord], metric: str = "rmse",
+                  title: str | None = None, no_occlusion: float | None = None):
+    """The figure of :func:`pareto_plot` (matplotlib ``Figure``, not saved).
 
-    Colour = technique, marker = filter. The front is drawn as the staircase
-    bounding the region its points dominate. The y axis is the error to
-    minimise (``-PSNR`` is plotted as PSNR with the axis inverted).
+    Colour = technique, marker = filter, both in legends outside the axes;
+    only the points of the Pareto front carry a text label, placed where it
+    overlaps no other label (a grid of 24 labelled points is unreadable).
+    ``no_occlusion``: the metric of "no occlusion found" (AO = 1 everywhere),
+    drawn as a dashed line: what a technique has to beat at all.
     """
     plt = _pyplot()
-    path = Path(path)
-    fig, ax = plt.subplots(figsize=(8.0, 5.5), dpi=120)
+    fig, ax = plt.subplots(figsize=(9.5, 5.5), dpi=120)
     techniques = list(dict.fromkeys(r.technique for r in records))
     filters = list(dict.fromkeys(r.filter for r in records))
     cmap = plt.get_cmap("tab10" if len(techniques) <= 10 else "tab20")
@@ -61,9 +62,8 @@ def pareto_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "
                    color=cmap(techniques.index(r.technique) % cmap.N),
                    marker=_MARKERS[filters.index(r.filter) % len(_MARKERS)],
                    edgecolors="black", linewidths=0.5)
-        ax.annotate(r.label, (xs[i], ys[i]), xytext=(4, 4), textcoords="offset points",
-                    fontsize=7, zorder=4)
-    front = record_front(records, metric)
+    handles = []
+    front = [i for i in record_front(records, metric) if ok[i]]
     if front:
         fx, fy = xs[front], ys[front]
         # The staircase: from each front point right to the next one's x, then down.
@@ -71,9 +71,13 @@ def pareto_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "
         sy = np.repeat(fy, 2)[:-1]
         if len(front) == 1:
             sx, sy = fx, fy
-        ax.plot(sx, sy, color="crimson", lw=1.4, zorder=2, label="Pareto front")
+        handles += ax.plot(sx, sy, color="crimson", lw=1.4, zorder=2, label="Pareto front")
         ax.scatter(fx, fy, s=140, facecolors="none", edgecolors="crimson", lw=1.4, zorder=2)
-        ax.legend(loc="upper right", fontsize=8)
+    if no_occlusion is not None and math.isfinite(no_occlusion):
+        y0 = no_occlusion if metric == "psnr" else (
+            1.0 - no_occlusion if metric == "ssim" else no_occlusion)
+        handles.append(ax.axhline(y0, color="dimgray", ls="--", lw=1.0, zorder=1,
+                                  label=f"no occlusion found (AO = 1): {no_occlusion:.4g}"))
     if ok.any() and xs[ok].min() > 0 and xs[ok].max() / xs[ok].min() > 20.0:
         ax.set_xscale("log")
     if metric == "psnr":
@@ -90,7 +94,87 @@ def pareto_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "
     if not ok.any():
         ax.text(0.5, 0.5, "no record with a finite time and error", transform=ax.transAxes,
                 ha="center", va="center")
-    fig.tight_layout()
+    # Legends outside the axes, on the right: they never cover a point or a label.
+    from matplotlib.lines import Line2D
+
+    tech_handles = [Line2D([], [], ls="", marker="o", markersize=7, markeredgecolor="black",
+                           markeredgewidth=0.5, color=cmap(i % cmap.N), label=t)
+                    for i, t in enumerate(techniques)]
+    filter_handles = [Line2D([], [], ls="", marker=_MARKERS[i % len(_MARKERS)], markersize=7,
+                             color="lightgray", markeredgecolor="black", markeredgewidth=0.5,
+                             label=f) for i, f in enumerate(filters)]
+    legends = []
+    for hs, name, anchor in ((tech_handles, "technique", 1.0), (filter_handles, "filter", 0.55),
+                             (handles, None, 0.12)):
+        if hs:
+            legends.append(ax.legend(handles=hs, title=name, fontsize=7, title_fontsize=7,
+                                     loc="upper left", bbox_to_anchor=(1.02, anchor),
+                                     borderaxespad=0.0))
+            ax.add_artist(legends[-1])
+    # the right quarter of the figure holds the legends
+    fig.tight_layout(rect=(0.0, 0.0, 0.74, 1.0))
+    _place_labels(fig, ax, [(xs[i], ys[i], records[i].label) for i in front],
+                  np.column_stack([xs[ok], ys[ok]]))
+    return fig
+
+
+#: Where a label may sit relative to its point, in points, tried in order.
+_LABEL_OFFSETS = [(5, 5), (5, -12), (-5, 5), (-5, -12), (8, 14), (8, -22), (-8, 14),
+                  (-8, -22), (12, -2), (-12, -2), (5, 24), (5, -32)]
+
+
+def _place_labels(fig, ax, points: Sequence[tuple[float, float, str]],
+                  markers: np.ndarray) -> list:
+    """Text labels at the first offset where the label overlaps no label placed
+    before it and no marker, and stays inside the axes (else the offset that
+    covers the fewest markers)."""
+    from matplotlib.transforms import Bbox
+
+    renderer = fig.canvas.get_renderer()
+    inside = ax.get_window_extent(renderer)
+    pad = 6.0 * fig.dpi / 72.0          # a marker's half-size, in pixels
+    dots = ax.transData.transform(markers) if len(markers) else np.zeros((0, 2))
+
+    def covered(box: Bbox) -> int:
+        return int(np.sum((dots[:, 0] > box.x0 - pad) & (dots[:, 0] < box.x1 + pad)
+                          & (dots[:, 1] > box.y0 - pad) & (dots[:, 1] < box.y1 + pad)))
+    placed: list = []
+    boxes: list = []
+    for x, y, text in points:
+        best: tuple | None = None
+        for dx, dy in _LABEL_OFFSETS:
+            label = ax.annotate(text, (x, y), xytext=(dx, dy), textcoords="offset points",
+                                fontsize=7, zorder=4, ha="left" if dx >= 0 else "right",
+                                bbox={"boxstyle": "round,pad=0.15", "fc": "white",
+                                      "ec": "none", "alpha": 0.8})
+            box = label.get_window_extent(renderer)
+            label.remove()
+            if any(box.overlaps(b) for b in boxes) or not (
+                    inside.contains(box.x0, box.y0) and inside.contains(box.x1, box.y1)):
+                continue
+            score = covered(box)
+            if best is None or score < best[0]:
+                best = (score, dx, dy)
+            if score == 0:
+                break
+        dx, dy = (best[1], best[2]) if best is not None else _LABEL_OFFSETS[0]
+        label = ax.annotate(text, (x, y), xytext=(dx, dy), textcoords="offset points",
+                            fontsize=7, zorder=4, ha="left" if dx >= 0 else "right",
+                            bbox={"boxstyle": "round,pad=0.15", "fc": "white",
+                                  "ec": "none", "alpha": 0.8})
+        placed.append(label)
+        boxes.append(label.get_window_extent(renderer))
+    return placed
+
+
+def pareto_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "rmse",
+                title: str | None = None, no_occlusion: float | None = None) -> Path:
+    """Error against GPU time, the Pareto front drawn and labelled, written as PNG
+    (see :func:`pareto_figure`). The y axis is the error to minimise (``-PSNR``
+    is plotted as PSNR with the axis inverted)."""
+    plt = _pyplot()
+    path = Path(path)
+    fig = pareto_figure(records, metric, title, no_occlusion)
     fig.savefig(path, format="png")
     plt.close(fig)
     return path

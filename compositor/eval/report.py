@@ -113,6 +113,18 @@ def _sheet_label(label: str, record: EvalRecord | None) -> str:
     return f"{label}\nRMSE {_fmt('rmse', record.rmse)}, {_fmt('gpu_ms', record.gpu_ms)} ms"
 
 
+def _no_occlusion(records: Sequence[EvalRecord], reference: np.ndarray | None,
+                  metric: str) -> float | None:
+    """The metric of "no occlusion found" (AO = 1 wherever the reference has
+    geometry), in the records' comparison space; None without a reference."""
+    if reference is None or not records:
+        return None
+    from compositor.eval.metrics import compare
+
+    m = compare(np.ones_like(reference, dtype=np.float32), reference, space=records[0].space)
+    return float(getattr(m, metric))
+
+
 def write_report(records: Sequence[EvalRecord], out_dir: str | Path, *,
                  reference: np.ndarray | None = None,
                  results: Sequence[tuple[str, np.ndarray]] | None = None,
@@ -129,7 +141,8 @@ def write_report(records: Sequence[EvalRecord], out_dir: str | Path, *,
     except OSError as exc:
         raise UsageError(f"cannot create report folder '{out}': {exc.strerror or exc}") from None
     j = write_report_json(out / "report.json", records)
-    p = pareto_plot(records, out / "pareto.png", metric=metric)
+    p = pareto_plot(records, out / "pareto.png", metric=metric,
+                    no_occlusion=_no_occlusion(records, reference, metric))
     sheet = None
     if reference is not None and results is not None:
         by_label = {r.label: r for r in records}

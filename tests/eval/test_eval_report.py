@@ -166,7 +166,7 @@ def _has_colour(img, hex_colour, tol=8):
 def test_pareto_plot_draws_points_and_the_front(tmp_path):
     _, records, _ = _synthetic()
     img = _png(pareto_plot(records, tmp_path / "p.png"))
-    assert img.shape == (660, 960, 3)                   # 8 x 5.5 in at 120 dpi
+    assert img.shape == (660, 1140, 3)                  # 9.5 x 5.5 in at 120 dpi (legends right)
     assert _has_colour(img, "#dc143c", tol=30)          # the crimson front
     assert len(np.unique(img.reshape(-1, 3), axis=0)) > 50
     # without any finite record it still writes a figure
