@@ -2,8 +2,10 @@
 
 moderngl, trimesh and lark have no public way to do a few things this
 project needs (write a uniform from bytes without a lookup per call, reach
-the GL loader, time a pass without moderngl's own bookkeeping, tell loaded
-normals from computed ones, move lark's lexer past text it cannot read).
+the GL loader, name a sampler to raw GL, tell loaded normals from computed
+ones, move lark's lexer past text it cannot read). Timer queries, once
+``Query.mglo.begin()``, use moderngl's public ``with query:``, which makes
+the same calls.
 Each is one function here, with the version it was written for in
 :data:`WRITTEN_FOR`, and one test in ``tests/test_compat.py`` that fails
 when a release changes it, naming the function. A release that removes an
@@ -54,24 +56,6 @@ def gl_loader(ctx: Any) -> Callable[[str], int] | None:
     inner = getattr(getattr(ctx, "mglo", None), "_context", None)
     load = getattr(inner, "load", None)
     return load if callable(load) else None
-
-
-def query_begin(query: Any) -> None:
-    """Start a moderngl ``Query`` without its context manager
-    (``Query.mglo.begin``, moderngl 5.13): the executor times each pass in
-    a tight loop where a ``with`` costs more than the pass on small targets."""
-    try:
-        query.mglo.begin()
-    except AttributeError:
-        raise _missing("moderngl", "Query.mglo.begin") from None
-
-
-def query_end(query: Any) -> None:
-    """End what :func:`query_begin` started (``Query.mglo.end``, moderngl 5.13)."""
-    try:
-        query.mglo.end()
-    except AttributeError:
-        raise _missing("moderngl", "Query.mglo.end") from None
 
 
 def sampler_name(sampler: Any) -> int:

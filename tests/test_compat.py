@@ -56,19 +56,6 @@ def test_moderngl_gl_loader(ctx):
     assert get_string(0x1F01).decode() == ctx.info["GL_RENDERER"]   # GL_RENDERER
 
 
-def test_moderngl_query_begin_end(ctx):
-    """moderngl 5.13.0: Query.mglo.begin()/end() outside the context manager."""
-    q = ctx.query(time=True)
-    compat.query_begin(q)
-    ctx.finish()
-    compat.query_end(q)
-    assert isinstance(q.elapsed, int) and q.elapsed >= 0    # ended, with a result
-    # Ended means a new one can begin (GL refuses a second active time query).
-    compat.query_begin(q)
-    compat.query_end(q)
-    assert ctx.error == "GL_NO_ERROR"
-
-
 def test_moderngl_sampler_name(ctx):
     """moderngl 5.13.0: Sampler._glo is the GL sampler name (it has no public glo)."""
     from compositor.gl.rawgl import RawGL

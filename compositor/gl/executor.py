@@ -45,7 +45,6 @@ from typing import Callable
 
 import moderngl
 
-from compositor.compat import query_begin, query_end
 from compositor.errors import GraphError
 from compositor.gl import renderstate
 from compositor.gl.autoparams import FrameValues
@@ -539,9 +538,8 @@ class Executor:
             if mode == "query":
                 q = r.query
                 t0 = perf()
-                query_begin(q)
-                r.run()
-                query_end(q)
+                with q:         # Query's own begin/end, no private mglo call
+                    r.run()
                 cpu[i] = perf() - t0
             elif mode == "fenced":
                 t0 = perf()
