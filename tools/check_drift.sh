@@ -26,10 +26,15 @@ def norm(name):
 locked = dict(re.findall(r"^([A-Za-z0-9_.-]+)==([^ ;\\]+)", open("requirements.lock").read(), re.M))
 locked = {norm(k): v for k, v in locked.items()}
 installed = {norm(d.metadata["Name"]): d.version for d in metadata.distributions()}
-drift = [(n, locked.get(n, "-"), v) for n, v in sorted(installed.items())
+drift = [(n, locked[n], v) for n, v in sorted(installed.items())
          if n in locked and locked[n] != v]
-for name, old, new in drift:
-    print(f"  {name}: {old} -> {new}")
-print(f"  ({len(drift)} of {len(locked)} locked packages)")
+# a dependency the newest releases pull in that the lock does not have
+new = [(n, v) for n, v in sorted(installed.items())
+       if n not in locked and n not in ("pip", "setuptools", "ogre-compositor")]
+for name, old, version in drift:
+    print(f"  {name}: {old} -> {version}")
+for name, version in new:
+    print(f"  {name}: not in the lock -> {version}")
+print(f"  ({len(drift)} of {len(locked)} locked packages changed, {len(new)} new)")
 PY
 "$venv/bin/python" -m pytest -p no:cacheprovider "$@"
