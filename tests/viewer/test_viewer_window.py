@@ -291,3 +291,16 @@ def test_cli_errors_are_messages(display_env, tmp_path):
     env.pop("DISPLAY")
     done = _cli(["view", "--frames", "1"], env, ROOT)
     assert done.returncode == 1 and "xvfb-run" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_cli_json_into_a_closed_pipe(display_env):
+    # `compositor view --json | head`: the reader has gone when the report is
+    # written; the command ends quietly with SIGPIPE's status, not "Broken pipe".
+    proc = subprocess.Popen([sys.executable, "-m", "compositor", "view", "--sample", "cornell",
+                             "--size", "64x48", "--frames", "1", "--hidden", "--json"],
+                            env=display_env, cwd=str(ROOT), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141, err
+    assert "Broken pipe" not in err and "Traceback" not in err
