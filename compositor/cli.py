@@ -63,10 +63,12 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f"compositor.commands.{name}")
         module.register(sub)
-        p = sub.choices[name]
-        if "--quiet" not in p._option_string_actions:
-            p.add_argument("-q", "--quiet", action="store_true",
-                           help="no progress or notes: only the result asked for, and errors")
+        try:
+            sub.choices[name].add_argument(
+                "-q", "--quiet", action="store_true",
+                help="no progress or notes: only the result asked for, and errors")
+        except argparse.ArgumentError:
+            pass                # the command has its own (check: errors only)
     return parser
 
 

@@ -44,8 +44,7 @@ def test_every_command_takes_quiet():
     parser = build_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
     for name in COMMANDS:
-        assert "--quiet" in sub.choices[name]._option_string_actions, name
-        assert "-q" in sub.choices[name]._option_string_actions, name
+        assert "-q, --quiet" in sub.choices[name].format_help(), name
 
 
 def test_render_quiet_prints_nothing(tmp_path, capsys):

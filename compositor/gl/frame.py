@@ -46,6 +46,9 @@ class Frame:
         self._passes = [(r.node, executor._cpu[index[id(r)]], executor._gpu[index[id(r)]])
                         for r in records]
         self._image: np.ndarray | None = None
+        # The api.Graph that rendered it (set there): the graph, whose textures
+        # this frame reads, lives at least as long as the frame.
+        self._graph: Any = None
 
     def _check(self) -> None:
         if self._ex._released:
