@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
                             allow_ignored=args.allow_ignored)
         for name, value in sets:
             graph.set_param(name, value)
-        for w in graph.plan.warnings:
+        for w in () if args.quiet else graph.plan.warnings:
             print(str(w), file=sys.stderr)
         frame = None
         for _ in range(args.frames):

@@ -571,9 +571,8 @@ class Executor:
             if mode == "query":
                 q = r.query
                 t0 = perf()
-                q.mglo.begin()
-                r.run()
-                q.mglo.end()
+                with q:         # Query's own begin/end, no private mglo call
+                    r.run()
                 cpu[i] = perf() - t0
             elif mode == "fenced":
                 t0 = perf()

@@ -227,7 +227,9 @@ def make_sampler(ctx: moderngl.Context, raw: RawGL | None, tu: TextureUnitDef | 
         if "border" in modes[:2]:
             sampler.border_color = tuple(tu.border_colour)
         if "mirror" in modes and raw is not None and raw.available:
-            raw.mirror(_sampler_name(sampler), tuple(m == "mirror" for m in modes))
+            from compositor.compat import sampler_name
+
+            raw.mirror(sampler_name(sampler), tuple(m == "mirror" for m in modes))
     return sampler
 
 
@@ -252,8 +254,3 @@ def cube_face_files(tu: TextureUnitDef) -> list[str] | None:
         stem, ext = name, ""
     return [f"{stem}{suffix}{dot}{ext}" for suffix in CUBE_SUFFIXES]
 
-
-def _sampler_name(sampler: moderngl.Sampler) -> int:
-    """The GL name of a sampler: moderngl 5.13 keeps it private (``_glo``)."""
-    glo = getattr(sampler, "glo", None)
-    return int(glo if glo is not None else sampler._glo)

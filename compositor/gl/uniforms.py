@@ -10,7 +10,6 @@ for auto constants (``truncate``), which OGRE cuts to the uniform's size
 """
 from __future__ import annotations
 
-from functools import partial
 from typing import Callable
 
 import numpy as np
@@ -73,5 +72,6 @@ def pack(uniform, value, row_major_matrices: bool = True, truncate: bool = False
 
 def writer(uniform) -> Callable[[bytes], None]:
     """A function writing raw bytes to ``uniform`` with no per-call lookups."""
-    return partial(uniform.ctx._write_uniform, uniform.program_obj, uniform.location,
-                   uniform.gl_type, uniform.array_length, uniform.element_size)
+    from compositor.compat import uniform_writer
+
+    return uniform_writer(uniform)
