@@ -113,13 +113,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def radius_from_args(args: argparse.Namespace):
     """The :class:`~compositor.eval.radius.RadiusSpec` of --radius / --screen-radius."""
     from compositor.eval.radius import RadiusSpec, WORLD_LENGTH
-    from compositor.ssao.sample import SPECS
-
     if args.screen_radius is not None:
         return RadiusSpec.screen(args.screen_radius)
     if args.radius is not None:
         return RadiusSpec.world(args.radius)
-    return RadiusSpec.world(SPECS[WORLD_LENGTH].default_uniform)
+    from compositor.api import Resources
+    from compositor.ssao.sample import sample_default
+
+    # The sample's sample length, as the project's materials set it.
+    return RadiusSpec.world(sample_default(Resources.from_cfg().catalog, WORLD_LENGTH))
 
 
 def _check_sets(sets: list[tuple[str, Any]]) -> None:

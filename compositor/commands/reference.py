@@ -62,9 +62,11 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     if args.radius is None:
         from compositor.eval.radius import WORLD_LENGTH
-        from compositor.ssao.sample import SPECS
+        from compositor.api import Resources
+        from compositor.ssao.sample import sample_default
 
-        args.radius = float(SPECS[WORLD_LENGTH].default_uniform)
+        # The sample's sample length, as its materials set it.
+        args.radius = float(sample_default(Resources.from_cfg().catalog, WORLD_LENGTH))
     result = bake_reference(scene, args.size, args.radius, args.rays,
                             falloff=args.falloff, seed=args.seed,
                             threads=args.threads, progress=args.progress,

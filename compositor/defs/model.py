@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal, Union
 
+from compositor.defs.slider import SliderDef
 from compositor.errors import SourceLoc
 
 _NOWHERE = SourceLoc("<builtin>")
@@ -48,6 +49,8 @@ class ParamDef:
     auto: str | None = None            # OGRE auto-constant name, lower case
     extra: tuple[float, ...] = ()      # auto-constant extra info
     loc: SourceLoc = _NOWHERE
+    #: The ``//!`` slider declaration of a ``param_named`` line, if any.
+    slider: "SliderDef | None" = None
 
 
 @dataclass

@@ -29,6 +29,7 @@ import re
 from typing import Callable
 
 from compositor.defs import auto_constants as ac
+from compositor.defs import slider
 from compositor.defs.keywords import (BadValue, Ctx, Keyword, KeywordTable, arg, boolean,
                                       integer, keep, number)
 from compositor.defs.model import GpuProgramDef, ParamDef, ProgramRefDef, SharedParamsDef, Stage
@@ -121,8 +122,30 @@ def _param_plain(named: bool) -> Callable[[list, Prop, Ctx], None]:
         values = _values(p, 2, count, base, c)
         out.append(ParamDef("named" if named else "indexed",
                             name=key.value if named else "", index=index, type=tname,
-                            values=values, loc=p.loc()))
+                            values=values, loc=p.loc(), slider=_slider(p, c) if named else None))
     return h
+
+
+def _slider(p: Prop, c: Ctx) -> slider.SliderDef | None:
+    """The ``//!`` declaration of a ``param_named`` line (see
+    :mod:`compositor.defs.slider`). A bad one is a warning, as OGRE, which
+    never sees the comment, would load the line."""
+    line = p.key.line
+    if line is None:
+        return None
+    fields: dict = {}
+    first = None
+    for text, at, col in slider.find(p.src.lines, line):
+        try:
+            fields.update(slider.parse_fields(text, col))
+        except slider.SliderSyntaxError as exc:
+            c.rep.warning(p.src.loc(at, exc.column), f"{exc}; the slider is guessed")
+            return None
+        if first is None:
+            first = p.src.loc(at, col)
+    if first is None:
+        return None
+    return slider.SliderDef(loc=first, **fields)
 
 
 def _param_auto(named: bool) -> Callable[[list, Prop, Ctx], None]:

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import statistics
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -61,21 +61,26 @@ class Axis:
 
 
 def tuning_axes(technique: str, defaults: dict[str, Any],
-                names: Sequence[str] | None = None) -> tuple[list[Axis], list[str]]:
+                names: Sequence[str] | None = None,
+                specs: "dict[str, Any] | None" = None) -> tuple[list[Axis], list[str]]:
     """(axes, notes) for ``technique`` with the chain's parameter ``defaults``.
 
     ``names`` None: the OGRE sample's sliders of ``technique`` less
     :data:`NOT_TUNED` (the sample length when that leaves nothing). Otherwise
-    the uniforms named, each with the sample's range if it has one, else a
-    range guessed from its default (:func:`compositor.ssao.sample.spec_for`).
+    the uniforms named, each with the range its script declares if it has one
+    (``specs``: :func:`compositor.ssao.sample.sample_specs`), else a range
+    guessed from its default (:func:`compositor.defs.slider.spec_for`).
     """
-    from compositor.ssao.sample import PARAMS, spec_for
+    from compositor.defs.slider import spec_for
+    from compositor.ssao.sample import PARAMS
 
+    specs = specs or {}
     notes: list[str] = []
     if names is None:
         chosen = [p.uniform for p in PARAMS
-                  if technique in p.used_by and p.kind == "float" and p.uniform not in NOT_TUNED
-                  and p.uniform in defaults]
+                  if technique in p.used_by and p.uniform not in NOT_TUNED
+                  and p.uniform in defaults
+                  and (p.uniform not in specs or specs[p.uniform].kind == "float")]
         if not chosen and WORLD_LENGTH in defaults:
             chosen = [WORLD_LENGTH]
             notes.append(f"{technique} has no parameter but its sample length: tuning "
@@ -98,7 +103,11 @@ def tuning_axes(technique: str, defaults: dict[str, Any],
         if isinstance(value, tuple):
             raise UsageError(f"parameter '{n}' has {len(value)} components; only scalars "
                              f"are tuned")
-        spec = spec_for(n, value)
+        declared = specs.get(n)
+        spec = spec_for(n, value) if declared is None else declared
+        if declared is not None and not declared.lo <= declared.from_uniform(value) <= declared.hi:
+            spec = replace(declared, lo=min(declared.lo, declared.from_uniform(value)),
+                           hi=max(declared.hi, declared.from_uniform(value)))
         if spec.kind == "bool":
             raise UsageError(f"parameter '{n}' is a switch, not tuned")
         axes.append(Axis(n, float(spec.lo), float(spec.hi), float(spec.scale), spec.label))
@@ -284,7 +293,8 @@ def tune_technique(res: Any, scene: Any, reference: np.ndarray, technique: str,
             if name in known:
                 graph.set_param(name, value)
                 defaults[name.rpartition(":")[2]] = value
-        axes, notes = tuning_axes(technique, defaults, names)
+        from compositor.ssao.sample import sample_specs
+        axes, notes = tuning_axes(technique, defaults, names, sample_specs(res.catalog))
         for a in axes:
             if a.uniform not in known:
                 raise UsageError(f"parameter '{a.uniform}' is not used by the compiled "

@@ -14,18 +14,21 @@ A chain is ``SSAO/GBuffer -> technique -> filter [-> SSAO/Post/Modulate]``
 edit of the ``.chain`` file is what the browser shows; otherwise the chain is
 composed from the names.
 
-Sliders: :data:`PARAMS` lists the OGRE sample's parameters with its ranges and
-defaults (``../shared/notes/ssao-sample-reference.md``) in the units its
-sliders show; ``scale`` turns a slider value into the uniform's value (the
-sample shows lengths in % of the screen, the shaders take fractions).
+Sliders: :data:`PARAMS` lists the OGRE sample's parameters, the techniques
+sharing each and the OGRE sample's name for it. Their ranges, units and
+defaults live only in the materials (``//!`` declarations beside each
+``param_named``, the OGRE sample's ranges from
+``../shared/notes/ssao-sample-reference.md``); :func:`sample_specs` reads
+them from the compiled scripts.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
-from typing import Any, Literal, Sequence
+from typing import Iterator, Sequence
 
-from compositor.defs.model import ChainEntryDef
+from compositor.defs.model import ChainEntryDef, ParamDef
+from compositor.defs.slider import ParamSpec, guessed_spec, spec_for  # noqa: F401 (re-export)
+from compositor.errors import UsageError
 from compositor.graph.catalog import Catalog
 from compositor.graph.chain import ChainSpec
 
@@ -49,127 +52,92 @@ _SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric")
 
 
 @dataclass(frozen=True)
-class ParamSpec:
-    """One slider (or checkbox) of the sample browser."""
+class SampleParam:
+    """A uniform the sample's sliders stand for. Its range, units, label and
+    default are the materials' (``//!`` declarations, :mod:`compositor.defs.slider`);
+    this says only which techniques share it and what the OGRE sample calls it."""
 
     uniform: str
-    label: str
-    lo: float
-    hi: float
-    default: float                      # in slider units
-    scale: float = 1.0                  # uniform value = slider value * scale
-    #: "int": a float uniform that holds a count (an integer slider).
-    kind: Literal["float", "bool", "int"] = "float"
     used_by: tuple[str, ...] = ()
-    description: str = ""
-    #: False for our shaders' extra uniforms, which the OGRE sample lacks.
-    ogre: bool = True
     #: The OGRE sample's name for the slider (the reference notes' wording).
     reference: str = ""
-
-    def to_uniform(self, slider: float) -> float:
-        if self.kind == "bool":
-            return 1.0 if slider else 0.0
-        if self.kind == "int":
-            return float(int(round(float(slider))))
-        return float(slider) * self.scale
-
-    def from_uniform(self, value: Any) -> float:
-        v = float(value[0] if isinstance(value, (tuple, list)) else value)
-        if self.kind == "bool":
-            return 1.0 if v != 0.0 else 0.0
-        return v / self.scale
-
-    @property
-    def default_uniform(self) -> float:
-        return self.to_uniform(self.default)
+    #: False for our shaders' extra uniforms, which the OGRE sample lacks.
+    ogre: bool = True
 
 
-PARAMS: tuple[ParamSpec, ...] = (
-    ParamSpec("cSampleInScreenspace", "sample in screen space", 0, 1, 0, kind="bool",
-              used_by=_SAMPLING, reference="sample in screen space (checkbox)",
-              description="sample lengths are a fraction of the screen, not world units"),
-    ParamSpec("cSampleLengthScreenSpace", "screen-space length (%)", 0, 100, 6, scale=0.01,
-              used_by=_SAMPLING, reference="screen-space sample length (% of screen)"),
-    ParamSpec("cSampleLengthWorldSpace", "world-space length", 0, 10, 2, used_by=_SAMPLING,
-              reference="world-space sample length (units)"),
-    ParamSpec("cSampleLengthExponent", "length exponent", 0, 5, 1, used_by=("HemisphereMC",),
-              reference="sample length exponent",
-              description="sample distances d_i = ((i+1)/n)^exponent r"),
-    ParamSpec("cOffsetScale", "offset scale (%)", 0, 100, 1, scale=0.01, used_by=("Crytek",),
-              reference="offset scale (% of sample length)"),
-    ParamSpec("cEdgeHighlight", "edge highlight", 0, 1, 0, used_by=("Crytek",),
-              reference="edge highlight"),
-    ParamSpec("cDefaultAccessibility", "default accessibility", 0, 1, 0.5, used_by=("Crytek",),
-              reference="default accessibility",
-              description="accessibility of samples behind distant occluders"),
-    ParamSpec("cAngleBias", "angle bias (rad)", 0, math.pi / 2, 0.2, used_by=("HorizonBased",),
-              reference="angle bias (radians)"),
-    ParamSpec("cMinimumCrease", "minimum crease", 0, 1, 0.2, used_by=("CreaseShading",),
-              reference="minimum crease"),
-    ParamSpec("cRange", "crease range", 0, 10, 1, used_by=("CreaseShading",),
-              reference="crease range"),
-    ParamSpec("cBias", "bias", 0, 2, 1, used_by=("CreaseShading",), reference="bias"),
-    ParamSpec("cAverager", "averager", 0, 100, 24, used_by=("CreaseShading",),
-              reference="averager"),
-    ParamSpec("cKernelSize", "kernel size", 0, 10, 3, used_by=("CreaseShading",),
-              reference="kernel size"),
-    ParamSpec("cKernelWidthBias", "kernel width bias", 0, 10, 1, used_by=("UnsharpMask",),
-              reference="kernel width bias"),
-    ParamSpec("cLambda", "lambda", 0, 10, 5, used_by=("UnsharpMask",), reference="lambda"),
-    ParamSpec("cPhotometricExponent", "photometric exponent", 0, 50, 10,
-              used_by=("CrossBilateralFilter", "SmartBoxFilter"),
-              reference="photometric exponent",
-              description="photometric weight 1 / (1 + |dz|)^exponent"),
+PARAMS: tuple[SampleParam, ...] = (
+    SampleParam("cSampleInScreenspace", _SAMPLING, "sample in screen space (checkbox)"),
+    SampleParam("cSampleLengthScreenSpace", _SAMPLING, "screen-space sample length (% of screen)"),
+    SampleParam("cSampleLengthWorldSpace", _SAMPLING, "world-space sample length (units)"),
+    SampleParam("cSampleLengthExponent", ("HemisphereMC",), "sample length exponent"),
+    SampleParam("cOffsetScale", ("Crytek",), "offset scale (% of sample length)"),
+    SampleParam("cEdgeHighlight", ("Crytek",), "edge highlight"),
+    SampleParam("cDefaultAccessibility", ("Crytek",), "default accessibility"),
+    SampleParam("cAngleBias", ("HorizonBased",), "angle bias (radians)"),
+    SampleParam("cMinimumCrease", ("CreaseShading",), "minimum crease"),
+    SampleParam("cRange", ("CreaseShading",), "crease range"),
+    SampleParam("cBias", ("CreaseShading",), "bias"),
+    SampleParam("cAverager", ("CreaseShading",), "averager"),
+    SampleParam("cKernelSize", ("CreaseShading",), "kernel size"),
+    SampleParam("cKernelWidthBias", ("UnsharpMask",), "kernel width bias"),
+    SampleParam("cLambda", ("UnsharpMask",), "lambda"),
+    SampleParam("cPhotometricExponent", ("CrossBilateralFilter", "SmartBoxFilter"),
+                "photometric exponent"),
 )
 
-#: Uniforms of our shaders that the OGRE sample has no slider for; the ranges
-#: are what the shaders accept (their MAX_* loop bounds).
-EXTRA_PARAMS: tuple[ParamSpec, ...] = (
-    ParamSpec("cSampleCount", "sample count", 1, 256, 32, kind="int",
-              used_by=("Crytek", "HemisphereMC", "Volumetric"), ogre=False),
-    ParamSpec("cIterativeScaling", "iterative scaling", 0, 1, 0, kind="bool",
-              used_by=("Crytek",), ogre=False,
-              description="Kajalin's iterative sample lengths instead of the closed form"),
-    ParamSpec("cNumDirections", "directions", 1, 32, 4, kind="int", used_by=("HorizonBased",),
-              ogre=False),
-    ParamSpec("cNumSteps", "steps per direction", 1, 64, 7, kind="int",
-              used_by=("HorizonBased",), ogre=False),
-    ParamSpec("cSpatialSigma", "spatial sigma (px)", 0.25, 16, 3,
-              used_by=("CrossBilateralFilter",), ogre=False),
-    ParamSpec("cDepthScale", "depth scale", 0, 100, 10, used_by=("ShowDepth",), ogre=False),
-    ParamSpec("cPositionScale", "position scale", 0, 1, 0.05, used_by=("ShowViewPos",),
-              ogre=False),
+#: Uniforms of our shaders that the OGRE sample has no slider for (their
+#: ranges, declared in the materials, are what the shaders accept).
+EXTRA_PARAMS: tuple[SampleParam, ...] = (
+    SampleParam("cSampleCount", ("Crytek", "HemisphereMC", "Volumetric"), ogre=False),
+    SampleParam("cIterativeScaling", ("Crytek",), ogre=False),
+    SampleParam("cNumDirections", ("HorizonBased",), ogre=False),
+    SampleParam("cNumSteps", ("HorizonBased",), ogre=False),
+    SampleParam("cSpatialSigma", ("CrossBilateralFilter",), ogre=False),
+    SampleParam("cDepthScale", ("ShowDepth",), ogre=False),
+    SampleParam("cPositionScale", ("ShowViewPos",), ogre=False),
 )
 
-SPECS: dict[str, ParamSpec] = {p.uniform: p for p in PARAMS + EXTRA_PARAMS}
+SAMPLE_PARAMS: dict[str, SampleParam] = {p.uniform: p for p in PARAMS + EXTRA_PARAMS}
 
 
-def generic_spec(uniform: str, value: Any) -> ParamSpec:
-    """A slider for a uniform the sample does not know (a user's script):
-    its range is guessed from the script's value, which is its default."""
-    v = float(value[0] if isinstance(value, (tuple, list)) and value else value or 0.0)
-    if v > 0:
-        lo, hi = 0.0, max(1.0, 4.0 * v)
-    elif v < 0:
-        lo, hi = 4.0 * v, -4.0 * v
-    else:
-        lo, hi = 0.0, 1.0
-    return ParamSpec(uniform, uniform, lo, hi, v)
+def _named_params(catalog: Catalog) -> Iterator[ParamDef]:
+    """Every ``param_named`` line of the sample's materials and programs, in
+    the order OGRE applies them (program defaults, then the material's)."""
+    for name in sorted(catalog.materials):
+        if not name.startswith(PREFIX):
+            continue
+        for tech in catalog.materials[name].techniques:
+            for p in tech.passes:
+                for ref in p.programs.values():
+                    prog = catalog.programs.get(ref.name)
+                    for param in (prog.default_params if prog else []) + list(ref.params):
+                        if param.kind == "named":
+                            yield param
 
 
-def spec_for(uniform: str, script_value: Any) -> ParamSpec:
-    """The sample's slider for ``uniform``, its range widened to hold the
-    script's value if the script goes beyond the OGRE sample's range."""
-    spec = SPECS.get(uniform)
+def sample_specs(catalog: Catalog) -> dict[str, ParamSpec]:
+    """uniform -> the slider of each of :data:`PARAMS` and :data:`EXTRA_PARAMS`,
+    as the scripts declare it: range, scale and label from its ``//!``
+    declaration, default from the value set beside it."""
+    out: dict[str, ParamSpec] = {}
+    for param in _named_params(catalog):
+        meta = SAMPLE_PARAMS.get(param.name)
+        if meta is None or param.slider is None or param.name in out:
+            continue
+        value = param.values[0] if len(param.values) == 1 else tuple(param.values)
+        spec = spec_for(param.name, value, param.slider)
+        out[param.name] = replace(spec, used_by=meta.used_by, reference=meta.reference,
+                                  ogre=meta.ogre)
+    return out
+
+
+def sample_default(catalog: Catalog, uniform: str) -> float:
+    """The scripts' value of one of the sample's uniforms (uniform units)."""
+    spec = sample_specs(catalog).get(uniform)
     if spec is None:
-        return generic_spec(uniform, script_value)
-    if script_value is None:
-        return spec
-    v = spec.from_uniform(script_value)
-    if spec.kind == "bool" or spec.lo <= v <= spec.hi:
-        return spec
-    return replace(spec, lo=min(spec.lo, v), hi=max(spec.hi, v))
+        raise UsageError(f"no SSAO material declares the slider of '{uniform}' (a '//!' "
+                         f"comment on its param_named line)")
+    return spec.default_uniform
 
 
 # --------------------------------------------------------------------------

@@ -18,7 +18,6 @@ from compositor.gl.timing import MODES as TIMING_MODES
 from compositor.viewer.camera import FlyCamera
 from compositor.viewer.input import help_lines
 from compositor.viewer.params import ParamInfo
-from compositor.ssao.sample import SPECS
 from compositor.viewer.state import ViewerState
 
 PANEL_WIDTH = 380.0
@@ -44,9 +43,11 @@ def tooltip(row: ParamInfo, value: Any) -> str:
     if spec.description:
         lines.append(spec.description)
     lines.append(f"{row.uniform} = {value!r} (script: {row.default!r})")
-    if spec.ogre and spec.uniform in SPECS:
-        lines.append(f"OGRE sample: {spec.lo:g} to {spec.hi:g}, default {spec.default:g}"
+    if spec.declared:
+        lines.append(f"declared range {spec.lo:g} to {spec.hi:g}, default {spec.default:g}"
                      + (f" (x {spec.scale:g} in the shader)" if spec.scale != 1 else ""))
+    else:
+        lines.append(f"range guessed from the script's value: {spec.lo:g} to {spec.hi:g}")
     return "\n".join(lines)
 
 
@@ -196,7 +197,7 @@ class Panel:
         imgui = self.imgui
         group = None
         for row in model.rows:
-            label = ", ".join(row.compositors or row.materials)
+            label = row.group
             if label != group:
                 imgui.separator_text(label)
                 group = label
@@ -225,7 +226,9 @@ class Panel:
                     self.on_slider(row, v)
             else:
                 shown = spec.from_uniform(value)
-                changed, v = imgui.slider_float(spec.label, shown, spec.lo, spec.hi, "%.4g")
+                flags = imgui.SliderFlags_.logarithmic if spec.log else 0
+                changed, v = imgui.slider_float(spec.label, shown, spec.lo, spec.hi, "%.4g",
+                                                flags)
                 self._keep(row.uniform)
                 if changed:
                     self.on_slider(row, v)

@@ -5,9 +5,12 @@ For every ``param_named`` uniform the graph accepts in
 left out), :func:`graph_params` finds the script's value (the program's
 ``default_params``, then the material's program reference: the later one
 wins, as OGRE applies them), its type, the materials that set it, and the
-slider to show: the OGRE sample's range and units for the sample's uniforms
-(:mod:`compositor.ssao.sample`), a range guessed from the value for any
-other. Rows come in the order the chain runs its passes.
+slider to show: the range, units and label the scripts declare in a ``//!``
+comment (:mod:`compositor.defs.slider`; within a pass the latest declaration
+wins, so a material that only changes the value keeps its program's slider;
+across passes the first in the chain's order), a range
+guessed from the value for a parameter nobody declared. Nothing here knows
+the SSAO sample. Rows come in the order the chain runs its passes.
 """
 from __future__ import annotations
 
@@ -19,7 +22,7 @@ from compositor.graph.catalog import Catalog
 from compositor.graph.materials import resolve_material
 from compositor.graph.model import RenderGraph, ResolvedPass
 from compositor.viewer.deps import scene_materials
-from compositor.ssao.sample import ParamSpec, spec_for
+from compositor.defs.slider import ParamSpec, SliderDef, spec_for
 
 if TYPE_CHECKING:
     from compositor.scene.model import Scene
@@ -34,6 +37,13 @@ class ParamInfo:
     materials: list[str] = field(default_factory=list)
     #: The compositors whose passes use those materials (the panel's headings).
     compositors: list[str] = field(default_factory=list)
+
+    @property
+    def group(self) -> str:
+        """The panel's heading: compositor and material of the passes using it."""
+        where = ", ".join(self.compositors) if self.compositors else ""
+        what = ", ".join(self.materials)
+        return f"{where}: {what}" if where and what and where != what else (where or what)
 
     @property
     def components(self) -> int:
@@ -76,12 +86,19 @@ def graph_params(plan: RenderGraph, catalog: Catalog, accepted: Iterable[str],
     """
     accepted = {n for n in accepted if ":" not in n}
     seen: dict[str, list[tuple[str, str, Any, str]]] = {}
+    sliders: dict[str, SliderDef] = {}
     for compositor, rp in _passes(plan, catalog, scene):
         for prog in rp.programs.values():
             last: dict[str, Any] = {}
+            declared: dict[str, SliderDef] = {}
             for p in prog.params:
                 if p.kind == "named" and p.name in accepted:
                     last[p.name] = p
+                    if p.slider is not None:
+                        declared[p.name] = p.slider
+            for name, d in declared.items():
+                # Across passes the first that declares one decides (the chain's order).
+                sliders.setdefault(name, d)
             for name, p in last.items():
                 entry = (rp.material.name, compositor, _value(tuple(p.values)), p.type or "float")
                 if entry not in seen.setdefault(name, []):
@@ -89,9 +106,10 @@ def graph_params(plan: RenderGraph, catalog: Catalog, accepted: Iterable[str],
     rows = []
     for name, entries in seen.items():
         values = {repr(e[2]) for e in entries}
+        slider = sliders.get(name)
         if len(values) == 1:
             material, compositor, value, type_ = entries[0]
-            info = ParamInfo(name, type_, value, spec_for(name, value))
+            info = ParamInfo(name, type_, value, spec_for(name, value, slider))
             for m, c, _, _ in entries:
                 if m not in info.materials:
                     info.materials.append(m)
@@ -101,7 +119,7 @@ def graph_params(plan: RenderGraph, catalog: Catalog, accepted: Iterable[str],
         else:
             for material, compositor, value, type_ in entries:
                 rows.append(ParamInfo(f"{material}:{name}", type_, value,
-                                      spec_for(name, value), [material], [material]))
+                                      spec_for(name, value, slider), [material], [compositor]))
     return rows
 
 

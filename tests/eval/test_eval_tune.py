@@ -66,36 +66,45 @@ def test_start_outside_the_range_is_clipped():
 
 # -- what is tuned ---------------------------------------------------------------
 
-def test_default_axes_are_the_techniques_shape_parameters():
+@pytest.fixture(scope="module")
+def specs():
+    """The sample's sliders as the project's materials declare them."""
+    from compositor.api import Resources
+    from compositor.ssao.sample import sample_specs
+
+    return sample_specs(Resources.from_cfg().catalog)
+
+
+def test_default_axes_are_the_techniques_shape_parameters(specs):
     hmc, notes = tuning_axes("HemisphereMC", {"cSampleLengthExponent": 1.0,
                                               "cSampleLengthWorldSpace": 2.0,
-                                              "cSampleCount": 32.0})
+                                              "cSampleCount": 32.0}, specs=specs)
     assert [a.uniform for a in hmc] == ["cSampleLengthExponent"] and not notes
     assert (hmc[0].lo, hmc[0].hi) == (0.0, 5.0)
     crytek, _ = tuning_axes("Crytek", {"cOffsetScale": 0.01, "cEdgeHighlight": 0.0,
                                        "cDefaultAccessibility": 0.5, "cSampleCount": 32.0,
-                                       "cIterativeScaling": 0.0})
+                                       "cIterativeScaling": 0.0}, specs=specs)
     assert {a.uniform for a in crytek} == {"cOffsetScale", "cEdgeHighlight",
                                            "cDefaultAccessibility"}
     offset = next(a for a in crytek if a.uniform == "cOffsetScale")
     assert offset.to_uniform(1.0) == pytest.approx(1.0)      # 100 % of the sample length
     assert offset.from_uniform(0.01) == pytest.approx(0.01)
     vol, notes = tuning_axes("Volumetric", {"cSampleLengthWorldSpace": 2.0,
-                                            "cSampleCount": 32.0})
+                                            "cSampleCount": 32.0}, specs=specs)
     assert [a.uniform for a in vol] == ["cSampleLengthWorldSpace"]
     assert "calibration" in notes[0]
 
 
-def test_named_axes_are_checked():
+def test_named_axes_are_checked(specs):
     defaults = {"cLambda": 5.0, "cDirection": (1.0, 0.0), "cSampleInScreenspace": 0.0}
-    axes, _ = tuning_axes("UnsharpMask", defaults, ["cLambda"])
-    assert axes[0].uniform == "cLambda"
+    axes, _ = tuning_axes("UnsharpMask", defaults, ["cLambda"], specs)
+    assert axes[0].uniform == "cLambda" and (axes[0].lo, axes[0].hi) == (0.0, 10.0)
     with pytest.raises(UsageError, match="no such parameter"):
         tuning_axes("UnsharpMask", defaults, ["cLamda"])
     with pytest.raises(UsageError, match="components"):
         tuning_axes("UnsharpMask", defaults, ["cDirection"])
     with pytest.raises(UsageError, match="switch"):
-        tuning_axes("UnsharpMask", defaults, ["cSampleInScreenspace"])
+        tuning_axes("UnsharpMask", defaults, ["cSampleInScreenspace"], specs)
     with pytest.raises(UsageError, match="no tunable parameter"):
         tuning_axes("Mine", {"x": 1.0})
 

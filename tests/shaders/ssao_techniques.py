@@ -1,13 +1,15 @@
 """How the tests run each SSAO technique: programs, samplers and defaults.
 
-Defaults are the materials' (materials/SSAO/*.material), which follow the
-OGRE sample's sliders (../shared/notes/ssao-sample-reference.md);
-``test_ssao_scripts`` checks that the two agree once the script compiler can
-load the materials.
+Defaults are read from the compiled materials (materials/SSAO/*.material),
+the one place they live; ``test_ssao_scripts`` checks them against the OGRE
+sample's sliders (../shared/notes/ssao-sample-reference.md).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import functools
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Iterator
 
 import numpy as np
 
@@ -16,33 +18,51 @@ from ssao_harness import (KERNEL_FILES, ShaderRunner, Texture, camera_uniforms, 
 from ssao_scenes import GBuffer
 
 
+@functools.lru_cache(maxsize=None)
+def _library():
+    from compositor.resources import ResourceConfig, default_resources_cfg
+    from compositor.script.load import load_config
+
+    return load_config(ResourceConfig.parse(default_resources_cfg()), cache=False)["General"]
+
+
+@functools.lru_cache(maxsize=None)
+def material_params(material: str) -> dict[str, float]:
+    """The ``param_named`` values a material's fragment program reference
+    sets, in its order (what the executor binds over the program defaults)."""
+    ps = _library().materials[material].techniques[0].passes[0]
+    return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params
+            if p.kind == "named"}
+
+
 @dataclass(frozen=True)
 class Technique:
     name: str
     fragment: str
     kernel_sampler: str | None = None
-    params: dict = field(default_factory=dict)
+    #: The materials whose parameters the shader takes (later ones win).
+    materials: tuple[str, ...] = ()
 
+    @property
+    def params(self) -> dict[str, float]:
+        out: dict[str, float] = {}
+        for m in self.materials:
+            out.update(material_params(m))
+        return out
 
-#: The sample-length parameters shared by the four sampling techniques.
-_LENGTHS = {"cSampleInScreenspace": 0.0, "cSampleLengthScreenSpace": 0.06,
-            "cSampleLengthWorldSpace": 2.0}
 
 TECHNIQUES: dict[str, Technique] = {
-    "Crytek": Technique("Crytek", "CrytekFP.glsl", "sRotation", {
-        **_LENGTHS, "cOffsetScale": 0.01, "cDefaultAccessibility": 0.5,
-        "cEdgeHighlight": 0.0, "cSampleCount": 32.0, "cIterativeScaling": 0.0}),
-    "HemisphereMC": Technique("HemisphereMC", "HemisphereMCFP.glsl", "sKernel", {
-        **_LENGTHS, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0}),
-    "HorizonBased": Technique("HorizonBased", "HorizonBasedFP.glsl", "sRand", {
-        **_LENGTHS, "cAngleBias": 0.2, "cNumDirections": 4.0, "cNumSteps": 7.0}),
-    "Volumetric": Technique("Volumetric", "VolumetricFP.glsl", "sKernel", {
-        **_LENGTHS, "cSampleCount": 32.0}),
-    "CreaseShading": Technique("CreaseShading", "CreaseShadingFP.glsl", None, {
-        "cMinimumCrease": 0.2, "cRange": 1.0, "cBias": 1.0, "cAverager": 24.0,
-        "cKernelSize": 3.0}),
-    "UnsharpMask": Technique("UnsharpMask", "UnsharpMaskFP.glsl", None, {
-        "cKernelWidthBias": 1.0, "cLambda": 5.0}),
+    "Crytek": Technique("Crytek", "CrytekFP.glsl", "sRotation", ("SSAO/Crytek",)),
+    "HemisphereMC": Technique("HemisphereMC", "HemisphereMCFP.glsl", "sKernel",
+                              ("SSAO/HemisphereMC",)),
+    "HorizonBased": Technique("HorizonBased", "HorizonBasedFP.glsl", "sRand",
+                              ("SSAO/HorizonBased",)),
+    "Volumetric": Technique("Volumetric", "VolumetricFP.glsl", "sKernel", ("SSAO/Volumetric",)),
+    "CreaseShading": Technique("CreaseShading", "CreaseShadingFP.glsl", None,
+                               ("SSAO/CreaseShading",)),
+    # The blur's tap spacing is set by both passes; the harness runs both with one value.
+    "UnsharpMask": Technique("UnsharpMask", "UnsharpMaskFP.glsl", None,
+                             ("SSAO/UnsharpMask/GaussianBlurX", "SSAO/UnsharpMask")),
 }
 
 #: Techniques with a sample count uniform (name -> (uniform, default)).
@@ -109,10 +129,24 @@ def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dic
 
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
 
-FILTER_DEFAULTS = {
-    "SmartBoxFilter": {"cPhotometricExponent": 10.0},
-    "CrossBilateralFilter": {"cPhotometricExponent": 10.0, "cSpatialSigma": 3.0},
-}
+class _FilterDefaults(Mapping):
+    """filter -> its material's parameters, read when first asked for."""
+
+    _MATERIALS = {"SmartBoxFilter": "SSAO/Post/SmartBoxFilter",
+                  # X and Y share their values (test_ssao_scripts checks it)
+                  "CrossBilateralFilter": "SSAO/HorizonBased/CrossBilateralFilter/X"}
+
+    def __getitem__(self, name: str) -> dict[str, float]:
+        return dict(material_params(self._MATERIALS[name]))
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._MATERIALS)
+
+    def __len__(self) -> int:
+        return len(self._MATERIALS)
+
+
+FILTER_DEFAULTS: Mapping[str, dict[str, float]] = _FilterDefaults()
 
 
 def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBuffer,

@@ -139,19 +139,34 @@ def _material_params(library, material: str) -> dict[str, float]:
     return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params}
 
 
+#: The uniforms each shader test binds from the materials (names only: the
+#: values are the materials', checked against the OGRE sample below).
+_HARNESS_PARAMS = {
+    "Crytek": {"cSampleInScreenspace", "cSampleLengthScreenSpace", "cSampleLengthWorldSpace",
+               "cOffsetScale", "cDefaultAccessibility", "cEdgeHighlight", "cSampleCount",
+               "cIterativeScaling"},
+    "HemisphereMC": {"cSampleInScreenspace", "cSampleLengthScreenSpace",
+                     "cSampleLengthWorldSpace", "cSampleLengthExponent", "cSampleCount"},
+    "HorizonBased": {"cSampleInScreenspace", "cSampleLengthScreenSpace",
+                     "cSampleLengthWorldSpace", "cAngleBias", "cNumDirections", "cNumSteps"},
+    "Volumetric": {"cSampleInScreenspace", "cSampleLengthScreenSpace",
+                   "cSampleLengthWorldSpace", "cSampleCount"},
+    "CreaseShading": {"cMinimumCrease", "cRange", "cBias", "cAverager", "cKernelSize"},
+    "UnsharpMask": {"cKernelWidthBias", "cLambda"},
+}
+
+
 @pytest.mark.parametrize("name", SAMPLE_TECHNIQUES)
-def test_defaults_match_the_shader_tests(library, name):
-    """The harness runs each shader with the material's defaults."""
-    expected = dict(TECHNIQUES[name].params)
+def test_the_shader_tests_run_with_the_materials_defaults(library, name):
+    """The harness reads each shader's defaults from the compiled material."""
+    expected = _material_params(library, f"SSAO/{name}")
     if name == "UnsharpMask":
-        got = {**_material_params(library, "SSAO/UnsharpMask/GaussianBlurX"),
-               **_material_params(library, "SSAO/UnsharpMask")}
         # the two halves of the blur have the same tap spacing
-        assert _material_params(library, "SSAO/UnsharpMask")["cKernelWidthBias"] == \
-            _material_params(library, "SSAO/UnsharpMask/GaussianBlurX")["cKernelWidthBias"]
-    else:
-        got = _material_params(library, f"SSAO/{name}")
-    assert got == pytest.approx(expected)
+        blur = _material_params(library, "SSAO/UnsharpMask/GaussianBlurX")
+        assert expected["cKernelWidthBias"] == blur["cKernelWidthBias"]
+        expected = {**blur, **expected}
+    assert TECHNIQUES[name].params == pytest.approx(expected)
+    assert set(TECHNIQUES[name].params) == _HARNESS_PARAMS[name]
 
 
 def test_filter_defaults_match(library):
@@ -160,6 +175,8 @@ def test_filter_defaults_match(library):
     for axis in "XY":
         assert _material_params(library, f"SSAO/HorizonBased/CrossBilateralFilter/{axis}") == \
             pytest.approx(FILTER_DEFAULTS["CrossBilateralFilter"])
+    assert set(FILTER_DEFAULTS["CrossBilateralFilter"]) == {"cPhotometricExponent",
+                                                            "cSpatialSigma"}
 
 
 def test_sample_reference_defaults(library):

@@ -11,8 +11,9 @@ from compositor.api import Resources
 from compositor.defs.model import CompositorDef
 from compositor.graph.catalog import Catalog
 from compositor.library import Library
-from compositor.ssao.sample import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, SPECS,
-                                    TECHNIQUES, SampleChoices, generic_spec, sample_chain,
+from compositor.defs.slider import guessed_spec as generic_spec
+from compositor.ssao.sample import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, TECHNIQUES,
+                                    SampleChoices, sample_chain, sample_default, sample_specs,
                                     spec_for, split_chain)
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
@@ -92,10 +93,20 @@ def _reference_rows() -> dict[str, tuple[str, str]]:
     return rows
 
 
-def test_sliders_have_the_ogre_samples_ranges_and_defaults():
+@pytest.fixture(scope="module")
+def SPECS(catalog):
+    """The sliders as the materials declare them (the only place they live)."""
+    return sample_specs(catalog)
+
+
+def test_sliders_have_the_ogre_samples_ranges_and_defaults(SPECS):
+    """The ranges declared in materials/SSAO and the values set beside them
+    are the OGRE sample's (the reference notes' table)."""
     rows = _reference_rows()
     assert len(rows) == len(PARAMS) == 16
-    for p in PARAMS:
+    assert set(SPECS) == {p.uniform for p in PARAMS + EXTRA_PARAMS}, "an undeclared slider"
+    for p in (SPECS[q.uniform] for q in PARAMS):
+        assert p.declared
         assert p.reference in rows, f"{p.uniform}: '{p.reference}' is not in the reference table"
         span, default = rows[p.reference]
         if p.kind == "bool":
@@ -106,7 +117,7 @@ def test_sliders_have_the_ogre_samples_ranges_and_defaults():
         assert p.hi == pytest.approx(math.pi / 2 if hi == "pi/2" else float(hi)), p.uniform
 
 
-def test_the_scripts_defaults_are_the_ogre_samples(catalog):
+def test_the_scripts_defaults_are_the_ogre_samples(catalog, SPECS):
     """Every sample uniform a material sets starts at the OGRE sample's default."""
     seen = set()
     for material in catalog.materials.values():
@@ -126,17 +137,30 @@ def test_the_scripts_defaults_are_the_ogre_samples(catalog):
     assert ogre <= seen, f"sliders no script sets: {sorted(ogre - seen)}"
 
 
-def test_units_and_widening():
+def test_units_and_widening(SPECS, catalog):
     length = SPECS["cSampleLengthScreenSpace"]
     assert length.to_uniform(6) == pytest.approx(0.06)
     assert length.from_uniform(0.06) == pytest.approx(6)
     assert SPECS["cSampleInScreenspace"].to_uniform(True) == 1.0
     assert SPECS["cSampleCount"].to_uniform(31.6) == 32.0
-    assert spec_for("cLambda", 5.0) is SPECS["cLambda"]
-    wide = spec_for("cLambda", 25.0)
-    assert (wide.lo, wide.hi) == (0, 25.0) and wide.label == SPECS["cLambda"].label
+    declared = SPECS["cLambda"]
+    assert (declared.lo, declared.hi, declared.default) == (0, 10, 5)
+    wide = spec_for("cLambda", 25.0, _declaration(catalog, "cLambda"))
+    assert (wide.lo, wide.hi) == (0, 25.0) and wide.label == declared.label == "lambda"
+    assert sample_default(catalog, "cSampleLengthWorldSpace") == 2.0
     assert {p.uniform for p in EXTRA_PARAMS}.isdisjoint({p.uniform for p in PARAMS})
     assert all(not p.ogre for p in EXTRA_PARAMS)
+
+
+def _declaration(catalog, uniform):
+    for m in catalog.materials.values():
+        for t in m.techniques:
+            for p in t.passes:
+                for ref in p.programs.values():
+                    for param in ref.params:
+                        if param.name == uniform and param.slider is not None:
+                            return param.slider
+    raise AssertionError(f"no declaration of {uniform}")
 
 
 def test_generic_sliders_for_unknown_uniforms():

@@ -8,7 +8,7 @@ from compositor.api import Resources
 from compositor.gl.context import shared_context
 from compositor.viewer.app import ShutdownReport
 from compositor.viewer.params import defaults, graph_params
-from compositor.ssao.sample import SPECS, sample_chain
+from compositor.ssao.sample import sample_chain, sample_specs
 
 
 @pytest.fixture(scope="module")
@@ -27,12 +27,16 @@ def rows_of(res, technique, filter, scene=None):
 
 def test_crytek_rows_are_its_uniforms_with_the_samples_sliders(res):
     rows, accepted = rows_of(res, "Crytek", "NoFilter")
+    SPECS = sample_specs(res.catalog)
     by = {r.uniform: r for r in rows}
     assert set(by) == {n for n in accepted if ":" not in n}     # samplers are not rows
     assert "sNormalDepth" not in by
     for name in ("cSampleInScreenspace", "cSampleLengthScreenSpace", "cSampleLengthWorldSpace",
                  "cOffsetScale", "cDefaultAccessibility", "cEdgeHighlight"):
-        assert by[name].spec is SPECS[name]
+        got, want = by[name].spec, SPECS[name]
+        # The slider the materials declare (the sample adds only its metadata).
+        assert (got.label, got.lo, got.hi, got.scale, got.kind, got.default, got.declared) == \
+            (want.label, want.lo, want.hi, want.scale, want.kind, want.default, True)
         assert by[name].default == pytest.approx(SPECS[name].default_uniform)
         assert by[name].materials == ["SSAO/Crytek"] and by[name].compositors == ["SSAO/Crytek"]
     assert by["cSampleCount"].spec.kind == "int"
