@@ -1,6 +1,7 @@
-"""``compositor view``: the interactive sample browser (a glfw window).
+"""``compositor view``: the interactive browser of chains (a glfw window).
 
     compositor view                                   # the SSAO sample on the Cornell box
+    compositor view --location my_scripts --chain MyChain   # a user's own chain, its sliders
     compositor view --sample nave --technique Crytek --filter CrossBilateralFilter
     compositor view --mesh model.glb --camera 0,1,5,0,1,0,45
     compositor view --chain "SSAO/GBuffer,SSAO/ShowNormals"
@@ -26,10 +27,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     from compositor.scene.args import add_scene_arguments
 
     p = subparsers.add_parser(
-        "view", help="interactive sample browser: switch techniques, drag sliders, hot reload",
-        description="Open a window on the SSAO sample (or any chain): free-look camera, "
-                    "technique/filter/scene switching, a parameter panel, an overlay of "
-                    "per-pass times, and hot reload of scripts and shaders.")
+        "view", help="interactive browser: any chain, its parameters' sliders, hot reload",
+        description="Open a window on any chain or compositor of the resource groups (the "
+                    "SSAO sample by default): free-look camera, a chain picker, technique/"
+                    "filter/scene switching for the SSAO sample, a slider for every parameter "
+                    "of the chain's materials (ranges declared in the scripts with '//!', "
+                    "else guessed), an overlay of per-pass times, and hot reload of scripts "
+                    "and shaders.")
     add_chain_arguments(p)
     p.set_defaults(chain=None)
     add_scene_arguments(p, default_sample=None)
@@ -76,6 +80,14 @@ def options_from_args(args: argparse.Namespace):
         watch=args.watch, screenshot_dir=args.screenshot_dir, context_api=args.gl_api)
 
 
+def _row(row) -> dict:
+    """A slider of the panel, as --json reports it."""
+    spec = row.spec
+    return {"uniform": row.uniform, "group": row.group, "label": spec.label, "kind": spec.kind,
+            "lo": spec.lo, "hi": spec.hi, "scale": spec.scale, "default": row.default,
+            "declared": spec.declared}
+
+
 def run(args: argparse.Namespace) -> int:
     from compositor.viewer.app import ViewerApp
 
@@ -91,6 +103,8 @@ def run(args: argparse.Namespace) -> int:
         report = app.close()
     if args.json:
         json.dump({"frames": app.frames, "stats": stats, "reloads": app.reloads,
+                   "chain": app.state.chain_label, "chains": app.state.chains,
+                   "params": [_row(r) for r in app.rows],
                    "screenshots": [str(p) for p in app.screenshots],
                    "shutdown": None if report is None else {
                        "tracker": report.tracker, "driver": report.driver,

@@ -1,4 +1,9 @@
-"""The sample browser: one window, one render graph, the loop around them.
+"""The browser: one window, one render graph, the loop around them.
+
+It shows any chain or compositor of the resource groups (a user's own
+scripts through ``--resources`` or ``--location``), with a slider for each
+parameter of the materials its passes use; the SSAO sample's pickers appear
+when the scripts hold the sample.
 
 :class:`ViewerApp` owns the window, the resources (scripts, GL caches) on the
 window's context, the running :class:`~compositor.api.Graph`, the scenes, the
@@ -37,6 +42,7 @@ from compositor.errors import CompositorError, ScriptError, ShaderError, UsageEr
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 from compositor.viewer.camera import FlyCamera, camera_argument, default_speed
+from compositor.viewer.chains import browsable_chains
 from compositor.viewer.deps import graph_dependencies
 from compositor.viewer.input import InputHandler
 from compositor.viewer.overlay import FrameHistory, overlay_lines
@@ -55,7 +61,7 @@ MESH_PREFIX = "file:"
 class ViewerOptions:
     resources: Path | None = None           # resources.cfg (default: the project's)
     locations: list[Path] = field(default_factory=list)
-    chain: str | None = None                # --chain (None: the SSAO sample)
+    chain: str | None = None                # --chain (None: the SSAO sample, else the first chain)
     technique: str | None = None
     filter: str | None = None
     modulate: bool = False
@@ -158,7 +164,7 @@ class ViewerApp:
         self.state = ViewerState.initial(
             choices, scenes, first, technique=o.technique, filter=o.filter, modulate=o.modulate,
             debug_view=o.debug_view, custom_chain=o.chain or None,
-            size=self.window.framebuffer_size, vsync=o.vsync, show_ui=o.ui, timing=o.timing)
+            chains=browsable_chains(self.resources.catalog), size=self.window.framebuffer_size, vsync=o.vsync, show_ui=o.ui, timing=o.timing)
         for name, value in o.sets:
             self.state.set_param(name, value)
         self.camera = FlyCamera(self.scene.camera, default_speed(self.scene.extent))
@@ -323,6 +329,13 @@ class ViewerApp:
         self.rows = graph_params(self.graph.plan, self.resources.catalog, self.graph.params,
                                  self.scene)
 
+    def _rows_stale(self) -> bool:
+        """Whether the scripts now declare other sliders or values than the rows show."""
+        fresh = graph_params(self.graph.plan, self.resources.catalog, self.graph.params,
+                             self.scene)
+        return [(r.uniform, r.spec, r.default) for r in fresh] != \
+            [(r.uniform, r.spec, r.default) for r in self.rows]
+
     def reset_params(self) -> None:
         """Every parameter back to the scripts' values."""
         self.state.params.clear()
@@ -382,7 +395,11 @@ class ViewerApp:
         for e in decision.blocking:
             self._say(e.format())
         if decision.scripts_reloaded and not decision.blocking:
-            self.state.update_choices(SampleChoices.from_catalog(self.resources.catalog))
+            catalog = self.resources.catalog
+            self.state.update_choices(SampleChoices.from_catalog(catalog),
+                                      browsable_chains(catalog))
+            # Declared ranges and labels may have changed with the scripts.
+            self._rows_dirty = True
         if decision.scene_changed:
             name = self._scene_name()
             self._scenes.pop(name, None)
@@ -461,7 +478,7 @@ class ViewerApp:
                 self.history.push(now, frame.stats)
                 if self._rows_dirty:
                     self._rows_dirty = False
-                    if set(self.graph.params) != self._accepted:
+                    if set(self.graph.params) != self._accepted or self._rows_stale():
                         self._new_rows()
                         self._apply_params()
                 if capture or self.state.screenshot_requests:

@@ -132,7 +132,7 @@ class Panel:
                                   imgui.ImVec2(1, 0))
         imgui.set_next_window_size(imgui.ImVec2(width, max(vp.size.y - 12, 40.0)),
                                    imgui.Cond_.always)
-        imgui.begin("SSAO sample browser", None, imgui.WindowFlags_.no_saved_settings)
+        imgui.begin("compositor browser", None, imgui.WindowFlags_.no_saved_settings)
         # Widgets take the left part, labels the rest: the OGRE names are long.
         imgui.push_item_width(imgui.get_window_width() * 0.5)
         # Tab is the browser's (hide the UI): it must not focus a slider,
@@ -140,8 +140,14 @@ class Panel:
         imgui.push_item_flag(imgui.ItemFlags_.no_tab_stop, True)
         self._combo("scene", "scene", s.scenes, s.scene, s.set_scene)
         c = s.choices
+        # Every chain and compositor of the groups; the SSAO pickers below are a preset.
+        picked = s.custom_chain if s.custom_chain in s.chains else None
+        items = s.chains if picked is not None or not s.custom_chain \
+            else [s.custom_chain, *s.chains]
+        self._combo("chain", "chain", items, s.custom_chain, s.set_chain)
         if s.custom_chain is not None:
-            imgui.text_wrapped(f"chain: {s.custom_chain}")
+            if s.custom_chain not in s.chains:
+                imgui.text_wrapped(f"chain: {s.custom_chain}")
             if c.usable and imgui.button("back to the SSAO sample"):
                 s.set_technique(s.technique)
             self._keep("to_sample")

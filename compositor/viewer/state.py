@@ -6,11 +6,15 @@ what is running (the chain, the scene, the size, vsync) and does the GL work.
 So every transition is testable without a window, and the window loop stays
 a loop: poll events, apply the state, render, draw the UI.
 
-The view is either the SSAO sample (technique x filter [x modulate], or a
-G-buffer debug view) or a custom chain given with ``--chain``; cycling a
-technique, filter or debug view switches a custom chain back to the sample.
-Parameters are kept by uniform name and shared by every technique that has
-the uniform, as the OGRE sample's sliders are.
+The view is any chain of the resource groups (``--chain`` or the chain
+picker: :func:`compositor.viewer.chains.browsable_chains`), or, when the
+scripts hold it, the SSAO sample (technique x filter [x modulate], or a
+G-buffer debug view): its pickers are one preset on top of the generic
+browser, and cycling a technique, filter or debug view switches a chosen
+chain back to the sample. Without the sample and without ``--chain`` the
+browser starts on the first chain the scripts have. Parameters are kept by
+uniform name and shared by every chain that has the uniform, as the OGRE
+sample's sliders are.
 """
 from __future__ import annotations
 
@@ -53,8 +57,10 @@ class ViewerState:
     filter: str = DEFAULT_FILTER
     modulate: bool = False
     debug_view: str | None = None
-    #: ``--chain`` text; None: the sample's chain.
+    #: ``--chain`` text or the picked chain; None: the sample's chain.
     custom_chain: str | None = None
+    #: What the chain picker lists (every chain and compositor of the groups).
+    chains: list[str] = field(default_factory=list)
     #: uniform name -> value the user set (uniform units).
     params: dict[str, Any] = field(default_factory=dict)
     #: Framebuffer size the window has (the graph follows it).
@@ -76,8 +82,12 @@ class ViewerState:
     def initial(cls, choices: SampleChoices, scenes: list[str], scene: str, *,
                 technique: str | None = None, filter: str | None = None,
                 modulate: bool = False, debug_view: str | None = None,
-                custom_chain: str | None = None, **kw: Any) -> "ViewerState":
+                custom_chain: str | None = None, chains: Sequence[str] = (),
+                **kw: Any) -> "ViewerState":
         """The starting state; names are checked against what the scripts have."""
+        if custom_chain is None and not choices.usable and chains \
+                and technique is None and filter is None and debug_view is None:
+            custom_chain = chains[0]
         if custom_chain is None and choices.usable:
             t = _pick(choices.techniques, technique, DEFAULT_TECHNIQUE, "technique")
             f = _pick(choices.filters, filter, DEFAULT_FILTER, "filter")
@@ -89,11 +99,13 @@ class ViewerState:
                              f"{', '.join(choices.debug_views) or '(none)'}")
         if custom_chain is None and not choices.usable:
             raise UsageError("the resource group has no SSAO sample (SSAO/GBuffer, an SSAO "
-                             "technique and an SSAO/Post filter); give a chain with --chain")
+                             "technique and an SSAO/Post filter) and no chain or compositor; "
+                             "give a chain with --chain")
         if scene not in scenes:
             raise UsageError(f"unknown scene '{scene}'; known: {', '.join(scenes)}")
         return cls(choices=choices, scenes=list(scenes), scene=scene, technique=t, filter=f,
-                   modulate=modulate, debug_view=debug_view, custom_chain=custom_chain, **kw)
+                   modulate=modulate, debug_view=debug_view, custom_chain=custom_chain,
+                   chains=list(chains), **kw)
 
     # -- what is shown -----------------------------------------------------------
     @property
@@ -160,6 +172,16 @@ class ViewerState:
         if (name is None or name in self.choices.debug_views) and self._to_sample():
             self.debug_view = name
 
+    def set_chain(self, name: str) -> None:
+        """The chain picker: show ``name`` (a chain or compositor of the groups)."""
+        if name in self.chains:
+            self.custom_chain = name
+
+    def cycle_chain(self, step: int = 1) -> None:
+        """The next chain of the picker's list (from the sample: the first)."""
+        if self.chains:
+            self.custom_chain = _cycle(self.chains, self.custom_chain, step)
+
     def cycle_scene(self, step: int = 1) -> None:
         self.scene = _cycle(self.scenes, self.scene, step)
         self.camera_reset_requested = True
@@ -214,9 +236,12 @@ class ViewerState:
     def request_quit(self) -> None:
         self.quit_requested = True
 
-    def update_choices(self, choices: SampleChoices) -> None:
+    def update_choices(self, choices: SampleChoices, chains: Sequence[str] | None = None) -> None:
         """New scripts were loaded: keep the current names where they still exist."""
         self.choices = choices
+        if chains is not None:
+            # A chain that is gone stays asked for: its build error says so.
+            self.chains = list(chains)
         if choices.techniques and self.technique not in choices.techniques:
             self.technique = choices.techniques[0]
         if choices.filters and self.filter not in choices.filters:
