@@ -26,6 +26,7 @@ COMMANDS = (
     "stability",
     "bench",
     "sheet",
+    "cache",
 )
 
 

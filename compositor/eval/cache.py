@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from compositor.cachedir import atomic_write, cache_dir
+from compositor.cachedir import atomic_write, cache_dir, note_written, prepare_namespace, touch
 from compositor.scene.model import Scene
 
 #: Version of the entry layout (sidecar schema), part of every key.
@@ -94,15 +94,19 @@ class ArrayCache:
         npy, side = self.paths(key)
         try:
             meta = json.loads(side.read_text(encoding="utf-8"))
-            if meta.get("fields") != _jsonable(fields):
+            if not isinstance(meta, dict) or meta.get("fields") != _jsonable(fields):
                 return None
             array = np.load(npy, allow_pickle=False)
-        except (OSError, ValueError, json.JSONDecodeError):
+        except Exception:   # noqa: BLE001 - a damaged entry of any kind is a miss
+            return None
+        if not isinstance(array, np.ndarray):
             return None
         if shape is not None and array.shape != tuple(shape):
             return None
         if dtype is not None and array.dtype != np.dtype(dtype):
             return None
+        touch(npy)
+        touch(side)
         return array, meta
 
     def store(self, fields: dict[str, Any], array: np.ndarray,
@@ -113,10 +117,11 @@ class ArrayCache:
         meta = {"key": key, "fields": _jsonable(fields), "created": time.time(),
                 "shape": list(array.shape), "dtype": str(array.dtype), **(info or {})}
         try:
-            self.folder.mkdir(parents=True, exist_ok=True)
+            prepare_namespace(self.folder)
             atomic_write(npy, lambda f: np.save(f, array, allow_pickle=False))
             atomic_write(side, lambda f: f.write(
                 json.dumps(meta, indent=2, sort_keys=True, allow_nan=True).encode()))
+            note_written(npy.stat().st_size + side.stat().st_size)
         except OSError as exc:
             self.last_error = f"cannot write cache entry in {self.folder}: {exc.strerror or exc}"
             return None

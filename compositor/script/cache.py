@@ -18,7 +18,8 @@ whose imports are unchanged is not.
 
 The directory is the project's cache folder (:mod:`compositor.cachedir`). Entries
 are pickles written atomically (temporary file + rename); an unreadable or
-corrupt entry counts as a miss and is overwritten. Entries are pickles, so
+corrupt entry (random bytes included: unpickling them can raise almost
+anything) counts as a miss and is overwritten. Entries are pickles, so
 the directory must be the user's own (as ``~/.cache`` is): never point
 ``COMPOSITOR_CACHE_DIR`` at a folder others can write.
 """
@@ -30,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from compositor.cachedir import atomic_write, cache_dir
+from compositor.cachedir import atomic_write, cache_dir, note_written, prepare_namespace, touch
 
 #: Bump when the pickled layout changes in a way the fingerprint cannot see.
 FORMAT = 1
@@ -103,21 +104,27 @@ class ScriptCache:
     def load(self, key: str) -> Entry | None:
         if self.root is None:
             return None
+        path = self._path(key)
         try:
-            with open(self._path(key), "rb") as f:
+            with open(path, "rb") as f:
                 entry = pickle.load(f)
-        except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError,
-                IndexError, TypeError, ValueError):
+        except Exception:   # noqa: BLE001 - any damage to an entry is a miss
             return None
-        return entry if isinstance(entry, Entry) else None
+        if not (isinstance(entry, Entry) and isinstance(entry.deps, list)
+                and hasattr(entry.result, "defs") and hasattr(entry.result, "diagnostics")):
+            return None
+        touch(path)
+        return entry
 
     def store(self, key: str, entry: Entry) -> None:
         if self.root is None:
             return
         path = self._path(key)
         try:
+            prepare_namespace(self.root)
             atomic_write(path, lambda f: pickle.dump(entry, f,
                                                      protocol=pickle.HIGHEST_PROTOCOL))
+            note_written(path.stat().st_size)
         except (OSError, pickle.PicklingError, RecursionError):
             # a cache that cannot be written is only slower, never wrong
             return
