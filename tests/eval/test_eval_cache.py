@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from compositor import cachedir
 from compositor.eval.cache import ArrayCache, cache_root, fields_key, scene_digest
 from compositor.eval.reference import bake_reference
 from compositor.eval.shapes import cornell_standin
@@ -163,7 +164,7 @@ def test_entries_are_written_atomically(cache_root):
     """No temporary file is left behind, and both files exist after a store."""
     _bake(cornell_standin())
     folder = cache_root / "reference"
-    names = sorted(os.listdir(folder))
+    names = sorted(n for n in os.listdir(folder) if n != cachedir.MARKER)   # the folder's mark
     assert len(names) == 2 and not any(n.startswith(".") for n in names)
     assert {Path(n).suffix for n in names} == {".npy", ".json"}
 
