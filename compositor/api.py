@@ -81,13 +81,19 @@ class Resources:
         """Add a folder (or ``.zip``) of your own scripts, shaders and images to
         a group (made if needed), as a ``FileSystem=`` line of resources.cfg
         would; scripts are recompiled on next use."""
+        if "\0" in str(path):
+            raise UsageError("a resource location's path contains a NUL character")
         path = Path(path).resolve()
         if not path.exists():
             raise UsageError(f"resource location '{path}' does not exist")
+        is_zip = path.is_file() and path.suffix.lower() == ".zip"
+        if not is_zip and not path.is_dir():
+            raise UsageError(f"resource location '{path}' is a file; a location is a folder "
+                             f"or a .zip file (to use one script, add its folder)")
         if self.config is None:
             self.config = ResourceConfig({})
         rg = self.config.groups.setdefault(group, ResourceGroup(group))
-        if path.is_file() and path.suffix.lower() == ".zip":
+        if is_zip:
             rg.add_location("Zip", path)
         else:
             rg.add_location("FileSystem", path, recursive=recursive)

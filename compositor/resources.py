@@ -10,9 +10,12 @@ first and logs the clash; we keep the first and warn).
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import os
+import stat
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 from typing import Iterator
@@ -30,6 +33,11 @@ DEFAULT_GROUP = "General"
 #: the media (every folder's README.md would otherwise clash in the flat
 #: namespace) and hidden files (editor swap files, .DS_Store).
 IGNORED_SUFFIXES = (".md",)
+
+#: The largest resource read (a script, a GLSL file, a zip member inflated):
+#: a bound on memory for hostile inputs (a zip bomb, /dev/zero) far above any
+#: real script or shader.
+MAX_FILE_BYTES = 256 * 1024 * 1024
 
 
 def is_ignored(name: str) -> bool:
@@ -106,34 +114,148 @@ class Location:
     def __str__(self) -> str:
         return f"{self.kind}={self.path}" + ("/**" if self.recursive else "")
 
-    def members(self) -> Iterator[str]:
-        """Relative paths of the files at this location (sorted)."""
+    def problem(self) -> str | None:
+        """Why this location cannot be read at all, or None."""
+        try:
+            st = self.path.stat()
+        except OSError as exc:
+            if not self.path.exists():
+                what = "zip file" if self.kind == "Zip" else "folder"
+                return f"{what} '{self.path}' does not exist"
+            return f"cannot read '{self.path}': {exc.strerror or exc}"
+        if self.kind == "Zip":
+            if stat.S_ISDIR(st.st_mode):
+                return f"'{self.path}' is a folder, not a zip file (use FileSystem= for a folder)"
+            if not stat.S_ISREG(st.st_mode):
+                return f"'{self.path}' is not a regular file"
+            try:
+                with zipfile.ZipFile(self.path):
+                    pass
+            except (zipfile.BadZipFile, zipfile.LargeZipFile) as exc:
+                return f"'{self.path}' is not a readable zip file ({exc})"
+            except OSError as exc:
+                return f"cannot read zip file '{self.path}': {exc.strerror or exc}"
+            return None
+        if not stat.S_ISDIR(st.st_mode):
+            return f"'{self.path}' is a file, not a folder (a location is a folder or a zip)"
+        return None
+
+    def members(self, skipped: list[tuple[str, str]] | None = None) -> Iterator[str]:
+        """Relative paths of the files at this location (sorted).
+
+        Only regular files are resources. A symbolic link (to a file or a
+        folder) is followed only when its target is inside the location, so a
+        location never serves a file from elsewhere (``p.material ->
+        /etc/passwd``); FIFOs, devices and sockets are never read. What is
+        left out is appended to ``skipped`` as (member, reason).
+        """
         if self.kind == "Zip":
             try:
                 with zipfile.ZipFile(self.path) as zf:
                     names = [n for n in zf.namelist() if not n.endswith("/")]
-            except (OSError, zipfile.BadZipFile):
+            except (OSError, zipfile.BadZipFile, zipfile.LargeZipFile):
                 return
             yield from sorted(names)
             return
         if not self.path.is_dir():
             return
-        if self.recursive:
-            for root, dirs, files in os.walk(self.path):
-                dirs.sort()
-                rel = Path(root).relative_to(self.path)
-                for f in sorted(files):
-                    yield str(PurePosixPath(rel / f)) if str(rel) != "." else f
-        else:
-            for p in sorted(self.path.iterdir()):
-                if p.is_file():
-                    yield p.name
+        yield from self._walk(self.path, "", {os.path.realpath(self.path)}, skipped)
 
-    def read(self, member: str) -> bytes:
+    def _walk(self, folder: Path, prefix: str, visited: set[str],
+              skipped: list[tuple[str, str]] | None) -> Iterator[str]:
+        try:
+            entries = sorted(os.scandir(folder), key=lambda e: e.name)
+        except OSError:
+            return
+        subfolders = []
+        for e in entries:
+            rel = prefix + e.name
+            if is_ignored(e.name):
+                continue
+            try:
+                if e.is_symlink():
+                    real = os.path.realpath(e.path)
+                    if not self._inside(real):
+                        _skip(skipped, rel, "a symbolic link to a path outside the location "
+                                            "is not followed")
+                        continue
+                    st = os.stat(real)
+                else:
+                    st = e.stat(follow_symlinks=False)
+            except OSError as exc:
+                _skip(skipped, rel, f"cannot read: {exc.strerror or exc}")
+                continue
+            if stat.S_ISDIR(st.st_mode):
+                if self.recursive:
+                    subfolders.append((e, rel))
+            elif stat.S_ISREG(st.st_mode):
+                yield rel
+            else:
+                _skip(skipped, rel, "not a regular file (a FIFO, device or socket); not read")
+        for e, rel in subfolders:
+            real = os.path.realpath(e.path)
+            if real in visited:         # a link back to a folder already listed
+                continue
+            visited.add(real)
+            yield from self._walk(Path(e.path), rel + "/", visited, skipped)
+
+    def _inside(self, real: str) -> bool:
+        root = os.path.realpath(self.path)
+        return real == root or real.startswith(root.rstrip(os.sep) + os.sep)
+
+    def read(self, member: str, limit: int | None = None) -> bytes:
+        """The bytes of ``member``: at most ``limit`` (default
+        :data:`MAX_FILE_BYTES`), streamed, never a whole oversized zip member
+        in memory. Every failure is an OSError whose ``strerror`` says why."""
+        limit = MAX_FILE_BYTES if limit is None else limit
         if self.kind == "Zip":
+            return self._read_zip(member, limit)
+        path = self.path / member
+        real = os.path.realpath(path)
+        if not self._inside(real):
+            raise OSError(errno.EACCES, "a symbolic link to a path outside the location is "
+                                        "not followed", str(path))
+        # O_NONBLOCK: opening a FIFO put there since the listing must not hang
+        fd = os.open(real, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+        with os.fdopen(fd, "rb") as f:
+            st = os.fstat(fd)
+            if not stat.S_ISREG(st.st_mode):
+                raise OSError(errno.EINVAL, "not a regular file", str(path))
+            if st.st_size > limit:
+                raise OSError(errno.EFBIG, f"the file is {_size(st.st_size)}, over the "
+                                           f"{_size(limit)} limit for a resource", str(path))
+            data = f.read(limit + 1)
+        if len(data) > limit:
+            raise OSError(errno.EFBIG, f"the file is over the {_size(limit)} limit for a "
+                                       f"resource", str(path))
+        return data
+
+    def _read_zip(self, member: str, limit: int) -> bytes:
+        where = self.display_member(member)
+        try:
             with zipfile.ZipFile(self.path) as zf:
-                return zf.read(member)
-        return (self.path / member).read_bytes()
+                info = zf.getinfo(member)
+                if info.flag_bits & 0x1:
+                    raise OSError(errno.EACCES, "the zip member is encrypted; encrypted zips "
+                                                "are not supported", where)
+                if info.file_size > limit:
+                    raise OSError(errno.EFBIG, f"the zip member inflates to "
+                                               f"{_size(info.file_size)}, over the "
+                                               f"{_size(limit)} limit for a resource", where)
+                with zf.open(info) as f:
+                    # the header's size can lie: never inflate past the limit
+                    data = f.read(limit + 1)
+        except OSError:
+            raise
+        except KeyError:
+            raise OSError(errno.ENOENT, "no such member in the zip file", where) from None
+        except (zipfile.BadZipFile, zlib.error, EOFError, NotImplementedError,
+                RuntimeError, ValueError) as exc:
+            raise OSError(errno.EIO, f"cannot inflate the zip member ({exc})", where) from None
+        if len(data) > limit:
+            raise OSError(errno.EFBIG, f"the zip member inflates to over the {_size(limit)} "
+                                       f"limit for a resource", where)
+        return data
 
     def mtime_ns(self, member: str) -> int:
         try:
@@ -144,12 +266,27 @@ class Location:
             return 0
 
 
+def _skip(skipped: list[tuple[str, str]] | None, member: str, reason: str) -> None:
+    if skipped is not None:
+        skipped.append((member, reason))
+
+
+def _size(n: int) -> str:
+    for unit, scale in (("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)):
+        if n >= scale:
+            return f"{n / scale:.1f} {unit}"
+    return f"{n} bytes"
+
+
 @dataclass
 class ResourceGroup:
     name: str
     locations: list[Location] = field(default_factory=list)
-    #: Duplicate-name warnings found while indexing.
+    #: Duplicate-name warnings and unreadable locations or files, found
+    #: while indexing.
     diagnostics: list[ScriptError] = field(default_factory=list)
+    #: Locations refused when the config was read (an empty path, a NUL).
+    problems: list[ScriptError] = field(default_factory=list)
     _index: dict[str, ResourceFile] | None = field(default=None, repr=False)
 
     def add_location(self, kind: str, path: Path | str, recursive: bool = False,
@@ -163,9 +300,16 @@ class ResourceGroup:
 
     def _build_index(self) -> dict[str, ResourceFile]:
         index: dict[str, ResourceFile] = {}
-        self.diagnostics = []
+        self.diagnostics = list(self.problems)
         for location in self.locations:
-            for member in location.members():
+            problem = location.problem()
+            if problem is not None:
+                self.diagnostics.append(ScriptError(
+                    f"resource location of group '{self.name}': {problem}",
+                    location.loc or SourceLoc(str(location.path))))
+                continue
+            skipped: list[tuple[str, str]] = []
+            for member in location.members(skipped):
                 name = PurePosixPath(member).name
                 if is_ignored(name):
                     continue
@@ -178,6 +322,10 @@ class ResourceGroup:
                         SourceLoc(rf.display), severity="warning"))
                     continue
                 index[name] = rf
+            for member, reason in skipped:
+                self.diagnostics.append(ScriptError(
+                    f"'{member}' is left out of group '{self.name}': {reason}",
+                    SourceLoc(location.display_member(member))))
         return index
 
     @property
@@ -256,14 +404,23 @@ class ResourceConfig:
             if kind is None:
                 raise ScriptError(f"unknown location type '{key}'; expected FileSystem or Zip",
                                   loc)
+            group = groups.setdefault(current, ResourceGroup(current))
+            vloc = SourceLoc(str(path), lineno, raw.find("=") + 2, raw)
+            if not value or value == "/**":
+                group.problems.append(ScriptError(
+                    f"empty path after '{key}='; expected a folder or a zip file", vloc))
+                continue
+            if "\0" in value:
+                group.problems.append(ScriptError(
+                    "the path contains a NUL character", vloc))
+                continue
             recursive = value.endswith("/**")
             if recursive:
                 value = value[:-3]
             loc_path = Path(value)
             if not loc_path.is_absolute():
                 loc_path = base / loc_path
-            groups.setdefault(current, ResourceGroup(current)).add_location(
-                kind, loc_path.resolve(), recursive, loc)
+            group.add_location(kind, loc_path.resolve(), recursive, vloc)
         return cls(groups, path)
 
     @classmethod
@@ -271,15 +428,23 @@ class ResourceConfig:
         """A single group from folders (each recursive) and zip files."""
         g = ResourceGroup(group)
         for p in paths:
-            p = Path(p).resolve()
+            p = Path(p)
             if p.is_file() and p.suffix.lower() == ".zip":
-                g.add_location("Zip", p)
-            elif p.is_file():
-                # a single script: its folder, but only that file is a script of interest
-                g.add_location("FileSystem", p.parent)
+                g.add_location("Zip", p.resolve())
+            elif p.is_file() or p.is_symlink() and not p.is_dir():
+                # a single script: its folder (not the folder a link points
+                # into), but only that file is a script of interest
+                g.add_location("FileSystem", single_file_display(p).parent)
             else:
-                g.add_location("FileSystem", p, recursive=True)
+                g.add_location("FileSystem", p.resolve(), recursive=True)
         return cls({group: g})
+
+
+def single_file_display(path: Path | str) -> Path:
+    """How a file named on its own is displayed: its folder resolved, its
+    own name kept (a link is not replaced by its target)."""
+    p = Path(path)
+    return p.absolute().parent.resolve() / p.name
 
 
 @dataclass

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from compositor.errors import UsageError
 from compositor.library import Library
-from compositor.resources import ResourceConfig, default_resources_cfg
+from compositor.resources import ResourceConfig, default_resources_cfg, single_file_display
 from compositor.script.load import load_config
 
 
@@ -43,7 +43,7 @@ def resource_config(args: argparse.Namespace) -> ResourceConfig:
 
 def selected_files(args: argparse.Namespace) -> set[str] | None:
     """The script files named on the command line (None: all of the group)."""
-    files = {str(Path(p).resolve()) for p in args.paths if Path(p).is_file()
+    files = {str(single_file_display(p)) for p in args.paths if Path(p).is_file()
              and Path(p).suffix.lower() != ".zip"}
     return files or None
 
