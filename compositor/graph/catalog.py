@@ -16,6 +16,9 @@ from compositor.errors import ResourceNotFound, SourceLoc
 from compositor.library import Library
 from compositor.resources import ResourceFile, ResourceGroup
 
+#: OGRE's group whose resources are looked up in every group.
+AUTODETECT_GROUP = "Autodetect"
+
 
 class Catalog:
     def __init__(self, libraries: Mapping[str, Library] | Library,
@@ -75,13 +78,27 @@ class Catalog:
             return "General"
         return next(iter(self.groups))
 
+    def _search_order(self, group: str) -> list[str]:
+        """The groups a file named by a definition of ``group`` is looked up in.
+
+        OGRE 1.12's ResourceGroupManager (OGRE_RESOURCEMANAGER_STRICT, its
+        default) opens a resource in the group of the resource being loaded
+        only; other groups are searched when that group is the special
+        ``Autodetect`` one. A group with no locations here (a library
+        compiled from text) has nothing to restrict to, so every group is
+        searched for it.
+        """
+        if group == AUTODETECT_GROUP or group not in self.groups:
+            return [group] + [g for g in self.groups if g != group]
+        return [group]
+
     def find_file(self, name: str, group: str, loc: SourceLoc | None = None,
                   what: str = "file") -> ResourceFile:
-        """The file ``name`` in ``group``, else in any other group (OGRE's
-        autodetect); the error lists every location searched."""
-        order = [group] + [g for g in self.groups if g != group]
+        """The file ``name`` in ``group`` (see :meth:`_search_order`); the
+        error lists every location searched."""
+        order = self._search_order(group)
         if not self.check_files and not any(
-                rg.exists(name) for rg in self.groups.values()):
+                self.groups[g].exists(name) for g in order if g in self.groups):
             return None  # type: ignore[return-value]
         searched: list[str] = []
         for g in order:
@@ -94,7 +111,8 @@ class Catalog:
         raise ResourceNotFound(name, group, searched, loc, what)
 
     def has_file(self, name: str, group: str) -> bool:
-        return any(rg.exists(name) for rg in self.groups.values())
+        return any(self.groups[g].exists(name) for g in self._search_order(group)
+                   if g in self.groups)
 
     # -- schemes -----------------------------------------------------------
     def scheme_fallback(self, scheme: str) -> str | None:
