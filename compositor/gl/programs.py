@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from pathlib import PurePosixPath
 
 import moderngl
 
@@ -44,6 +45,8 @@ _ERROR_LINE = (re.compile(r"^\s*\d+:(\d+)\(\d+\):\s*(?:error|warning)?:?\s*(.*)$
                re.compile(r"^\s*ERROR:\s*\d+:(\d+):\s*(.*)$"),
                re.compile(r"^\s*\d+\((\d+)\)\s*:\s*(?:error|warning)?\s*\w*:?\s*(.*)$"))
 _MAX_INCLUDE_DEPTH = 16
+#: The largest a stage's source may be once its includes are expanded.
+MAX_EXPANDED_BYTES = 4 * 1024 * 1024
 
 
 @dataclass
@@ -82,8 +85,7 @@ def load_source(catalog: Catalog, rp: ResolvedProgram,
                 defines: dict[str, str] | None = None) -> StageSource:
     """The text of ``rp``'s source with includes expanded and defines inserted."""
     rf = catalog.find_file(rp.source, rp.group, rp.defn.loc, what="program source")
-    lines: list[tuple[str, str, int]] = []          # (text, file, line)
-    _expand(catalog, rp, rf.display, rf.read_text(), lines, depth=0, stack=(rf.name,))
+    lines, _ = _Includes(catalog, rp).expand(rf.display, rf.read_text(), 0, (rf.name,))
     all_defines = dict(rp.defn.defines)
     all_defines.update(defines or {})
     define_lines = [(f"#define {k} {v}".rstrip(), "<defines>", 0)
@@ -101,21 +103,52 @@ def load_source(catalog: Catalog, rp: ResolvedProgram,
                        rf.display, _declared_uniforms(text))
 
 
-def _expand(catalog: Catalog, rp: ResolvedProgram, display: str, text: str,
-            out: list[tuple[str, str, int]], depth: int, stack: tuple[str, ...]) -> None:
-    for n, line in enumerate(text.splitlines(), 1):
-        m = _INCLUDE.match(line)
-        if m is None:
-            out.append((line, display, n))
-            continue
-        name = m.group(1)
-        loc = SourceLoc(display, n, line.find("#") + 1, line)
-        if depth >= _MAX_INCLUDE_DEPTH or name in stack:
-            raise ShaderError(f"#include '{name}' nests too deep or includes itself",
-                              program=rp.defn.name, source_file=display, source_line=n,
-                              loc=loc)
-        inc = catalog.find_file(name, rp.group, loc, what="GLSL include")
-        _expand(catalog, rp, inc.display, inc.read_text(), out, depth + 1, stack + (inc.name,))
+class _Includes:
+    """``#include`` expansion of one program stage.
+
+    Each file is read and expanded once per program (a memo by flat name), so
+    an include DAG costs its number of files, not its number of paths (8
+    files including each other 12 times are 12^7 paths); what the includes
+    add up to is capped at :data:`MAX_EXPANDED_BYTES`.
+    """
+
+    def __init__(self, catalog: Catalog, rp: ResolvedProgram) -> None:
+        self.catalog = catalog
+        self.rp = rp
+        self.memo: dict[str, tuple[list[tuple[str, str, int]], int]] = {}
+
+    def expand(self, display: str, text: str, depth: int,
+               stack: tuple[str, ...]) -> tuple[list[tuple[str, str, int]], int]:
+        lines: list[tuple[str, str, int]] = []
+        size = 0
+        for n, line in enumerate(text.splitlines(), 1):
+            m = _INCLUDE.match(line)
+            if m is None:
+                lines.append((line, display, n))
+                size += len(line) + 1
+                continue
+            name = m.group(1)
+            flat = PurePosixPath(name.replace("\\", "/")).name
+            loc = SourceLoc(display, n, line.find("#") + 1, line)
+            if depth >= _MAX_INCLUDE_DEPTH or flat in stack:
+                raise self._error(f"#include '{name}' nests too deep or includes itself",
+                                  display, n, loc)
+            got = self.memo.get(flat)
+            if got is None:
+                inc = self.catalog.find_file(name, self.rp.group, loc, what="GLSL include")
+                got = self.expand(inc.display, inc.read_text(), depth + 1, stack + (inc.name,))
+                self.memo[flat] = got
+            if size + got[1] > MAX_EXPANDED_BYTES:
+                raise self._error(f"#include '{name}' makes the source larger than "
+                                  f"{MAX_EXPANDED_BYTES // (1024 * 1024)} MiB once includes are "
+                                  f"expanded", display, n, loc)
+            lines.extend(got[0])
+            size += got[1]
+        return lines, size
+
+    def _error(self, message: str, display: str, line: int, loc: SourceLoc) -> ShaderError:
+        return ShaderError(message, program=self.rp.defn.name, source_file=display,
+                           source_line=line, loc=loc)
 
 
 @dataclass(eq=False)

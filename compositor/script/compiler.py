@@ -42,6 +42,15 @@ MAX_VARIABLE_DEPTH = 32
 #: Objects nested deeper than this are refused (OGRE's scripts nest 5 deep;
 #: the limit keeps every recursive step of the compiler far from Python's).
 MAX_NESTING = 64
+#: Words one use of a variable may expand to (``set $v1 "$v0 $v0"`` doubles
+#: per level: 29 levels would be 2^29 words). OGRE's largest value is 16.
+MAX_VARIABLE_WORDS = 10_000
+#: Words all variables of one script may expand to together.
+MAX_SCRIPT_VARIABLE_WORDS = 500_000
+#: Nodes (objects and properties) a top-level object may grow to through
+#: inheritance (``material Mi : M(i-1) M(i-1)`` doubles per level). OGRE's
+#: largest sample material has a few hundred.
+MAX_OBJECT_NODES = 50_000
 
 
 @dataclass
@@ -253,11 +262,14 @@ class _Inheritance:
                 self.imported[o.name] = o
         self.stack: list[Obj] = []
         self.failed = script.failed_imports
+        #: Top-level objects emptied because inheritance made them too large.
+        self.oversized: set[int] = set()
 
     def resolve(self, obj: Obj) -> None:
         if obj.resolved:
             return
         self.stack.append(obj)
+        skipped: list[Obj] = []
         try:
             for btok in obj.base_toks:
                 if is_synthetic(btok):
@@ -283,6 +295,13 @@ class _Inheritance:
                     continue
                 if not base.resolved:
                     self.resolve(base)
+                if id(base) in self.oversized:
+                    if base not in skipped:       # once, however often it is listed
+                        skipped.append(base)
+                        self.rep.error(obj.loc(btok), f"base object '{btok.value}' of "
+                                       f"{obj.title()} was not built (inheritance made it too "
+                                       f"large); {obj.title()} is built without it")
+                    continue
                 overlay(base, obj, self.rep)
             for child in obj.objects():
                 self.resolve(child)
@@ -290,8 +309,36 @@ class _Inheritance:
                 obj.children[:0] = obj.overrides
                 obj.overrides = []
             obj.resolved = True
+            if obj.parent is None:
+                self._check_size(obj)
         finally:
             self.stack.pop()
+
+    def _check_size(self, obj: Obj) -> None:
+        # Bases are checked before they are copied, so an object here is at
+        # most (number of bases + 1) times the limit: counting stays bounded.
+        size = _count_nodes(obj, MAX_OBJECT_NODES + 1)
+        if size > MAX_OBJECT_NODES:
+            self.rep.error(obj.loc(obj.name_tok), f"{obj.title()} grows to more than "
+                           f"{MAX_OBJECT_NODES:,} objects and properties through inheritance; "
+                           f"it is not built",
+                           ("a base listed twice, directly or through other bases, is copied "
+                            "twice: each level of such a diamond doubles the object",))
+            obj.children = []
+            self.oversized.add(id(obj))
+
+
+def _count_nodes(obj: Obj, stop: int) -> int:
+    """Objects and properties under ``obj``, counting no further than ``stop``."""
+    total = 0
+    todo = [obj]
+    while todo and total < stop:
+        o = todo.pop()
+        for c in o.children:
+            total += 1
+            if isinstance(c, Obj):
+                todo.append(c)
+    return total
 
 
 def process_objects(script: Script, rep: Reporter) -> None:
@@ -393,10 +440,18 @@ def _index_of(items: list, obj: object) -> int:
 _VALUE_WORD = re.compile(r'"(?:[^"\\]|\\+[^"\\]|\\+")*"|[^\s]+')
 
 
+class _TooManyWords(Exception):
+    pass
+
+
 class _Variables:
     def __init__(self, env: dict[str, tuple[str, Token]], rep: Reporter) -> None:
         self.env = env
         self.rep = rep
+        #: Words the script's variables may still expand to.
+        self.script_budget = MAX_SCRIPT_VARIABLE_WORDS
+        self.exhausted = False
+        self._budget = 0
 
     def expand_object(self, obj: Obj) -> None:
         if obj.abstract:
@@ -413,11 +468,46 @@ class _Variables:
                         kids[k] = Prop(c.key, self.expand(c.values, obj, c.src), c.src)
                         break
 
-    def expand(self, values: list[Token], scope: Obj, src: Source, depth: int = 0,
-               seen: tuple[str, ...] = ()) -> list[Token]:
+    def expand(self, values: list[Token], scope: Obj, src: Source) -> list[Token]:
+        """``values`` with every variable replaced by its words; a use that
+        would expand past the limits is reported at the variable and left out."""
         out: list[Token] = []
         for t in values:
             if t.type != "VARIABLE":
+                out.append(t)
+                continue
+            if self.exhausted:
+                continue
+            self._budget = min(MAX_VARIABLE_WORDS, self.script_budget)
+            try:
+                words = self._expand([t], scope, src, 0, ())
+            except _TooManyWords:
+                if self._budget_is_script():
+                    self.exhausted = True
+                    self.rep.error(src.loc_of(t), f"the variables of this script expand to "
+                                   f"more than {MAX_SCRIPT_VARIABLE_WORDS:,} words; this and "
+                                   f"later uses of variables are left out")
+                else:
+                    self.rep.error(src.loc_of(t), f"variable '{t.value}' expands to more than "
+                                   f"{MAX_VARIABLE_WORDS:,} words; it is left out",
+                                   ("a value that names a variable twice doubles at each "
+                                    "level",))
+                continue
+            self.script_budget -= len(words)
+            out.extend(words)
+        return out
+
+    def _budget_is_script(self) -> bool:
+        return self.script_budget < MAX_VARIABLE_WORDS
+
+    def _expand(self, values: list[Token], scope: Obj, src: Source, depth: int,
+                seen: tuple[str, ...]) -> list[Token]:
+        out: list[Token] = []
+        for t in values:
+            if t.type != "VARIABLE":
+                self._budget -= 1
+                if self._budget < 0:
+                    raise _TooManyWords
                 out.append(t)
                 continue
             name = t.value
@@ -440,8 +530,7 @@ class _Variables:
                                           ("QUOTED" if w.startswith('"') else "WORD"),
                                           _unquote_value(w), t)
                      for w in _VALUE_WORD.findall(found[0])]
-            if any(w.type == "VARIABLE" for w in words):
-                words = self.expand(words, scope, src, depth + 1, seen + (name,))
+            words = self._expand(words, scope, src, depth + 1, seen + (name,))
             out.extend(words)
         return out
 

@@ -83,12 +83,41 @@ def _digest(data: bytes) -> str:
     return hashlib.sha1(data).hexdigest()
 
 
+@dataclass
+class _Imported:
+    """An imported script compiled (steps 1-3) once per load, with what its
+    compilation reported and the files it read in turn."""
+
+    script: Script | None
+    diagnostics: list[ScriptError]
+    deps: list[Dependency]
+
+
+@dataclass
+class _Built:
+    script: Script
+    rep: Reporter
+
+
+class ImportMemo:
+    """What one load has compiled for imports, by flat name: each imported
+    file is read, parsed and compiled once however many scripts import it
+    (an import DAG of 48 files is 2^24 compilations otherwise)."""
+
+    def __init__(self) -> None:
+        self.compiled: dict[str, _Imported] = {}
+        self.built: dict[str, _Built] = {}
+        self.data: dict[str, tuple[ResourceFile, bytes | OSError]] = {}
+
+
 class _GroupImports:
     """Resolves ``import`` statements against a resource group."""
 
-    def __init__(self, group: ResourceGroup | None, deps: list[Dependency]) -> None:
+    def __init__(self, group: ResourceGroup | None, deps: list[Dependency],
+                 memo: ImportMemo | None = None) -> None:
         self.group = group
         self.deps = deps
+        self.memo = memo if memo is not None else ImportMemo()
 
     def __call__(self, stmt: ImportStmt, chain: tuple[str, ...], rep: Reporter) -> Script | None:
         source = stmt.source.value
@@ -113,39 +142,126 @@ class _GroupImports:
             rep.error(loc, f"cannot import '{stmt.target.value}' from '{source}': {exc.message}",
                       ("objects that inherit from it are built without their base",))
             return None
-        try:
-            data = rf.read_bytes()
-        except OSError as exc:
+        rf, data = self._read(flat, rf)
+        if isinstance(data, OSError):
             rep.error(loc, f"cannot import from '{source}': cannot read {rf.display}: "
-                           f"{exc.strerror or exc}")
+                           f"{data.strerror or data}")
             return None
         self.deps.append(Dependency(flat, rf.display, _digest(data)))
-        text = decode(data, rf.display, rep)
-        src = Source(rf.name, rf.display, text)
-        parsed = parse(text, src)
-        rep.extend(parsed.errors)
-        script = build(src, parsed.nodes, rep)
+        done = self.memo.compiled.get(flat)
+        if done is None:
+            self._compile_in_order(flat, chain)
+            done = self.memo.compiled[flat]
+        rep.extend(done.diagnostics)
+        self.deps.extend(done.deps)
+        return done.script
+
+    def _read(self, flat: str, rf: ResourceFile | None = None
+              ) -> tuple[ResourceFile, bytes | OSError]:
+        got = self.memo.data.get(flat)
+        if got is None:
+            rf = rf or self.group.find(flat)
+            try:
+                got = (rf, rf.read_bytes())
+            except OSError as exc:
+                got = (rf, exc)
+            self.memo.data[flat] = got
+        return got
+
+    def _build(self, flat: str) -> _Built | None:
+        """Steps 1 of an imported file (parse, headers), kept for its compile."""
+        built = self.memo.built.get(flat)
+        if built is None:
+            if self.group is None or not self.group.exists(flat):
+                return None
+            rf, data = self._read(flat)
+            if isinstance(data, OSError):
+                return None
+            rep = Reporter()
+            text = decode(data, rf.display, rep)
+            src = Source(rf.name, rf.display, text)
+            parsed = parse(text, src)
+            rep.extend(parsed.errors)
+            built = _Built(build(src, parsed.nodes, rep), rep)
+            self.memo.built[flat] = built
+        return built
+
+    def _compile_in_order(self, flat: str, chain: tuple[str, ...]) -> None:
+        """Compile ``flat`` and every file it imports, imports first.
+
+        The walk is iterative, so a chain of 1,000 imports needs no deeper
+        recursion than one: when a file is compiled every file it imports is
+        already in the memo (or is on the path, a cycle the compile reports).
+        """
+        first = self._build(flat)
+        path = [flat]
+        stack = [iter(_import_names(first))]
+        while stack:
+            nxt = next(stack[-1], None)
+            if nxt is None:
+                stack.pop()
+                name = path.pop()
+                if name not in self.memo.compiled:
+                    self._compile_one(name, chain + tuple(path))
+                continue
+            if nxt in self.memo.compiled or nxt in path or nxt in chain:
+                continue
+            built = self._build(nxt)
+            if built is None:
+                continue
+            path.append(nxt)
+            stack.append(iter(_import_names(built)))
+
+    def _compile_one(self, flat: str, chain: tuple[str, ...]) -> None:
+        built = self._build(flat)
+        if built is None:           # vanished or unreadable: its importer reports it
+            self.memo.compiled[flat] = _Imported(None, [], [])
+            return
+        script, rep = built.script, built.rep
+        deps: list[Dependency] = []
         if script.imports:
-            process_imports(script, self, chain + (src.name,), rep)
+            process_imports(script, _GroupImports(self.group, deps, self.memo),
+                            chain + (script.src.name,), rep)
         process_objects(script, rep)
-        return script
+        self.memo.compiled[flat] = _Imported(script, link.dedupe(rep.diagnostics),
+                                             _dedupe_deps(deps))
+
+
+def _import_names(built: _Built | None) -> list[str]:
+    if built is None:
+        return []
+    return [PurePosixPath(stmt.source.value.replace("\\", "/")).name
+            for stmt in built.script.imports if import_path_problem(stmt.source.value) is None]
+
+
+def _dedupe_deps(deps: list[Dependency]) -> list[Dependency]:
+    seen: set[str] = set()
+    out = []
+    for d in deps:
+        if d.name not in seen:
+            seen.add(d.name)
+            out.append(d)
+    return out
 
 
 def compile_source(text: str, name: str, display: str, group_name: str,
-                   group: ResourceGroup | None, rep: Reporter | None = None) -> FileResult:
-    """Compile one script's text (no cache)."""
+                   group: ResourceGroup | None, rep: Reporter | None = None,
+                   memo: ImportMemo | None = None) -> FileResult:
+    """Compile one script's text (no cache); ``memo`` shares compiled imports
+    between the scripts of one load."""
     rep = rep or Reporter()
     deps: list[Dependency] = []
     src = Source(name, display, text)
     parsed = parse(text, src)
     rep.extend(parsed.errors)
     script = build(src, parsed.nodes, rep)
-    nodes = compile_script(script, _GroupImports(group, deps), rep)
+    nodes = compile_script(script, _GroupImports(group, deps, memo), rep)
     defs = translate(nodes, Ctx(rep, group_name, name))
-    return FileResult(name, display, defs, link.dedupe(rep.diagnostics), deps)
+    return FileResult(name, display, defs, link.dedupe(rep.diagnostics), _dedupe_deps(deps))
 
 
-def compile_file(rf: ResourceFile, group: ResourceGroup, data: bytes | None = None) -> FileResult:
+def compile_file(rf: ResourceFile, group: ResourceGroup, data: bytes | None = None,
+                 memo: ImportMemo | None = None) -> FileResult:
     """Compile one script file of ``group`` (no cache)."""
     rep = Reporter()
     try:
@@ -154,7 +270,7 @@ def compile_file(rf: ResourceFile, group: ResourceGroup, data: bytes | None = No
         rep.error(SourceLoc(rf.display), f"cannot read script: {exc.strerror or exc}")
         return FileResult(rf.name, rf.display, Definitions(), rep.diagnostics)
     text = decode(data, rf.display, rep)
-    return compile_source(text, rf.name, rf.display, group.name, group, rep)
+    return compile_source(text, rf.name, rf.display, group.name, group, rep, memo)
 
 
 class _Loader:
@@ -164,6 +280,7 @@ class _Loader:
         self.group = group
         self.cache = ScriptCache() if cache else None
         self.digests: dict[str, str] = {}
+        self.memo = ImportMemo()
 
     def digest_of(self, rf: ResourceFile) -> str | None:
         d = self.digests.get(rf.display)
@@ -190,18 +307,18 @@ class _Loader:
         try:
             data = rf.read_bytes()
         except OSError:
-            return compile_file(rf, self.group)
+            return compile_file(rf, self.group, memo=self.memo)
         digest = _digest(data)
         self.digests[rf.display] = digest
         if self.cache is None or not self.cache.enabled:
-            return compile_file(rf, self.group, data)
+            return compile_file(rf, self.group, data, self.memo)
         key = entry_key(digest, rf.display, self.group.name)
         entry = self.cache.load(key)
         if entry is not None and self.deps_valid(entry.deps):
             self.cache.hits += 1
             return entry.result
         self.cache.misses += 1
-        result = compile_file(rf, self.group, data)
+        result = compile_file(rf, self.group, data, self.memo)
         self.cache.store(key, Entry(result.deps, result))
         return result
 

@@ -22,9 +22,9 @@ def compiles(monkeypatch):
     seen: list[str] = []
     real = loader.compile_file
 
-    def spy(rf, group, data=None):
+    def spy(rf, group, data=None, memo=None):
         seen.append(rf.name)
-        return real(rf, group, data)
+        return real(rf, group, data, memo)
     monkeypatch.setattr(loader, "compile_file", spy)
     return seen
 
