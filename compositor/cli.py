@@ -11,7 +11,7 @@ import argparse
 import importlib
 import sys
 
-from compositor.errors import CompositorError, ScriptErrors, UsageError
+from compositor.errors import CompositorError, ScriptErrors, UsageError, format_capped
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS = (
@@ -51,8 +51,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"compositor {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except ScriptErrors as exc:
-        for e in exc.errors:
-            print(e.format(), file=sys.stderr)
+        for text in format_capped(exc.errors):
+            print(text, file=sys.stderr)
         return 1
     except CompositorError as exc:
         print(f"compositor {args.command}: {exc}", file=sys.stderr)

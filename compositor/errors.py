@@ -8,9 +8,15 @@ by the offending source line and a caret, as compilers print them.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, Literal, Sequence
+from typing import Iterable, Iterator, Literal, Sequence
 
 Severity = Literal["error", "warning"]
+
+#: Characters of a long source line an excerpt shows around the column (one
+#: diagnostic on a 10 MB line must not print 10 MB).
+EXCERPT_WIDTH = 120
+#: Diagnostics printed per file before the rest are only counted.
+MAX_PER_FILE = 50
 
 
 @dataclass(frozen=True, slots=True)
@@ -32,9 +38,20 @@ class SourceLoc:
         """The source line with a caret under the column, or '' if unknown."""
         if not self.line_text or self.line <= 0:
             return ""
-        text = self.line_text.rstrip("\r\n").expandtabs(1)
+        text = self.line_text.rstrip("\r\n")
         col = max(1, min(self.column, len(text) + 1))
-        return f"    {text}\n    {' ' * (col - 1)}^"
+        prefix = suffix = ""
+        if len(text) > EXCERPT_WIDTH:
+            start = max(0, min(col - 1 - EXCERPT_WIDTH // 2, len(text) - EXCERPT_WIDTH))
+            end = start + EXCERPT_WIDTH
+            prefix = "..." if start > 0 else ""
+            suffix = "..." if end < len(text) else ""
+            text = text[start:end]
+            col -= start
+        # one character per character, so the caret stays under the column;
+        # control characters (a terminal escape in a binary file) are not echoed
+        text = "".join(" " if ch == "\t" else ch if ch.isprintable() else "?" for ch in text)
+        return f"    {prefix}{text}{suffix}\n    {' ' * (len(prefix) + col - 1)}^"
 
 
 class CompositorError(Exception):
@@ -92,12 +109,35 @@ class ScriptError(CompositorError):
         return "\n".join(parts)
 
 
+def format_capped(diagnostics: Iterable[ScriptError], per_file: int | None = MAX_PER_FILE,
+                  excerpt: bool = True) -> Iterator[str]:
+    """Each diagnostic formatted, at most ``per_file`` of each file (None: all);
+    the rest of a file are counted in one note line (99,999 duplicate
+    definitions would print 21 MB)."""
+    shown: dict[str, int] = {}
+    hidden: dict[str, list[int]] = {}
+    for d in diagnostics:
+        f = d.loc.file
+        n = shown.get(f, 0)
+        if per_file is not None and n >= per_file:
+            counts = hidden.setdefault(f, [0, 0])
+            counts[0 if d.severity == "error" else 1] += 1
+            continue
+        shown[f] = n + 1
+        yield d.format(excerpt=excerpt)
+    for f, (errors, warnings) in hidden.items():
+        parts = [f"{n:,} more {word}{'s' if n != 1 else ''}"
+                 for n, word in ((errors, "error"), (warnings, "warning")) if n]
+        yield (f"{f}: note: {' and '.join(parts)} not shown (the first {per_file} of this "
+               f"file are; --max-per-file 0 shows all)")
+
+
 class ScriptErrors(CompositorError):
     """Several script errors raised together (e.g. by a strict load)."""
 
     def __init__(self, errors: Iterable[ScriptError]) -> None:
         self.errors = list(errors)
-        super().__init__("\n".join(e.format() for e in self.errors) or "script errors")
+        super().__init__("\n".join(format_capped(self.errors)) or "script errors")
 
 
 class ResourceNotFound(CompositorError):

@@ -79,11 +79,16 @@ def test_check_usage_errors(scripts, capsys):
 
 @pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/ogre-scripts is absent")
 def test_check_corpus(capsys):
-    assert main(["check", str(CORPUS), "-q", "--no-excerpt"]) == 1
+    # the corpus has OGRE's scripts without their shaders and images
+    assert main(["check", str(CORPUS), "-q", "--no-excerpt", "--no-file-check"]) == 1
     lines = capsys.readouterr().out.splitlines()
     assert len([ln for ln in lines if ": error: " in ln]) == 7
     assert lines[-1].startswith("checked 76 scripts in 1 resource group: 246 materials, "
                                 "35 compositors")
+    assert main(["check", str(CORPUS), "-q", "--no-excerpt", "--max-per-file", "0"]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    missing = [ln for ln in lines if "program source '" in ln or ": error: texture '" in ln]
+    assert len([ln for ln in lines if ": error: " in ln]) == 7 + len(missing) > 7
 
 
 def test_dump_json(scripts, capsys):

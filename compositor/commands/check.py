@@ -11,6 +11,10 @@ import argparse
 import sys
 
 from compositor.commands import _scripts
+from compositor.errors import MAX_PER_FILE, ScriptError, format_capped
+from compositor.script import link
+from compositor.script.files import missing_files
+from compositor.script.load import load_config
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -22,14 +26,26 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="print errors only, no warnings")
     p.add_argument("--no-excerpt", action="store_true",
                    help="one line per diagnostic, without the source line and caret")
+    p.add_argument("--max-per-file", type=int, default=MAX_PER_FILE, metavar="N",
+                   help=f"print at most N diagnostics per file, count the rest (default "
+                        f"{MAX_PER_FILE}; 0 prints all)")
+    p.add_argument("--no-file-check", action="store_true",
+                   help="do not report program sources and textures missing from their "
+                        "group (to study scripts whose media are not at hand)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    libs = _scripts.load(args)
+    cfg = _scripts.resource_config(args)
+    libs = load_config(cfg, cache=not args.no_cache)
+    if not args.no_file_check:
+        for name, missing in missing_files(libs, cfg.groups).items():
+            lib = libs[name]
+            lib.diagnostics = link.sort_diagnostics(lib.diagnostics + missing, lib.files)
     only = _scripts.selected_files(args)
     errors = warnings = scripts = 0
     out = sys.stdout
+    printed: list[ScriptError] = []
     for lib in libs.values():
         scripts += len(lib.files) if only is None else len(only & set(lib.files))
         for d in lib.diagnostics:
@@ -41,7 +57,10 @@ def run(args: argparse.Namespace) -> int:
                 warnings += 1
                 if args.quiet:
                     continue
-            print(d.format(excerpt=not args.no_excerpt), file=out)
+            printed.append(d)
+    per_file = args.max_per_file if args.max_per_file > 0 else None
+    for text in format_capped(printed, per_file, excerpt=not args.no_excerpt):
+        print(text, file=out)
     counts = {k: sum(len(getattr(lib, k)) for lib in libs.values())
               for k in ("materials", "compositors", "programs", "chains")}
     groups = len(libs)

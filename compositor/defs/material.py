@@ -52,6 +52,7 @@ TEXTURE_TYPES = {"1d": "1d", "2d": "2d", "3d": "3d", "cubic": "cubic", "2darray"
 
 def _texture(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
     t.texture = p.values[0].value
+    t.texture_loc = p.loc(p.values[0])
     for v in p.values[1:]:
         word = v.value
         if word in TEXTURE_TYPES:
@@ -87,6 +88,7 @@ def _anim_texture(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
     else:                                                    # NAME... DURATION
         number(p, len(vals) - 1, c, "a duration in seconds")
     t.texture = vals[0].value
+    t.texture_loc = p.loc(vals[0])
     t.attributes["anim_texture"] = tuple(v.value for v in vals)
 
 

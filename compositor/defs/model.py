@@ -69,6 +69,8 @@ class GpuProgramDef:
     attributes: dict[str, tuple[str, ...]] = field(default_factory=dict)
     origin: str = ""                   # script file name
     loc: SourceLoc = _NOWHERE
+    #: Where ``source FILE`` names the file (for "not found" messages).
+    source_loc: SourceLoc | None = field(default=None, compare=False, repr=False)
 
     @property
     def is_unified(self) -> bool:
@@ -157,6 +159,8 @@ class TextureUnitDef:
     #: scroll_anim, ...) are validated and kept here verbatim.
     attributes: dict[str, tuple[str, ...]] = field(default_factory=dict)
     loc: SourceLoc = _NOWHERE
+    #: Where ``texture FILE`` names the file (for "not found" messages).
+    texture_loc: SourceLoc | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass

@@ -206,6 +206,7 @@ def translate_params(obj: Obj, ctx: Ctx, where: str) -> list[ParamDef]:
 
 def _source(t: GpuProgramDef, p: Prop, c: Ctx) -> None:
     t.source = p.values[0].value
+    t.source_loc = p.loc(p.values[0])
 
 
 def _entry_point(t: GpuProgramDef, p: Prop, c: Ctx) -> None:

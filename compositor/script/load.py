@@ -60,11 +60,44 @@ class FileResult:
         self.__dict__.update(state)
 
 
+#: Byte order marks of encodings other than UTF-8, longest first.
+_BOMS = ((b"\xff\xfe\x00\x00", "UTF-32 (little-endian)"),
+         (b"\x00\x00\xfe\xff", "UTF-32 (big-endian)"),
+         (b"\xff\xfe", "UTF-16 (little-endian)"), (b"\xfe\xff", "UTF-16 (big-endian)"),
+         (b"\x2b\x2f\x76", "UTF-7"), (b"\xdd\x73\x66\x73", "UTF-EBCDIC"),
+         (b"\x84\x31\x95\x33", "GB18030"), (b"\xf7\x64\x4c", "UTF-1"),
+         (b"\x0e\xfe\xff", "SCSU"), (b"\xfb\xee\x28", "BOCU-1"))
+
+
+def _foreign_encoding(data: bytes) -> str | None:
+    """The encoding of a file that is not UTF-8 or Latin-1 text, or None."""
+    for bom, name in _BOMS:
+        if data.startswith(bom):
+            return name + ", with a byte order mark"
+    head = data[:4096]
+    if len(head) >= 4 and head.count(0) * 3 >= len(head):
+        # ASCII text in UTF-16 is every other byte NUL; in UTF-32 three in four
+        if head[1::2].count(0) * 4 >= len(head[1::2]) * 3:
+            return "UTF-16 (little-endian), without a byte order mark"
+        if head[0::2].count(0) * 4 >= len(head[0::2]) * 3:
+            return "UTF-16 (big-endian), without a byte order mark"
+        return "binary, not text"
+    return None
+
+
 def decode(data: bytes, display: str, rep: Reporter) -> str:
     """Script bytes as text. UTF-8 (a BOM is skipped); anything else is read
-    as Latin-1, as OGRE reads bytes, with a warning at the first bad byte."""
+    as Latin-1, as OGRE reads bytes, with a warning at the first bad byte.
+    A file in another Unicode encoding (UTF-16, ...) or a binary file is one
+    error and no text: read as Latin-1 it would give dozens of errors."""
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
+    foreign = _foreign_encoding(data)
+    if foreign is not None:
+        what = "binary, not a text script" if foreign.startswith("binary") else \
+            f"{foreign}; scripts are read as UTF-8 (convert it, e.g. iconv -t UTF-8)"
+        rep.error(SourceLoc(display, 1, 1), f"this file is {what}")
+        return ""
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:

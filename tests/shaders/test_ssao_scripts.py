@@ -58,7 +58,9 @@ def test_scripts_compile_without_diagnostics(library):
 def test_check_command_reports_no_errors(capsys):
     from compositor.cli import main
 
-    rc = main(["check", "--no-cache", str(SCRIPT_DIR), str(REPO / "materials" / "Base.program")])
+    # with the shaders, since check also finds every program's source
+    rc = main(["check", "--no-cache", str(SCRIPT_DIR), str(REPO / "materials" / "Base.program"),
+               str(REPO / "shaders")])
     out = capsys.readouterr()
     assert rc == 0, out.err + out.out
     assert "0 errors" in out.out + out.err

@@ -1,0 +1,63 @@
+"""Files that definitions name: a program's GLSL ``source`` and a texture
+unit's image, looked up as the graph will look them up (in the definition's
+own group, :meth:`compositor.graph.catalog.Catalog.find_file`), so that
+``check`` reports a missing one at the script line naming it instead of the
+first render failing on it.
+"""
+from __future__ import annotations
+
+from typing import Iterator, Mapping
+
+from compositor.defs.model import MaterialDef, TextureUnitDef
+from compositor.errors import ResourceNotFound, ScriptError, SourceLoc
+from compositor.graph.catalog import Catalog
+from compositor.library import Library
+from compositor.resources import ResourceGroup
+
+#: Languages whose sources this program compiles (OGRE never opens the
+#: source of a program whose language its render system does not support).
+GLSL_LANGUAGES = ("glsl", "glsles")
+
+
+def missing_files(libraries: Mapping[str, Library],
+                  groups: Mapping[str, ResourceGroup]) -> dict[str, list[ScriptError]]:
+    """Group name -> one error per program source or texture file of its
+    definitions that cannot be found."""
+    catalog = Catalog(libraries, groups)
+    result: dict[str, list[ScriptError]] = {}
+    seen: set[tuple[str, str, str]] = set()
+    for gname, lib in libraries.items():
+        out = result.setdefault(gname, [])
+        for prog in lib.programs.values():
+            if prog.source and any(lang in GLSL_LANGUAGES for lang in prog.languages):
+                out.extend(_check(catalog, seen, prog.source, gname, "program source",
+                                  prog.source_loc or prog.loc))
+        for mat in lib.materials.values():
+            for unit in _units(mat):
+                if unit.content_type == "named" and unit.texture:
+                    out.extend(_check(catalog, seen, unit.texture,
+                                      catalog.group_of_material(mat.name), "texture",
+                                      unit.texture_loc or unit.loc))
+    return result
+
+
+def _units(mat: MaterialDef) -> Iterator[TextureUnitDef]:
+    for tech in mat.techniques:
+        for p in tech.passes:
+            yield from p.texture_units
+
+
+def _check(catalog: Catalog, seen: set[tuple[str, str, str]], name: str, group: str,
+           what: str, loc: SourceLoc) -> list[ScriptError]:
+    key = (name, group, str(loc))
+    if key in seen:
+        return []
+    seen.add(key)
+    try:
+        catalog.find_file(name, group, loc, what=what)
+    except ResourceNotFound as exc:
+        return [ScriptError(exc.message, loc)]
+    return []
+
+
+__all__ = ["missing_files"]
