@@ -136,3 +136,20 @@ def test_cache_info_and_clear(hostile, tmp_path):
 def test_a_bad_size_limit_is_a_clean_error(hostile, tmp_path):
     out = hostile("cache", "info", env={"COMPOSITOR_CACHE_MAX_MB": "lots"})
     out.assert_clean_error("COMPOSITOR_CACHE_MAX_MB expects a number")
+
+
+def test_random_bytes_in_the_grammar_cache_are_rebuilt(hostile, tmp_path):
+    cache = tmp_path / "cache"
+    env = {"COMPOSITOR_CACHE_DIR": str(cache)}
+    scripts = _scripts(tmp_path)
+    hostile("check", scripts, env=env).assert_ok()
+    grammar = cache / "grammar.lark-cache"
+    good = grammar.read_bytes()
+    head = good.split(b"\n", 1)[0] + b"\n"         # a right digest before the damage
+    for damage in (os.urandom(3000), head + os.urandom(3000)):
+        grammar.write_bytes(damage)
+        out = hostile("check", "--no-cache", scripts, env=env)
+        out.assert_ok()
+        assert "Failed to load" not in out.output
+        rebuilt = grammar.read_bytes()          # (pickles differ run to run in set order)
+        assert rebuilt.startswith(head) and abs(len(rebuilt) - len(good)) < len(good) // 10
