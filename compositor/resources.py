@@ -136,8 +136,10 @@ class Location:
             except OSError as exc:
                 return f"cannot read zip file '{self.path}': {exc.strerror or exc}"
             return None
-        if not stat.S_ISDIR(st.st_mode):
+        if stat.S_ISREG(st.st_mode):
             return f"'{self.path}' is a file, not a folder (a location is a folder or a zip)"
+        if not stat.S_ISDIR(st.st_mode):
+            return f"'{self.path}' is not a folder (a FIFO, device or socket)"
         return None
 
     def members(self, skipped: list[tuple[str, str]] | None = None) -> Iterator[str]:

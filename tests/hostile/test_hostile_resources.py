@@ -164,3 +164,12 @@ def test_a_file_is_not_a_location(hostile, tmp_path):
     f.write_text("box\n")
     out = hostile("graph", "SSAO/Crytek/NoFilter", "--location", f)
     out.assert_clean_error("is a file; a location is a folder or a .zip file")
+
+
+def test_a_device_or_fifo_named_as_a_path_does_not_hang(hostile, tmp_path):
+    fifo = tmp_path / "named.material"
+    os.mkfifo(fifo)
+    for target in ("/dev/zero", fifo):
+        out = hostile("check", target, seconds=30, memory_mb=1024)
+        out.assert_clean_error(f"{target}: error: resource location of group 'General': "
+                               f"'{target}' is not a folder (a FIFO, device or socket)")
