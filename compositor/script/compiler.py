@@ -47,6 +47,10 @@ MAX_NESTING = 64
 MAX_VARIABLE_WORDS = 10_000
 #: Words all variables of one script may expand to together.
 MAX_SCRIPT_VARIABLE_WORDS = 500_000
+#: Bases resolved within bases (``M3 : M2``, ``M2 : M1``, ...) before a chain
+#: is refused: each level is a frame of the resolver, and OGRE's deepest
+#: chain is 3.
+MAX_INHERITANCE_DEPTH = 200
 #: Nodes (objects and properties) a top-level object may grow to through
 #: inheritance (``material Mi : M(i-1) M(i-1)`` doubles per level). OGRE's
 #: largest sample material has a few hundred.
@@ -294,6 +298,12 @@ class _Inheritance:
                                    + " -> ".join(cycle + [base.name or base.cls]))
                     continue
                 if not base.resolved:
+                    if len(self.stack) >= MAX_INHERITANCE_DEPTH:
+                        self.rep.error(obj.loc(btok), f"inheritance nests more than "
+                                       f"{MAX_INHERITANCE_DEPTH} levels deep at base object "
+                                       f"'{btok.value}' of {obj.title()}; it is built "
+                                       f"without it")
+                        continue
                     self.resolve(base)
                 if id(base) in self.oversized:
                     if base not in skipped:       # once, however often it is listed

@@ -93,3 +93,14 @@ def test_each_imported_file_is_compiled_once_per_load(tmp_path, monkeypatch):
     # each file once as a script of the group, and once more at most as an import
     assert all(parsed.count(f"f{i}.material") <= 2 for i in range(10))
     assert len(parsed) == 19
+
+
+def test_a_3000_deep_inheritance_chain_is_a_located_error(hostile, tmp_path):
+    # defined from the top down, so resolving M2999 walks every base before it
+    lines = [f"material M{i} : M{i - 1} {{}}" for i in range(2999, 0, -1)]
+    lines.append("material M0 { technique { pass { ambient 1 0 0 } } }")
+    d = _write(tmp_path / "s", {"deep.material": "\n".join(lines) + "\n"})
+    out = hostile("check", d, seconds=30, memory_mb=1024)
+    out.assert_clean_error("deep.material:2800:17: error: inheritance nests more than 200 "
+                           "levels deep at base object 'M199' of material 'M200'")
+    assert "3000 materials" in out.stdout
