@@ -359,9 +359,34 @@ def process_objects(script: Script, rep: Reporter) -> None:
             inh.resolve(n)
 
 
-def _wildcard(pattern: str) -> re.Pattern[str]:
-    return re.compile("".join(".*" if ch == "*" else re.escape(ch) for ch in pattern) + r"\Z",
-                      re.S)
+def wildcard_match(pattern: str, name: str) -> bool:
+    """Whether ``name`` matches ``pattern``, in which ``*`` is any run of
+    characters (OGRE's wildcard object names).
+
+    The classic greedy matcher that remembers only the last ``*``: at worst
+    len(pattern) x len(name) steps. A regular expression of ``.*`` per star
+    backtracks exponentially (``technique *********************x`` against a
+    long name ran for minutes).
+    """
+    p = n = 0
+    star = -1
+    mark = 0
+    while n < len(name):
+        if p < len(pattern) and pattern[p] != "*" and pattern[p] == name[n]:
+            p += 1
+            n += 1
+        elif p < len(pattern) and pattern[p] == "*":
+            star, mark = p, n
+            p += 1
+        elif star >= 0:
+            p = star + 1
+            mark += 1
+            n = mark
+        else:
+            return False
+    while p < len(pattern) and pattern[p] == "*":
+        p += 1
+    return p == len(pattern)
 
 
 def overlay(src: Obj, dest: Obj, rep: Reporter) -> None:
@@ -391,10 +416,9 @@ def overlay(src: Obj, dest: Obj, rep: Reporter) -> None:
         indices[id(node)] = max_index
         overridden[id(node)] = False
         wild = "*" in node.name
-        pattern = _wildcard(node.name) if wild else None
         for j, pair in enumerate(pairs):
             base = pair[0]
-            wmatch = wild and (pattern.match(base.name) is not None
+            wmatch = wild and (wildcard_match(node.name, base.name)
                                or (node.name == "*" and not base.name))
             if base.cls == node.cls and node.name and (base.name == node.name or wmatch):
                 if pair[1] is None:

@@ -104,3 +104,18 @@ def test_a_3000_deep_inheritance_chain_is_a_located_error(hostile, tmp_path):
     out.assert_clean_error("deep.material:2800:17: error: inheritance nests more than 200 "
                            "levels deep at base object 'M199' of material 'M200'")
     assert "3000 materials" in out.stdout
+
+
+def test_a_wildcard_name_of_many_stars_does_not_backtrack(hostile, tmp_path):
+    text = ("material B { technique " + "a" * 40 + " { pass { lighting off } } }\n"
+            "material D : B { technique " + "*" * 25 + "x { } }\n"
+            "material E : B { technique a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*a*b { } }\n"
+            "material F : B { technique *a**a { pass { ambient 1 0 0 } } }\n")
+    assert len(text) < 2048
+    d = _write(tmp_path / "s", {"w.material": text})
+    out = hostile("check", d, "--no-excerpt", seconds=20, memory_mb=1024)
+    out.assert_ok()
+    from compositor.script.compiler import wildcard_match
+    assert wildcard_match("*a**a", "a" * 40) and not wildcard_match("*" * 25 + "x", "a" * 40)
+    assert wildcard_match("*", "") and wildcard_match("a*b*", "aXbY") and \
+        not wildcard_match("a*b", "aXbY")
