@@ -17,6 +17,16 @@ Severity = Literal["error", "warning"]
 EXCERPT_WIDTH = 120
 #: Diagnostics printed per file before the rest are only counted.
 MAX_PER_FILE = 50
+#: The longest message or note a diagnostic keeps: a word of the input that
+#: a message quotes (a 100,000-character variable name) is cut, not echoed.
+MAX_MESSAGE = 2000
+
+
+def clip(text: str, limit: int = MAX_MESSAGE) -> str:
+    """``text`` cut to ``limit`` characters, saying how much was left out."""
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text) - limit:,} more characters)"
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,9 +89,9 @@ class ScriptError(CompositorError):
 
     def __init__(self, message: str, loc: SourceLoc, severity: Severity = "error",
                  notes: Sequence[str] = ()) -> None:
-        super().__init__(message, loc)
+        super().__init__(clip(message), loc)
         self.severity: Severity = severity
-        self.notes = tuple(notes)
+        self.notes = tuple(clip(n) for n in notes)
 
     @property
     def file(self) -> str:

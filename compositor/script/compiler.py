@@ -35,7 +35,7 @@ from lark import Token
 
 from compositor.script.nodes import Node, Obj, Prop, Source, is_synthetic
 from compositor.script.parser import unquote
-from compositor.script.report import Reporter, did_you_mean
+from compositor.script.report import Reporter, did_you_mean, show
 
 #: Depth of ``$a`` -> ``$b`` -> ... expansions before we call it a loop.
 MAX_VARIABLE_DEPTH = 32
@@ -522,7 +522,7 @@ class _Variables:
                                    f"more than {MAX_SCRIPT_VARIABLE_WORDS:,} words; this and "
                                    f"later uses of variables are left out")
                 else:
-                    self.rep.error(src.loc_of(t), f"variable '{t.value}' expands to more than "
+                    self.rep.error(src.loc_of(t), f"variable '{show(t.value)}' expands to more than "
                                    f"{MAX_VARIABLE_WORDS:,} words; it is left out",
                                    ("a value that names a variable twice doubles at each "
                                     "level",))
@@ -552,8 +552,8 @@ class _Variables:
             if found is None:
                 found = self.env.get(name)
             if found is None:
-                self.rep.error(src.loc_of(t), f"undefined variable '{name}'",
-                               (f"define it with 'set {name} VALUE' in this object, an "
+                self.rep.error(src.loc_of(t), f"undefined variable '{show(name)}'",
+                               (f"define it with 'set {show(name)} VALUE' in this object, an "
                                 "enclosing one, a base, or at the top of the script",))
                 continue
             if name in seen or depth >= MAX_VARIABLE_DEPTH:

@@ -94,3 +94,13 @@ def test_check_reports_missing_program_sources_and_textures(hostile, tmp_path):
     assert "notneeded.hlsl" not in out.output       # OGRE on GL never opens an HLSL source
     assert out.output.count("error:") == 2
     assert hostile("check", d, "--no-file-check").returncode == 0
+
+
+def test_a_huge_word_is_never_echoed_whole(hostile, tmp_path):
+    word = "$" + "v" * 100_000
+    d = _dir(tmp_path, {"w.material": "material M { technique { pass { ambient " + word
+                        + " } } }\n" + "material N : " + "B" * 100_000 + " { }\n"})
+    out = hostile("check", d)
+    out.assert_clean_error("w.material:1:41: error: undefined variable '$vvvv",
+                           "w.material:2:14: error: base object 'BBBB")
+    assert len(out.output) < 10_000
