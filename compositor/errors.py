@@ -15,8 +15,10 @@ Severity = Literal["error", "warning"]
 #: Characters of a long source line an excerpt shows around the column (one
 #: diagnostic on a 10 MB line must not print 10 MB).
 EXCERPT_WIDTH = 120
-#: Diagnostics printed per file before the rest are only counted.
+#: Diagnostics printed per file, and in all, before the rest are only counted
+#: (clang stops at 20 errors by default; these keep a whole group readable).
 MAX_PER_FILE = 50
+MAX_TOTAL = 500
 #: The longest message or note a diagnostic keeps: a word of the input that
 #: a message quotes (a 100,000-character variable name) is cut, not echoed.
 MAX_MESSAGE = 2000
@@ -120,26 +122,42 @@ class ScriptError(CompositorError):
 
 
 def format_capped(diagnostics: Iterable[ScriptError], per_file: int | None = MAX_PER_FILE,
-                  excerpt: bool = True) -> Iterator[str]:
-    """Each diagnostic formatted, at most ``per_file`` of each file (None: all);
-    the rest of a file are counted in one note line (99,999 duplicate
-    definitions would print 21 MB)."""
+                  excerpt: bool = True, total: int | None = MAX_TOTAL) -> Iterator[str]:
+    """Each diagnostic formatted, at most ``per_file`` of each file and
+    ``total`` in all (None: no limit); what is left out is counted in note
+    lines (99,999 duplicate definitions would print 21 MB)."""
     shown: dict[str, int] = {}
     hidden: dict[str, list[int]] = {}
+    printed = 0
+    past_total = [0, 0]
+    past_total_files: set[str] = set()
     for d in diagnostics:
         f = d.loc.file
+        kind = 0 if d.severity == "error" else 1
         n = shown.get(f, 0)
         if per_file is not None and n >= per_file:
-            counts = hidden.setdefault(f, [0, 0])
-            counts[0 if d.severity == "error" else 1] += 1
+            hidden.setdefault(f, [0, 0])[kind] += 1
+            continue
+        if total is not None and printed >= total:
+            past_total[kind] += 1
+            past_total_files.add(f)
             continue
         shown[f] = n + 1
+        printed += 1
         yield d.format(excerpt=excerpt)
-    for f, (errors, warnings) in hidden.items():
-        parts = [f"{n:,} more {word}{'s' if n != 1 else ''}"
-                 for n, word in ((errors, "error"), (warnings, "warning")) if n]
-        yield (f"{f}: note: {' and '.join(parts)} not shown (the first {per_file} of this "
+    for f, counts in hidden.items():
+        yield (f"{f}: note: {_counted(counts)} not shown (the first {per_file} of this "
                f"file are; --max-per-file 0 shows all)")
+    if any(past_total):
+        files = len(past_total_files)
+        yield (f"note: {_counted(past_total)} in {files:,} file{'s' if files != 1 else ''} not "
+               f"shown (the first {total} are; --max-total 0 shows all)")
+
+
+def _counted(counts: Sequence[int]) -> str:
+    parts = [f"{n:,} more {word}{'s' if n != 1 else ''}"
+             for n, word in zip(counts, ("error", "warning")) if n]
+    return " and ".join(parts)
 
 
 class ScriptErrors(CompositorError):

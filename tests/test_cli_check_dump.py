@@ -85,7 +85,8 @@ def test_check_corpus(capsys):
     assert len([ln for ln in lines if ": error: " in ln]) == 7
     assert lines[-1].startswith("checked 76 scripts in 1 resource group: 246 materials, "
                                 "35 compositors")
-    assert main(["check", str(CORPUS), "-q", "--no-excerpt", "--max-per-file", "0"]) == 1
+    assert main(["check", str(CORPUS), "-q", "--no-excerpt", "--max-per-file", "0",
+                 "--max-total", "0"]) == 1
     lines = capsys.readouterr().out.splitlines()
     missing = [ln for ln in lines if "program source '" in ln or ": error: texture '" in ln]
     assert len([ln for ln in lines if ": error: " in ln]) == 7 + len(missing) > 7

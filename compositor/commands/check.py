@@ -11,7 +11,7 @@ import argparse
 import sys
 
 from compositor.commands import _scripts
-from compositor.errors import MAX_PER_FILE, ScriptError, format_capped
+from compositor.errors import MAX_PER_FILE, MAX_TOTAL, ScriptError, format_capped
 from compositor.script import link
 from compositor.script.files import missing_files
 from compositor.script.load import load_config
@@ -29,6 +29,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--max-per-file", type=int, default=MAX_PER_FILE, metavar="N",
                    help=f"print at most N diagnostics per file, count the rest (default "
                         f"{MAX_PER_FILE}; 0 prints all)")
+    p.add_argument("--max-total", type=int, default=MAX_TOTAL, metavar="N",
+                   help=f"print at most N diagnostics in all, count the rest (default "
+                        f"{MAX_TOTAL}; 0 prints all)")
     p.add_argument("--no-file-check", action="store_true",
                    help="do not report program sources and textures missing from their "
                         "group (to study scripts whose media are not at hand)")
@@ -59,7 +62,8 @@ def run(args: argparse.Namespace) -> int:
                     continue
             printed.append(d)
     per_file = args.max_per_file if args.max_per_file > 0 else None
-    for text in format_capped(printed, per_file, excerpt=not args.no_excerpt):
+    total = args.max_total if args.max_total > 0 else None
+    for text in format_capped(printed, per_file, excerpt=not args.no_excerpt, total=total):
         print(text, file=out)
     counts = {k: sum(len(getattr(lib, k)) for lib in libs.values())
               for k in ("materials", "compositors", "programs", "chains")}

@@ -51,7 +51,8 @@ def test_a_flood_of_duplicates_is_capped_and_counted(hostile, tmp_path):
     assert out.stdout.count(": error: material 'M' already defined") == 50
     assert len(out.output) < 50_000
     assert f"; {n - 1} errors" in out.stdout
-    every = hostile("check", d, "--max-per-file", "0", "--no-excerpt", seconds=120)
+    every = hostile("check", d, "--max-per-file", "0", "--max-total", "0", "--no-excerpt",
+                    seconds=120)
     assert every.stdout.count(": error: material 'M' already defined") == n - 1
 
 
@@ -104,3 +105,13 @@ def test_a_huge_word_is_never_echoed_whole(hostile, tmp_path):
     out.assert_clean_error("w.material:1:41: error: undefined variable '$vvvv",
                            "w.material:2:14: error: base object 'BBBB")
     assert len(out.output) < 10_000
+
+
+def test_diagnostics_of_many_files_are_capped_in_all(hostile, tmp_path):
+    d = _dir(tmp_path, {f"f{i:03d}.material": "material M { }\n" for i in range(600)})
+    out = hostile("check", d, "--no-excerpt")
+    out.assert_clean_error("note: 99 more errors in 99 files not shown (the first 500 are; "
+                           "--max-total 0 shows all)", "; 599 errors")
+    assert out.stdout.count("already defined") == 500
+    every = hostile("check", d, "--no-excerpt", "--max-total", "0")
+    assert every.stdout.count("already defined") == 599
