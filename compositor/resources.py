@@ -38,6 +38,9 @@ IGNORED_SUFFIXES = (".md",)
 #: a bound on memory for hostile inputs (a zip bomb, /dev/zero) far above any
 #: real script or shader.
 MAX_FILE_BYTES = 256 * 1024 * 1024
+#: Files and folders one location may hold: ``FileSystem=/**`` would walk the
+#: whole disk. OGRE's sample media are about 3,000.
+MAX_LOCATION_ENTRIES = 200_000
 
 
 def is_ignored(name: str) -> bool:
@@ -161,16 +164,24 @@ class Location:
             return
         if not self.path.is_dir():
             return
-        yield from self._walk(self.path, "", {os.path.realpath(self.path)}, skipped)
+        budget = [MAX_LOCATION_ENTRIES]
+        yield from self._walk(self.path, "", {os.path.realpath(self.path)}, skipped, budget)
+        if budget[0] < 0:
+            _skip(skipped, ".", f"the location holds more than {MAX_LOCATION_ENTRIES:,} files "
+                                f"and folders; the rest are not listed (is it the right "
+                                f"folder?)")
 
     def _walk(self, folder: Path, prefix: str, visited: set[str],
-              skipped: list[tuple[str, str]] | None) -> Iterator[str]:
+              skipped: list[tuple[str, str]] | None, budget: list[int]) -> Iterator[str]:
         try:
             entries = sorted(os.scandir(folder), key=lambda e: e.name)
         except OSError:
             return
         subfolders = []
         for e in entries:
+            budget[0] -= 1
+            if budget[0] < 0:
+                return
             rel = prefix + e.name
             if is_ignored(e.name):
                 continue
@@ -199,7 +210,9 @@ class Location:
             if real in visited:         # a link back to a folder already listed
                 continue
             visited.add(real)
-            yield from self._walk(Path(e.path), rel + "/", visited, skipped)
+            yield from self._walk(Path(e.path), rel + "/", visited, skipped, budget)
+            if budget[0] < 0:
+                return
 
     def _inside(self, real: str) -> bool:
         root = os.path.realpath(self.path)

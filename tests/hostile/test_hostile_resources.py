@@ -173,3 +173,18 @@ def test_a_device_or_fifo_named_as_a_path_does_not_hang(hostile, tmp_path):
         out = hostile("check", target, seconds=30, memory_mb=1024)
         out.assert_clean_error(f"{target}: error: resource location of group 'General': "
                                f"'{target}' is not a folder (a FIFO, device or socket)")
+
+
+def test_a_location_lists_a_bounded_number_of_entries(tmp_path, monkeypatch):
+    from compositor import resources
+    monkeypatch.setattr(resources, "MAX_LOCATION_ENTRIES", 10)
+    d = tmp_path / "big"
+    for i in range(4):
+        (d / f"sub{i}").mkdir(parents=True)
+        for j in range(5):
+            (d / f"sub{i}" / f"f{i}{j}.glsl").write_text("x")
+    group = ResourceConfig.from_paths([d]).groups["General"]
+    assert len(group.files()) < 10
+    errors = [e for e in group.diagnostics if e.severity == "error"]
+    assert len(errors) == 1
+    assert "holds more than 10 files and folders; the rest are not listed" in errors[0].message
