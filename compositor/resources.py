@@ -15,12 +15,11 @@ import hashlib
 import os
 import stat
 import zipfile
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 from typing import Iterator
 
-from compositor.errors import ResourceNotFound, ScriptError, SourceLoc, UsageError
+from compositor.errors import ResourceNotFound, ScriptError, SourceLoc, UsageError, clip
 
 #: OGRE's script load order by extension (ScriptCompilerManager priorities).
 SCRIPT_ORDER = (".program", ".material", ".particle", ".compositor", ".os", ".overlay")
@@ -134,10 +133,10 @@ class Location:
             try:
                 with zipfile.ZipFile(self.path):
                     pass
-            except (zipfile.BadZipFile, zipfile.LargeZipFile) as exc:
-                return f"'{self.path}' is not a readable zip file ({exc})"
             except OSError as exc:
                 return f"cannot read zip file '{self.path}': {exc.strerror or exc}"
+            except Exception as exc:   # noqa: BLE001 - a damaged zip raises many kinds
+                return f"'{self.path}' is not a readable zip file ({clip(str(exc), 200)})"
             return None
         if stat.S_ISREG(st.st_mode):
             return f"'{self.path}' is a file, not a folder (a location is a folder or a zip)"
@@ -158,7 +157,7 @@ class Location:
             try:
                 with zipfile.ZipFile(self.path) as zf:
                     names = [n for n in zf.namelist() if not n.endswith("/")]
-            except (OSError, zipfile.BadZipFile, zipfile.LargeZipFile):
+            except Exception:   # noqa: BLE001 - reported once by problem()
                 return
             yield from sorted(names)
             return
@@ -264,9 +263,9 @@ class Location:
             raise
         except KeyError:
             raise OSError(errno.ENOENT, "no such member in the zip file", where) from None
-        except (zipfile.BadZipFile, zlib.error, EOFError, NotImplementedError,
-                RuntimeError, ValueError) as exc:
-            raise OSError(errno.EIO, f"cannot inflate the zip member ({exc})", where) from None
+        except Exception as exc:   # noqa: BLE001 - zlib.error, BadZipFile, EOFError, ...
+            raise OSError(errno.EIO, f"cannot inflate the zip member ({clip(str(exc), 200)})",
+                          where) from None
         if len(data) > limit:
             raise OSError(errno.EFBIG, f"the zip member inflates to over the {_size(limit)} "
                                        f"limit for a resource", where)

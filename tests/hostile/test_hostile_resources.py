@@ -188,3 +188,39 @@ def test_a_location_lists_a_bounded_number_of_entries(tmp_path, monkeypatch):
     errors = [e for e in group.diagnostics if e.severity == "error"]
     assert len(errors) == 1
     assert "holds more than 10 files and folders; the rest are not listed" in errors[0].message
+
+
+def test_damaged_zips_give_located_problems_or_read_errors_only(tmp_path):
+    """Random damage to a zip (flipped bytes, truncation) surfaces as a
+    location problem or an OSError on read, never as another exception
+    (zipfile raises NotImplementedError, UnicodeDecodeError, zlib.error...)."""
+    import io
+    import random
+    from compositor.resources import Location
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("a.material", GOOD * 20)
+        zf.writestr("b.glsl", "void main() {}\n")
+    good = buf.getvalue()
+    rng = random.Random(4)
+    path = tmp_path / "z.zip"
+    outcomes = set()
+    for _ in range(400):
+        data = bytearray(good)
+        for _ in range(rng.randint(1, 6)):
+            data[rng.randrange(len(data))] = rng.randrange(256)
+        if rng.random() < 0.2:
+            data = data[:rng.randrange(len(data))]
+        path.write_bytes(bytes(data))
+        loc = Location("Zip", path)
+        if loc.problem() is not None:
+            outcomes.add("problem")
+            continue
+        for member in loc.members():
+            try:
+                loc.read(member)
+                outcomes.add("read")
+            except OSError as exc:
+                assert exc.strerror
+                outcomes.add("error")
+    assert outcomes == {"problem", "read", "error"}
