@@ -44,7 +44,7 @@ def test_excerpt_window_keeps_the_caret_under_the_column():
 
 
 def test_a_flood_of_duplicates_is_capped_and_counted(hostile, tmp_path):
-    n = 20_000
+    n = 100_000                  # 99,999 duplicate-definition errors, as in the issue
     d = _dir(tmp_path, {"dup.material": "material M { }\n" * n})
     out = hostile("check", d, seconds=120)
     out.assert_clean_error(f"dup.material: note: {n - 1 - 50:,} more errors not shown")
