@@ -28,7 +28,10 @@ def clip(text: str, limit: int = MAX_MESSAGE) -> str:
     """``text`` cut to ``limit`` characters, saying how much was left out."""
     if len(text) <= limit:
         return text
-    return f"{text[:limit]}... ({len(text) - limit:,} more characters)"
+    # the result is itself under the limit, so clipping again (a diagnostic
+    # rebuilt from the cache) changes nothing
+    keep = limit - 48
+    return f"{text[:keep]}... ({len(text) - keep:,} more characters)"
 
 
 @dataclass(frozen=True, slots=True)

@@ -115,3 +115,11 @@ def test_diagnostics_of_many_files_are_capped_in_all(hostile, tmp_path):
     assert out.stdout.count("already defined") == 500
     every = hostile("check", d, "--no-excerpt", "--max-total", "0")
     assert every.stdout.count("already defined") == 599
+
+
+def test_a_clipped_message_is_the_same_from_the_cache(hostile, tmp_path):
+    d = _dir(tmp_path, {"w.material": "material N : " + "B" * 100_000 + " { }\n"})
+    cache = {"COMPOSITOR_CACHE_DIR": str(tmp_path / "cache")}
+    cold = hostile("check", d, env=cache)
+    warm = hostile("check", d, env=cache)
+    assert "more characters" in cold.stdout and cold.stdout == warm.stdout
