@@ -25,6 +25,18 @@ if TYPE_CHECKING:
 
 
 class Frame:
+    """One rendered frame of a :class:`~compositor.api.Graph` (what ``graph.render``
+    returns).
+
+    :attr:`image` is the chain's output (H x W x C float32, top row first),
+    :meth:`texture` any surface the graph kept (``keep=[...]`` at compile
+    time: the others share memory and are overwritten within the frame),
+    :attr:`stats` the per-pass times, culled passes and texture bytes, and
+    :meth:`save` writes the output as ``.png`` or ``.npy``. Read textures
+    before the graph's next render: a frame is stale after it (its
+    :attr:`image`, once read, stays).
+    """
+
     def __init__(self, executor: "Executor", number: int, records: list, frame_ms: float) -> None:
         self._ex = executor
         self.number = number
@@ -34,6 +46,9 @@ class Frame:
         self._passes = [(r.node, executor._cpu[index[id(r)]], executor._gpu[index[id(r)]])
                         for r in records]
         self._image: np.ndarray | None = None
+        # The api.Graph that rendered it (set there): the graph, whose textures
+        # this frame reads, lives at least as long as the frame.
+        self._graph: Any = None
 
     def _check(self) -> None:
         if self._ex._released:
@@ -89,7 +104,10 @@ class Frame:
             phys = self._ex.slot_textures[seg.slot]
         if phys is None:
             raise GraphError(f"'{s.name}' has no texture to read (a window's depth buffer)")
-        return read_texture(phys, s.desc.storage, s.format.channels)
+        img = read_texture(phys, s.desc.storage, s.format.channels)
+        if self._ex.ogre_v and not tex.is_output:
+            img = img[::-1]          # stored top row first (OGRE's convention)
+        return img
 
     def save(self, path: str | Path) -> Path:
         """Write the output image: ``.png`` (8-bit) or ``.npy`` (float32)."""
