@@ -105,6 +105,7 @@ def _cubic_texture(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
         c.warning(p, "separateUV is no longer supported by OGRE; the faces form one cube map",
                   vals[-1])
     t.texture = vals[0].value
+    t.texture_loc = p.loc(vals[0])
     t.texture_type = "cubic"
     t.attributes["cubic_texture"] = tuple(v.value for v in vals)
 

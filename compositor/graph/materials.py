@@ -58,7 +58,8 @@ def resolve_program(catalog: Catalog, ref: ProgramRefDef, material: str,
     if not chosen.source:
         raise GraphError(f"program '{chosen.name}' has no 'source' file", chosen.loc)
     group = catalog.group_of_program(chosen.name)
-    catalog.find_file(chosen.source, group, chosen.loc, what="program source")
+    catalog.find_file(chosen.source, group, chosen.source_loc or chosen.loc,
+                      what="program source")
     return ResolvedProgram(stage=ref.stage, defn=chosen, ref_name=ref.name,
                            source=chosen.source, group=group,
                            params=params + list(ref.params), ref_loc=ref.loc)
@@ -187,6 +188,6 @@ def _resolve_unit(catalog: Catalog, material: MaterialDef, unit: int, tu: Textur
                 catalog.find_file(name, group, tu.loc, what="cube map face" if faces else
                                   "texture")
             return UnitBinding(unit, tu, "file", file=tu.texture, group=group, loc=tu.loc)
-        catalog.find_file(tu.texture, group, tu.loc, what="texture")
+        catalog.find_file(tu.texture, group, tu.texture_loc or tu.loc, what="texture")
         return UnitBinding(unit, tu, "file", file=tu.texture, group=group, loc=tu.loc)
     return UnitBinding(unit, tu, "none", loc=tu.loc)

@@ -11,12 +11,12 @@ from typing import Iterator, Mapping
 from compositor.defs.model import MaterialDef, TextureUnitDef
 from compositor.errors import ResourceNotFound, ScriptError, SourceLoc
 from compositor.graph.catalog import Catalog
+# the languages the executor runs: OGRE never opens the source of a program
+# whose language its render system does not support (an HLSL one on GL)
+from compositor.graph.materials import GLSL_LANGUAGES
 from compositor.library import Library
 from compositor.resources import ResourceGroup
 
-#: Languages whose sources this program compiles (OGRE never opens the
-#: source of a program whose language its render system does not support).
-GLSL_LANGUAGES = ("glsl", "glsles")
 
 
 def missing_files(libraries: Mapping[str, Library],
@@ -29,15 +29,22 @@ def missing_files(libraries: Mapping[str, Library],
     for gname, lib in libraries.items():
         out = result.setdefault(gname, [])
         for prog in lib.programs.values():
-            if prog.source and any(lang in GLSL_LANGUAGES for lang in prog.languages):
+            if prog.source and any(lang.lower() in GLSL_LANGUAGES for lang in prog.languages):
                 out.extend(_check(catalog, seen, prog.source, gname, "program source",
                                   prog.source_loc or prog.loc))
         for mat in lib.materials.values():
             for unit in _units(mat):
-                if unit.content_type == "named" and unit.texture:
-                    out.extend(_check(catalog, seen, unit.texture,
-                                      catalog.group_of_material(mat.name), "texture",
-                                      unit.texture_loc or unit.loc))
+                if unit.content_type != "named" or not unit.texture:
+                    continue
+                group = catalog.group_of_material(mat.name)
+                loc = unit.texture_loc or unit.loc
+                faces = None
+                if unit.texture_type == "cubic":       # as the graph looks them up
+                    from compositor.gl.textures import cube_face_files
+                    faces = cube_face_files(unit)
+                for name in faces or [unit.texture]:
+                    out.extend(_check(catalog, seen, name, group,
+                                      "cube map face" if faces else "texture", loc))
     return result
 
 

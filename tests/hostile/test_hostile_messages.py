@@ -123,3 +123,13 @@ def test_a_clipped_message_is_the_same_from_the_cache(hostile, tmp_path):
     cold = hostile("check", d, env=cache)
     warm = hostile("check", d, env=cache)
     assert "more characters" in cold.stdout and cold.stdout == warm.stdout
+
+
+def test_check_looks_up_cube_faces_as_the_graph_does(hostile, tmp_path):
+    files = {"m.material": "material Sky { technique { pass { texture_unit {\n"
+                           "  cubic_texture sky.png combinedUVW\n} } } }\n"}
+    for suffix in ("_fr", "_bk", "_lf", "_rt", "_up"):            # _dn is missing
+        files[f"sky{suffix}.png"] = b"\x89PNG"
+    out = hostile("check", _dir(tmp_path, files), "--no-excerpt")
+    out.assert_clean_error("m.material:2:17: error: cube map face 'sky_dn.png' not found")
+    assert out.output.count("error:") == 1
