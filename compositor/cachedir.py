@@ -18,6 +18,7 @@ at a folder of the user's own never loses the user's files.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import tempfile
 import time
@@ -34,6 +35,8 @@ DEFAULT_MAX_MB = 1024
 MARKER = ".ogre-compositor-cache"
 #: Namespaces made before markers existed (still ours).
 _LEGACY_NAMESPACES = ("reference",)
+#: How entry files are named (a content hash, or a temporary file of one).
+_ENTRY = re.compile(r"(?:[0-9a-f]{32,64}\.(?:pickle|npy|json)|\..*\.tmp)\Z")
 #: A hit refreshes an entry's time only when it is older than this: a warm
 #: load then costs no writes.
 _TOUCH_AFTER_S = 3600.0
@@ -128,9 +131,18 @@ def prepare_namespace(folder: Path) -> None:
 
 
 def is_namespace(folder: Path) -> bool:
-    return folder.is_dir() and not folder.is_symlink() and (
-        (folder / MARKER).is_file() or folder.name in _LEGACY_NAMESPACES
-        or folder.name.startswith("scripts-v"))
+    """A folder of the project's cache: marked, or (made before markers) one
+    of the old namespace names holding nothing but entry files."""
+    if not folder.is_dir() or folder.is_symlink():
+        return False
+    if (folder / MARKER).is_file():
+        return True
+    if folder.name not in _LEGACY_NAMESPACES and not folder.name.startswith("scripts-v"):
+        return False
+    for _dirpath, _dirs, files in os.walk(folder):
+        if not all(_ENTRY.match(name) for name in files):
+            return False                # someone else's folder that happens to be named so
+    return True
 
 
 def namespaces(root: Path) -> list[Path]:

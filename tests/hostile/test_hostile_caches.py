@@ -153,3 +153,16 @@ def test_random_bytes_in_the_grammar_cache_are_rebuilt(hostile, tmp_path):
         assert "Failed to load" not in out.output
         rebuilt = grammar.read_bytes()          # (pickles differ run to run in set order)
         assert rebuilt.startswith(head) and abs(len(rebuilt) - len(good)) < len(good) // 10
+
+
+def test_a_users_folder_named_like_a_namespace_is_never_pruned(tmp_path):
+    theirs = tmp_path / "reference"          # the cache pointed at a folder of the user's
+    theirs.mkdir()
+    (theirs / "thesis.json").write_bytes(b"z" * 50_000)
+    ours = tmp_path / "scripts-v1" / "ab"
+    ours.mkdir(parents=True)
+    (ours / ("ab" + "0" * 38 + ".pickle")).write_bytes(b"p" * 50_000)   # an old, unmarked cache
+    assert cachedir.prune(tmp_path, limit=1000) == 50_000
+    assert (theirs / "thesis.json").is_file() and not any(ours.iterdir())
+    cachedir.clear(tmp_path)
+    assert (theirs / "thesis.json").is_file() and not (tmp_path / "scripts-v1").exists()
