@@ -4,6 +4,10 @@ Prints every error and warning as ``FILE:LINE:COL: error: MESSAGE`` with the
 source line and a caret, then a summary; exit status 1 if there was any
 error. Naming script files checks those files (their folder is the group, so
 that imports and references resolve) and reports only their diagnostics.
+Program sources and textures the definitions name are looked up as the graph
+will look them up, so a missing one is reported at the line naming it. At
+most ``--max-per-file`` diagnostics of a file and ``--max-total`` in all are
+printed; the rest are counted.
 """
 from __future__ import annotations
 
