@@ -90,7 +90,8 @@ def test_check_corpus(capsys):
     assert main(["check", str(CORPUS), "-q", "--no-excerpt", "--max-per-file", "0",
                  "--max-total", "0"]) == 1
     lines = capsys.readouterr().out.splitlines()
-    missing = [ln for ln in lines if "program source '" in ln or ": error: texture '" in ln]
+    missing = [ln for ln in lines if "program source '" in ln or ": error: texture '" in ln
+               or ": error: cube map face '" in ln]
     assert len([ln for ln in lines if ": error: " in ln]) == 7 + len(missing) > 7
 
 
