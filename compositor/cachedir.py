@@ -35,6 +35,10 @@ DEFAULT_MAX_MB = 1024
 MARKER = ".ogre-compositor-cache"
 #: Namespaces made before markers existed (still ours).
 _LEGACY_NAMESPACES = ("reference",)
+#: A process's first write skips the size check when another process did it
+#: this recently (the stamp file's time says when).
+_PRUNE_EVERY_S = 300.0
+_PRUNE_STAMP = ".last-pruned"
 #: How entry files are named (a content hash, or a temporary file of one).
 _ENTRY = re.compile(r"(?:[0-9a-f]{32,64}\.(?:pickle|npy|json)|\..*\.tmp)\Z")
 #: A hit refreshes an entry's time only when it is older than this: a warm
@@ -220,7 +224,9 @@ def prune(root: Path, limit: int | None) -> int:
 
 def note_written(nbytes: int) -> None:
     """Called after an entry is stored: prunes on the first write of the
-    process and then each time a tenth of the limit has been written."""
+    process (unless another process pruned in the last :data:`_PRUNE_EVERY_S`
+    seconds: a walk of a large cache on every short command adds up) and then
+    each time a tenth of the limit has been written."""
     global _written_since_prune, _pruned_once
     _written_since_prune += nbytes
     try:
@@ -232,9 +238,21 @@ def note_written(nbytes: int) -> None:
         return
     if _pruned_once and _written_since_prune < limit / 10:
         return
+    stamp = root / _PRUNE_STAMP
+    if not _pruned_once and _written_since_prune < limit / 10:
+        try:
+            if time.time() - stamp.stat().st_mtime < _PRUNE_EVERY_S:
+                _pruned_once = True
+                return
+        except OSError:
+            pass
     _pruned_once = True
     _written_since_prune = 0
     prune(root, limit)
+    try:
+        stamp.touch()
+    except OSError:
+        pass
 
 
 def clear(root: Path) -> tuple[int, int]:

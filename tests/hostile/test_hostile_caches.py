@@ -166,3 +166,26 @@ def test_a_users_folder_named_like_a_namespace_is_never_pruned(tmp_path):
     assert (theirs / "thesis.json").is_file() and not any(ours.iterdir())
     cachedir.clear(tmp_path)
     assert (theirs / "thesis.json").is_file() and not (tmp_path / "scripts-v1").exists()
+
+
+def test_a_recent_prune_by_another_process_spares_the_first_walk(tmp_path, monkeypatch):
+    ns = tmp_path / "reference"
+    cachedir.prepare_namespace(ns)
+    for i in range(10):
+        (ns / f"{i:032x}.npy").write_bytes(b"x" * 1000)
+    monkeypatch.setenv("COMPOSITOR_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("COMPOSITOR_CACHE_MAX_MB", str(50_000 / 2**20))     # 50 kB, limit/10 = 5 kB
+    monkeypatch.setattr(cachedir, "_pruned_once", False)
+    monkeypatch.setattr(cachedir, "_written_since_prune", 0)
+    monkeypatch.setattr(cachedir, "prune", lambda root, limit: walks.append(root) or 0)
+    walks: list[Path] = []
+    (tmp_path / cachedir._PRUNE_STAMP).touch()          # pruned a moment ago
+    cachedir.note_written(100)
+    assert walks == []
+    cachedir.note_written(6000)                         # past a tenth of the limit: checks
+    assert walks == [tmp_path]
+    monkeypatch.setattr(cachedir, "_pruned_once", False)
+    old = time.time() - 3600
+    os.utime(tmp_path / cachedir._PRUNE_STAMP, (old, old))
+    cachedir.note_written(100)                          # stale stamp: the first write checks
+    assert walks == [tmp_path, tmp_path]
