@@ -27,21 +27,48 @@ def cache_dir() -> Path | None:
     return root / "ogre-compositor"
 
 
-def atomic_write(path: Path, write: Callable[[BinaryIO], object]) -> None:
+def atomic_write(path: Path, write: Callable[[BinaryIO], object], *,
+                 output: bool = False) -> Path:
     """Write ``path`` through ``write(file)``, all or nothing.
 
     Creates the parent folder; raises OSError (the caller decides whether a
-    cache that cannot be written matters).
+    cache that cannot be written matters). With ``output`` (a file the user
+    asked for, not a cache entry) the data is flushed to disk before the
+    rename, so a crash cannot leave an empty file where a good one was; the
+    file gets the permissions of the one it replaces (else the umask's, not
+    mkstemp's 0600); and a failure is an :class:`OutputError` naming the file.
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    path = Path(path)
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
         with os.fdopen(fd, "wb") as f:
             write(f)
+            if output:
+                f.flush()
+                os.fsync(f.fileno())
+        if output:
+            os.chmod(tmp, _output_mode(path))
         os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
+    except BaseException as exc:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        if output and isinstance(exc, OSError):
+            from compositor.errors import OutputError
+            kept = " (the file there is left as it was)" if path.exists() else ""
+            raise OutputError(f"cannot write '{path}': {exc.strerror or exc}{kept}") from None
         raise
+    return path
+
+
+def _output_mode(path: Path) -> int:
+    try:
+        return path.stat().st_mode & 0o7777
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask

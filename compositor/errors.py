@@ -141,5 +141,9 @@ class ShaderError(CompositorError):
         super().__init__(f"{head}: {message}", loc)
 
 
+class OutputError(CompositorError):
+    """An output could not be written; whatever was there before is unchanged."""
+
+
 class UsageError(CompositorError):
     """Bad command-line or API arguments."""

@@ -15,7 +15,7 @@ from pathlib import Path
 from compositor.commands import _scripts
 from compositor.defs.dump import dump_libraries, outline
 from compositor.errors import UsageError
-from compositor.commands._output import made
+from compositor.commands._output import check, refuse_inputs, resource_files, write_text
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -31,13 +31,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.output is not None:
+        check(args.output)
+        config = _scripts.resource_config(args)
+        refuse_inputs(args.output, [*args.paths, config.path,
+                                    *resource_files(config.groups.values())])
     libs = list(_scripts.load(args).values())
     text = json.dumps(dump_libraries(libs), indent=1) if args.json else outline(libs)
     if args.output is not None:
-        try:
-            made(args.output).write_text(text + "\n", encoding="utf-8")
-        except OSError as exc:
-            raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
+        write_text(args.output, text + "\n")
     else:
         sys.stdout.write(text + "\n")
     return 0

@@ -36,7 +36,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from compositor.commands._output import check
+from compositor.commands._output import check_replaceable, replaced_folder
 from compositor.errors import UsageError
 from compositor.commands._common import add_resource_arguments
 
@@ -138,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.scene.args import scene_from_args
     from compositor.ssao.sample import SampleChoices
 
-    check(args.output, folder=True)
+    check_replaceable(args.output, "report.json")
     size = parse_size(args.size)
     if args.rays < 1:
         raise UsageError("--rays must be at least 1")
@@ -204,17 +204,20 @@ def run(args: argparse.Namespace) -> int:
         records, results = list(ev.records), ev.results()
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
-    files = write_report(records, args.output, reference=ref.ao, results=results,
-                         metric=args.metric, title=title)
     settings = _settings(args, scene, size, spec, ref)
-    _augment_json(files.json, settings, tuned)
-    _augment_markdown(files.markdown, settings, tuned)
+    # The report is made whole in a folder of its own, then swapped in: a
+    # failure leaves the previous report as it was, not half of each.
+    with replaced_folder(args.output) as folder:
+        files = write_report(records, folder, reference=ref.ao, results=results,
+                             metric=args.metric, title=title)
+        _augment_json(files.json, settings, tuned)
+        _augment_markdown(files.markdown, settings, tuned)
     print(markdown_table(records, args.metric))
     if tuned is not None:
         print(tuned.summary())
     for path in (files.json, files.markdown, files.pareto, files.sheet):
         if path is not None:
-            print(f"wrote {path}")
+            print(f"wrote {args.output / path.name}")
     return 0
 
 

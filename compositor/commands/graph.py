@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 from compositor.commands._common import resources_from_args, size_from_args
-from compositor.commands._output import made
+from compositor.commands._output import check, refuse_inputs, resource_files, write_text
 from compositor.commands._common import add_resource_arguments
 
 
@@ -43,7 +43,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from compositor.graph.describe import describe, to_dot
+    if args.output is not None:
+        check(args.output)
     res = resources_from_args(args)
+    refuse_inputs(args.output, [res.config.path, *resource_files(res.groups.values())])
     graph = res.plan(args.chain, size_from_args(args), keep=args.keep)
     if args.json:
         text = json.dumps(describe(graph), indent=2) + "\n"
@@ -52,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         text = format_graph(describe(graph))
     if args.output is not None:
-        made(args.output).write_text(text, encoding="utf-8")
+        write_text(args.output, text)
     else:
         sys.stdout.write(text)
     return 0

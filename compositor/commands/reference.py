@@ -21,7 +21,7 @@ from compositor.errors import UsageError
 from compositor.commands._common import size_type
 from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference
 from compositor.scene.args import add_scene_arguments, scene_from_args
-from compositor.commands._output import check, made
+from compositor.commands._output import check, refuse_inputs
 
 
 def register(subparsers) -> None:
@@ -56,15 +56,15 @@ def run(args: argparse.Namespace) -> int:
     out = check(args.output, (".npy", ".png"))
     suffix = out.suffix.lower()
     npy = out.with_suffix(".npy")
+    refuse_inputs(out, [args.mesh])
+    refuse_inputs(npy, [args.mesh])
     scene = scene_from_args(args)
     result = bake_reference(scene, args.size, args.radius, args.rays,
                             falloff=args.falloff, seed=args.seed,
                             threads=args.threads, progress=args.progress,
                             cache=not args.no_cache)
-    try:
-        np.save(made(npy), result.ao, allow_pickle=False)
-    except OSError as exc:
-        raise UsageError(f"cannot write '{npy}': {exc.strerror or exc}") from None
+    from compositor.cachedir import atomic_write
+    atomic_write(npy, lambda f: np.save(f, result.ao, allow_pickle=False), output=True)
     written = [npy]
     if suffix == ".png":
         from compositor.eval.images import save_preview

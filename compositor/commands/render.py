@@ -114,9 +114,11 @@ def run(args: argparse.Namespace) -> int:
     from compositor.gl.readback import save_image
     if args.frames < 1:
         raise UsageError("--frames must be at least 1")
-    from compositor.commands._output import check
+    from compositor.commands._output import check, refuse_inputs, resource_files
     check(args.output, (".png", ".npy"))
     res = resources_from_args(args)
+    refuse_inputs(args.output, [res.config.path, getattr(args, "mesh", None),
+                                *resource_files(res.groups.values())])
     scene = scene_or_empty(args)
     sets = parse_sets(args.sets)
     keep = []

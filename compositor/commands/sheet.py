@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from compositor.errors import UsageError
-from compositor.commands._output import check, made
+from compositor.commands._output import check, refuse_inputs, resource_files
 from compositor.commands._common import add_resource_arguments
 
 
@@ -73,6 +73,8 @@ def run(args: argparse.Namespace) -> int:
     args.resources = Path(args.resources) if args.resources else None
     args.location = [Path(p) for p in args.location]
     res = resources_from_args(args)
+    refuse_inputs(args.output, [res.config.path, getattr(args, "mesh", None),
+                                *resource_files(res.groups.values())])
     scene = scene_from_args(args)
     title = f"{scene.name}  {size[0]}x{size[1]} per cell" + (
         "  " + " ".join(f"{n}={v}" for n, v in sets) if sets else "")
@@ -82,10 +84,9 @@ def run(args: argparse.Namespace) -> int:
                            radius=radius, rays=args.rays, title=title,
                            progress=lambda label: print(f"  {label} ...", file=sys.stderr,
                                                         flush=True))
-    try:
-        Image.fromarray(sheet.image).save(made(args.output))
-    except OSError as exc:
-        raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
+    from compositor.cachedir import atomic_write
+    img = Image.fromarray(sheet.image)
+    atomic_write(args.output, lambda f: img.save(f, format="PNG"), output=True)
     h, w = sheet.image.shape[:2]
     print(f"wrote {args.output} ({w}x{h}: {len(sheet.techniques)} techniques x "
           f"{len(sheet.columns)} columns)")

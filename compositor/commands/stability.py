@@ -23,7 +23,7 @@ import json
 import sys
 from pathlib import Path
 
-from compositor.commands._output import made
+from compositor.commands._output import write_text
 from compositor.commands._common import add_resource_arguments
 
 
@@ -83,7 +83,18 @@ def run(args: argparse.Namespace) -> int:
         unknown = [g for g in args.group if g not in groups]
         if unknown:
             raise UsageError(f"--group {unknown[0]}: no such group; groups: {', '.join(groups)}")
+    for text in args.case or ():
+        if not any(text.lower() in c.name.lower() for c in all_cases):
+            raise UsageError(f"--case {text}: no case name contains it; cases: "
+                             + ", ".join(c.name for c in all_cases))
     chosen = select(all_cases, quick=args.quick, names=args.case, groups=args.group)
+    if not chosen and not args.list:
+        raise UsageError("no case is selected by " + " ".join(
+            [f"--case {t}" for t in args.case or ()] + [f"--group {g}" for g in args.group or ()]
+            + (["--quick"] if args.quick else [])) + "; see --list")
+    if args.output is not None:
+        from compositor.commands._output import check
+        check(args.output)
     if args.list:
         for c in chosen:
             print(f"{c.group:<15} {c.name:<40} {c.what}" + ("  [quick]" if c.quick else ""))
@@ -96,12 +107,12 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError("--rays must be at least 1")
         settings.rays = args.rays
     if args.max_bytes is not None:
-        if not args.max_bytes > 0:
-            raise UsageError("--max-bytes must be positive")
+        if not 0 < args.max_bytes < float("inf"):
+            raise UsageError("--max-bytes must be a positive number of MiB")
         settings.max_bytes = int(args.max_bytes * (1 << 20))
     if args.margin is not None:
-        if not args.margin >= 0:
-            raise UsageError("--margin must be >= 0")
+        if not 0 <= args.margin < float("inf"):
+            raise UsageError("--margin must be a finite number >= 0")
         settings.margin = args.margin
     settings.cache = not args.no_cache
     progress = sys.stderr.isatty() if args.progress is None else args.progress
@@ -139,10 +150,7 @@ def run(args: argparse.Namespace) -> int:
             text += [result.viewport.describe(), ""]
         text += [markdown_summary(result, chosen), "", "```", format_table(result.records),
                  "```", ""]
-        try:
-            made(args.output).write_text("\n".join(text), encoding="utf-8")
-        except OSError as exc:
-            raise UsageError(f"cannot write '{args.output}': {exc.strerror or exc}") from None
+        write_text(args.output, "\n".join(text))
     summary = (f"{len(result.records)} records, {len(failed)} failed "
                f"({result.seconds:.1f} s)")
     print(summary, file=sys.stderr if args.json else sys.stdout)

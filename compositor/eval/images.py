@@ -37,9 +37,7 @@ def save_preview(path: str | Path, ao: np.ndarray,
     """Write :func:`preview_rgb` as a PNG."""
     from PIL import Image
 
-    path = Path(path)
-    try:
-        Image.fromarray(preview_rgb(ao, background), "RGB").save(path, format="PNG")
-    except OSError as exc:
-        raise UsageError(f"cannot write '{path}': {exc.strerror or exc}") from None
-    return path
+    from compositor.cachedir import atomic_write
+
+    img = Image.fromarray(preview_rgb(ao, background), "RGB")
+    return atomic_write(Path(path), lambda f: img.save(f, format="PNG"), output=True)

@@ -11,6 +11,7 @@ from typing import Sequence
 
 import numpy as np
 
+from compositor.cachedir import atomic_write
 from compositor.eval.metrics import error_map
 from compositor.eval.pareto import error_axis, record_front
 from compositor.eval.records import EvalRecord
@@ -91,9 +92,11 @@ def pareto_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "
         ax.text(0.5, 0.5, "no record with a finite time and error", transform=ax.transAxes,
                 ha="center", va="center")
     fig.tight_layout()
-    fig.savefig(path, format="png")
-    plt.close(fig)
-    return path
+    try:
+        atomic_write(Path(path), lambda f: fig.savefig(f, format="png"), output=True)
+    finally:
+        plt.close(fig)
+    return Path(path)
 
 
 def downsample(image: np.ndarray, max_side: int) -> np.ndarray:
@@ -198,6 +201,8 @@ def contact_sheet(reference: np.ndarray, results: Sequence[tuple[str, np.ndarray
         fig.suptitle(title, fontsize=10, y=1.0 - 0.1 / fig_h, va="top")
     # tight_layout ignores the suptitle: keep its strip out of the panels' area.
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - title_h / fig_h))
-    fig.savefig(path, format="png")
-    plt.close(fig)
-    return path
+    try:
+        atomic_write(Path(path), lambda f: fig.savefig(f, format="png"), output=True)
+    finally:
+        plt.close(fig)
+    return Path(path)

@@ -109,8 +109,9 @@ def report_json(records: Iterable[EvalRecord]) -> dict[str, Any]:
 def write_report_json(path: str | Path, records: Iterable[EvalRecord]) -> Path:
     path = Path(path)
     text = json.dumps(report_json(records), indent=2, allow_nan=False)
-    path.write_text(text + "\n", encoding="utf-8")
-    return path
+    from compositor.cachedir import atomic_write
+    data = (text + "\n").encode("utf-8")
+    return atomic_write(path, lambda f: f.write(data), output=True)
 
 
 def read_report_json(path: str | Path) -> list[EvalRecord]:

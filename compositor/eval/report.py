@@ -19,6 +19,7 @@ from typing import Sequence
 
 import numpy as np
 
+from compositor.cachedir import atomic_write
 from compositor.errors import UsageError
 from compositor.eval.metrics import HIGHER_IS_BETTER, METRIC_NAMES
 from compositor.eval.pareto import record_front
@@ -137,7 +138,7 @@ def write_report(records: Sequence[EvalRecord], out_dir: str | Path, *,
         sheet = contact_sheet(reference, labelled, out / "sheet.png", title=title or "")
     images = [p.name] + ([sheet.name] if sheet else [])
     md = out / "report.md"
-    md.write_text(markdown_report(records, metric, images=images,
-                                  **({"title": title} if title else {})) + "\n",
-                  encoding="utf-8")
+    text = markdown_report(records, metric, images=images,
+                           **({"title": title} if title else {})) + "\n"
+    atomic_write(md, lambda f: f.write(text.encode("utf-8")), output=True)
     return ReportFiles(j, md, p, sheet)

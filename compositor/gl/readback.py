@@ -77,14 +77,14 @@ def save_image(image: np.ndarray, path: str | Path) -> Path:
     suffix = path.suffix.lower()
     if suffix not in (".npy", ".png"):
         raise UsageError(f"output '{path}' must end in .png or .npy")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from compositor.cachedir import atomic_write
     if suffix == ".npy":
-        np.save(path, np.asarray(image, dtype=np.float32))
-        return path
+        data = np.asarray(image, dtype=np.float32)
+        return atomic_write(path, lambda f: np.save(f, data, allow_pickle=False), output=True)
     from PIL import Image
     img = to_8bit(image)
     if img.ndim == 3 and img.shape[2] == 1:
         img = img[..., 0]
     # Pillow infers L / LA / RGB / RGBA from the shape of uint8 data.
-    Image.fromarray(img).save(path)
-    return path
+    pil = Image.fromarray(img)
+    return atomic_write(path, lambda f: pil.save(f, format="PNG"), output=True)

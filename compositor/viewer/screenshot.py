@@ -81,12 +81,10 @@ def save_png(image: np.ndarray, path: str | Path, metadata: dict[str, str]) -> P
     info = PngImagePlugin.PngInfo()
     for k, v in metadata.items():
         info.add_text(k, v)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(np.ascontiguousarray(img)).save(path, pnginfo=info)
-    except OSError as exc:
-        raise UsageError(f"cannot write screenshot '{path}': {exc.strerror or exc}") from None
-    return path
+    from compositor.cachedir import atomic_write
+
+    pil = Image.fromarray(np.ascontiguousarray(img))
+    return atomic_write(path, lambda f: pil.save(f, format="PNG", pnginfo=info), output=True)
 
 
 def read_metadata(path: str | Path) -> dict[str, str]:

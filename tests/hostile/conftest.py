@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import resource
+import signal
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -48,10 +49,15 @@ class Outcome:
         assert "Traceback (most recent call last)" not in self.output, self.output
 
 
-def _limits(memory_mb: int):
+def _limits(memory_mb: int, file_size: int | None = None):
     def apply() -> None:
         limit = memory_mb * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        if file_size is not None:
+            # A write past the limit then fails with EFBIG instead of killing
+            # the process, as on a full disk or over quota.
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (file_size, file_size))
     return apply
 
 
@@ -59,16 +65,17 @@ def _limits(memory_mb: int):
 def hostile(tmp_path: Path):
     """``hostile("check", "x.material", seconds=30, memory_mb=1024, cwd=...)``:
     runs ``python -m compositor ARGS`` limited; returns an :class:`Outcome`.
-    A run past its time limit fails the test as a hang."""
+    A run past its time limit fails the test as a hang. ``file_size`` (bytes)
+    limits every file the command writes (``ulimit -f``)."""
     def run(*args: str, seconds: float = DEFAULT_SECONDS, memory_mb: int = DEFAULT_MEMORY_MB,
             cwd: Path | None = None, env: dict[str, str] | None = None,
-            stdin: str | None = None) -> Outcome:
+            stdin: str | None = None, file_size: int | None = None) -> Outcome:
         argv = [sys.executable, "-m", "compositor", *map(str, args)]
         full_env = {**os.environ, **(env or {})}
         try:
             proc = subprocess.run(argv, cwd=cwd or tmp_path, env=full_env, input=stdin,
                                   capture_output=True, text=True, timeout=seconds,
-                                  preexec_fn=_limits(memory_mb))
+                                  preexec_fn=_limits(memory_mb, file_size))
         except subprocess.TimeoutExpired:
             pytest.fail(f"hang: {' '.join(args)} ran past {seconds} s")
         return Outcome(argv, proc.returncode, proc.stdout, proc.stderr)

@@ -1,0 +1,182 @@
+"""Outputs under hostile conditions: a write that fails (``ulimit -f``, as a
+full disk or a quota would) names the file and leaves the good file there
+before untouched; a report folder is replaced whole or not at all; no command
+writes over one of its own inputs.
+"""
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+#: Smaller than every output below, larger than nothing: each write fails part way.
+LIMIT = 1024
+#: Writes limited by LIMIT must not trip over the caches or Mesa's shader cache.
+QUIET = {"COMPOSITOR_CACHE_DIR": "off", "MESA_SHADER_CACHE_DISABLE": "true"}
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _tree(folder: Path) -> dict[str, str]:
+    return {str(p.relative_to(folder)): _digest(p) for p in sorted(folder.rglob("*"))
+            if p.is_file()}
+
+
+def _good_file(path: Path, size: int = 4096) -> str:
+    """A 'good' earlier output, bigger than LIMIT, so that an in-place rewrite
+    would truncate it."""
+    path.write_bytes(bytes(range(256)) * (size // 256))
+    return _digest(path)
+
+
+def _no_leftovers(folder: Path) -> None:
+    hidden = [p.name for p in folder.iterdir() if p.name.startswith(".")]
+    assert not hidden, f"temporary files left behind: {hidden}"
+
+
+def _assert_failed_write(outcome, path: Path, before: str) -> None:
+    """The command ran in ``path``'s folder and named it as ``path.name``."""
+    outcome.assert_clean_error(f"cannot write '{path.name}'")
+    assert "left as it was" in outcome.output, outcome.output
+    assert _digest(path) == before, f"{path} was changed by a failed write"
+    _no_leftovers(path.parent)
+
+
+@pytest.mark.parametrize("name", ["a.npy", "a.png"])
+def test_render_failed_write_keeps_old_file(hostile, tmp_path, name):
+    out = tmp_path / name
+    before = _good_file(out)
+    r = hostile("render", "--sample", "cornell", "--technique", "Crytek", "--size", "64x48",
+                "-o", name, file_size=LIMIT, env=QUIET)
+    _assert_failed_write(r, tmp_path / name, before)
+
+
+def test_render_writes_whole_file_with_umask_permissions(hostile, tmp_path):
+    r = hostile("render", "--sample", "cornell", "--size", "32x24", "-o", "a.npy")
+    r.assert_ok()
+    img = np.load(tmp_path / "a.npy")
+    assert img.shape == (24, 32, 4) and np.isfinite(img).all()
+    # mkstemp's 0600 must not leak into an output others should read.
+    assert (tmp_path / "a.npy").stat().st_mode & 0o044 == 0o044
+    _no_leftovers(tmp_path)
+
+
+def test_reference_failed_write_keeps_old_file(hostile, tmp_path):
+    before = _good_file(tmp_path / "ref.npy", 16384)
+    r = hostile("reference", "--sample", "cornell", "--size", "64x48", "--radius", "1",
+                "--rays", "2", "--no-cache", "-o", "ref.npy", file_size=LIMIT, env=QUIET)
+    _assert_failed_write(r, tmp_path / "ref.npy", before)
+
+
+def test_dump_failed_write_keeps_old_file(hostile, tmp_path):
+    before = _good_file(tmp_path / "dump.json")
+    r = hostile("dump", "--json", "-o", "dump.json", file_size=LIMIT, env=QUIET)
+    _assert_failed_write(r, tmp_path / "dump.json", before)
+
+
+def test_graph_failed_write_keeps_old_file(hostile, tmp_path):
+    before = _good_file(tmp_path / "g.json")
+    r = hostile("graph", "SSAO/Crytek/NoFilter", "--json", "-o", "g.json",
+                file_size=LIMIT, env=QUIET)
+    _assert_failed_write(r, tmp_path / "g.json", before)
+
+
+def test_sheet_failed_write_keeps_old_file(hostile, tmp_path):
+    before = _good_file(tmp_path / "s.png")
+    r = hostile("sheet", "--sample", "cornell", "--techniques", "Crytek", "--filters",
+                "NoFilter", "--size", "64x48", "-o", "s.png", file_size=LIMIT, env=QUIET)
+    _assert_failed_write(r, tmp_path / "s.png", before)
+
+
+def test_stability_failed_write_keeps_old_file(hostile, tmp_path):
+    before = _good_file(tmp_path / "st.md")
+    r = hostile("stability", "--quick", "--case", "nominal", "--techniques", "Crytek",
+                "--filters", "NoFilter", "--rays", "2", "-o", "st.md",
+                file_size=256, env=QUIET, seconds=120)   # one record's summary is < 1 KiB
+    _assert_failed_write(r, tmp_path / "st.md", before)
+
+
+EVALUATE = ("evaluate", "--sample", "cornell", "--techniques", "Crytek", "--filters",
+            "NoFilter", "--size", "48x36", "--rays", "4", "--frames", "1")
+
+
+def _old_report(folder: Path) -> dict[str, str]:
+    folder.mkdir()
+    (folder / "report.json").write_text('{"format": "old"}\n')
+    (folder / "report.md").write_text("# the old report\n")
+    _good_file(folder / "sheet.png")
+    return _tree(folder)
+
+
+def test_evaluate_failed_write_keeps_the_whole_old_report(hostile, tmp_path):
+    before = _old_report(tmp_path / "rep")
+    r = hostile(*EVALUATE, "-o", "rep", file_size=LIMIT, env=QUIET, seconds=120)
+    r.assert_clean_error("cannot write 'rep'", "left as it was")
+    assert _tree(tmp_path / "rep") == before
+    _no_leftovers(tmp_path)
+
+
+def test_evaluate_replaces_the_old_report_as_a_whole(hostile, tmp_path):
+    _old_report(tmp_path / "rep")
+    (tmp_path / "rep" / "stale.png").write_bytes(b"from an older run")
+    r = hostile(*EVALUATE, "-o", "rep", seconds=120)
+    r.assert_ok()
+    names = set(_tree(tmp_path / "rep"))
+    assert {"report.json", "report.md", "pareto.png", "sheet.png"} <= names
+    assert "stale.png" not in names
+    assert '"old"' not in (tmp_path / "rep" / "report.json").read_text()
+    _no_leftovers(tmp_path)
+
+
+def test_evaluate_refuses_a_folder_that_is_not_a_report(hostile, tmp_path):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("keep me")
+    r = hostile(*EVALUATE, "-o", "mine")
+    r.assert_clean_error("'mine' is a folder with other files in it")
+    assert (tmp_path / "mine" / "notes.txt").read_text() == "keep me"
+
+
+# -- an -o that is one of the command's inputs -------------------------------
+
+MATERIAL = "material M\n{\n    technique\n    {\n        pass\n        {\n        }\n    }\n}\n"
+
+
+def test_dump_refuses_to_overwrite_its_input_folder_member(hostile, tmp_path):
+    scripts = tmp_path / "s" / "crlf"
+    scripts.mkdir(parents=True)
+    (scripts / "a.material").write_text(MATERIAL.replace("\n", "\r\n"), newline="")
+    before = _digest(scripts / "a.material")
+    r = hostile("dump", "s/crlf", "-o", "s/crlf/a.material")
+    r.assert_clean_error("'s/crlf/a.material' is one of this command's inputs")
+    assert _digest(scripts / "a.material") == before
+
+
+def test_dump_refuses_its_input_file_through_a_link(hostile, tmp_path):
+    (tmp_path / "a.material").write_text(MATERIAL)
+    (tmp_path / "link.material").symlink_to(tmp_path / "a.material")
+    r = hostile("dump", "a.material", "-o", "link.material")
+    r.assert_clean_error("is one of this command's inputs")
+    assert (tmp_path / "a.material").read_text() == MATERIAL
+
+
+def test_render_refuses_to_overwrite_a_texture_of_its_resources(hostile, tmp_path):
+    loc = tmp_path / "mine"
+    loc.mkdir()
+    before = _good_file(loc / "tex.png")
+    r = hostile("render", "--location", "mine", "--size", "16x16", "-o", "mine/tex.png")
+    r.assert_clean_error("is one of this command's inputs")
+    assert _digest(loc / "tex.png") == before
+
+
+def test_graph_refuses_to_overwrite_its_resources_cfg(hostile, tmp_path):
+    (tmp_path / "mine").mkdir()
+    cfg = tmp_path / "resources.cfg"
+    cfg.write_text("[General]\nFileSystem=mine\n")
+    r = hostile("graph", "SSAO/Crytek/NoFilter", "--resources", "resources.cfg",
+                "-o", "resources.cfg")
+    r.assert_clean_error("is one of this command's inputs")
+    assert cfg.read_text() == "[General]\nFileSystem=mine\n"
