@@ -20,12 +20,21 @@ any project that installs this package gets two fixtures:
     tolerances set per test: the largest per-pixel error (the error of a
     pixel is its largest channel difference, alpha included), the error at a
     high percentile, and optionally the mean. NaN against a number is an
-    infinite error. On failure the actual, golden and difference images are
-    written to ``<test folder>/failures/<name>/`` (PNG and .npy) and the
-    message gives the figures. The first run, and ``--force-regen``, write
-    the golden file (through pytest-regressions' ``ndarrays_regression``) and
-    fail, so a regenerated golden is always looked at before it is
-    committed.
+    infinite error. Tolerances must be finite and >= 0 (a NaN tolerance would
+    pass anything). On failure the actual, golden and difference images
+    (the difference with a colour scale) are written to
+    ``<test folder>/failures/<module>.<test id>/`` (PNG and .npy; removed
+    again when the test passes) and the message gives the figures. The
+    first run writes the golden file and a PNG of it beside it and fails,
+    so that a new golden is always looked at before it is committed;
+    ``--force-regen`` (pytest-regressions' option) rewrites both for the
+    images that no longer match and fails those tests once, and
+    ``--regen-all`` rewrites every golden.
+
+    Golden files are named after the test id (``test_x[a-b]`` ->
+    ``test_x_a_b_.npz``); an id with other punctuation gets a short hash of
+    the exact id as well (``test_x[a/b]`` -> ``test_x_a_b_-1f2e3d4c.npz``),
+    so ids that differ only in punctuation never share a file.
 
 Adding a golden test for a new compositor script (see docs/tutorial.md)::
 
@@ -42,7 +51,10 @@ or a float target clamped at 1 through; hence this fixture.
 """
 from __future__ import annotations
 
+import hashlib
+import math
 import re
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -107,22 +119,92 @@ def compare_images(actual, golden, percentile: float = 99.0,
 
 def write_failure_images(folder: Path, actual, golden, error) -> list[Path]:
     """actual/golden/diff as .npy and PNG; the diff PNG is the error scaled
-    so its largest finite value is white (infinite errors are red)."""
+    so its largest finite value is white (infinite errors are red), with a
+    legend bar below it that gives the scale's values."""
     import numpy as np
 
+    from compositor.cachedir import atomic_write
     from compositor.gl.readback import save_image
-    folder.mkdir(parents=True, exist_ok=True)
     out = []
     for name, img in (("actual", actual), ("golden", golden)):
-        np.save(folder / f"{name}.npy", np.asarray(img, np.float32))
+        data = np.asarray(img, np.float32)
+        atomic_write(folder / f"{name}.npy", lambda f, d=data: np.save(f, d), output=True)
         out.append(save_image(_displayable(img), folder / f"{name}.png"))
-    np.save(folder / "diff.npy", np.asarray(error, np.float32))
-    finite = np.isfinite(error)
-    top = float(error[finite].max()) if finite.any() else 1.0
-    scaled = np.where(finite, error / (top if top > 0 else 1.0), 1.0)
-    rgb = np.stack([scaled, np.where(finite, scaled, 0.0), np.where(finite, scaled, 0.0)], -1)
-    out.append(save_image(rgb, folder / "diff.png"))
+    err = np.asarray(error, np.float32)
+    atomic_write(folder / "diff.npy", lambda f: np.save(f, err), output=True)
+    legend = diff_with_legend(err)
+    out.append(atomic_write(folder / "diff.png", lambda f: legend.save(f, format="PNG"),
+                            output=True))
     return out
+
+
+#: Height of the legend strip below a difference image, pixels.
+LEGEND_HEIGHT = 34
+
+
+def diff_with_legend(error):
+    """The per-pixel error as a grey PIL image (0 black, the largest finite
+    error white, infinite red) above a bar of the same scale labelled with
+    its values; at least 200 pixels wide so that the labels fit."""
+    import numpy as np
+    from PIL import Image, ImageDraw
+
+    err = np.asarray(error, np.float64)
+    finite = np.isfinite(err)
+    top = float(err[finite].max()) if finite.any() else 0.0
+    scaled = np.where(finite, err / (top if top > 0 else 1.0), 1.0)
+    grey = (np.clip(scaled, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+    rgb = np.stack([grey, np.where(finite, grey, 0), np.where(finite, grey, 0)], -1)
+    h, w = err.shape
+    width = max(w, 200)
+    canvas = Image.new("RGB", (width, h + LEGEND_HEIGHT), (32, 32, 32))
+    canvas.paste(Image.fromarray(rgb.astype(np.uint8), "RGB"), (0, 0))
+    draw = ImageDraw.Draw(canvas)
+    x0, x1 = 4, width - (40 if not finite.all() else 4)
+    bar_top = h + 4
+    for x in range(x0, x1):
+        v = int(round(255 * (x - x0) / max(1, x1 - 1 - x0)))
+        draw.line([(x, bar_top), (x, bar_top + 9)], fill=(v, v, v))
+    if not finite.all():
+        draw.rectangle([x1 + 6, bar_top, width - 4, bar_top + 9], fill=(255, 0, 0))
+        draw.text((x1 + 6, bar_top + 11), "inf", fill=(255, 255, 255))
+    for frac, anchor in ((0.0, "la"), (0.5, "ma"), (1.0, "ra")):
+        x = x0 + frac * (x1 - 1 - x0)
+        draw.text((x, bar_top + 11), f"{frac * top:.3g}", fill=(255, 255, 255), anchor=anchor)
+    return canvas
+
+
+def check_tolerances(max_error: float, percentile: float, percentile_error: float | None,
+                     mean_error: float | None) -> None:
+    """A ValueError for a tolerance that is not a finite number >= 0 (NaN
+    compares false with everything, so ``max_error=nan`` would pass any image)
+    or a percentile outside [0, 100]."""
+    for name, value in (("max_error", max_error), ("percentile_error", percentile_error),
+                        ("mean_error", mean_error)):
+        if value is None and name != "max_error":
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value) or value < 0:
+            raise ValueError(f"golden_image.check: {name} must be a finite number >= 0, "
+                             f"got {value!r}")
+    if isinstance(percentile, bool) or not isinstance(percentile, (int, float)) \
+            or not 0 <= percentile <= 100:
+        raise ValueError(f"golden_image.check: percentile must be in [0, 100], "
+                         f"got {percentile!r}")
+
+
+_PLAIN_ID = re.compile(r"\w+(\[[A-Za-z0-9]+(-[A-Za-z0-9]+)*\])?")
+
+
+def file_name(test_id: str) -> str:
+    """A file name for a test id: the id with every non-word character as
+    ``_`` (the names golden files have always had), and a hash of the exact
+    id added when the id has punctuation beyond pytest's ``[a-b]``, so that
+    ``x[a/b]`` and ``x[a-b]`` get different files."""
+    name = re.sub(r"\W", "_", test_id)
+    if _PLAIN_ID.fullmatch(test_id) and not (name.endswith("_") and "[" not in test_id):
+        return name
+    return f"{name}-{hashlib.sha1(test_id.encode('utf-8')).hexdigest()[:8]}"
 
 
 def _displayable(img):
@@ -133,18 +215,38 @@ def _displayable(img):
     return a
 
 
+#: Golden file -> the test id that uses it, for the session: two ids whose
+#: names still meet in one file are an error, not a shared golden.
+_CLAIMED: dict[Path, str] = {}
+
+
 class GoldenImage:
     """The ``golden_image`` fixture."""
 
-    def __init__(self, request: pytest.FixtureRequest, ndarrays_regression,
-                 original_datadir: Path) -> None:
+    def __init__(self, request: pytest.FixtureRequest, original_datadir: Path) -> None:
         self.request = request
-        self.regression = ndarrays_regression
         self.datadir = Path(original_datadir)
 
     def path(self, basename: str | None = None) -> Path:
-        name = basename or re.sub(r"[\W]", "_", self.request.node.name)
+        name = basename or file_name(self.request.node.name)
         return self.datadir / f"{name}.npz"
+
+    def failure_folder(self) -> Path:
+        """``failures/<module>.<test id>`` beside the test file: keyed by the
+        whole node id below the folder, so two modules' (or classes') tests of
+        one name do not write over each other's images."""
+        node = self.request.node
+        inner = node.nodeid.split("::", 1)[1] if "::" in node.nodeid else node.name
+        return Path(node.fspath).parent / "failures" / (
+            f"{Path(node.fspath).stem}.{file_name(inner)}")
+
+    def _write_golden(self, img, path: Path) -> None:
+        import numpy as np
+
+        from compositor.cachedir import atomic_write
+        from compositor.gl.readback import save_image
+        atomic_write(path, lambda f: np.savez_compressed(f, image=img), output=True)
+        save_image(_displayable(img), path.with_suffix(".png"))
 
     def check(self, image, *, max_error: float, percentile: float = 99.0,
               percentile_error: float | None = None, mean_error: float | None = None,
@@ -152,46 +254,65 @@ class GoldenImage:
         """Compare ``image`` with its golden copy; tolerances are absolute."""
         __tracebackhide__ = True
         import numpy as np
+        check_tolerances(max_error, percentile, percentile_error, mean_error)
         img = np.asarray(image, dtype=np.float32)
         path = self.path(basename)
+        if basename is None:
+            owner = _CLAIMED.setdefault(path.resolve(), self.request.node.nodeid)
+            if owner != self.request.node.nodeid:
+                raise ValueError(f"golden_image: tests '{owner}' and "
+                                 f"'{self.request.node.nodeid}' would share the golden file "
+                                 f"{path}; give one of them basename=")
         cfg = self.request.config
-        regen = cfg.getoption("force_regen", False) or cfg.getoption("regen_all", False)
-        if regen or not path.is_file():
-            # pytest-regressions writes the file and fails, so it gets looked at.
-            path.parent.mkdir(parents=True, exist_ok=True)
-            if not regen:
-                # An image to look at beside the new golden.
-                from compositor.gl.readback import save_image
-                save_image(_displayable(img), path.with_suffix(".png"))
-            self.regression.check({"image": img}, fullpath=path,
-                                  default_tolerance={"atol": max_error, "rtol": 0.0})
-            return None
+        if cfg.getoption("regen_all", False) or not path.is_file():
+            new = not path.is_file()
+            self._write_golden(img, path)
+            pytest.fail(("File not found in data directory, created:" if new else
+                         "--regen-all: rewrote the golden image:")
+                        + f"\n- {path}\n- {path.with_suffix('.png')} (look at it before "
+                          f"committing both)", pytrace=False)
         with np.load(path) as data:
             golden = data["image"]
-        cmp = compare_images(img, golden, percentile, max_error)
+        try:
+            cmp = compare_images(img, golden, percentile, max_error)
+        except AssertionError:
+            if not cfg.getoption("force_regen", False):
+                raise
+            cmp = None
         problems = []
-        if cmp.max_error > max_error:
+        if cmp is None:
+            pass
+        elif cmp.max_error > max_error:
             problems.append(f"max error {cmp.max_error:.6g} > {max_error:g} "
                             f"({cmp.bad_pixels} pixels over)")
-        if percentile_error is not None and cmp.percentile_error > percentile_error:
+        if cmp is not None and percentile_error is not None \
+                and cmp.percentile_error > percentile_error:
             problems.append(f"{percentile:g}th percentile error {cmp.percentile_error:.6g} > "
                             f"{percentile_error:g}")
-        if mean_error is not None and cmp.mean_error > mean_error:
+        if cmp is not None and mean_error is not None and cmp.mean_error > mean_error:
             problems.append(f"mean error {cmp.mean_error:.6g} > {mean_error:g}")
+        folder = self.failure_folder()
+        if (cmp is None or problems) and cfg.getoption("force_regen", False):
+            self._write_golden(img, path)
+            shutil.rmtree(folder, ignore_errors=True)
+            why = "; ".join(problems) if cmp is not None else "the shape changed"
+            pytest.fail(f"--force-regen: rewrote the golden image ({why}):\n- {path}\n- "
+                        f"{path.with_suffix('.png')} (look at it before committing both)",
+                        pytrace=False)
         if problems:
-            folder = Path(self.request.node.fspath).parent / "failures" / path.stem
             files = write_failure_images(folder, img, golden, cmp.error)
             raise AssertionError(f"image differs from {path}: " + "; ".join(problems)
                                  + f"\n({cmp.summary()})\nwritten: "
                                  + ", ".join(str(f) for f in files))
+        # Images of an earlier failure would say this test still fails.
+        shutil.rmtree(folder, ignore_errors=True)
         return cmp
 
 
 @pytest.fixture
-def golden_image(request: pytest.FixtureRequest, ndarrays_regression,
-                 original_datadir: Path) -> GoldenImage:
+def golden_image(request: pytest.FixtureRequest, original_datadir: Path) -> GoldenImage:
     """Compare float32 images with golden copies (see :mod:`compositor.testing`)."""
-    return GoldenImage(request, ndarrays_regression, original_datadir)
+    return GoldenImage(request, original_datadir)
 
 
 # ---------------------------------------------------------------------------

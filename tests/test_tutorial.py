@@ -71,3 +71,10 @@ def test_the_tutorial_runs(tmp_path):
     assert "2 passed" in second.stdout, second.stdout + second.stderr
     golden = tmp_path / "tests" / "test_edges" / "test_edges_on_the_cornell_box.npz"
     assert golden.is_file() and golden.with_suffix(".png").is_file()
+
+    # The page's tolerance says no pixel may flip: one flipped pixel must fail.
+    data = dict(np.load(golden))
+    data["image"][75, 100, 0] = 1.0 - data["image"][75, 100, 0]
+    np.savez(golden, **data)
+    flipped = run(["python", "-m", "pytest", "-q", "tests", "-k", "cornell_box"], tmp_path)
+    assert flipped.returncode == 1 and "1 pixels over" in flipped.stdout, flipped.stdout
