@@ -24,7 +24,7 @@ from typing import Any, Mapping, Sequence
 
 import moderngl
 
-from compositor.errors import CompositorError, GraphError, UsageError
+from compositor.errors import CompositorError, GraphError, ScriptErrors, UsageError
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext, shared_context
 from compositor.gl.executor import Executor
@@ -224,11 +224,18 @@ class Graph:
         res = self.resources
         plan = res.plan(chain, size, keep=self._keep, output_format=self._output_format,
                         limits=res.context.limits)
+        # What the graph uses must have compiled cleanly: a dropped line of a
+        # material renders wrong or black, which must not pass in silence.
+        from compositor.graph.used import errors_of_used
+        errors = errors_of_used(plan, res.catalog, res.libraries)
+        if errors:
+            raise ScriptErrors(errors)
         try:
             ex = Executor(res.context, plan, res.catalog, res.caches, target=self._target,
                           timing=self._timing, borrow_from=old)
         except GraphError as exc:
             raise res._with_script_errors(exc) from None
+        plan.warnings.extend(w for w in ex.preparer.warnings if w not in plan.warnings)
         for name, value in self._overrides.items():
             try:
                 ex.set_param(name, value)
@@ -265,7 +272,15 @@ class Graph:
         return self._executor.render(scene, camera, time_s=time, finish=finish)
 
     def set_param(self, name: str, value: Any) -> None:
-        """Set a ``param_named`` uniform for the following frames (no rebuild)."""
+        """Set a ``param_named`` uniform for the following frames (no rebuild);
+        NaN and infinities are refused (shaders turn them into a blank image)."""
+        import numpy as np
+        try:
+            finite = bool(np.isfinite(np.asarray(value, dtype=np.float64)).all())
+        except (TypeError, ValueError):
+            finite = True          # not numbers: the executor says what it takes
+        if not finite:
+            raise UsageError(f"set_param {name}: the value must be finite, got {value!r}")
         self._executor.set_param(name, value)
         self._overrides[name] = value
 

@@ -55,11 +55,16 @@ import hashlib
 import math
 import re
 import shutil
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
 import pytest
+
+
+class CompositorWarning(UserWarning):
+    """A warning of the render graph (a sampler reading an empty unit, ...)."""
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -355,6 +360,10 @@ def compositor_render(compositor_resources, request) -> Callable[..., Any]:
                 scene = load_mesh(mesh, camera=camera)
         keep = [texture] if texture else []
         with res.compile(chain, tuple(size), keep=keep) as graph:
+            for w in graph.plan.warnings:
+                # Said where pytest shows it; a test that must not have any
+                # can turn warnings into errors (-W error).
+                warnings.warn(str(w), CompositorWarning, stacklevel=2)
             for name, value in (params or {}).items():
                 graph.set_param(name, value)
             frame = None

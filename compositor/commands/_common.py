@@ -7,6 +7,7 @@ spells and checks them alike.
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 from typing import Any
 
@@ -65,6 +66,8 @@ def parse_value(text: str) -> Any:
     except ValueError:
         raise UsageError(f"--set value must be numbers separated by commas, got '{text}'") \
             from None
+    if not all(math.isfinite(v) for v in values):
+        raise UsageError(f"--set value must be finite numbers, got '{text}'")
     return values[0] if len(values) == 1 else tuple(values)
 
 

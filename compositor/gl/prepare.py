@@ -12,6 +12,11 @@ binds objects.
 Uniform names a script sets must be declared by the program's source; a
 declared uniform the GLSL compiler optimised away is skipped silently (as
 OGRE does), a name declared nowhere is an error at the parameter's line.
+
+A sampler uniform takes a texture unit: ``param_named src float 0.5`` on a
+``sampler2D``, or a unit GL cannot have (-1, 10^6), is an error at the line;
+a unit in GL's range that the pass gives no texture (OGRE accepts it, and
+the shader reads black) is a warning in :attr:`Preparer.warnings`.
 """
 from __future__ import annotations
 
@@ -31,7 +36,7 @@ from compositor.gl.textures import make_sampler
 from compositor.gl.tracker import ObjectTracker
 from compositor.gl.uniforms import PackError, is_sampler, pack, writer
 from compositor.graph.catalog import Catalog
-from compositor.graph.model import ResolvedPass
+from compositor.graph.model import GraphWarning, ResolvedPass
 
 
 @dataclass
@@ -118,6 +123,9 @@ class Preparer:
         self.programs = programs
         self.tracker = tracker
         self.autos = autos
+        #: Problems OGRE lets pass but that make a black image: said, not fatal.
+        self.warnings: list[GraphWarning] = []
+        self._max_units = int(ctx.info.get("GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS", 80))
 
     def prepare(self, rp: ResolvedPass, geometry: str, target: tuple[int, int], has_depth: bool,
                 units: list[UnitTexture | None], defines: dict[str, str] | None = None
@@ -182,9 +190,56 @@ class Preparer:
                 else:
                     pp.autos.append((writer(u), self.autos.index(ra, u)))
             else:
+                if is_sampler(u):
+                    self._check_unit(p, u, program, rp, units)
                 pp.constants.append([writer(u), self._pack(u, p.values, p.loc, name), name])
                 if not is_sampler(u):
                     pp.params[name] = len(pp.constants) - 1
+        for name, u in cp.uniforms.items():
+            if is_sampler(u):
+                p = params.get(name, (None,))[0]
+                unit = int(p.values[0]) if p is not None and p.kind == "named" else 0
+                ut = units[unit] if 0 <= unit < len(units) else None
+                integer = u.gl_type in _INTEGER_SAMPLERS
+                if ut is not None and ut.integer != integer:
+                    glsl = _GLSL_SAMPLER.get(u.gl_type, "sampler")
+                    self._warn(f"sampler '{name}' is a {glsl} but texture unit {unit} of "
+                               f"material '{rp.material.name}' holds an "
+                               f"{'integer' if ut.integer else 'floating-point'} texture: GL "
+                               f"leaves such reads undefined (black or garbage); sample an "
+                               f"{'integer' if ut.integer else 'float'} format with "
+                               f"{'isampler2D/usampler2D' if ut.integer else 'sampler2D'}",
+                               rp.defn.loc)
+            if is_sampler(u) and name not in params and not units:
+                self._warn(f"sampler '{name}' of program(s) "
+                           f"{', '.join(sorted(prog.defn.name for prog in rp.programs.values()))}"
+                           f" reads texture unit 0, and material '{rp.material.name}' gives "
+                           f"this pass no texture_unit: it reads black", rp.defn.loc)
+
+    def _check_unit(self, p: ParamDef, u, program: str, rp: ResolvedPass,
+                    units: list[UnitTexture | None]) -> None:
+        what = f"param_named {p.name}"
+        glsl = _GLSL_SAMPLER.get(u.gl_type, "sampler")
+        if p.type not in ("int", "int1"):
+            raise GraphError(f"{what} {p.type}: '{p.name}' is a {glsl} in program '{program}'; "
+                             f"a sampler is set to its texture unit: param_named {p.name} int N",
+                             p.loc)
+        if len(p.values) != 1 or p.values[0] != int(p.values[0]):
+            raise GraphError(f"{what}: a {glsl} takes one texture unit, got "
+                             f"{' '.join(f'{v:g}' for v in p.values)}", p.loc)
+        unit = int(p.values[0])
+        if not 0 <= unit < self._max_units:
+            raise GraphError(f"{what} int {unit}: texture unit {unit} does not exist; this GL "
+                             f"has units 0..{self._max_units - 1}", p.loc)
+        if unit >= len(units) or units[unit] is None:
+            self._warn(f"{what} int {unit}: material '{rp.material.name}' has "
+                       f"{len(rp.units)} texture_unit{'s' if len(rp.units) != 1 else ''} in this "
+                       f"pass, none at unit {unit}: the {glsl} reads black", p.loc)
+
+    def _warn(self, message: str, loc: SourceLoc | None) -> None:
+        w = GraphWarning(message, loc)
+        if not any(x.message == w.message and x.loc == w.loc for x in self.warnings):
+            self.warnings.append(w)
 
     def _expand_shared(self, p: ParamDef) -> list[ParamDef]:
         if p.kind != "shared_ref":
@@ -200,3 +255,17 @@ class Preparer:
             return pack(u, value)
         except (PackError, ValueError, TypeError) as exc:
             raise GraphError(f"parameter '{name}': {exc}", loc) from None
+
+
+#: GL sampler type -> its GLSL name, for messages.
+_GLSL_SAMPLER = {
+    0x8B5D: "sampler1D", 0x8B5E: "sampler2D", 0x8B5F: "sampler3D", 0x8B60: "samplerCube",
+    0x8B62: "sampler2DShadow", 0x8DC1: "sampler2DArray", 0x8DCA: "isampler2D",
+    0x8DD2: "usampler2D", 0x9108: "sampler2DMS",
+}
+
+#: isampler* and usampler* (their reads of a float texture, and a sampler*'s of
+#: an integer one, are undefined in GL).
+_INTEGER_SAMPLERS = {0x8DC9, 0x8DCA, 0x8DCB, 0x8DCC, 0x8DCD, 0x8DCE, 0x8DCF, 0x8DD1, 0x8DD2,
+                     0x8DD3, 0x8DD4, 0x8DD5, 0x8DD6, 0x8DD7, 0x9109, 0x910A, 0x910C, 0x910D,
+                     0x900E, 0x900F}

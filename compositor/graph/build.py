@@ -284,7 +284,13 @@ class _Emitter:
         self._emitted_outputs.add(inst.position)
         out = inst.technique.output_target
         if out is None:
-            return   # OGRE's default output target: input none, no passes
+            # OGRE's default output target: input none, no passes. OGRE
+            # accepts it; the picture is black, so say so.
+            self.warnings.append(GraphWarning(
+                f"compositor '{inst.name}' has no target_output: nothing renders its output, "
+                f"which stays black (add 'target_output {{ input previous }}' or passes)",
+                inst.technique.loc or inst.loc))
+            return
         self._emit_target(inst, out, into, scheme, mask, only_initial)
 
     def _emit_scene(self, into: LogicalTexture, scheme: str, mask: int, only_initial: bool

@@ -18,6 +18,8 @@ import numpy as np
 
 from compositor.errors import UsageError
 
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
 
 @dataclass(frozen=True)
 class Camera:
@@ -32,15 +34,32 @@ class Camera:
         vals = (*self.position, *self.target, *self.up, self.fovy, self.near, self.far)
         if not all(math.isfinite(v) for v in vals):
             raise UsageError(f"camera values must be finite: {self}")
+        # GL computes in 32-bit floats: a camera whose values or matrices
+        # overflow them renders a blank image however valid it is in float64.
+        big = [v for v in vals if abs(v) > _FLOAT32_MAX]
+        if big:
+            raise UsageError(f"camera value {big[0]:g} does not fit GL's 32-bit floats "
+                             f"(|value| <= {_FLOAT32_MAX:.3g})")
         if not 0.0 < self.fovy < 180.0:
             raise UsageError(f"camera fovy must be in (0, 180) degrees, got {self.fovy}")
         if not 0.0 < self.near < self.far:
             raise UsageError(f"camera needs 0 < near < far, got near={self.near} far={self.far}")
-        d = np.subtract(self.target, self.position)
+        with np.errstate(all="ignore"):
+            d = np.subtract(self.target, self.position)
         if np.linalg.norm(d) == 0.0:
             raise UsageError("camera position and target coincide")
         if np.linalg.norm(np.cross(d, self.up)) <= 1e-12 * np.linalg.norm(d):
             raise UsageError("camera up vector is parallel to the view direction")
+        with np.errstate(all="ignore"):
+            view = self.view_matrix().astype(np.float32)
+            proj = self.projection_matrix(1.0).astype(np.float32)
+            dist = np.float32(np.linalg.norm(d))
+        if not (np.isfinite(view).all() and np.isfinite(dist)):
+            raise UsageError("camera position and target are too far apart for GL's 32-bit "
+                             "floats")
+        if not np.isfinite(proj).all():
+            raise UsageError(f"camera fovy {self.fovy:g} is too small for GL's 32-bit floats "
+                             f"(its projection overflows)")
 
     @classmethod
     def parse(cls, text: str) -> "Camera":

@@ -1,0 +1,85 @@
+"""The script errors of what a render graph uses.
+
+A script error does not stop the rest of a group from loading (as in OGRE),
+so a material whose ``param_named`` has a misspelled type still exists, minus
+that line, and renders with a wrong value or black. ``check`` reports such
+errors; a render of a graph that uses the object must fail on them too
+rather than succeed in silence. An error belongs to an object when it lies
+in the object's text: from the line the object starts on to the line the
+next top-level object of the same file starts on.
+"""
+from __future__ import annotations
+
+import bisect
+from typing import Iterable, Iterator, Mapping
+
+from compositor.errors import ScriptError, SourceLoc
+from compositor.graph.catalog import Catalog
+from compositor.graph.model import RenderGraph
+from compositor.library import Library
+
+
+def used_locations(plan: RenderGraph, catalog: Catalog) -> Iterator[tuple[str, SourceLoc]]:
+    """(what, where it starts) of every compositor, material and program the
+    graph's live passes use."""
+    for inst in plan.instances:
+        if inst.defn is not None:
+            yield f"compositor '{inst.defn.name}'", inst.defn.loc
+    for p in plan.live_passes:
+        names = [p.material] if p.material else []
+        if p.scheme_fallback:
+            names.append(p.scheme_fallback)
+        for rp in p.material_passes:
+            yield f"material '{rp.material.name}'", rp.material.loc
+            for prog in rp.programs.values():
+                yield f"program '{prog.defn.name}'", prog.defn.loc
+        for name in names:
+            mat = catalog.materials.get(name)
+            if mat is not None:
+                yield f"material '{name}'", mat.loc
+
+
+def _starts(libraries: Iterable[Library]) -> dict[str, list[int]]:
+    """file -> sorted first lines of its top-level objects."""
+    starts: dict[str, set[int]] = {}
+    for lib in libraries:
+        for table in (lib.materials, lib.compositors, lib.programs, lib.shared_params,
+                      lib.chains, lib.samplers):
+            for d in table.values():
+                loc = getattr(d, "loc", None)
+                if loc is not None and loc.line > 0:
+                    starts.setdefault(loc.file, set()).add(loc.line)
+        for d in lib.unknown:
+            loc = getattr(d, "loc", None)
+            if loc is not None and loc.line > 0:
+                starts.setdefault(loc.file, set()).add(loc.line)
+    return {f: sorted(lines) for f, lines in starts.items()}
+
+
+def errors_of_used(plan: RenderGraph, catalog: Catalog,
+                   libraries: Mapping[str, Library] | None = None) -> list[ScriptError]:
+    """The script errors (not warnings) inside the objects ``plan`` uses, in
+    file order, each once."""
+    libs = list((libraries if libraries is not None else catalog.libraries).values())
+    errors = [d for lib in libs for d in lib.errors if d.loc.line > 0]
+    if not errors:
+        return []
+    starts = _starts(libs)
+    spans: dict[str, list[tuple[int, float]]] = {}
+    for _, loc in used_locations(plan, catalog):
+        if loc is None or loc.line <= 0:
+            continue
+        lines = starts.get(loc.file, [loc.line])
+        i = bisect.bisect_right(lines, loc.line)
+        end = lines[i] if i < len(lines) else float("inf")
+        spans.setdefault(loc.file, []).append((loc.line, end))
+    found: list[ScriptError] = []
+    seen: set[tuple[str, int, int, str]] = set()
+    for e in errors:
+        key = (e.loc.file, e.loc.line, e.loc.column, e.message)
+        if key in seen:
+            continue
+        if any(a <= e.loc.line < b for a, b in spans.get(e.loc.file, ())):
+            seen.add(key)
+            found.append(e)
+    return found
