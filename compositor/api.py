@@ -157,7 +157,7 @@ class Resources:
                                BuildOptions(output_format=output_format, keep=tuple(keep),
                                             limits=limits))
         except GraphError as exc:
-            raise self._with_script_errors(exc) from None
+            raise self._with_script_errors(exc, chain) from None
 
     def compile(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
                 output_format: str = "PF_FLOAT32_RGBA", timing: str = "auto",
@@ -180,10 +180,23 @@ class Resources:
         with self.compile(chain, size, **kw) as graph:
             return graph.render(scene, camera).image
 
-    def _with_script_errors(self, exc: GraphError) -> GraphError:
+    def _with_script_errors(self, exc: GraphError, chain: ChainLike | None = None
+                            ) -> CompositorError:
         errors = [d for lib in (self._libraries or {}).values() for d in lib.errors]
         if not errors:
             return exc
+        if chain is not None:
+            # An error inside a compositor of the chain (a texture with a bad
+            # size or format, a negative MRT index) is the cause: say it first,
+            # not "target 'rt' is not a texture" with the cause in a note.
+            from compositor.graph.used import errors_of_chain
+            try:
+                names = self.chain(chain).enabled
+            except CompositorError:
+                names = []
+            own = errors_of_chain(names, self.catalog, self._libraries)
+            if own:
+                return ScriptErrors(own)
         n = len(errors)
         note = (f" (note: the resource group has {n} script error{'s' if n > 1 else ''}, "
                 f"which may be why; first: {errors[0].headline()})")
@@ -230,6 +243,7 @@ class Graph:
         errors = errors_of_used(plan, res.catalog, res.libraries)
         if errors:
             raise ScriptErrors(errors)
+        _check_memory(plan, res.context.is_software)
         try:
             ex = Executor(res.context, plan, res.catalog, res.caches, target=self._target,
                           timing=self._timing, borrow_from=old)
@@ -327,3 +341,18 @@ class Graph:
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def _check_memory(plan: RenderGraph, software: bool) -> None:
+    """Refuse a graph whose textures (in system memory on a software
+    rasteriser) and output read-back cannot fit, before GL fails part way."""
+    from compositor.memory import check_fits
+    out = plan.output.surfaces[0].desc
+    depth = plan.output.depth.desc.nbytes if plan.output.depth is not None else 0
+    readback = out.width * out.height * 4 * 4          # float32 RGBA
+    textures = plan.allocated_bytes() + out.nbytes + depth if software else 0
+    w, h = plan.size
+    check_fits(textures + readback,
+               f"the render graph at {w}x{h} ({len(plan.slots)} textures"
+               + (f" + the output {out.width}x{out.height} {out.storage}" if software else "")
+               + ", and the read-back)")

@@ -39,7 +39,7 @@ from typing import Any
 
 from compositor.defs import pixel_formats
 from compositor.defs.keywords import (BadValue, Ctx, Keyword, KeywordTable, boolean, choice,
-                                      colour, integer, number, parse_float, parse_int)
+                                      colour, index, integer, number, parse_float, parse_int)
 from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechniqueDef,
                                    CompositorTextureDef, ComputePassDef, QuadInputDef,
                                    RenderQuadPassDef, RenderScenePassDef, StencilPassDef,
@@ -324,8 +324,8 @@ def _material(t: Any, p: Prop, c: Ctx) -> None:
 
 @_for("render_quad", "compute")
 def _input(t: Any, p: Prop, c: Ctx) -> None:
-    unit = integer(p, 0, c, "a texture unit number", unsigned=True)
-    mrt = integer(p, 2, c, "an MRT index", unsigned=True) if len(p.values) > 2 else 0
+    unit = index(p, 0, c, "a texture unit number")
+    mrt = index(p, 2, c, "an MRT index") if len(p.values) > 2 else 0
     new = QuadInputDef(unit, p.values[1].value, mrt, loc=p.loc(p.values[1]))
     for k, old in enumerate(t.inputs):
         if old.index == unit:

@@ -245,6 +245,15 @@ def integer(prop: Prop, i: int, ctx: Ctx, what: str = "an integer",
     return value
 
 
+def index(prop: Prop, i: int, ctx: Ctx, what: str) -> int:
+    """A texture unit or MRT index: OGRE reads it as unsigned, so -1 would be
+    4294967295 and the message about it would not show what was written."""
+    value = integer(prop, i, ctx, what)
+    if value < 0:
+        raise BadValue(prop.values[i], f"'{prop.key.value}' expects {what} >= 0, got {value}")
+    return value
+
+
 def choice(prop: Prop, i: int, choices: Mapping[str, Any], what: str = "") -> Any:
     t = arg(prop, i)
     if t.value in choices:

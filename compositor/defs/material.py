@@ -33,7 +33,7 @@ from __future__ import annotations
 
 from compositor.defs.keywords import (BadValue, Ctx, Keyword, KeywordTable, boolean,
                                       check_choice, check_numbers, choice, colour, enum, flag,
-                                      integer, keep, number, string)
+                                      index, integer, keep, number, string)
 from compositor.defs import pixel_formats
 from compositor.defs.model import (CompositorTextureRef, MaterialDef, PassDef,
                                    TechniqueDef, TextureUnitDef)
@@ -115,7 +115,7 @@ def _content_type(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
             raise BadValue(p.values[0], "'content_type compositor' expects a compositor and a "
                                         "texture: 'content_type compositor COMPOSITOR TEXTURE "
                                         "[MRT_INDEX]'")
-        mrt = integer(p, 3, c, "an MRT index", unsigned=True) if len(p.values) > 3 else 0
+        mrt = index(p, 3, c, "an MRT index") if len(p.values) > 3 else 0
         t.compositor_ref = CompositorTextureRef(p.values[1].value, p.values[2].value, mrt,
                                                 loc=p.loc())
     elif len(p.values) > 1:

@@ -37,7 +37,7 @@ from compositor.eval.primary import primary_hits
 from compositor.eval.raycast import RayScene
 from compositor.eval.reference import (DEFAULT_BATCH_RAYS, DEFAULT_OFFSET, DEFAULT_RAYS,
                                        AOIntegrator, AOSettings, BakeResult, _check_size,
-                                       bake_reference, reference_fields)
+                                       bake_reference, check_bake_memory, reference_fields)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -148,6 +148,7 @@ def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
             return BakeResult(array, settings, camera, key, True,
                               time.perf_counter() - start, 0, str(store.paths(key)[0]),
                               info=info)
+    check_bake_memory(width, height, rays, threads, batch_rays)
     rs = RayScene(scene, robust=robust)
     prim = primary_hits(rs, camera, width, height)
     radii = spec.radius_at(prim.depth, camera.fovy)

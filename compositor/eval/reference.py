@@ -386,6 +386,30 @@ def _check_size(size: tuple[int, int]) -> None:
         raise UsageError(f"image size must be at least 1x1 and at most 2^28 pixels, got {w}x{h}")
 
 
+#: Peak bytes of a bake per pixel (primary hits, points, normals, frames,
+#: results; measured: about 200 at 800x600 to 1600x1200), per ray of the
+#: direction table while it is built, and per ray of a thread's batch.
+BYTES_PER_PIXEL = 256
+BYTES_PER_TABLE_RAY = 64
+BYTES_PER_BATCH_RAY = 48
+
+
+def bake_bytes(width: int, height: int, rays: int, threads: int | None = None,
+               batch_rays: int = DEFAULT_BATCH_RAYS) -> int:
+    """About the most memory a bake of this size and ray count takes."""
+    t = threads or default_threads()
+    return (BYTES_PER_PIXEL * width * height + BYTES_PER_TABLE_RAY * rays
+            + BYTES_PER_BATCH_RAY * t * max(batch_rays, rays))
+
+
+def check_bake_memory(width: int, height: int, rays: int, threads: int | None = None,
+                      batch_rays: int = DEFAULT_BATCH_RAYS) -> None:
+    """A UsageError, before anything is allocated, for a bake that cannot fit."""
+    from compositor.memory import check_fits
+    check_fits(bake_bytes(width, height, rays, threads, batch_rays),
+               f"the reference at {width}x{height} with {rays} rays per pixel")
+
+
 def bake_reference(scene: Scene, size: tuple[int, int], radius: float,
                    rays: int = DEFAULT_RAYS, *, camera: Camera | None = None,
                    falloff: str = "none", seed: int = 0, offset: float = DEFAULT_OFFSET,
@@ -413,6 +437,7 @@ def bake_reference(scene: Scene, size: tuple[int, int], radius: float,
             return BakeResult(array, settings, camera, key, True,
                               time.perf_counter() - start, 0,
                               str(store.paths(key)[0]), info=meta.get("info", {}))
+    check_bake_memory(width, height, settings.rays, threads, batch_rays)
     rs = RayScene(scene, robust=robust)
     prim = primary_hits(rs, camera, width, height)
     integrator = AOIntegrator(rs, settings, batch_rays)

@@ -259,7 +259,16 @@ class Executor:
 
     def _record(self, p: PassNode) -> _Record:
         colour, depth = self._attachments(p)
-        fbo = self._framebuffer(colour, depth, p.target_texture.is_output)
+        try:
+            fbo = self._framebuffer(colour, depth, p.target_texture.is_output)
+        except moderngl.Error as exc:
+            from compositor.memory import format_bytes
+            t = p.target_texture
+            formats = ", ".join(s.format.name for s in t.surfaces)
+            raise GraphError(
+                f"pass '{p.name}': GL cannot render into {t.width}x{t.height} {formats} ({exc}); "
+                f"the graph's textures take {format_bytes(self.graph.allocated_bytes())}, "
+                f"more than this GL could allocate", p.loc) from None
         if p.type == "clear":
             return _Record(p, self._clear_run(p, fbo, colour, depth))
         if p.type == "render_quad":

@@ -36,11 +36,23 @@ class ImageError(CompositorError):
 def decode_image(rf: ResourceFile, loc: SourceLoc | None = None) -> np.ndarray:
     """Pixels as H x W x C (uint8, uint16 or float32), top row first."""
     import io
+    import warnings
 
     from PIL import Image, UnidentifiedImageError
+    data = rf.read_bytes()
     try:
-        img = Image.open(io.BytesIO(rf.read_bytes()))
-        img.load()
+        with warnings.catch_warnings():
+            # Pillow only warns between its limit and twice it: refuse both alike.
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            img = Image.open(io.BytesIO(data))
+            img.load()
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+        size = _header_size(data)
+        what = f"{size[0]}x{size[1]} pixels" if size else "too many pixels"
+        raise ImageError(f"image '{rf.display}' is {what}, more than the "
+                         f"{Image.MAX_IMAGE_PIXELS / 1e6:.1f} million pixels an image file may "
+                         f"have here (Pillow's guard against decompression bombs); "
+                         f"scale it down", loc) from None
     except (UnidentifiedImageError, OSError, ValueError) as exc:
         raise ImageError(f"cannot read image '{rf.display}': {exc}", loc) from None
     mode = img.mode
@@ -58,6 +70,14 @@ def decode_image(rf: ResourceFile, loc: SourceLoc | None = None) -> np.ndarray:
     if arr.ndim == 2:
         arr = arr[..., None]
     return np.ascontiguousarray(arr)
+
+
+def _header_size(data: bytes) -> tuple[int, int] | None:
+    """Width and height from a PNG's header, for the message about its size."""
+    import struct
+    if data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR":
+        return struct.unpack(">II", data[16:24])
+    return None
 
 
 def upload_image(ctx: moderngl.Context, pixels: np.ndarray, mipmaps: bool = True

@@ -163,6 +163,14 @@ class _Emitter:
             fmt = lookup(self.options.output_format)
         except UnknownFormat as exc:
             raise GraphError(f"output format: {exc}") from None
+        if fmt.depth or not fmt.renderable:
+            raise GraphError(f"output format {fmt.name} is a depth format: the output is a colour "
+                             f"surface; give a colour format such as PF_FLOAT32_RGBA or "
+                             f"PF_BYTE_RGBA")
+        if fmt.dtype[0] in "iu":
+            raise GraphError(f"output format {fmt.name} is an integer format: the output is "
+                             f"read and written as colour, which GL leaves undefined for "
+                             f"integer targets; give a float or normalised format")
         w, h = self.size
         tex = LogicalTexture(OUTPUT, "output", "", "output", w, h)
         tex.surfaces.append(self.factory.make(tex, 0, fmt))

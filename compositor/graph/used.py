@@ -60,13 +60,27 @@ def errors_of_used(plan: RenderGraph, catalog: Catalog,
                    libraries: Mapping[str, Library] | None = None) -> list[ScriptError]:
     """The script errors (not warnings) inside the objects ``plan`` uses, in
     file order, each once."""
+    return errors_within([loc for _, loc in used_locations(plan, catalog)], catalog, libraries)
+
+
+def errors_of_chain(names: Iterable[str], catalog: Catalog,
+                    libraries: Mapping[str, Library] | None = None) -> list[ScriptError]:
+    """The script errors inside the compositors ``names`` (those a chain
+    that failed to build names): the likely cause, to report first."""
+    locs = [catalog.compositors[n].loc for n in names if n in catalog.compositors]
+    return errors_within(locs, catalog, libraries)
+
+
+def errors_within(locs: Iterable[SourceLoc | None], catalog: Catalog,
+                  libraries: Mapping[str, Library] | None = None) -> list[ScriptError]:
+    """The script errors inside the objects that start at ``locs``."""
     libs = list((libraries if libraries is not None else catalog.libraries).values())
     errors = [d for lib in libs for d in lib.errors if d.loc.line > 0]
     if not errors:
         return []
     starts = _starts(libs)
     spans: dict[str, list[tuple[int, float]]] = {}
-    for _, loc in used_locations(plan, catalog):
+    for loc in locs:
         if loc is None or loc.line <= 0:
             continue
         lines = starts.get(loc.file, [loc.line])

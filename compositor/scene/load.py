@@ -109,6 +109,8 @@ def _load(source: str | io.BytesIO, fmt: str, path: Path, camera: Camera | None,
           material: str) -> Scene:
     import trimesh
 
+    if fmt in _TEXT_FORMATS:
+        _check_text(source, fmt, path)
     options = dict(_LOAD_OPTIONS.get(fmt, {}))
     logger = logging.getLogger("trimesh")
     level = logger.level
@@ -131,6 +133,27 @@ def _load(source: str | io.BytesIO, fmt: str, path: Path, camera: Camera | None,
     scene = Scene(name=path.stem, meshes=meshes, source=str(path))
     scene.camera = camera if camera is not None else frame_bounds(*scene.bounds())
     return scene
+
+
+#: Formats trimesh reads as text; it guesses the encoding of non-UTF-8 text
+#: with charset_normalizer, which may be absent, so binary junk would end in
+#: "No module named 'charset_normalizer'" rather than in what is wrong.
+_TEXT_FORMATS = ("obj", "off")
+
+
+def _check_text(source: str | io.BytesIO, fmt: str, path: Path) -> None:
+    try:
+        data = source.getvalue() if isinstance(source, io.BytesIO) else Path(source).read_bytes()
+    except OSError as exc:
+        raise MeshError(path, f"cannot read it: {exc.strerror or exc}") from None
+    if b"\x00" in data:
+        at = data.index(b"\x00")
+        raise MeshError(path, f"not a text .{fmt} file: binary data (a NUL byte at offset {at})")
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise MeshError(path, f"not a UTF-8 text .{fmt} file: byte 0x{data[exc.start]:02x} at "
+                              f"offset {exc.start}") from None
 
 
 def _flatten(loaded, path: Path, material: str) -> tuple[list[Mesh], set[str]]:
