@@ -121,6 +121,8 @@ def run(args: argparse.Namespace) -> int:
         print(text, file=sys.stderr, flush=True)
 
     res = resources_from_args(args)
+    from compositor.commands._output import refuse_inputs, resource_files
+    refuse_inputs(args.output, [res.config.path, *resource_files(res.groups.values())])
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques") or list(choices.techniques)

@@ -65,6 +65,12 @@ def options_from_args(args: argparse.Namespace):
         raise UsageError("give either --chain or --technique/--filter/--debug-view, not both")
     if args.screenshot is not None and args.screenshot.suffix.lower() != ".png":
         raise UsageError(f"--screenshot '{args.screenshot}' must end in .png")
+    if args.screenshot is not None and args.screenshot.exists():
+        from compositor.commands._common import resources_from_args
+        from compositor.commands._output import refuse_inputs, resource_files
+        res = resources_from_args(args)
+        refuse_inputs(args.screenshot, [res.config.path, args.mesh,
+                                        *resource_files(res.groups.values())], "--screenshot")
     return ViewerOptions(
         resources=args.resources, locations=list(args.location), chain=args.chain or None,
         technique=args.technique, filter=args.filter, modulate=args.modulate,

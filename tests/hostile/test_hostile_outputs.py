@@ -180,3 +180,45 @@ def test_graph_refuses_to_overwrite_its_resources_cfg(hostile, tmp_path):
                 "-o", "resources.cfg")
     r.assert_clean_error("is one of this command's inputs")
     assert cfg.read_text() == "[General]\nFileSystem=mine\n"
+
+
+def test_view_refuses_a_screenshot_over_its_own_texture(hostile, tmp_path):
+    loc = tmp_path / "mine"
+    loc.mkdir()
+    before = _good_file(loc / "tex.png")
+    r = hostile("view", "--location", "mine", "--screenshot", "mine/tex.png", "--frames", "1")
+    r.assert_clean_error("--screenshot 'mine/tex.png' is one of this command's inputs")
+    assert _digest(loc / "tex.png") == before
+
+
+WRITERS = """
+import resource, signal, sys
+import numpy as np
+signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+resource.setrlimit(resource.RLIMIT_FSIZE, (1024, 1024))
+from compositor.errors import OutputError
+from compositor.gl.readback import save_image
+from compositor.viewer.screenshot import save_png
+img = np.random.default_rng(0).random((64, 64, 4)).astype(np.float32)
+for write in (lambda: save_png(img, "shot.png", {"k": "v"}),
+              lambda: save_image(img, "frame.png"), lambda: save_image(img, "frame.npy")):
+    try:
+        write()
+    except OutputError as exc:
+        print(exc)
+    else:
+        sys.exit("a write past the file-size limit succeeded")
+"""
+
+
+def test_library_writers_keep_old_files(tmp_path):
+    import subprocess
+    import sys
+    befores = {n: _good_file(tmp_path / n) for n in ("shot.png", "frame.png", "frame.npy")}
+    done = subprocess.run([sys.executable, "-c", WRITERS], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+    for name, before in befores.items():
+        assert f"cannot write '{name}'" in done.stdout, done.stdout
+        assert _digest(tmp_path / name) == before
+    _no_leftovers(tmp_path)
