@@ -253,3 +253,19 @@ def test_cameras_that_overflow_are_refused(hostile, camera, expected):
 def test_stability_case_typo_is_an_error_naming_the_cases(hostile):
     r = hostile("stability", "--case", "typo")
     r.assert_clean_error("--case typo: no case name contains it", "nominal", "grazing 45 deg")
+
+
+def test_pytest_fixture_shows_graph_warnings(compositor_render, tmp_path):
+    from compositor import Resources
+    from compositor.testing import CompositorWarning
+    loc = _location(tmp_path, _material("H/M", "H/Copy_fp", "param_named src int 7",
+                                        "texture_unit\n            {\n                texture "
+                                        "white.png\n            }"),
+                    _quad_compositor("H/C", "H/M"))
+    res = Resources.from_cfg()
+    res.add_location(loc)
+    try:
+        with pytest.warns(CompositorWarning, match="none at unit 7"):
+            compositor_render("H/C", (8, 8), resources=res)
+    finally:
+        res.release()
