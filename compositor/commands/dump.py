@@ -14,7 +14,6 @@ from pathlib import Path
 
 from compositor.commands import _scripts
 from compositor.defs.dump import dump_libraries, outline
-from compositor.errors import UsageError
 from compositor.commands._output import check, refuse_inputs, resource_files, write_text
 
 

@@ -17,7 +17,6 @@ import sys
 
 import numpy as np
 
-from compositor.errors import UsageError
 from compositor.commands._common import size_type
 from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference
 from compositor.scene.args import add_scene_arguments, scene_from_args
