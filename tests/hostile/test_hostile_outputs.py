@@ -222,3 +222,37 @@ def test_library_writers_keep_old_files(tmp_path):
         assert f"cannot write '{name}'" in done.stdout, done.stdout
         assert _digest(tmp_path / name) == before
     _no_leftovers(tmp_path)
+
+
+def test_replaced_folder_puts_the_old_folder_back_when_the_swap_fails(tmp_path, monkeypatch):
+    import os
+
+    from compositor.commands import _output
+    from compositor.errors import OutputError
+    old = tmp_path / "rep"
+    before = _old_report(old)
+    real = os.replace
+
+    def flaky(src, dst):
+        if Path(src).name.endswith(".tmp"):            # the new folder going into place
+            raise OSError(28, "No space left on device")
+        return real(src, dst)
+
+    monkeypatch.setattr(_output.os, "replace", flaky)
+    with pytest.raises(OutputError, match="No space left on device.*left as it was"):
+        with _output.replaced_folder(old) as new:
+            (new / "report.json").write_text("{}")
+    assert _tree(old) == before
+    _no_leftovers(tmp_path)
+
+
+def test_replaced_folder_keeps_the_old_folder_when_the_block_fails(tmp_path):
+    from compositor.commands import _output
+    old = tmp_path / "rep"
+    before = _old_report(old)
+    with pytest.raises(RuntimeError):
+        with _output.replaced_folder(old) as new:
+            (new / "report.json").write_text("{}")
+            raise RuntimeError("the evaluation broke half way")
+    assert _tree(old) == before
+    _no_leftovers(tmp_path)
