@@ -1,0 +1,50 @@
+"""Benchmark: what writing an output whole or not at all costs.
+
+Writes one float32 image as ``.npy`` in place (``np.save`` to the path) and
+through :func:`compositor.cachedir.atomic_write` with ``output=True`` (a
+temporary file in the same folder, fsync, rename), alternating, and prints
+the medians and their ratio.
+
+    .venv/bin/python tools/bench_atomic_write.py [--size 800x600] [--runs 15] [--dir DIR]
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from compositor.cachedir import atomic_write
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--size", default="800x600", help="image size WxH (RGBA float32)")
+    p.add_argument("--runs", type=int, default=15)
+    p.add_argument("--dir", type=Path, default=None,
+                   help="folder to write in (default: a temporary one)")
+    args = p.parse_args(argv)
+    w, h = (int(v) for v in args.size.lower().split("x"))
+    img = np.random.default_rng(0).random((h, w, 4)).astype(np.float32)
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = args.dir or Path(tmp)
+        folder.mkdir(parents=True, exist_ok=True)
+        plain, atomic = [], []
+        for _ in range(args.runs):
+            t = time.perf_counter()
+            np.save(folder / "in_place.npy", img)
+            plain.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            atomic_write(folder / "atomic.npy", lambda f: np.save(f, img), output=True)
+            atomic.append(time.perf_counter() - t)
+    a, b = statistics.median(plain), statistics.median(atomic)
+    print(f"{w}x{h} RGBA float32 .npy ({img.nbytes / 1e6:.1f} MB), medians of {args.runs} "
+          f"runs, alternating: in place {a * 1e3:.1f} ms, atomic (fsync + rename) "
+          f"{b * 1e3:.1f} ms, ratio {b / a:.2f}")
+
+
+if __name__ == "__main__":
+    main()
