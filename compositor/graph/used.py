@@ -31,8 +31,15 @@ def used_locations(plan: RenderGraph, catalog: Catalog) -> Iterator[tuple[str, S
             names.append(p.scheme_fallback)
         for rp in p.material_passes:
             yield f"material '{rp.material.name}'", rp.material.loc
+            # Inherited techniques, passes and units keep the lines of the base
+            # material they were copied from: its errors are this pass's too.
+            yield f"technique of '{rp.material.name}'", getattr(rp.technique, "loc", None)
+            yield f"pass of '{rp.material.name}'", rp.defn.loc
+            for u in rp.units:
+                yield f"texture_unit of '{rp.material.name}'", u.loc
             for prog in rp.programs.values():
                 yield f"program '{prog.defn.name}'", prog.defn.loc
+                yield f"program reference of '{rp.material.name}'", prog.ref_loc
         for name in names:
             mat = catalog.materials.get(name)
             if mat is not None:

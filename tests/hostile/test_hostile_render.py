@@ -269,3 +269,11 @@ def test_pytest_fixture_shows_graph_warnings(compositor_render, tmp_path):
             compositor_render("H/C", (8, 8), resources=res)
     finally:
         res.release()
+
+
+def test_render_fails_on_script_errors_a_material_inherits(hostile, tmp_path):
+    base = _material("H/Base", "H/Fill_fp", "param_named colour flaot4 1 1 1 1")
+    _location(tmp_path, base + "\nmaterial H/Child : H/Base\n{\n}\n",
+              _quad_compositor("H/C", "H/Child"))
+    _render(hostile, "H/C").assert_clean_error(
+        "h.material:11:36: error: unknown parameter type 'flaot4'")
