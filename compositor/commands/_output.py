@@ -137,6 +137,26 @@ def refuse_inputs(out: str | Path | None, inputs: Iterable[str | Path | None],
                              f"writing it would destroy it: choose another file")
 
 
+def refuse_inputs_inside(folder: str | Path, inputs: Iterable[str | Path | None],
+                         what: str = "-o") -> None:
+    """A usage error if one of ``inputs`` lies in ``folder``, which is about to
+    be replaced as a whole (the input would go with it)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return
+    root = folder.resolve()
+    for item in inputs:
+        if item is None:
+            continue
+        try:
+            inside = Path(item).resolve().is_relative_to(root)
+        except OSError:
+            continue
+        if inside:
+            raise UsageError(f"{what} '{folder}' holds '{item}', one of this command's inputs; "
+                             f"replacing the folder would delete it: choose another folder")
+
+
 def resource_files(groups) -> Iterator[Path]:
     """Every file on disk a command reading these resource groups may read:
     the files of folder locations and the zip files themselves."""

@@ -36,7 +36,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from compositor.commands._output import check_replaceable, replaced_folder
+from compositor.commands._output import (check_replaceable, refuse_inputs_inside,
+                                         replaced_folder, resource_files)
 from compositor.errors import UsageError
 from compositor.commands._common import add_resource_arguments
 
@@ -156,6 +157,8 @@ def run(args: argparse.Namespace) -> int:
             print(text, file=sys.stderr, flush=True)
 
     res = resources_from_args(args)
+    refuse_inputs_inside(args.output, [res.config.path, getattr(args, "mesh", None),
+                                       *resource_files(res.groups.values())])
     scene = scene_from_args(args)
     with res:
         choices = SampleChoices.from_catalog(res.catalog)

@@ -6,6 +6,7 @@ writes over one of its own inputs.
 from __future__ import annotations
 
 import hashlib
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -256,3 +257,14 @@ def test_replaced_folder_keeps_the_old_folder_when_the_block_fails(tmp_path):
             raise RuntimeError("the evaluation broke half way")
     assert _tree(old) == before
     _no_leftovers(tmp_path)
+
+
+def test_evaluate_refuses_a_report_folder_that_holds_its_mesh(hostile, tmp_path):
+    from compositor.resources import data_root
+    _old_report(tmp_path / "rep")
+    mesh = tmp_path / "rep" / "cornell.glb"
+    shutil.copy(data_root() / "media" / "meshes" / "cornell.glb", mesh)
+    r = hostile(*[a for a in EVALUATE if a not in ("--sample", "cornell")], "--mesh",
+                "rep/cornell.glb", "-o", "rep")
+    r.assert_clean_error("holds 'rep/cornell.glb', one of this command's inputs")
+    assert mesh.is_file()
