@@ -38,6 +38,7 @@ graph that sets it) or as ``material:name``.
 """
 from __future__ import annotations
 
+import re
 import time
 import weakref
 from dataclasses import dataclass, field
@@ -57,7 +58,8 @@ from compositor.gl.renderstate import RenderState
 from compositor.gl.timing import choose_mode
 from compositor.graph.catalog import Catalog
 from compositor.graph.materials import resolve_material
-from compositor.graph.model import DEPTH, PassNode, RenderGraph, TextureDesc, Version
+from compositor.graph.model import (DEPTH, GraphWarning, PassNode, RenderGraph, TextureDesc,
+                                     Version)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -354,9 +356,17 @@ class Executor:
         target = (p.target_texture.width, p.target_texture.height)
         aspect = target[0] / target[1]
         draws = []
+        integer = [s.format.name for s in p.target_texture.surfaces
+                   if _is_integer(s.desc.storage)]
         for rp in p.material_passes:
             pp = self.preparer.prepare(rp, "quad", target, has_depth, self._unit_textures(rp))
             self._prepared.append(pp)
+            frag = pp.cp.stages.get("fragment")
+            if integer and frag is not None and not _INTEGER_OUTPUT.search(frag.text):
+                self.preparer.warnings.append(GraphWarning(
+                    f"pass '{p.name}' renders into {', '.join(integer)} but program "
+                    f"'{frag.program}' writes no integer output (out ivec4/uvec4): GL leaves "
+                    f"the values undefined", p.loc))
             self._apply_overrides(pp)
             key = (id(pp.cp), p.quad_normals, aspect)
             vao = self._quad_vaos.get(key)
@@ -606,6 +616,11 @@ def _scene_key(scene: Scene) -> tuple:
 
 
 _EMPTY_SCENE = Scene("empty")
+
+
+#: A fragment output of integer type, which an integer target needs.
+_INTEGER_OUTPUT = re.compile(r"\bout\s+(?:(?:highp|mediump|lowp|flat)\s+)*"
+                             r"(?:[iu]vec[234]|u?int)\b")
 
 
 def _is_integer(storage: str) -> bool:

@@ -180,12 +180,7 @@ compositor H/NoOutput
     assert "h.compositor:4:5: warning: compositor 'H/NoOutput' has no target_output" in r.stderr
 
 
-def test_an_integer_target_sampled_as_float_warns(hostile, tmp_path):
-    _location(tmp_path,
-              _material("H/M", "H/Fill_fp", "param_named colour float4 1 1 1 1")
-              + _material("H/Copy", "H/Copy_fp", "", "texture_unit\n            {\n"
-                                                     "            }"),
-              """
+SINT_COMPOSITOR = """
 compositor H/Sint
 {
     technique
@@ -210,11 +205,42 @@ compositor H/Sint
         }
     }
 }
-""")
+"""
+
+#: A tiny test shader: an integer target needs an integer output.
+INTEGER_FILL = """#version 330 core
+out ivec4 fragColour;
+void main() { fragColour = ivec4(1, 2, 3, 4); }
+"""
+
+
+def test_an_integer_target_sampled_as_float_warns(hostile, tmp_path):
+    _location(tmp_path,
+              _material("H/M", "H/Fill_fp", "param_named colour float4 1 1 1 1")
+              + _material("H/Copy", "H/Copy_fp", "", "texture_unit\n            {\n"
+                                                     "            }"),
+              SINT_COMPOSITOR)
     r = _render(hostile, "H/Sint")
     r.assert_ok()
+    assert "renders into PF_R8_SINT but program 'H/Fill_fp' writes no integer output" \
+        in r.stderr, r.stderr
     assert "warning: sampler 'src' is a sampler2D but texture unit 0 of material 'H/Copy' " \
            "holds an integer texture" in r.stderr, r.stderr
+
+
+def test_an_integer_target_written_as_integer_does_not_warn_of_it(hostile, tmp_path):
+    loc = _location(tmp_path,
+                    _material("H/M", "H/IntFill_fp", "")
+                    + _material("H/Copy", "H/Copy_fp", "", "texture_unit\n            {\n"
+                                                           "            }"),
+                    SINT_COMPOSITOR)
+    (loc / "int_fill_fp.glsl").write_text(INTEGER_FILL)
+    (loc / "h.program").write_text(PROGRAMS + "fragment_program H/IntFill_fp glsl\n{\n"
+                                   "    source int_fill_fp.glsl\n}\n")
+    r = _render(hostile, "H/Sint", "--texture", "H/Sint:rt")
+    r.assert_ok()
+    assert "writes no integer output" not in r.stderr, r.stderr
+    assert np.load(tmp_path / "out.npy")[0, 0, 0] == 1
 
 
 @pytest.mark.parametrize("value", ["nan", "inf", "-inf", "1,nan"])
