@@ -147,7 +147,7 @@ def write_failure_images(folder: Path, actual, golden, error) -> list[Path]:
 LEGEND_HEIGHT = 34
 
 
-def diff_with_legend(error):
+def diff_with_legend(error: Any) -> Any:
     """The per-pixel error as a grey PIL image (0 black, the largest finite
     error white, infinite red) above a bar of the same scale labelled with
     its values; at least 200 pixels wide so that the labels fit."""

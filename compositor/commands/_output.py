@@ -20,10 +20,13 @@ import os
 import shutil
 import tempfile
 from pathlib import Path
-from typing import Iterable, Iterator, Sequence
+from typing import TYPE_CHECKING, Iterable, Iterator, Sequence
 
 from compositor.cachedir import atomic_write
 from compositor.errors import OutputError, UsageError
+
+if TYPE_CHECKING:
+    from compositor.resources import ResourceGroup
 
 
 def check(path: str | Path, suffixes: Sequence[str] = (), what: str = "-o",
@@ -157,7 +160,7 @@ def refuse_inputs_inside(folder: str | Path, inputs: Iterable[str | Path | None]
                              f"replacing the folder would delete it: choose another folder")
 
 
-def resource_files(groups) -> Iterator[Path]:
+def resource_files(groups: Iterable["ResourceGroup"]) -> Iterator[Path]:
     """Every file on disk a command reading these resource groups may read:
     the files of folder locations and the zip files themselves."""
     for group in groups:
