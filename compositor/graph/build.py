@@ -163,7 +163,7 @@ class _Emitter:
             fmt = lookup(self.options.output_format)
         except UnknownFormat as exc:
             raise GraphError(f"output format: {exc}") from None
-        if fmt.depth or not fmt.renderable:
+        if fmt.depth:
             raise GraphError(f"output format {fmt.name} is a depth format: the output is a colour "
                              f"surface; give a colour format such as PF_FLOAT32_RGBA or "
                              f"PF_BYTE_RGBA")
