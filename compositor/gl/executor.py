@@ -267,10 +267,13 @@ class Executor:
             from compositor.memory import format_bytes
             t = p.target_texture
             formats = ", ".join(s.format.name for s in t.surfaces)
+            out = self.graph.output
+            total = self.graph.allocated_bytes() + sum(
+                s.desc.nbytes for s in out.surfaces + ([out.depth] if out.depth else []))
             raise GraphError(
                 f"pass '{p.name}': GL cannot render into {t.width}x{t.height} {formats} ({exc}); "
-                f"the graph's textures take {format_bytes(self.graph.allocated_bytes())}, "
-                f"more than this GL could allocate", p.loc) from None
+                f"the graph's textures, the output's included, take {format_bytes(total)}: "
+                f"probably more than this GL could allocate", p.loc) from None
         if p.type == "clear":
             return _Record(p, self._clear_run(p, fbo, colour, depth))
         if p.type == "render_quad":

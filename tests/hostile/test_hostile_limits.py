@@ -188,3 +188,30 @@ def test_a_bad_texture_is_reported_first_as_itself(hostile, tmp_path, texture_li
     first = r.stderr.splitlines()[0]
     assert expected in first, first
     assert "is not a texture of compositor" not in r.output
+
+
+#: With the memory check blinded, GL itself meets the 16384^2 framebuffer it
+#: cannot allocate under a 3 GiB address space: its error must still say what.
+BLIND_MEMORY_CHECK = """
+import resource
+resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
+import compositor.memory
+compositor.memory.available_bytes = lambda: None
+from compositor import Resources
+from compositor.errors import GraphError
+res = Resources.from_cfg()
+try:
+    res.compile("", (16384, 16384))
+except GraphError as exc:
+    print(exc)
+"""
+
+
+def test_an_incomplete_framebuffer_names_the_pass_size_and_memory(tmp_path):
+    import subprocess
+    import sys
+    done = subprocess.run([sys.executable, "-c", BLIND_MEMORY_CHECK], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stdout + done.stderr
+    assert "GL cannot render into 16384x16384 PF_FLOAT32_RGBA" in done.stdout, done.stdout
+    assert "the output's included, take 5.0 GiB" in done.stdout, done.stdout
