@@ -36,6 +36,8 @@ def check(path: str | Path, suffixes: Sequence[str] = (), what: str = "-o",
     path = Path(path)
     if suffixes and path.suffix.lower() not in suffixes:
         raise UsageError(f"{what} must end in {' or '.join(suffixes)}, got '{path}'")
+    if not folder and path.is_dir():
+        raise UsageError(f"{what} '{path}' is a folder; give a file name")
     target = path if folder else path.parent
     ancestor = target
     while not ancestor.exists() and ancestor != ancestor.parent:

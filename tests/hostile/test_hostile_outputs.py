@@ -268,3 +268,9 @@ def test_evaluate_refuses_a_report_folder_that_holds_its_mesh(hostile, tmp_path)
                 "rep/cornell.glb", "-o", "rep")
     r.assert_clean_error("holds 'rep/cornell.glb', one of this command's inputs")
     assert mesh.is_file()
+
+
+def test_an_output_that_is_a_folder_is_refused_before_the_work(hostile, tmp_path):
+    (tmp_path / "out.npy").mkdir()
+    r = hostile("render", "--sample", "cornell", "--size", "16x12", "-o", "out.npy")
+    r.assert_clean_error("-o 'out.npy' is a folder; give a file name")
