@@ -31,6 +31,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="compositors separated by commas, or a script chain's name")
     add_resource_arguments(p)
     p.add_argument("--size", metavar="WxH", default="800x600", help="viewport size (800x600)")
+    p.add_argument("--allow-ignored", action="store_true",
+                   help="plan even when the scripts use what is ignored here (compositor "
+                        "logic, a texture unit with no texture); they become warnings")
     p.add_argument("--keep", metavar="TEX", action="append", default=[],
                    help="keep a texture for readback, as render --texture does")
     fmt = p.add_mutually_exclusive_group()
@@ -47,7 +50,8 @@ def run(args: argparse.Namespace) -> int:
         check(args.output)
     res = resources_from_args(args)
     refuse_inputs(args.output, [res.config.path, *resource_files(res.groups.values())])
-    graph = res.plan(args.chain, size_from_args(args), keep=args.keep)
+    graph = res.plan(args.chain, size_from_args(args), keep=args.keep,
+                     allow_ignored=args.allow_ignored)
     if args.json:
         text = json.dumps(describe(graph), indent=2) + "\n"
     elif args.dot:

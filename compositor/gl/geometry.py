@@ -19,8 +19,11 @@ A program that declares none of these (a ``gl_VertexID`` triangle) still
 works: attributes it lacks are skipped.
 
 Scene meshes: ``vertex`` (vec3, world space), ``normal`` (vec3), ``uv0``
-(vec2, zero when the mesh has none); ``tangent`` and ``colour`` are left to
-GL's default attribute values (0, 0, 0, 1).
+(vec2, zero when the mesh has none), and the further attributes a mesh
+carries (``tangent``, ``binormal``, ``colour``, ``secondary_colour``,
+``uv1``..``uv7``: OGRE meshes), each from its own buffer when a program
+declares it; what a mesh lacks is left to GL's default attribute value
+(0, 0, 0, 1).
 """
 from __future__ import annotations
 
@@ -35,16 +38,22 @@ from compositor.scene.model import Mesh
 
 #: NDC of the three vertices.
 TRIANGLE_NDC = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]])
+#: OGRE's quad: corners at (+-1, +-1) as OGRE's Rectangle2D draws them, one
+#: strip top-left, bottom-left, top-right, bottom-right (the same strip, not
+#: two triangles: llvmpipe interpolates from each triangle's first vertex, so
+#: texel-boundary cases such as ASCII's mod(uv, tile) round as in OGRE).
+QUAD_NDC = np.array([[-1.0, 1.0], [-1.0, -1.0], [1.0, 1.0], [1.0, -1.0]])
 
 
-def far_corner_rays(camera: Camera, aspect: float, space: str) -> np.ndarray:
-    """(3, 3) float32 ``normal`` values at the triangle's vertices."""
+def far_corner_rays(camera: Camera, aspect: float, space: str,
+                    ndc: np.ndarray = TRIANGLE_NDC) -> np.ndarray:
+    """(n, 3) float32 ``normal`` values at the vertices ``ndc`` (the triangle's)."""
     tan_y = math.tan(math.radians(camera.fovy) / 2.0)
     tan_x = tan_y * aspect
     far = camera.far
-    v = np.empty((3, 3))
-    v[:, 0] = TRIANGLE_NDC[:, 0] * tan_x * far
-    v[:, 1] = TRIANGLE_NDC[:, 1] * tan_y * far
+    v = np.empty((len(ndc), 3))
+    v[:, 0] = ndc[:, 0] * tan_x * far
+    v[:, 1] = ndc[:, 1] * tan_y * far
     v[:, 2] = -far
     if space == "camera_far_corners_world_space":
         r, u, b = camera.basis()
@@ -65,18 +74,29 @@ def _layout(available: list[tuple[str, int]], wanted: set[str]) -> tuple[str, li
 
 
 class FullScreenTriangle:
-    """The triangle's buffers; far-corner normals are rewritten per frame."""
+    """The triangle's buffers; far-corner normals are rewritten per frame.
+
+    ``ndc`` :data:`QUAD_NDC` makes OGRE's quad instead, whose ``uv0`` has
+    v = 0 at the top (y = +1), as OGRE's (see :class:`FullScreenQuad`).
+    """
+
+    ndc = TRIANGLE_NDC
+    uv_top_down = False
+    mode = moderngl.TRIANGLES
 
     def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker) -> None:
         self.ctx = ctx
         self.tracker = tracker
-        data = np.zeros((3, 6), dtype=np.float32)
-        data[:, 0:2] = TRIANGLE_NDC
+        ndc = self.ndc
+        n = len(ndc)
+        data = np.zeros((n, 6), dtype=np.float32)
+        data[:, 0:2] = ndc
         data[:, 2] = -1.0
         data[:, 3] = 1.0
-        data[:, 4:6] = (TRIANGLE_NDC + 1.0) / 2.0
+        data[:, 4] = (ndc[:, 0] + 1.0) / 2.0
+        data[:, 5] = (1.0 - ndc[:, 1] if self.uv_top_down else ndc[:, 1] + 1.0) / 2.0
         self.static = tracker.add("buffer", ctx.buffer(data.tobytes()), data.nbytes)
-        flat = np.tile(np.array([0.0, 0.0, 1.0], dtype=np.float32), (3, 1))
+        flat = np.tile(np.array([0.0, 0.0, 1.0], dtype=np.float32), (n, 1))
         self.flat_normals = tracker.add("buffer", ctx.buffer(flat.tobytes()), flat.nbytes)
         #: (space, aspect) -> buffer of far-corner rays, updated per frame.
         self.ray_buffers: dict[tuple[str, float], moderngl.Buffer] = {}
@@ -85,13 +105,14 @@ class FullScreenTriangle:
         key = (space, aspect)
         buf = self.ray_buffers.get(key)
         if buf is None:
-            buf = self.tracker.add("buffer", self.ctx.buffer(reserve=36, dynamic=True), 36)
+            size = 12 * len(self.ndc)
+            buf = self.tracker.add("buffer", self.ctx.buffer(reserve=size, dynamic=True), size)
             self.ray_buffers[key] = buf
         return buf
 
     def update_rays(self, camera: Camera) -> None:
         for (space, aspect), buf in self.ray_buffers.items():
-            buf.write(far_corner_rays(camera, aspect, space).tobytes())
+            buf.write(far_corner_rays(camera, aspect, space, self.ndc).tobytes())
 
     def vertex_array(self, program: moderngl.Program, attributes: set[str],
                      quad_normals: str, aspect: float) -> moderngl.VertexArray:
@@ -111,6 +132,17 @@ class FullScreenTriangle:
         self.ray_buffers.clear()
 
 
+class FullScreenQuad(FullScreenTriangle):
+    """OGRE's full-screen quad, for OGRE's quad vertex programs: corners at
+    (+-1, +-1) (``StdQuad_vp.glsl`` derives uv from ``sign(vertex.xy)``, which
+    a triangle's corners at 3 would break), ``uv0`` with v = 0 at the top, as
+    OGRE's Rectangle2D gives it."""
+
+    ndc = QUAD_NDC
+    uv_top_down = True
+    mode = moderngl.TRIANGLE_STRIP
+
+
 class MeshBuffers:
     """One mesh uploaded: interleaved vertex/normal/uv0 and 32-bit indices."""
 
@@ -128,14 +160,26 @@ class MeshBuffers:
         self.vbo = tracker.add("buffer", ctx.buffer(data.tobytes()), data.nbytes)
         self.ibo = tracker.add("buffer", ctx.buffer(faces.tobytes()), faces.nbytes)
         self.index_count = int(faces.size)
+        #: name -> (buffer, components) of the mesh's further attributes
+        self.extra: dict[str, tuple[moderngl.Buffer, int]] = {}
+        for name, values in mesh.attributes.items():
+            a = np.ascontiguousarray(values, dtype=np.float32).reshape(n, -1)
+            self.extra[name] = (tracker.add("buffer", ctx.buffer(a.tobytes()), a.nbytes),
+                                a.shape[1])
 
     def vertex_array(self, program: moderngl.Program, attributes: set[str]
                      ) -> moderngl.VertexArray:
         fmt, names = _layout([("vertex", 3), ("normal", 3), ("uv0", 2)], attributes)
         content = [(self.vbo, fmt, *names)] if names else []
+        for name, (buf, comps) in self.extra.items():
+            if name in attributes:
+                content.append((buf, f"{comps}f", name))
         vao = self.ctx.vertex_array(program, content, index_buffer=self.ibo, index_element_size=4)
         return self.tracker.add("vertex_array", vao)
 
     def release(self) -> None:
         self.tracker.release(self.vbo)
         self.tracker.release(self.ibo)
+        for buf, _ in self.extra.values():
+            self.tracker.release(buf)
+        self.extra.clear()
