@@ -163,11 +163,18 @@ class Resources:
         if limits is None:
             limits = self._context.limits if self._context is not None else Limits()
         try:
-            return build_graph(self.catalog, chain, size,
+            plan = build_graph(self.catalog, chain, size,
                                BuildOptions(output_format=output_format, keep=tuple(keep),
                                             limits=limits, allow_ignored=allow_ignored))
         except GraphError as exc:
             raise self._with_script_errors(exc, chain) from None
+        # What the graph uses must have compiled cleanly: a dropped line of a
+        # material renders wrong or black, which must not pass in silence.
+        from compositor.graph.used import errors_of_used
+        errors = errors_of_used(plan, self.catalog, self.libraries)
+        if errors:
+            raise ScriptErrors(errors)
+        return plan
 
     def compile(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
                 output_format: str = "PF_FLOAT32_RGBA", timing: str = "auto",
@@ -257,12 +264,6 @@ class Graph:
         res = self.resources
         plan = res.plan(chain, size, keep=self._keep, output_format=self._output_format,
                         limits=res.context.limits, allow_ignored=self._allow_ignored)
-        # What the graph uses must have compiled cleanly: a dropped line of a
-        # material renders wrong or black, which must not pass in silence.
-        from compositor.graph.used import errors_of_used
-        errors = errors_of_used(plan, res.catalog, res.libraries)
-        if errors:
-            raise ScriptErrors(errors)
         _check_memory(plan, res.context.is_software)
         try:
             ex = Executor(res.context, plan, res.catalog, res.caches, target=self._target,

@@ -303,3 +303,10 @@ def test_render_fails_on_script_errors_a_material_inherits(hostile, tmp_path):
               _quad_compositor("H/C", "H/Child"))
     _render(hostile, "H/C").assert_clean_error(
         "h.material:11:36: error: unknown parameter type 'flaot4'")
+
+
+def test_graph_fails_on_script_errors_of_what_it_plans(hostile, tmp_path):
+    _location(tmp_path, _material("H/M", "H/Fill_fp", "param_named colour flaot4 1 1 1 1"),
+              _quad_compositor("H/C", "H/M"))
+    r = hostile("graph", "H/C", "--location", "mine")
+    r.assert_clean_error("h.material:11:36: error: unknown parameter type 'flaot4'")
