@@ -59,7 +59,8 @@ from compositor.gl.textures import cube_face_files
 from compositor.gl.timing import choose_mode
 from compositor.graph.catalog import Catalog
 from compositor.graph.materials import resolve_material
-from compositor.graph.model import DEPTH, PassNode, RenderGraph, TextureDesc, Version
+from compositor.graph.model import (DEPTH, GraphWarning, PassNode, RenderGraph, TextureDesc,
+                                     Version)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -268,7 +269,19 @@ class Executor:
 
     def _record(self, p: PassNode) -> _Record:
         colour, depth = self._attachments(p)
-        fbo = self._framebuffer(colour, depth, p.target_texture.is_output)
+        try:
+            fbo = self._framebuffer(colour, depth, p.target_texture.is_output)
+        except moderngl.Error as exc:
+            from compositor.memory import format_bytes
+            t = p.target_texture
+            formats = ", ".join(s.format.name for s in t.surfaces)
+            out = self.graph.output
+            total = self.graph.allocated_bytes() + sum(
+                s.desc.nbytes for s in out.surfaces + ([out.depth] if out.depth else []))
+            raise GraphError(
+                f"pass '{p.name}': GL cannot render into {t.width}x{t.height} {formats} ({exc}); "
+                f"the graph's textures, the output's included, take {format_bytes(total)}: "
+                f"probably more than this GL could allocate", p.loc) from None
         if p.type == "clear":
             return _Record(p, self._clear_run(p, fbo, colour, depth))
         if p.type == "render_quad":
@@ -357,10 +370,18 @@ class Executor:
         target = (p.target_texture.width, p.target_texture.height)
         aspect = target[0] / target[1]
         draws = []
+        integer = [s.format.name for s in p.target_texture.surfaces
+                   if _is_integer(s.desc.storage)]
         for rp in p.material_passes:
             pp = self.preparer.prepare(rp, self._geometry("quad", p), target, has_depth,
                                        self._unit_textures(rp))
             self._prepared.append(pp)
+            frag = pp.cp.stages.get("fragment")
+            if integer and frag is not None and not _INTEGER_OUTPUT.search(frag.text):
+                self.preparer.warnings.append(GraphWarning(
+                    f"pass '{p.name}' renders into {', '.join(integer)} but program "
+                    f"'{frag.program}' writes no integer output (out ivec4/uvec4): GL leaves "
+                    f"the values undefined", p.loc))
             self._apply_overrides(pp)
             key = (id(pp.cp), p.quad_normals, aspect)
             vao = self._quad_vaos.get(key)
@@ -675,6 +696,11 @@ def _scene_key(scene: Scene) -> tuple:
 
 
 _EMPTY_SCENE = Scene("empty")
+
+
+#: A fragment output of integer type, which an integer target needs.
+_INTEGER_OUTPUT = re.compile(r"\bout\s+(?:(?:highp|mediump|lowp|flat)\s+)*"
+                             r"(?:[iu]vec[234]|u?int)\b")
 
 
 def _is_integer(storage: str) -> bool:
