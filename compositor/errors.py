@@ -8,9 +8,30 @@ by the offending source line and a caret, as compilers print them.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, Literal, Sequence
+from typing import Iterable, Iterator, Literal, Sequence
 
 Severity = Literal["error", "warning"]
+
+#: Characters of a long source line an excerpt shows around the column (one
+#: diagnostic on a 10 MB line must not print 10 MB).
+EXCERPT_WIDTH = 120
+#: Diagnostics printed per file, and in all, before the rest are only counted
+#: (clang stops at 20 errors by default; these keep a whole group readable).
+MAX_PER_FILE = 50
+MAX_TOTAL = 500
+#: The longest message or note a diagnostic keeps: a word of the input that
+#: a message quotes (a 100,000-character variable name) is cut, not echoed.
+MAX_MESSAGE = 2000
+
+
+def clip(text: str, limit: int = MAX_MESSAGE) -> str:
+    """``text`` cut to ``limit`` characters, saying how much was left out."""
+    if len(text) <= limit:
+        return text
+    # the result is itself under the limit, so clipping again (a diagnostic
+    # rebuilt from the cache) changes nothing
+    keep = limit - 48
+    return f"{text[:keep]}... ({len(text) - keep:,} more characters)"
 
 
 @dataclass(frozen=True, slots=True)
@@ -32,9 +53,20 @@ class SourceLoc:
         """The source line with a caret under the column, or '' if unknown."""
         if not self.line_text or self.line <= 0:
             return ""
-        text = self.line_text.rstrip("\r\n").expandtabs(1)
+        text = self.line_text.rstrip("\r\n")
         col = max(1, min(self.column, len(text) + 1))
-        return f"    {text}\n    {' ' * (col - 1)}^"
+        prefix = suffix = ""
+        if len(text) > EXCERPT_WIDTH:
+            start = max(0, min(col - 1 - EXCERPT_WIDTH // 2, len(text) - EXCERPT_WIDTH))
+            end = start + EXCERPT_WIDTH
+            prefix = "..." if start > 0 else ""
+            suffix = "..." if end < len(text) else ""
+            text = text[start:end]
+            col -= start
+        # one character per character, so the caret stays under the column;
+        # control characters (a terminal escape in a binary file) are not echoed
+        text = "".join(" " if ch == "\t" else ch if ch.isprintable() else "?" for ch in text)
+        return f"    {prefix}{text}{suffix}\n    {' ' * (len(prefix) + col - 1)}^"
 
 
 class CompositorError(Exception):
@@ -62,9 +94,9 @@ class ScriptError(CompositorError):
 
     def __init__(self, message: str, loc: SourceLoc, severity: Severity = "error",
                  notes: Sequence[str] = ()) -> None:
-        super().__init__(message, loc)
+        super().__init__(clip(message), loc)
         self.severity: Severity = severity
-        self.notes = tuple(notes)
+        self.notes = tuple(clip(n) for n in notes)
 
     @property
     def file(self) -> str:
@@ -92,12 +124,51 @@ class ScriptError(CompositorError):
         return "\n".join(parts)
 
 
+def format_capped(diagnostics: Iterable[ScriptError], per_file: int | None = MAX_PER_FILE,
+                  excerpt: bool = True, total: int | None = MAX_TOTAL) -> Iterator[str]:
+    """Each diagnostic formatted, at most ``per_file`` of each file and
+    ``total`` in all (None: no limit); what is left out is counted in note
+    lines (99,999 duplicate definitions would print 21 MB)."""
+    shown: dict[str, int] = {}
+    hidden: dict[str, list[int]] = {}
+    printed = 0
+    past_total = [0, 0]
+    past_total_files: set[str] = set()
+    for d in diagnostics:
+        f = d.loc.file
+        kind = 0 if d.severity == "error" else 1
+        n = shown.get(f, 0)
+        if per_file is not None and n >= per_file:
+            hidden.setdefault(f, [0, 0])[kind] += 1
+            continue
+        if total is not None and printed >= total:
+            past_total[kind] += 1
+            past_total_files.add(f)
+            continue
+        shown[f] = n + 1
+        printed += 1
+        yield d.format(excerpt=excerpt)
+    for f, counts in hidden.items():
+        yield (f"{f}: note: {_counted(counts)} not shown (the first {per_file} of this "
+               f"file are; --max-per-file 0 shows all)")
+    if any(past_total):
+        files = len(past_total_files)
+        yield (f"note: {_counted(past_total)} in {files:,} file{'s' if files != 1 else ''} not "
+               f"shown (the first {total} are; --max-total 0 shows all)")
+
+
+def _counted(counts: Sequence[int]) -> str:
+    parts = [f"{n:,} more {word}{'s' if n != 1 else ''}"
+             for n, word in zip(counts, ("error", "warning")) if n]
+    return " and ".join(parts)
+
+
 class ScriptErrors(CompositorError):
     """Several script errors raised together (e.g. by a strict load)."""
 
     def __init__(self, errors: Iterable[ScriptError]) -> None:
         self.errors = list(errors)
-        super().__init__("\n".join(e.format() for e in self.errors) or "script errors")
+        super().__init__("\n".join(format_capped(self.errors)) or "script errors")
 
 
 class ResourceNotFound(CompositorError):
@@ -139,6 +210,10 @@ class ShaderError(CompositorError):
         if material:
             head += f" used by material '{material}'"
         super().__init__(f"{head}: {message}", loc)
+
+
+class OutputError(CompositorError):
+    """An output could not be written; whatever was there before is unchanged."""
 
 
 class UsageError(CompositorError):
