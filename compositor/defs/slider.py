@@ -11,8 +11,9 @@ line or on the comment lines just above it::
 Why a comment: OGRE 1.12's lexer drops every ``//`` comment before its
 parser sees the line, so a script carrying declarations still loads in OGRE
 without even a warning; an extra property (``param_range ...``) or extra
-values after ``param_named`` would be an error there (an unknown property in
-a program reference, a value-count mismatch). The declaration stays beside
+values after ``param_named`` are words OGRE's translators would have to
+accept (an unknown keyword in a program reference, a value count that does
+not match the type), which a comment never needs. The declaration stays beside
 the value it describes, so inheritance and ``import`` carry it with the line.
 
 Words of a declaration (any order, any subset):
