@@ -8,9 +8,9 @@ line or on the comment lines just above it::
     //! range 0 pi/2 label "angle bias (rad)" help "ignores horizons below this angle"
     param_named cAngleBias float 0.2
 
-Why a comment: OGRE 1.12's lexer drops every ``//`` comment before its
-parser sees the line, so a script carrying declarations still loads in OGRE
-without even a warning; an extra property (``param_range ...``) or extra
+Why a comment: OGRE's lexer (``ScriptLexer::_tokenize``) drops a ``//``
+comment that starts a token before its parser sees the line, so a script
+carrying declarations still loads in OGRE without even a warning; an extra property (``param_range ...``) or extra
 values after ``param_named`` are words OGRE's translators would have to
 accept (an unknown keyword in a program reference, a value count that does
 not match the type), which a comment never needs. The declaration stays beside
