@@ -48,7 +48,7 @@ from compositor.viewer.input import InputHandler
 from compositor.viewer.overlay import FrameHistory, overlay_lines
 from compositor.viewer.params import ParamInfo, graph_params
 from compositor.viewer.reload import HotReload
-from compositor.ssao.sample import SampleChoices, sample_chain
+from compositor.viewer.preset import Preset, default_preset
 from compositor.viewer.screenshot import save_png, screenshot_name, unique_path, view_metadata
 from compositor.viewer.state import ViewerState
 from compositor.viewer.window import Window
@@ -81,6 +81,8 @@ class ViewerOptions:
     screenshot_dir: Path = Path(".")
     context_api: str = "auto"               # auto | egl | native
     console: TextIO | None = None           # where messages go (default: stderr)
+    #: Pickers on top of the chain list (default: the SSAO sample's).
+    preset: "Preset | None" = None
 
 
 @dataclass
@@ -160,7 +162,8 @@ class ViewerApp:
         self.resources = Resources.from_cfg(cfg, context=self.glctx)
         for loc in o.locations:
             self.resources.add_location(loc)
-        choices = SampleChoices.from_catalog(self.resources.catalog)
+        self.preset: Preset = o.preset if o.preset is not None else default_preset()
+        choices = self.preset.choices(self.resources.catalog)
         self.state = ViewerState.initial(
             choices, scenes, first, technique=o.technique, filter=o.filter, modulate=o.modulate,
             debug_view=o.debug_view, custom_chain=o.chain or None,
@@ -172,7 +175,7 @@ class ViewerApp:
             from compositor.viewer.gui import Gui
             from compositor.viewer.panel import Panel
             self.gui = Gui()
-            self.panel = Panel(self.gui.imgui, self.reset_params)
+            self.panel = Panel(self.gui.imgui, self.reset_params, self.preset)
         self.input = InputHandler(self.state, self.camera, self.gui)
         self.window.install(self.input)
         self.reload = HotReload(self.resources, o.watch_interval) if o.watch else None
@@ -240,8 +243,7 @@ class ViewerApp:
         s = self.state
         if s.custom_chain is not None:
             return s.custom_chain
-        return sample_chain(self.resources.catalog, s.technique, s.filter, s.modulate,
-                            s.debug_view)
+        return self.preset.chain(self.resources.catalog, s)
 
     def _wanted(self) -> tuple:
         return (self.state.chain_key(), self.state.timing)
@@ -396,7 +398,7 @@ class ViewerApp:
             self._say(e.format())
         if decision.scripts_reloaded and not decision.blocking:
             catalog = self.resources.catalog
-            self.state.update_choices(SampleChoices.from_catalog(catalog),
+            self.state.update_choices(self.preset.choices(catalog),
                                       browsable_chains(catalog))
             # Declared ranges and labels may have changed with the scripts.
             self._rows_dirty = True

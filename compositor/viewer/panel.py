@@ -18,6 +18,7 @@ from compositor.gl.timing import MODES as TIMING_MODES
 from compositor.viewer.camera import FlyCamera
 from compositor.viewer.input import help_lines
 from compositor.viewer.params import ParamInfo
+from compositor.viewer.preset import Preset
 from compositor.viewer.state import ViewerState
 
 PANEL_WIDTH = 380.0
@@ -52,9 +53,12 @@ def tooltip(row: ParamInfo, value: Any) -> str:
 
 
 class Panel:
-    def __init__(self, imgui, on_reset_params: Callable[[], None]) -> None:
+    def __init__(self, imgui, on_reset_params: Callable[[], None],
+                 preset: "Preset | None" = None) -> None:
         self.imgui = imgui
         self.on_reset_params = on_reset_params
+        #: Draws its pickers under the chain picker (the SSAO sample's).
+        self.preset = preset
         #: name -> (x0, y0, x1, y1) of the widget's frame, window pixels.
         self.rects: dict[str, tuple[float, float, float, float]] = {}
         self._model: PanelModel | None = None
@@ -111,8 +115,9 @@ class Panel:
             imgui.text_colored(imgui.ImVec4(*_GREEN), model.notice)
         imgui.end()
 
-    def _combo(self, label: str, key: str, items: list[str], current: str | None,
-               apply: Callable[[str], None]) -> None:
+    def combo(self, label: str, key: str, items: list[str], current: str | None,
+              apply: Callable[[str], None]) -> None:
+        """A combo box kept under ``key``; ``apply`` gets the picked item."""
         imgui = self.imgui
         if not items:
             return
@@ -121,6 +126,28 @@ class Panel:
         self._keep(key)
         if changed:
             apply(items[index])
+
+    def checkbox(self, label: str, key: str, on: bool, toggle: Callable[[], None]) -> None:
+        changed, _ = self.imgui.checkbox(label, on)
+        self._keep(key)
+        if changed:
+            toggle()
+
+    def _chain_picker(self, s: ViewerState) -> None:
+        """Every chain and compositor of the groups, after the preset's entry
+        (picking it goes back to the preset's chain)."""
+        sample = self.preset is not None and s.choices.usable
+        items = ([self.preset.label] if sample else []) + list(s.chains)
+        if s.custom_chain is not None and s.custom_chain not in s.chains:
+            items.insert(len(items) - len(s.chains), s.custom_chain)      # a --chain list
+        current = self.preset.label if sample and s.is_sample else s.custom_chain
+
+        def pick(item: str) -> None:
+            if sample and item == self.preset.label:
+                s.set_technique(s.technique)          # back to the sample, as it was
+            else:
+                s.set_chain(item)
+        self.combo("chain", "chain", items, current, pick)
 
     def _panel(self, model: PanelModel) -> None:
         imgui = self.imgui
@@ -138,34 +165,10 @@ class Panel:
         # Tab is the browser's (hide the UI): it must not focus a slider,
         # which would turn it into a text field that then takes every key.
         imgui.push_item_flag(imgui.ItemFlags_.no_tab_stop, True)
-        self._combo("scene", "scene", s.scenes, s.scene, s.set_scene)
-        c = s.choices
-        # Every chain and compositor of the groups; the SSAO pickers below are a preset.
-        picked = s.custom_chain if s.custom_chain in s.chains else None
-        items = s.chains if picked is not None or not s.custom_chain \
-            else [s.custom_chain, *s.chains]
-        self._combo("chain", "chain", items, s.custom_chain, s.set_chain)
-        if s.custom_chain is not None:
-            if s.custom_chain not in s.chains:
-                imgui.text_wrapped(f"chain: {s.custom_chain}")
-            if c.usable and imgui.button("back to the SSAO sample"):
-                s.set_technique(s.technique)
-            self._keep("to_sample")
-        if c.usable:
-            self._combo("technique", "technique", c.techniques,
-                        s.technique if s.is_sample else None, s.set_technique)
-            self._combo("filter", "filter", c.filters, s.filter if s.is_sample else None,
-                        s.set_filter)
-            if c.has_modulate:
-                changed, _ = imgui.checkbox("modulate the lit scene", s.modulate)
-                self._keep("modulate")
-                if changed:
-                    s.toggle_modulate()
-            if c.debug_views:
-                views = ["(none)", *c.debug_views]
-                current = s.debug_view if s.is_sample and s.debug_view else "(none)"
-                self._combo("G-buffer view", "debug_view", views, current,
-                            lambda v: s.set_debug_view(None if v == "(none)" else v))
+        self.combo("scene", "scene", s.scenes, s.scene, s.set_scene)
+        self._chain_picker(s)
+        if self.preset is not None:
+            self.preset.draw(self, s)
         self._params(model)
         imgui.separator_text("view")
         if imgui.button("reset parameters"):
@@ -187,7 +190,7 @@ class Panel:
         if changed:
             s.toggle_vsync()
         modes = list(TIMING_MODES)
-        self._combo("timing", "timing", modes, s.timing, s.set_timing)
+        self.combo("timing", "timing", modes, s.timing, s.set_timing)
         cam = model.camera
         changed, speed = imgui.slider_float("speed (units/s)", cam.speed, 0.01, 1000.0, "%.3g",
                                             imgui.SliderFlags_.logarithmic)

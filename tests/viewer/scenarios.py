@@ -267,6 +267,41 @@ def reload(out: Path, args: dict) -> dict:
     return finish(app, result)
 
 
+def user_chain(out: Path, args: dict) -> dict:
+    """A user's folder beside the project's scripts: the chain picked, a
+    slider moved through the panel, the user's script edited."""
+    folder = Path(args["folder"])
+    app, console = open_app(out, locations=[folder], watch_interval=0.05, size=(32, 24))
+    rec = Recorder(app, out)
+    app.step()
+    result: dict = {"start": app.state.chain_label, "chains": list(app.state.chains)}
+
+    def rows() -> dict:
+        return {r.uniform: {"label": r.spec.label, "lo": r.spec.lo, "hi": r.spec.hi,
+                            "default": r.default, "declared": r.spec.declared,
+                            "group": r.group} for r in app.rows}
+    app.state.set_chain("Mine/Tinted")          # what the chain picker calls
+    app.step()
+    rec.capture("picked")
+    result["rows"] = rows()
+    row = next(r for r in app.rows if r.uniform == "cGain")
+    app.panel.on_slider(row, 1.5)               # what the slider calls
+    rec.capture("slider")
+    n = len(app.reloads)
+    _edit(folder / "mine.material", 'float 0.5  //! range 0 2 label "gain"',
+          'float 0.25  //! range 0 8 label "strength"')
+    result["reload_seconds"] = _wait_for_reload(app, n + 1)
+    app.step()
+    result["reload"] = dict(app.reloads[-1]) if len(app.reloads) > n else {}
+    result["rows_after"] = rows()
+    rec.capture("kept")                          # the user's 1.5 stays
+    app.reset_params()
+    rec.capture("reset")                         # the script's new 0.25
+    result["views"] = rec.views
+    result["console"] = console.getvalue()
+    return finish(app, result)
+
+
 def resize(out: Path, args: dict) -> dict:
     app, console = open_app(out, technique="HorizonBased", filter="BoxFilter")
     rec = Recorder(app, out)
@@ -303,7 +338,8 @@ def mixed(out: Path, args: dict) -> dict:
     return result
 
 
-SCENARIOS = {"mixed": mixed, "drive": drive, "slider_drag": slider_drag, "reload": reload, "resize": resize}
+SCENARIOS = {"mixed": mixed, "drive": drive, "slider_drag": slider_drag, "reload": reload, "resize": resize,
+             "user_chain": user_chain}
 
 
 def main() -> int:

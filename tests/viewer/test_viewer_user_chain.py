@@ -182,3 +182,24 @@ def test_without_the_sample_the_browser_starts_on_a_chain(display_env, tmp_path,
     report = json.loads(done.stdout)
     assert "SSAO/GBuffer" not in report["chains"] and "Mine/Tinted" in report["chains"]
     assert report["chain"] == report["chains"][0]
+
+
+def test_pick_a_users_chain_move_its_slider_and_edit_its_script_in_a_window(run_scenario,
+                                                                           user_scripts):
+    result, out = run_scenario("user_chain", folder=str(user_scripts), timeout=180)
+    assert result["start"] == "SSAO/HemisphereMC/NoFilter"      # the preset first
+    assert "Mine/Tinted" in result["chains"]
+    rows = result["rows"]
+    assert rows["cGain"] == {"label": "gain", "lo": 0.0, "hi": 2.0, "default": 0.5,
+                             "declared": True, "group": "Mine/Tinted: Mine/Tint"}
+    assert not rows["cOffset"]["declared"] and rows["cOffset"]["hi"] == 1.0
+    img = {v["name"]: np.load(out / f"{v['name']}.npy") for v in result["views"]}
+    assert img["picked"][0, 0, :3] == pytest.approx([0.6, 0.35, 0.225], abs=1.5 / 255)
+    assert img["slider"][0, 0, :3] == pytest.approx([1.0, 0.85, 0.475], abs=1.5 / 255)
+    # Hot reload of the user's script: rebuilt, the new declaration and value shown.
+    assert result["reload_seconds"] < 2.0 and result["reload"]["rebuilt"], result["reload"]
+    after = result["rows_after"]["cGain"]
+    assert (after["label"], after["hi"], after["default"]) == ("strength", 8.0, 0.25)
+    assert np.array_equal(img["kept"], img["slider"])
+    assert img["reset"][0, 0, :3] == pytest.approx([0.35, 0.225, 0.1625], abs=1.5 / 255)
+    assert result["shutdown"]["clean"], result["shutdown"]
