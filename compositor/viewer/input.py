@@ -21,6 +21,7 @@ from compositor.viewer.state import ViewerState
 
 class Key:
     SPACE = 32
+    C = 67
     MINUS = 45
     EQUAL = 61
     LEFT_BRACKET, RIGHT_BRACKET = 91, 93
@@ -48,6 +49,9 @@ class Binding:
 
 #: Discrete actions (on press and on auto-repeat for cycling keys).
 BINDINGS: tuple[Binding, ...] = (
+    Binding(Key.C, False, "next_chain", "C / Shift+C: next / previous chain or compositor of "
+                                        "the scripts"),
+    Binding(Key.C, True, "previous_chain", ""),
     Binding(Key.T, False, "next_technique", "T / Shift+T: next / previous technique"),
     Binding(Key.T, True, "previous_technique", ""),
     Binding(Key.F, False, "next_filter", "F / Shift+F: next / previous filter"),
@@ -86,7 +90,7 @@ MOVEMENT_HELP = ("W A S D (or arrows): fly; Q / E (PgDn / PgUp): down / up; "
                  "drag with the left or right mouse button: look around")
 
 #: Actions that repeat while their key is held (cycling through lists).
-_REPEATING = {"next_technique", "previous_technique", "next_filter", "previous_filter",
+_REPEATING = {"next_chain", "previous_chain", "next_technique", "previous_technique", "next_filter", "previous_filter",
               "next_debug_view", "previous_debug_view", "next_scene", "previous_scene",
               "faster", "slower"}
 
@@ -117,6 +121,8 @@ class InputHandler:
         self.dragging: int | None = None        # mouse button held for looking
         self.cursor_pos: tuple[float, float] | None = None
         self._actions: dict[str, Callable[[], None]] = {
+            "next_chain": lambda: state.cycle_chain(1),
+            "previous_chain": lambda: state.cycle_chain(-1),
             "next_technique": lambda: state.cycle_technique(1),
             "previous_technique": lambda: state.cycle_technique(-1),
             "next_filter": lambda: state.cycle_filter(1),

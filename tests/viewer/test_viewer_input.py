@@ -196,6 +196,16 @@ def test_help_lists_every_documented_key():
     lines = help_lines()
     assert len(lines) == sum(1 for b in BINDINGS if b.help) + 2
     text = "\n".join(lines)
-    for word in ("technique", "filter", "modulate", "G-buffer", "scene", "screenshot", "vsync",
+    for word in ("chain", "technique", "filter", "modulate", "G-buffer", "scene", "screenshot", "vsync",
                  "reload", "quit", "W A S D"):
         assert word in text
+
+
+def test_c_cycles_the_chains():
+    state = ViewerState.initial(SampleChoices(["A"], ["F"], [], True, False), ["x"], "x",
+                                chains=["One", "Two"])
+    h = InputHandler(state, FlyCamera(Camera()))
+    tap(h, Key.C)
+    assert state.custom_chain == "One"
+    tap(h, Key.C, MOD_SHIFT)
+    assert state.custom_chain == "Two"

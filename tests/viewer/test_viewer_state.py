@@ -140,3 +140,26 @@ def test_new_scripts_keep_what_still_exists():
     assert s.debug_view is None and s.modulate is False
     s.update_choices(SampleChoices(["Mine"], ["BoxFilter"], [], True, True))
     assert s.technique == "Mine"
+
+
+def test_the_chain_picker_and_c_cycle_every_chain_and_the_sample_comes_back():
+    chains = ["Mine/Chain", "B&W", "SSAO/GBuffer"]
+    s = make(chains=chains)
+    assert s.is_sample and s.chains == chains
+    s.cycle_chain()                                  # from the sample: the first chain
+    assert s.custom_chain == "Mine/Chain" and s.chain_key() == ("custom", "Mine/Chain")
+    s.cycle_chain(-1)
+    assert s.custom_chain == "SSAO/GBuffer"          # wraps
+    s.set_chain("Nope")                              # not a chain of the scripts: ignored
+    assert s.custom_chain == "SSAO/GBuffer"
+    s.set_chain("B&W")
+    assert s.chain_label == "B&W"
+    s.cycle_technique()                              # the preset's keys go back to it
+    assert s.is_sample
+
+
+def test_without_the_sample_it_starts_on_the_first_chain():
+    s = ViewerState.initial(SampleChoices(), ["x"], "x", chains=["A", "B"])
+    assert s.custom_chain == "A"
+    s.update_choices(SampleChoices(), ["B", "C"])
+    assert s.chains == ["B", "C"] and s.custom_chain == "A"   # its build error will say so
