@@ -89,3 +89,34 @@ def test_declared_spec_units_default_and_widening():
 def test_guessed_ranges():
     assert (guessed_spec("c", 0.3).lo, guessed_spec("c", 0.3).hi) == (0.0, 1.2)
     assert guessed_spec("c", -2.0).lo == -8.0 and not guessed_spec("c", 1.0).declared
+
+
+def test_a_declaration_travels_with_inheritance():
+    """``material B : A`` that changes only the value keeps A's slider: the
+    inherited line (declared) comes first, B's value after it."""
+    lib = compile_text("""\
+fragment_program P glsl
+{
+    source p.glsl
+}
+material A
+{
+    technique { pass { fragment_program_ref P
+    {
+        param_named cGain float 0.5  //! range 0 2 label "gain"
+    } } }
+}
+material B : A
+{
+    technique { pass { fragment_program_ref P
+    {
+        param_named cGain float 1.5
+    } } }
+}
+""", "t.material")
+    assert not lib.diagnostics
+    params = lib.materials["B"].techniques[0].passes[0].programs["fragment"].params
+    gains = [p for p in params if p.name == "cGain"]
+    assert gains[-1].values == (1.5,)
+    declared = [p.slider for p in gains if p.slider is not None]
+    assert len(declared) == 1 and declared[0].label == "gain" and declared[0].hi == 2.0
