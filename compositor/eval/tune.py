@@ -10,8 +10,8 @@ technique has nothing else, e.g. Volumetric, and then said to be a
 calibration of the radius, not the same ``r``).
 
 Search: a bounded compass (coordinate pattern) search in parameter space
-normalised to [0, 1] by the OGRE sample's slider ranges
-(:data:`compositor.ssao.sample.PARAMS`): from the script's defaults, try
+normalised to [0, 1] by the OGRE sample's slider ranges as the materials
+declare them (:func:`compositor.ssao.sample.sample_specs`): from the script's defaults, try
 each coordinate a step up and down, move to any improvement, halve the step
 when no move improves, stop at ``min_step`` or after ``budget`` renders.
 Deterministic (the renders are: fixed noise textures), derivative free, and
