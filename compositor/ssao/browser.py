@@ -6,7 +6,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from compositor.graph.chain import ChainSpec
-from compositor.ssao.sample import SampleChoices, sample_chain
+from dataclasses import replace
+
+from compositor.defs.slider import ParamSpec
+from compositor.ssao.sample import SAMPLE_PARAMS, SampleChoices, sample_chain
 
 if TYPE_CHECKING:
     from compositor.graph.catalog import Catalog
@@ -39,3 +42,9 @@ class SsaoPreset:
             current = s.debug_view if s.is_sample and s.debug_view else "(none)"
             panel.combo("G-buffer view", "debug_view", views, current,
                         lambda v: s.set_debug_view(None if v == "(none)" else v))
+
+    def annotate(self, uniform: str, spec: ParamSpec) -> ParamSpec:
+        meta = SAMPLE_PARAMS.get(uniform)
+        if meta is None:
+            return spec
+        return replace(spec, reference=meta.reference, used_by=meta.used_by, ogre=meta.ogre)

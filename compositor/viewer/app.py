@@ -330,13 +330,17 @@ class ViewerApp:
     def _new_rows(self) -> None:
         self.rows = graph_params(self.graph.plan, self.resources.catalog, self.graph.params,
                                  self.scene)
+        for row in self.rows:
+            row.spec = self.preset.annotate(row.uniform.rpartition(":")[2], row.spec)
 
     def _rows_stale(self) -> bool:
         """Whether the scripts now declare other sliders or values than the rows show."""
         fresh = graph_params(self.graph.plan, self.resources.catalog, self.graph.params,
                              self.scene)
-        return [(r.uniform, r.spec, r.default) for r in fresh] != \
-            [(r.uniform, r.spec, r.default) for r in self.rows]
+        def key(rows: list[ParamInfo]) -> list[tuple]:
+            return [(r.uniform, r.spec.label, r.spec.lo, r.spec.hi, r.spec.scale, r.spec.kind,
+                     r.spec.log, r.spec.description, r.default) for r in rows]
+        return key(fresh) != key(self.rows)
 
     def reset_params(self) -> None:
         """Every parameter back to the scripts' values."""

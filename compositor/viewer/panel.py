@@ -40,7 +40,7 @@ class PanelModel:
 
 def tooltip(row: ParamInfo, value: Any) -> str:
     spec = row.spec
-    lines = [spec.reference or spec.label]
+    lines = [spec.label] + ([f"OGRE sample: {spec.reference}"] if spec.reference else [])
     if spec.description:
         lines.append(spec.description)
     lines.append(f"{row.uniform} = {value!r} (script: {row.default!r})")

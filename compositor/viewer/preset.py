@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any, Protocol
 
 if TYPE_CHECKING:
+    from compositor.defs.slider import ParamSpec
     from compositor.graph.catalog import Catalog
     from compositor.graph.chain import ChainSpec
     from compositor.viewer.state import ViewerState
@@ -30,6 +31,10 @@ class Preset(Protocol):
 
     def draw(self, panel: Any, state: "ViewerState") -> None:
         """Its pickers in the panel (``panel.combo``, ``panel.checkbox``)."""
+
+    def annotate(self, uniform: str, spec: "ParamSpec") -> "ParamSpec":
+        """The slider of a row, with what the preset knows of it (the OGRE
+        sample's name for it, shown in the tooltip); ranges stay the scripts'."""
 
 
 def default_preset() -> Preset:

@@ -115,3 +115,27 @@ def test_shutdown_report_allowance():
     assert not ShutdownReport(dict(zero, texture=1), zero, "GL_NO_ERROR", 5).clean
     assert not ShutdownReport(zero, zero, "GL_INVALID_OPERATION").clean
     assert ShutdownReport(dict(zero, query=3), zero, "GL_NO_ERROR").clean   # see tracker docs
+
+
+def test_the_ssao_preset_names_the_ogre_sliders_and_the_tooltip_says_declared_or_guessed(res):
+    from compositor.ssao.browser import SsaoPreset
+    from compositor.viewer.panel import tooltip
+
+    preset = SsaoPreset()
+    rows, _ = rows_of(res, "HorizonBased", "CrossBilateralFilter")
+    for r in rows:
+        r.spec = preset.annotate(r.uniform.rpartition(":")[2], r.spec)
+    by = {r.uniform: r for r in rows}
+    angle = by["cAngleBias"]
+    assert angle.spec.reference == "angle bias (radians)" and angle.spec.declared
+    text = tooltip(angle, 0.3)
+    assert "OGRE sample: angle bias (radians)" in text and "declared range 0 to 1.5708" in text
+    direction = next(r for r in rows if r.uniform.endswith(":cDirection"))
+    assert direction.spec.reference == "" and "range guessed" in tooltip(direction, (1.0, 0.0))
+    # The preset's chain is the sample's.
+    from compositor.viewer.state import ViewerState
+
+    state = ViewerState.initial(preset.choices(res.catalog), ["cornell"], "cornell",
+                                technique="Crytek", filter="BoxFilter")
+    assert [e.compositor for e in preset.chain(res.catalog, state).entries if e.enabled] == \
+        ["SSAO/GBuffer", "SSAO/Crytek", "SSAO/Post/BoxFilter"]
