@@ -82,13 +82,29 @@ def face_viewer(normal: np.ndarray, geometric: np.ndarray,
     return ns, ng
 
 
-def primary_hits(rays: RayScene, camera: Camera, width: int, height: int) -> PrimarySamples:
-    """Cast one ray per pixel centre, clipped to the camera's near and far planes."""
-    eye, dirs = camera.world_rays(width, height)
+def _dot(a: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Row-wise a . v, written out per component: a matrix-vector product may take
+    a BLAS path whose rounding depends on how many rows there are, and a tile of
+    an image must give its pixels the same bits as the whole image does."""
+    return a[:, 0] * v[0] + a[:, 1] * v[1] + a[:, 2] * v[2]
+
+
+def primary_hits(rays: RayScene, camera: Camera, width: int, height: int,
+                 rows: tuple[int, int] | None = None) -> PrimarySamples:
+    """Cast one ray per pixel centre, clipped to the camera's near and far planes.
+
+    ``rows=(y0, y1)``: only the pixels of those rows of the W x H view (a
+    tile); ``pixel`` and ``mask`` still index the whole image, and every
+    sample is bit-identical to the whole image's.
+    """
+    y0, y1 = (0, height) if rows is None else (int(rows[0]), int(rows[1]))
+    if not 0 <= y0 <= y1 <= height:
+        raise ValueError(f"rows {y0}..{y1} are not within 0..{height}")
+    eye, dirs = camera.world_rays(width, height, (y0, y1))
     dirs = dirs.reshape(-1, 3)
     _, _, back = camera.basis()
     # Ray parameter -> view depth: depth = t * cos(angle to the view axis).
-    cos_axis = dirs @ (-back)
+    cos_axis = _dot(dirs, -back)
     t_near = camera.near / cos_axis
     t_far = camera.far / cos_axis
     origins = eye[None, :] + dirs * t_near[:, None]
@@ -98,8 +114,9 @@ def primary_hits(rays: RayScene, camera: Camera, width: int, height: int) -> Pri
     surf = rays.surface(hits, index)
     view = dirs[index]
     ns, ng = face_viewer(surf.shading_normal, surf.geometric_normal, view)
-    depth = (surf.position - eye) @ (-back)
+    depth = _dot(surf.position - eye, -back)
     mask = np.zeros(width * height, dtype=bool)
-    mask[index] = True
-    return PrimarySamples(width, height, mask.reshape(height, width), index,
+    pixel = index + y0 * width
+    mask[pixel] = True
+    return PrimarySamples(width, height, mask.reshape(height, width), pixel,
                           surf.position, ns, ng, view, depth)

@@ -33,10 +33,9 @@ import numpy as np
 
 from compositor.errors import UsageError
 from compositor.eval.cache import ArrayCache, fields_key
-from compositor.eval.primary import primary_hits
 from compositor.eval.raycast import RayScene
 from compositor.eval.reference import (DEFAULT_BATCH_RAYS, DEFAULT_OFFSET, DEFAULT_RAYS,
-                                       AOIntegrator, AOSettings, BakeResult, _check_size,
+                                       AOSettings, BakeResult, _check_size, bake_band,
                                        bake_reference, reference_fields)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
@@ -83,12 +82,28 @@ class RadiusSpec:
         return (f"r = {self.value:g} of the screen height at each pixel's depth "
                 f"(r(p) = {self.value:g} * 2 z tan(fovy/2))")
 
+    def radius_function(self, camera: Camera) -> "ScreenRadius":
+        """:meth:`radius_at` for ``camera``'s field of view, as a picklable callable."""
+        return ScreenRadius(self, float(camera.fovy))
+
     def radius_at(self, depth: np.ndarray, fovy_degrees: float) -> np.ndarray:
         """The radius at view depths ``depth`` (float64)."""
         z = np.asarray(depth, dtype=np.float64)
         if self.mode == "world":
             return np.full(z.shape, self.value)
         return self.value * 2.0 * z * math.tan(math.radians(fovy_degrees) / 2.0)
+
+
+@dataclass(frozen=True)
+class ScreenRadius:
+    """Depth -> radius of one :class:`RadiusSpec` and field of view (what a tile
+    of a screen-space bake is given; a closure would not travel to a worker)."""
+
+    spec: RadiusSpec
+    fovy: float
+
+    def __call__(self, depth: np.ndarray) -> np.ndarray:
+        return self.spec.radius_at(depth, self.fovy)
 
 
 def apply_radius(graph: Any, spec: RadiusSpec) -> dict[str, float]:
@@ -149,30 +164,29 @@ def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
                               time.perf_counter() - start, 0, str(store.paths(key)[0]),
                               info=info)
     rs = RayScene(scene, robust=robust)
-    prim = primary_hits(rs, camera, width, height)
-    radii = spec.radius_at(prim.depth, camera.fovy)
-    rmax = float(radii.max()) if prim.count else float(fraction)
-    settings = AOSettings(radius=max(rmax, 1e-30), rays=rays, falloff=falloff, seed=seed,
-                          offset=offset)
-    integrator = AOIntegrator(rs, settings, batch_rays)
-    job = integrator.prepare(prim.position, prim.normal, prim.geometric_normal, prim.view_dir)
-    job.radii = np.minimum(radii, float(np.finfo(np.float32).max)).astype(np.float32)
-    values = integrator.integrate(job, threads, progress,
-                                  desc="reference AO (screen-space radius)")
-    ao = np.full(width * height, np.nan, dtype=np.float32)
-    ao[prim.pixel] = values
-    ao = ao.reshape(height, width)
+    band = bake_band(rs, camera, (width, height), keyed, radius_of=spec.radius_function(camera),
+                     threads=threads, progress=progress, batch_rays=batch_rays,
+                     desc="reference AO (screen-space radius)")
+    return screen_result(band.ao, band, keyed, camera, fields, store, start, scene, fraction)
+
+
+def screen_result(ao: np.ndarray, band: Any, keyed: AOSettings, camera: Camera,
+                  fields: dict, store: ArrayCache | None, start: float, scene: Scene,
+                  fraction: float) -> BakeResult:
+    """The :class:`BakeResult` of a finished screen-space bake (whole or tiled):
+    ``band`` carries its pixel count, offset and radius range; stored in ``store``."""
+    rmin, rmax = band.radius_range or (float(fraction), float(fraction))
+    settings = AOSettings(radius=max(rmax, 1e-30), rays=keyed.rays, falloff=keyed.falloff,
+                          seed=keyed.seed, offset=keyed.offset)
     seconds = time.perf_counter() - start
     info = {"scene": scene.name, "source": scene.source, "seconds": seconds,
-            "pixels": int(prim.count), "rays_cast": int(prim.count) * rays,
-            "triangles": scene.triangle_count, "offset": job.offset,
+            "pixels": band.pixels, "rays_cast": band.pixels * keyed.rays,
+            "triangles": scene.triangle_count, "offset": band.offset,
             "radius_mode": "screen", "screen_fraction": float(fraction),
-            "max_radius": rmax,
-            "min_radius": float(radii.min()) if prim.count else float(fraction)}
+            "max_radius": rmax, "min_radius": rmin}
     path, error = "", ""
     if store is not None:
         written = store.store(fields, ao, {"info": info})
         path, error = (str(written), "") if written else ("", store.last_error or "")
-    return BakeResult(ao, settings, camera, key, False, seconds, int(prim.count) * rays,
-                      path, error, info)
-
+    return BakeResult(ao, settings, camera, fields_key(fields), False, seconds,
+                      band.pixels * keyed.rays, path, error, info)

@@ -61,7 +61,11 @@ threads (embreex and numpy release the GIL). Per ray, the baker adds to
 Embree's own work only a gather of tabulated local directions, a 3x3 frame
 transform, a 16-byte origin copy and a sign-bit count (about 10% of the
 ray's cost here). Results do not depend on the thread count or the batch
-size: each point's rotation depends only on ``(seed, point index)``.
+size: each point's rotation depends only on ``(seed, point index)``, and
+in an image the point index is the pixel's own (row-major) index, not its
+rank among the pixels with geometry. So a band of rows baked alone
+(:func:`bake_band`, what a worker of a cluster bakes) holds the same bits as
+the same rows of the whole image.
 """
 from __future__ import annotations
 
@@ -72,6 +76,7 @@ import threading
 import time
 from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 from dataclasses import asdict, dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -80,13 +85,15 @@ from compositor.eval.cache import ArrayCache, fields_key, scene_digest
 from compositor.eval.primary import primary_hits
 from compositor.eval.progress import Progress
 from compositor.eval.raycast import RayScene
-from compositor.eval.sampling import (SAMPLER_VERSION, direction_table, point_randomisation,
-                                      rotated_frames)
+from compositor.eval.sampling import (SAMPLER_VERSION, direction_table, indexed_randomisation,
+                                      point_randomisation, rotated_frames)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
 #: Part of the cache key: bump when the primary-hit or normal conventions change.
-REFERENCE_VERSION = 1
+#: 2: a pixel's randomisation is indexed by the pixel (was: by its rank among
+#: the pixels with geometry), so that a tile of the image bakes alone.
+REFERENCE_VERSION = 2
 FALLOFFS = ("none", "linear", "quadratic")
 DEFAULT_RAYS = 256
 DEFAULT_OFFSET = 1e-5
@@ -199,12 +206,15 @@ class AOIntegrator:
     # -- preparation -----------------------------------------------------------
     def prepare(self, points: np.ndarray, normals: np.ndarray,
                 geometric_normals: np.ndarray | None = None,
-                view_dirs: np.ndarray | None = None) -> AOJob:
+                view_dirs: np.ndarray | None = None,
+                indices: np.ndarray | None = None) -> AOJob:
         """Lift origins and build per-point frames and rotations.
 
         Origins are lifted by the offset along ``geometric_normals`` (default:
         ``normals``) and, given the primary rays' unit ``view_dirs``, by the
         same distance back towards the eye (see the module docstring).
+        Point ``k`` gets randomisation ``indices[k]`` of the seed (default
+        ``k``); an image passes its pixel indices.
         """
         p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         n = _unit(np.asarray(normals, dtype=np.float64).reshape(-1, 3), "normals")
@@ -223,7 +233,13 @@ class AOIntegrator:
                 raise UsageError(f"view directions ({len(v)}) and points ({len(p)}) must "
                                  f"have the same length")
             lift = g - v
-        starts, turns = point_randomisation(len(p), self.settings.seed)
+        if indices is None:
+            starts, turns = point_randomisation(len(p), self.settings.seed)
+        else:
+            if len(indices) != len(p):
+                raise UsageError(f"indices ({len(indices)}) and points ({len(p)}) must have "
+                                 f"the same length")
+            starts, turns = indexed_randomisation(indices, self.settings.seed)
         origins = np.zeros((len(p), 4), dtype=np.float32)
         origins[:, :3] = p + lift * offset
         return AOJob(origins=origins, frames=rotated_frames(n, turns), starts=starts,
@@ -414,20 +430,61 @@ def bake_reference(scene: Scene, size: tuple[int, int], radius: float,
                               time.perf_counter() - start, 0,
                               str(store.paths(key)[0]), info=meta.get("info", {}))
     rs = RayScene(scene, robust=robust)
-    prim = primary_hits(rs, camera, width, height)
-    integrator = AOIntegrator(rs, settings, batch_rays)
-    job = integrator.prepare(prim.position, prim.normal, prim.geometric_normal, prim.view_dir)
-    values = integrator.integrate(job, threads=threads, progress=progress)
-    ao = np.full(width * height, np.nan, dtype=np.float32)
-    ao[prim.pixel] = values
-    ao = ao.reshape(height, width)
+    band = bake_band(rs, camera, (width, height), settings, threads=threads,
+                     progress=progress, batch_rays=batch_rays)
+    ao = band.ao
     seconds = time.perf_counter() - start
     info = {"scene": scene.name, "source": scene.source, "seconds": seconds,
-            "pixels": int(prim.count), "rays_cast": int(prim.count) * settings.rays,
-            "triangles": scene.triangle_count, "offset": job.offset}
+            "pixels": band.pixels, "rays_cast": band.pixels * settings.rays,
+            "triangles": scene.triangle_count, "offset": band.offset}
     path, error = "", ""
     if store is not None:
         written = store.store(fields, ao, {"info": info})
         path, error = (str(written), "") if written else ("", store.last_error or "")
     return BakeResult(ao, settings, camera, key, False, seconds,
-                      int(prim.count) * settings.rays, path, error, info)
+                      band.pixels * settings.rays, path, error, info)
+
+
+@dataclass
+class Band:
+    """A tile of a reference image: rows ``y0 .. y1 - 1``, every column."""
+
+    rows: tuple[int, int]
+    ao: np.ndarray               # (y1 - y0, W) float32, NaN where no geometry
+    pixels: int                  # pixels with geometry
+    offset: float                # the origin lift used, world units
+    #: (min, max) of the per-pixel radii (a screen-space radius), None without.
+    radius_range: tuple[float, float] | None = None
+
+
+def bake_band(rs: RayScene, camera: Camera, size: tuple[int, int], settings: AOSettings,
+              rows: tuple[int, int] | None = None, *,
+              radius_of: Callable[[np.ndarray], np.ndarray] | None = None,
+              threads: int | None = None, progress: bool | None = False,
+              batch_rays: int = DEFAULT_BATCH_RAYS, desc: str = "reference AO") -> Band:
+    """Reference AO of rows ``rows`` (default: all) of the ``size`` image.
+
+    Every pixel's value depends only on the scene, camera, size, settings and
+    the pixel itself (its primary hit and its randomisation, indexed by the
+    pixel), so tiles baked anywhere, in any order, assemble into the
+    whole-image bake bit for bit. ``radius_of`` maps the pixels' view depths
+    to a radius each (a screen-space radius); ``settings.radius`` is then
+    unused.
+    """
+    width, height = int(size[0]), int(size[1])
+    y0, y1 = (0, height) if rows is None else (int(rows[0]), int(rows[1]))
+    prim = primary_hits(rs, camera, width, height, (y0, y1))
+    integrator = AOIntegrator(rs, settings, batch_rays)
+    job = integrator.prepare(prim.position, prim.normal, prim.geometric_normal, prim.view_dir,
+                             indices=prim.pixel)
+    radius_range = None
+    if radius_of is not None:
+        radii = np.asarray(radius_of(prim.depth), dtype=np.float64)
+        job.radii = np.minimum(radii, float(np.finfo(np.float32).max)).astype(np.float32)
+        if prim.count:
+            radius_range = (float(radii.min()), float(radii.max()))
+    values = integrator.integrate(job, threads=threads, progress=progress, desc=desc)
+    ao = np.full((y1 - y0) * width, np.nan, dtype=np.float32)
+    ao[prim.pixel - y0 * width] = values
+    return Band((y0, y1), ao.reshape(y1 - y0, width), int(prim.count), job.offset,
+                radius_range)

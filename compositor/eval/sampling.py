@@ -65,9 +65,13 @@ def r2_sequence(count: int, first: int = 0) -> np.ndarray:
     return np.mod(0.5 + k * alpha, 1.0)
 
 
-def _rng(seed: int, stream: int) -> np.random.Generator:
-    return np.random.default_rng(np.random.SeedSequence([int(seed) & 0xFFFF_FFFF,
-                                                          _STREAM, stream]))
+def _rng(seed: int, stream: int, skip: int = 0) -> np.random.Generator:
+    bits = np.random.PCG64(np.random.SeedSequence([int(seed) & 0xFFFF_FFFF, _STREAM, stream]))
+    if skip:
+        # One double per 64-bit draw: skipping ``skip`` draws starts the stream
+        # at element ``skip``, so a tile computes only its own slice.
+        bits.advance(int(skip))
+    return np.random.Generator(bits)
 
 
 def bake_shift(seed: int) -> float:
@@ -75,13 +79,28 @@ def bake_shift(seed: int) -> float:
     return float(_rng(seed, 0).random())
 
 
-def point_randomisation(count: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """(start indices (count,) int64 in [0, START_RANGE), turns (count,) float64 in [0, 1))."""
+def point_randomisation(count: int, seed: int = 0, first: int = 0
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """(start indices (count,) int64 in [0, START_RANGE), turns (count,) float64 in [0, 1))
+    of points ``first .. first+count-1``."""
+    if first < 0:
+        raise ValueError(f"first must be >= 0, got {first}")
     # Two streams of doubles, so that point i's values do not depend on count
-    # (a bake and a slice of it agree).
-    starts = (_rng(seed, 1).random(count) * START_RANGE).astype(np.int64)
-    turns = _rng(seed, 2).random(count)
+    # or on where a slice starts (a bake, a tile of it and a slice agree).
+    starts = (_rng(seed, 1, first).random(count) * START_RANGE).astype(np.int64)
+    turns = _rng(seed, 2, first).random(count)
     return starts, turns
+
+
+def indexed_randomisation(indices: np.ndarray, seed: int = 0
+                          ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`point_randomisation` of the points with these (global) indices."""
+    idx = np.asarray(indices, dtype=np.int64).reshape(-1)
+    if len(idx) == 0:
+        return np.empty(0, np.int64), np.empty(0, np.float64)
+    lo, hi = int(idx.min()), int(idx.max()) + 1
+    starts, turns = point_randomisation(hi - lo, seed, first=lo)
+    return starts[idx - lo], turns[idx - lo]
 
 
 def tangent_frames(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

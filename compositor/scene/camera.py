@@ -99,25 +99,31 @@ class Camera:
         return math.radians(self.fovy)
 
     # -- rays --------------------------------------------------------------
-    def view_rays(self, width: int, height: int) -> np.ndarray:
+    def view_rays(self, width: int, height: int,
+                  rows: tuple[int, int] | None = None) -> np.ndarray:
         """View-space directions through pixel centres, (H, W, 3), z = -1.
 
         Row 0 is the top of the image (as saved to PNG / read back flipped).
+        ``rows=(y0, y1)`` gives only those rows of the W x H image, with the
+        same values, bit for bit, as the whole image's (a tile of a bake).
         """
         tan_y = math.tan(math.radians(self.fovy) / 2.0)
         tan_x = tan_y * width / height
+        y0, y1 = (0, height) if rows is None else rows
         xs = ((np.arange(width) + 0.5) / width * 2.0 - 1.0) * tan_x
-        ys = (1.0 - (np.arange(height) + 0.5) / height * 2.0) * tan_y
-        d = np.empty((height, width, 3))
+        ys = (1.0 - (np.arange(y0, y1) + 0.5) / height * 2.0) * tan_y
+        d = np.empty((y1 - y0, width, 3))
         d[..., 0] = xs[None, :]
         d[..., 1] = ys[:, None]
         d[..., 2] = -1.0
         return d
 
-    def world_rays(self, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
-        """(origin (3,), unit directions (H, W, 3)) of the primary rays in world space."""
+    def world_rays(self, width: int, height: int, rows: tuple[int, int] | None = None
+                   ) -> tuple[np.ndarray, np.ndarray]:
+        """(origin (3,), unit directions (H, W, 3)) of the primary rays in world space
+        (``rows`` as :meth:`view_rays`)."""
         r, u, b = self.basis()
-        v = self.view_rays(width, height)
+        v = self.view_rays(width, height, rows)
         d = v[..., 0:1] * r + v[..., 1:2] * u + v[..., 2:3] * b
         d /= np.linalg.norm(d, axis=-1, keepdims=True)
         return np.asarray(self.position, dtype=np.float64), d
