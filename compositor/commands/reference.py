@@ -9,6 +9,11 @@ Writes the reference as float32 H x W (``.npy``, NaN where no geometry).
 With ``-o NAME.png`` it writes an 8-bit preview there and the float32 data
 beside it as ``NAME.npy``. Bakes are cached (see :mod:`compositor.eval.cache`);
 ``--no-cache`` bakes afresh and stores nothing.
+
+``--scheduler ADDRESS`` (or ``$DASK_SCHEDULER_ADDRESS``) bakes the image as
+bands of rows (``--tile-rows N``; default about 8 Mrays a band) on a Dask
+cluster (:mod:`compositor.eval.tiles`): the same image, bit for bit, as
+in-process, and the same cache entry.
 """
 from __future__ import annotations
 
@@ -22,6 +27,7 @@ from compositor.commands._common import size_type
 from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference
 from compositor.scene.args import add_scene_arguments, scene_from_args
 from compositor.commands._output import check, made
+from compositor.eval.cluster import add_scheduler_argument, open_runner, scheduler_address
 
 
 def register(subparsers) -> None:
@@ -43,6 +49,10 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="sampling seed (default 0)")
     p.add_argument("--threads", type=int, default=None, help="threads (default: all cores)")
     p.add_argument("--no-cache", action="store_true", help="bake afresh, store nothing")
+    add_scheduler_argument(p)
+    p.add_argument("--tile-rows", metavar="N", type=int, default=None,
+                   help="rows per tile when baking in tiles (default: about 8 Mrays a tile; "
+                        "tiles are used on a --scheduler, or in-process when this is given)")
     prog = p.add_mutually_exclusive_group()
     prog.add_argument("--progress", dest="progress", action="store_true", default=None,
                       help="progress bar on stderr (default: when stderr is a terminal)")
@@ -56,11 +66,22 @@ def run(args: argparse.Namespace) -> int:
     out = check(args.output, (".npy", ".png"))
     suffix = out.suffix.lower()
     npy = out.with_suffix(".npy")
+    if args.tile_rows is not None and args.tile_rows < 1:
+        raise UsageError("--tile-rows must be at least 1")
     scene = scene_from_args(args)
-    result = bake_reference(scene, args.size, args.radius, args.rays,
-                            falloff=args.falloff, seed=args.seed,
-                            threads=args.threads, progress=args.progress,
-                            cache=not args.no_cache)
+    if scheduler_address(args.scheduler) is None and args.tile_rows is None:
+        result = bake_reference(scene, args.size, args.radius, args.rays,
+                                falloff=args.falloff, seed=args.seed,
+                                threads=args.threads, progress=args.progress,
+                                cache=not args.no_cache)
+    else:
+        from compositor.eval.tiles import bake_tiled
+
+        with open_runner(args.scheduler) as runner:
+            result = bake_tiled(runner, scene, args.size, args.radius, args.rays,
+                                falloff=args.falloff, seed=args.seed,
+                                cache=not args.no_cache, rows=args.tile_rows,
+                                progress=args.progress)
     try:
         np.save(made(npy), result.ao, allow_pickle=False)
     except OSError as exc:
@@ -74,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
     pixels = int(result.mask.sum())
     how = ("from the cache" if result.cached else
            f"{result.rays_cast / 1e6:.1f} Mrays in {result.seconds:.2f} s")
+    if "tiles" in result.info:
+        how += f", {result.info['tiles']} tiles ({result.info['tiles_from_cache']} cached)"
     print(f"reference AO of '{scene.name}': {w}x{h}, {args.rays} rays/px, radius "
           f"{args.radius:g}, falloff {args.falloff}: {pixels} pixels with geometry, {how}")
     if result.cache_error:
@@ -81,3 +104,4 @@ def run(args: argparse.Namespace) -> int:
     for path in written:
         print(f"wrote {path}")
     return 0
+

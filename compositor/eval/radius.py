@@ -150,8 +150,7 @@ def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
     # for the key (the fraction is keyed on its own).
     keyed = AOSettings(radius=1.0, rays=rays, falloff=falloff, seed=seed, offset=offset)
     store = ArrayCache.default() if cache is True else (cache or None)
-    fields = {**reference_fields(scene, camera, (width, height), keyed, robust),
-              "kind": "reference-ao-screen", "screen_fraction": repr(float(fraction))}
+    fields = screen_fields(scene, camera, (width, height), keyed, robust, fraction)
     key = fields_key(fields)
     if store is not None:
         found = store.load(fields, shape=(height, width), dtype=np.float32)
@@ -167,11 +166,18 @@ def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
     band = bake_band(rs, camera, (width, height), keyed, radius_of=spec.radius_function(camera),
                      threads=threads, progress=progress, batch_rays=batch_rays,
                      desc="reference AO (screen-space radius)")
-    return screen_result(band.ao, band, keyed, camera, fields, store, start, scene, fraction)
+    return screen_result(band, keyed, camera, fields, store, start, scene, fraction)
 
 
-def screen_result(ao: np.ndarray, band: Any, keyed: AOSettings, camera: Camera,
-                  fields: dict, store: ArrayCache | None, start: float, scene: Scene,
+def screen_fields(scene: Scene, camera: Camera, size: tuple[int, int], keyed: AOSettings,
+                  robust: bool, fraction: float) -> dict:
+    """The cache key's fields of a screen-space bake (``keyed``: radius 1, a placeholder)."""
+    return {**reference_fields(scene, camera, size, keyed, robust),
+            "kind": "reference-ao-screen", "screen_fraction": repr(float(fraction))}
+
+
+def screen_result(band: Any, keyed: AOSettings, camera: Camera, fields: dict,
+                  store: ArrayCache | None, start: float, scene: Scene,
                   fraction: float) -> BakeResult:
     """The :class:`BakeResult` of a finished screen-space bake (whole or tiled):
     ``band`` carries its pixel count, offset and radius range; stored in ``store``."""
@@ -186,7 +192,7 @@ def screen_result(ao: np.ndarray, band: Any, keyed: AOSettings, camera: Camera,
             "max_radius": rmax, "min_radius": rmin}
     path, error = "", ""
     if store is not None:
-        written = store.store(fields, ao, {"info": info})
+        written = store.store(fields, band.ao, {"info": info})
         path, error = (str(written), "") if written else ("", store.last_error or "")
-    return BakeResult(ao, settings, camera, fields_key(fields), False, seconds,
+    return BakeResult(band.ao, settings, camera, fields_key(fields), False, seconds,
                       band.pixels * keyed.rays, path, error, info)

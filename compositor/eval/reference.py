@@ -432,16 +432,22 @@ def bake_reference(scene: Scene, size: tuple[int, int], radius: float,
     rs = RayScene(scene, robust=robust)
     band = bake_band(rs, camera, (width, height), settings, threads=threads,
                      progress=progress, batch_rays=batch_rays)
-    ao = band.ao
+    return world_result(band, settings, camera, fields, store, start, scene)
+
+
+def world_result(band: "Band", settings: AOSettings, camera: Camera, fields: dict,
+                 store: ArrayCache | None, start: float, scene: Scene) -> BakeResult:
+    """The :class:`BakeResult` of a finished bake (``band``: the whole image,
+    baked here or assembled from tiles), stored in ``store``."""
     seconds = time.perf_counter() - start
     info = {"scene": scene.name, "source": scene.source, "seconds": seconds,
             "pixels": band.pixels, "rays_cast": band.pixels * settings.rays,
             "triangles": scene.triangle_count, "offset": band.offset}
     path, error = "", ""
     if store is not None:
-        written = store.store(fields, ao, {"info": info})
+        written = store.store(fields, band.ao, {"info": info})
         path, error = (str(written), "") if written else ("", store.last_error or "")
-    return BakeResult(ao, settings, camera, key, False, seconds,
+    return BakeResult(band.ao, settings, camera, fields_key(fields), False, seconds,
                       band.pixels * settings.rays, path, error, info)
 
 
