@@ -47,6 +47,7 @@ DEFAULT_RAYS = 256
 def register(subparsers: argparse._SubParsersAction) -> None:
     from compositor.eval.evaluate import DEFAULT_FRAMES
     from compositor.eval.reference import FALLOFFS
+    from compositor.eval.cluster import add_scheduler_argument
     from compositor.scene.args import add_scene_arguments
 
     p = subparsers.add_parser(
@@ -98,6 +99,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     tune.add_argument("--tune-renders", metavar="N", type=int, default=None,
                       help="most renders the search may make (default 60)")
     p.add_argument("--no-cache", action="store_true", help="bake the reference afresh")
+    p.add_argument("--scenes", metavar="FILE", type=Path, default=None,
+                   help="evaluate every scene of this scene set (TOML, JSON or samples.cfg; "
+                        "see compositor.eval.scene_set) into one report, per scene and "
+                        "aggregated")
+    add_scheduler_argument(p)
+    p.add_argument("--tile-rows", metavar="N", type=int, default=None,
+                   help="rows per reference tile on a --scheduler (default: about 8 Mrays "
+                        "a tile)")
     prog = p.add_mutually_exclusive_group()
     prog.add_argument("--progress", dest="progress", action="store_true", default=None,
                       help="progress on stderr (default: when stderr is a terminal)")
@@ -131,11 +140,12 @@ def _check_sets(sets: list[tuple[str, Any]]) -> None:
 def run(args: argparse.Namespace) -> int:
     from compositor.commands._common import (parse_names, parse_sets, parse_size,
                                              resources_from_args)
-    from compositor.eval.evaluate import (Rendered, Target, chain_targets, check_sets,
-                                          evaluate_targets, sample_targets, settable_names)
-    from compositor.eval.radius import bake_matching_reference
+    from compositor.eval.cluster import open_runner
+    from compositor.eval.evaluate import (chain_targets, check_sets, sample_targets,
+                                          settable_names)
     from compositor.eval.report import markdown_table, write_report
-    from compositor.scene.args import scene_from_args
+    from compositor.eval.scene_eval import EvalOptions, TuneRequest, evaluate_cases
+    from compositor.eval.worker import ResourceSpec
     from compositor.ssao.sample import SampleChoices
 
     check(args.output, folder=True)
@@ -146,6 +156,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--frames must be at least 1")
     if args.tune_renders is not None and args.tune_renders < 1:
         raise UsageError("--tune-renders must be at least 1")
+    if args.tile_rows is not None and args.tile_rows < 1:
+        raise UsageError("--tile-rows must be at least 1")
     spec = radius_from_args(args)
     sets = parse_sets(args.sets)
     _check_sets(sets)
@@ -155,8 +167,8 @@ def run(args: argparse.Namespace) -> int:
         if progress:
             print(text, file=sys.stderr, flush=True)
 
+    cases = _cases(args, spec)
     res = resources_from_args(args)
-    scene = scene_from_args(args)
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques")
@@ -173,40 +185,37 @@ def run(args: argparse.Namespace) -> int:
         plans = [res.plan(t.chain, size) for t in targets + tune_target]
         if sets:
             check_sets(sets, [settable_names(p) for p in plans])
-        say(f"baking the reference: {scene.name}, {size[0]}x{size[1]}, {args.rays} rays/px, "
-            f"{spec.describe()}")
-        ref = bake_matching_reference(scene, size, spec, args.rays, falloff=args.falloff,
-                                      progress=progress, cache=not args.no_cache)
-
-        tuned = None
+        tune = None
         if args.tune:
-            from compositor.eval.tune import DEFAULT_BUDGET, tune_technique
+            from compositor.eval.tune import DEFAULT_BUDGET
 
-            say(f"tuning {args.tune} / {args.tune_filter}")
-            tuned = tune_technique(res, scene, ref.ao, args.tune, args.tune_filter, size,
-                                   radius=spec, sets=sets, names=parse_names(args.tune_params, "--tune-params"),
-                                   budget=args.tune_renders or DEFAULT_BUDGET,
-                                   frames=args.frames, timing=args.timing,
-                                   log=say if progress else None)
-            # The best settings are one more chain of the evaluation, timed in
-            # the same round-robin as the others, so its time compares.
-            t = tune_target[0]
-            targets.append(Target(f"{args.tune} (tuned)", args.tune_filter, t.chain,
-                                  settings=tuple(tuned.search.best.items())))
-
-        def on_result(r: Rendered, rec) -> None:
-            say(f"  {rec.label}: {rec.gpu_ms:.2f} ms, RMSE {rec.rmse:.4f}")
-
-        ev = evaluate_targets(res, scene, targets, ref.ao, size=size, radius=spec,
-                              rays=args.rays, scene_name=scene.name, sets=sets,
-                              frames=args.frames, timing=args.timing, space=args.space,
-                              on_result=on_result)
-        records, results = list(ev.records), ev.results()
+            names = parse_names(args.tune_params, "--tune-params")
+            tune = TuneRequest(args.tune, args.tune_filter,
+                               tuple(names) if names is not None else None,
+                               args.tune_renders or DEFAULT_BUDGET)
+        opts = EvalOptions(size=size, rays=args.rays, falloff=args.falloff,
+                           sets=tuple(sets), frames=args.frames, timing=args.timing,
+                           space=args.space, cache=not args.no_cache,
+                           tile_rows=args.tile_rows, tune=tune)
+        with open_runner(args.scheduler) as runner:
+            results = evaluate_cases(runner, ResourceSpec.from_args(args), res, cases,
+                                     targets, opts,
+                                     tune_target=tune_target[0] if tune_target else None,
+                                     progress=progress, log=say if progress else None)
+    for cr in results:
+        for rec in cr.evaluation.records:
+            say(f"  {cr.case.name}: {rec.label}: {rec.gpu_ms:.2f} ms, RMSE {rec.rmse:.4f}")
+    if args.scenes is not None:
+        return _write_set(args, results, size, spec)
+    cr = results[0]
+    scene, ref, tuned = cr.case.scene, cr.reference, cr.tuned
+    records, images = list(cr.evaluation.records), cr.evaluation.results()
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
-    files = write_report(records, args.output, reference=ref.ao, results=results,
+    files = write_report(records, args.output, reference=ref.ao, results=images,
                          metric=args.metric, title=title)
     settings = _settings(args, scene, size, spec, ref)
+    settings["timed_on"] = cr.timed_on
     _augment_json(files.json, settings, tuned)
     _augment_markdown(files.markdown, settings, tuned)
     print(markdown_table(records, args.metric))
@@ -215,6 +224,61 @@ def run(args: argparse.Namespace) -> int:
     for path in (files.json, files.markdown, files.pareto, files.sheet):
         if path is not None:
             print(f"wrote {path}")
+    return 0
+
+
+def _cases(args: argparse.Namespace, spec) -> list:
+    """The scene set of --scenes, or the one scene of --sample / --mesh."""
+    from compositor.errors import SourceLoc
+    from compositor.eval.scene_set import SceneCase, load_scene_set
+    from compositor.scene.args import scene_from_args
+
+    if args.scenes is not None:
+        if args.sample is not None or args.mesh is not None or args.camera is not None:
+            raise UsageError("--scenes gives the scenes and their cameras: leave out "
+                             "--sample, --mesh and --camera")
+        return load_scene_set(args.scenes, spec)
+    scene = scene_from_args(args)
+    return [SceneCase(scene.name, scene, spec, SourceLoc("<command line>"))]
+
+
+def _write_set(args: argparse.Namespace, results, size, spec) -> int:
+    from compositor.eval.set_report import aggregate, aggregate_markdown, write_set_report
+
+    scenes = []
+    for cr in results:
+        s = _settings(args, cr.case.scene, size, cr.case.radius, cr.reference)
+        s["timed_on"] = cr.timed_on
+        scenes.append(s)
+    settings = {"scene_set": str(args.scenes), "size": list(size), "rays": args.rays,
+                "falloff": args.falloff, "frames": args.frames, "space": args.space,
+                "sets": {k: v for k, v in (s.split("=", 1) for s in args.sets)},
+                "scenes": scenes}
+    machines = sorted({cr.timed_on for cr in results})
+    how = ("## How this was measured\n\n"
+           f"Each case's reference: ray-traced AO, {args.rays} rays per pixel, falloff "
+           f"{args.falloff}, with the case's radius (given to the techniques as well). "
+           f"Time: median of {args.frames} frames after a warm-up, summed over the chain's "
+           "passes. Every chain of a case was timed in one run on one machine, in turns "
+           "frame by frame, so the times of one case compare. "
+           + (f"The cases were timed on {len(machines)} workers ({', '.join(machines)}); "
+              "times of different cases may come from different machines, so compare "
+              "techniques within a case, or by the aggregate, whose every mean is over the "
+              "same cases and machines."
+              if len(machines) > 1 or machines != ["in-process"] else
+              "Every case was timed in this one process."))
+    title = (f"SSAO error against run time: {len(results)} cases of {Path(args.scenes).name}, "
+             f"{size[0]}x{size[1]}, {args.rays} rays")
+    files = write_set_report(results, args.output, metric=args.metric, title=title,
+                             settings=settings, how=how)
+    print(aggregate_markdown(aggregate([r for cr in results for r in cr.evaluation.records]),
+                             args.metric))
+    for cr in results:
+        if cr.tuned is not None:
+            print(f"{cr.case.label}: {cr.tuned.summary()}")
+    for key in ("json", "markdown", "pareto", "sheet"):
+        if key in files:
+            print(f"wrote {files[key]}")
     return 0
 
 

@@ -145,7 +145,7 @@ class DaskRunner:
         results: list[Any] = [None] * len(futures)
         try:
             with Progress(len(futures), desc, unit="tasks", enabled=progress) as bar:
-                for fut in distributed.as_completed(futures):
+                for fut in distributed.as_completed(futures, loop=self.client.loop):
                     i = index[fut.key]
                     try:
                         result = fut.result()

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -75,81 +75,139 @@ def _tile_fields(fields: dict, rows: tuple[int, int]) -> dict:
     return {**fields, "kind": fields["kind"] + "-tile", "rows": [int(rows[0]), int(rows[1])]}
 
 
-def bake_tiled(runner: Any, scene: Scene, size: tuple[int, int], spec: RadiusSpec | float,
-               rays: int = DEFAULT_RAYS, *, camera: Camera | None = None,
-               falloff: str = "none", seed: int = 0, offset: float = DEFAULT_OFFSET,
-               cache: ArrayCache | bool | None = True, robust: bool = True,
-               rows: int | None = None, progress: bool | None = False,
-               scene_ref: Any = None) -> BakeResult:
-    """:func:`~compositor.eval.radius.bake_matching_reference`, as tiles run by
-    ``runner`` (:mod:`compositor.eval.cluster`). ``scene_ref``: the scene
-    already sent to the cluster (``runner.scatter(scene)``), if it was. A
-    number for ``spec`` is a world-space radius (``inf``: unlimited), as
-    :func:`~compositor.eval.reference.bake_reference` takes it."""
-    start = time.perf_counter()
-    width, height = int(size[0]), int(size[1])
-    _check_size((width, height))
-    camera = camera if camera is not None else scene.camera
-    store = ArrayCache.default() if cache is True else (cache or None)
-    world = spec if not isinstance(spec, RadiusSpec) else (
-        spec.value if spec.mode == "world" else None)
-    if world is not None:
-        settings = AOSettings(radius=world, rays=rays, falloff=falloff, seed=seed,
-                              offset=offset)
-        fields = reference_fields(scene, camera, (width, height), settings, robust)
-        radius_of = None
-    else:
-        settings = AOSettings(radius=1.0, rays=rays, falloff=falloff, seed=seed,
-                              offset=offset)
-        fields = screen_fields(scene, camera, (width, height), settings, robust, spec.value)
-        radius_of = spec.radius_function(camera)
-    if store is not None:
-        found = store.load(fields, shape=(height, width), dtype=np.float32)
-        if found is not None:
-            return _cached(found, store, fields, settings, camera, world is None, start)
-    tiles = store.__class__(store.root, TILE_NAMESPACE) if store is not None else None
-    bands: dict[int, Band] = {}
-    todo: list[int] = []
-    plan = tile_rows((width, height), rays, rows)
-    for i, r in enumerate(plan):
-        found = tiles.load(_tile_fields(fields, r), shape=(r[1] - r[0], width),
-                           dtype=np.float32) if tiles is not None else None
-        if found is not None:
-            info = found[1].get("band", {})
-            rr = info.get("radius_range")
-            bands[i] = Band(r, found[0], int(info.get("pixels", 0)),
-                            float(info.get("offset", 0.0)), tuple(rr) if rr else None)
+class TiledBake:
+    """One reference image to bake in tiles: what is cached, what is left to do,
+    and the result once the missing tiles are in (:func:`bake_many`)."""
+
+    def __init__(self, scene: Scene, size: tuple[int, int], spec: RadiusSpec | float,
+                 rays: int = DEFAULT_RAYS, *, camera: Camera | None = None,
+                 falloff: str = "none", seed: int = 0, offset: float = DEFAULT_OFFSET,
+                 cache: ArrayCache | bool | None = True, robust: bool = True,
+                 rows: int | None = None) -> None:
+        self.start = time.perf_counter()
+        self.scene = scene
+        self.width, self.height = int(size[0]), int(size[1])
+        _check_size((self.width, self.height))
+        self.camera = camera if camera is not None else scene.camera
+        self.robust = robust
+        self.rays = int(rays)
+        self.store = ArrayCache.default() if cache is True else (cache or None)
+        self.world = spec if not isinstance(spec, RadiusSpec) else (
+            spec.value if spec.mode == "world" else None)
+        size = (self.width, self.height)
+        if self.world is not None:
+            self.settings = AOSettings(radius=self.world, rays=rays, falloff=falloff,
+                                       seed=seed, offset=offset)
+            self.fields = reference_fields(scene, self.camera, size, self.settings, robust)
+            self.radius_of: ScreenRadius | None = None
         else:
-            todo.append(i)
-    if todo:
-        key = scene_digest(scene)
-        shipped = scene_ref if scene_ref is not None else runner.scatter(scene)
+            self.settings = AOSettings(radius=1.0, rays=rays, falloff=falloff, seed=seed,
+                                       offset=offset)
+            self.fraction = spec.value
+            self.fields = screen_fields(scene, self.camera, size, self.settings, robust,
+                                        spec.value)
+            self.radius_of = spec.radius_function(self.camera)
+        self.cached: BakeResult | None = None
+        self.plan = tile_rows(size, rays, rows)
+        self.bands: dict[int, Band] = {}
+        self.todo: list[int] = []
+        self.tiles = None
+        if self.store is not None:
+            found = self.store.load(self.fields, shape=(self.height, self.width),
+                                    dtype=np.float32)
+            if found is not None:
+                self.cached = _cached(found, self.store, self.fields, self.settings,
+                                      self.camera, self.world is None, self.start)
+                return
+            self.tiles = ArrayCache(self.store.root, TILE_NAMESPACE)
+        for i, r in enumerate(self.plan):
+            found = self.tiles.load(_tile_fields(self.fields, r), shape=(r[1] - r[0], self.width),
+                                    dtype=np.float32) if self.tiles is not None else None
+            if found is not None:
+                info = found[1].get("band", {})
+                rr = info.get("radius_range")
+                self.bands[i] = Band(r, found[0], int(info.get("pixels", 0)),
+                                     float(info.get("offset", 0.0)), tuple(rr) if rr else None)
+            else:
+                self.todo.append(i)
 
-        def keep(k: int, band: Band) -> None:
-            bands[todo[k]] = band
-            if tiles is not None:
-                tiles.store(_tile_fields(fields, band.rows), band.ao,
-                            {"band": {"pixels": band.pixels, "offset": band.offset,
-                                      "radius_range": list(band.radius_range)
-                                      if band.radius_range else None}})
+    def calls(self, shipped: Any) -> list[tuple]:
+        """The arguments of :func:`bake_band_task` for every missing tile."""
+        key = scene_digest(self.scene)
+        return [(shipped, key, self.camera, (self.width, self.height), self.settings,
+                 self.plan[i], self.radius_of, self.robust) for i in self.todo]
 
-        runner.map(bake_band_task,
-                   [(shipped, key, camera, (width, height), settings, plan[i], radius_of, robust)
-                    for i in todo],
-                   desc=f"reference tiles of {scene.name}", progress=progress, on_done=keep)
-    whole = _assemble([bands[i] for i in range(len(plan))], width, height)
-    if world is not None:
-        result = world_result(whole, settings, camera, fields, store, start, scene)
-    else:
-        result = screen_result(whole, settings, camera, fields, store, start, scene, spec.value)
-    result = replace(result, rays_cast=sum(bands[i].pixels for i in todo) * rays)
-    result.info["tiles"] = len(plan)
-    result.info["tiles_from_cache"] = len(plan) - len(todo)
-    if tiles is not None and result.cache_path:
-        for r in plan:
-            for p in tiles.paths(tiles_key(fields, r)):
-                p.unlink(missing_ok=True)
-    return result
+    def keep(self, k: int, band: Band) -> None:
+        """Tile ``k`` of :meth:`calls` is done: keep it, and cache it at once."""
+        self.bands[self.todo[k]] = band
+        if self.tiles is not None:
+            self.tiles.store(_tile_fields(self.fields, band.rows), band.ao,
+                             {"band": {"pixels": band.pixels, "offset": band.offset,
+                                       "radius_range": list(band.radius_range)
+                                       if band.radius_range else None}})
+
+    def result(self) -> BakeResult:
+        """The assembled image (cached whole, its tiles then dropped)."""
+        if self.cached is not None:
+            return self.cached
+        missing = [i for i in range(len(self.plan)) if i not in self.bands]
+        if missing:
+            raise RuntimeError(f"tiles {missing} of the reference were not baked")
+        whole = _assemble([self.bands[i] for i in range(len(self.plan))], self.width,
+                          self.height)
+        if self.world is not None:
+            result = world_result(whole, self.settings, self.camera, self.fields, self.store,
+                                  self.start, self.scene)
+        else:
+            result = screen_result(whole, self.settings, self.camera, self.fields, self.store,
+                                   self.start, self.scene, self.fraction)
+        result = replace(result, rays_cast=sum(self.bands[i].pixels for i in self.todo)
+                         * self.rays)
+        result.info["tiles"] = len(self.plan)
+        result.info["tiles_from_cache"] = len(self.plan) - len(self.todo)
+        if self.tiles is not None and result.cache_path:
+            for r in self.plan:
+                for p in self.tiles.paths(tiles_key(self.fields, r)):
+                    p.unlink(missing_ok=True)
+        return result
+
+
+def bake_many(runner: Any, bakes: Sequence[TiledBake], shipped: Sequence[Any] | None = None,
+              progress: bool | None = False) -> list[BakeResult]:
+    """Bake the missing tiles of every one of ``bakes`` in one batch of tasks
+    (``shipped[i]``: bake i's scene as sent to the cluster, if it was)."""
+    calls: list[tuple] = []
+    owner: list[tuple[int, int]] = []
+    for b, bake in enumerate(bakes):
+        if not bake.todo:
+            continue
+        ref = shipped[b] if shipped is not None else runner.scatter(bake.scene)
+        for k, args in enumerate(bake.calls(ref)):
+            calls.append(args)
+            owner.append((b, k))
+    if calls:
+        def keep(j: int, band: Band) -> None:
+            b, k = owner[j]
+            bakes[b].keep(k, band)
+
+        names = ", ".join(dict.fromkeys(b.scene.name for b in bakes if b.todo))
+        runner.map(bake_band_task, calls, desc=f"reference tiles ({names})",
+                   progress=progress, on_done=keep)
+    return [b.result() for b in bakes]
+
+
+def bake_tiled(runner: Any, scene: Scene, size: tuple[int, int], spec: RadiusSpec | float,
+               rays: int = DEFAULT_RAYS, *, progress: bool | None = False,
+               scene_ref: Any = None, **kw: Any) -> BakeResult:
+    """:func:`~compositor.eval.radius.bake_matching_reference`, as tiles run by
+    ``runner`` (:mod:`compositor.eval.cluster`); keywords as :class:`TiledBake`.
+    ``scene_ref``: the scene already sent to the cluster
+    (``runner.scatter(scene)``), if it was. A number for ``spec`` is a
+    world-space radius (``inf``: unlimited), as
+    :func:`~compositor.eval.reference.bake_reference` takes it."""
+    bake = TiledBake(scene, size, spec, rays, **kw)
+    return bake_many(runner, [bake], [scene_ref] if scene_ref is not None else None,
+                     progress)[0]
 
 
 def tiles_key(fields: dict, rows: tuple[int, int]) -> str:
