@@ -15,6 +15,10 @@ bound is set). The exit status is 1 when any case fails.
 record per case x chain: ``technique``, ``filter``, ``case``, ``nan``,
 ``inf``, ``out_of_range``, ``error`` (null where no reference is defined),
 and ``group``, ``bound``, ``passed``, ``size``, ``reference``, ``note``.
+
+``--scheduler ADDRESS`` (or ``$DASK_SCHEDULER_ADDRESS``) runs one task per
+case on a Dask cluster; the records are judged here in case order, so they
+are the same as in-process.
 """
 from __future__ import annotations
 
@@ -28,6 +32,8 @@ from compositor.commands._common import add_resource_arguments
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
+    from compositor.eval.cluster import add_scheduler_argument
+
     p = subparsers.add_parser(
         "stability", help="NaN/Inf/range and error growth of every technique x filter on "
                           "extreme cases",
@@ -62,6 +68,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", metavar="FILE.md", type=Path, default=None,
                    help="also write a Markdown summary per case and the full table")
     p.add_argument("--no-cache", action="store_true", help="bake references afresh")
+    add_scheduler_argument(p)
     prog = p.add_mutually_exclusive_group()
     prog.add_argument("--progress", dest="progress", action="store_true", default=None,
                       help="one line per case on stderr (default: when stderr is a terminal)")
@@ -109,13 +116,18 @@ def run(args: argparse.Namespace) -> int:
     def log(text: str) -> None:
         print(text, file=sys.stderr, flush=True)
 
+    from compositor.eval.cluster import open_runner
+    from compositor.eval.worker import ResourceSpec
+
     res = resources_from_args(args)
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques") or list(choices.techniques)
         filters = parse_names(args.filters, "--filters") or list(choices.filters)
-        result = run_sweep(res, chosen, techniques, filters, settings,
-                           log=log if progress else None)
+        with open_runner(args.scheduler) as runner:
+            result = run_sweep(res, chosen, techniques, filters, settings,
+                               log=log if progress else None, runner=runner,
+                               spec=ResourceSpec.from_args(args), progress=progress)
     failed = result.failed
     if args.json:
         out = {"cases": [r.to_json() for r in result.records],

@@ -230,86 +230,194 @@ def _variant_transform(key: str):
     raise UsageError(f"unknown script variant '{key}'")
 
 
+@dataclass
+class Measured:
+    """One chain's output on one case, before it is judged (what a task returns)."""
+
+    technique: str
+    filter: str
+    nan: int = 0
+    inf: int = 0
+    out_of_range: int = 0
+    error: float | None = None       # RMSE against the case's reference
+    ao: np.ndarray | None = None     # kept only for the cases others compare with
+    failure: str = ""                # the chain did not build or render
+
+
+@dataclass
+class CaseMeasure:
+    """Every applicable chain of one case, and the case's trivial error."""
+
+    case: str
+    size: tuple[int, int]
+    trivial: float | None
+    chains: list[Measured]
+
+
+#: This process's scenes (deterministic builds, kept across sweeps) and, on
+#: a worker, the references of the cases it ran (several cases share one).
+_SCENES: dict[str, Any] = {}
+_WORKER_REFERENCES: dict[tuple, np.ndarray] = {}
+#: References above this size are not kept on a worker (the GL-maximum viewports').
+_KEEP_REFERENCE_BYTES = 16 << 20
+
+
+def case_scene(case: Case, size: tuple[int, int]) -> Any:
+    """The case's scene (built once per process) with the case's camera."""
+    scene = _SCENES.get(case.scene)
+    if scene is None:
+        builders = scene_builders()
+        if case.scene not in builders:
+            raise UsageError(f"case '{case.name}': unknown scene '{case.scene}'")
+        scene = _SCENES[case.scene] = builders[case.scene]()
+    if isinstance(case.size, str) and size[0] > size[1]:
+        scene = replace(scene, camera=wide_camera(scene.camera, size,
+                                                  reference_aspect=4.0 / 3.0))
+    return scene
+
+
+def case_reference(case: Case, scene: Any, size: tuple[int, int], settings: SweepSettings,
+                   memo: dict[tuple, np.ndarray]) -> np.ndarray | None:
+    """The case's reference, baked once per ``memo`` (cases share them)."""
+    if not case.reference:
+        return None
+    rays = MAX_VIEWPORT_RAYS if isinstance(case.size, str) else settings.rays
+    rkey = (case.scene, size, case.radius, rays, scene.camera, settings.seed)
+    ref = memo.get(rkey)
+    if ref is None:
+        ref = bake_matching_reference(scene, size, case.radius, rays, seed=settings.seed,
+                                      progress=False, cache=settings.cache).ao
+        if memo is not _WORKER_REFERENCES or ref.nbytes <= _KEEP_REFERENCE_BYTES:
+            if memo is _WORKER_REFERENCES and len(memo) >= 32:
+                memo.clear()
+            memo[rkey] = ref
+    return ref
+
+
+def measure_case(res: Any, case: Case, targets: Sequence[Any], size: tuple[int, int],
+                 settings: SweepSettings, keep_images: bool,
+                 references: dict[tuple, np.ndarray]) -> CaseMeasure:
+    """Render every chain ``case`` applies to on ``res`` (the case's variant of
+    the scripts) and measure its output; ``keep_images`` for a case that
+    others compare with; ``references`` the bakes kept between cases."""
+    scene = case_scene(case, size)
+    ref = case_reference(case, scene, size, settings, references)
+    trivial = masked_rmse(np.ones(size[::-1], np.float32), ref) if ref is not None else None
+    chains = []
+    for t in targets:
+        m = _measure_one(res, case, t, scene, size, ref, keep_images)
+        if m is not None:
+            chains.append(m)
+    return CaseMeasure(case.name, size, trivial, chains)
+
+
+def measure_task(spec: Any, case: Case, targets: Sequence[Any], size: tuple[int, int],
+                 settings: SweepSettings, keep_images: bool) -> CaseMeasure:
+    """:func:`measure_case` on a worker (its scripts and variants opened once)."""
+    from compositor.eval import worker
+    from compositor.eval.variants import variant_resources
+
+    res = worker.variant(spec, case.variant,
+                         lambda base: variant_resources(base, _variant_transform(case.variant)))
+    return measure_case(res, case, targets, size, settings, keep_images, _WORKER_REFERENCES)
+
+
 def run_sweep(res: Any, cases: Sequence[Case], techniques: Sequence[str],
               filters: Sequence[str], settings: SweepSettings | None = None,
-              log: Callable[[str], None] | None = None) -> SweepResult:
-    """Render every applicable (case, technique, filter) once and check it."""
+              log: Callable[[str], None] | None = None, runner: Any = None,
+              spec: Any = None, progress: bool | None = False) -> SweepResult:
+    """Render every applicable (case, technique, filter) once and check it.
+
+    ``runner`` (:mod:`compositor.eval.cluster`, default in-process) runs one
+    task per case (:func:`measure_task`, opening the scripts of ``spec``, a
+    :class:`~compositor.eval.worker.ResourceSpec`); the records are then
+    judged here, in case order, so they are the same wherever cases ran.
+    """
     from compositor.eval.evaluate import sample_targets
     from compositor.eval.variants import variant_resources
 
     settings = settings or SweepSettings.quick()
     start = time.perf_counter()
     targets = sample_targets(res.catalog, list(techniques), list(filters))
-    builders = scene_builders()
-    scenes: dict[str, Any] = {}
-    references: dict[tuple, np.ndarray] = {}
-    variants: dict[str, Any] = {"": res}
-    kept: dict[tuple[str, str, str], np.ndarray] = {}
     compared = {c.compare_to for c in cases if c.compare_to}
-    baselines: dict[tuple[str, str, str], float] = {}
-    baseline_cases = {c.baseline for c in cases if c.baseline}
     missing = [c.name for c in cases if c.baseline and c.baseline not in
                [d.name for d in cases[:list(cases).index(c)]]]
     if missing:
         raise UsageError(f"case '{missing[0]}' needs its baseline case to run before it "
                          f"(use compositor.eval.stability_cases.select)")
+    for case in cases:
+        if case.scene not in scene_builders():
+            raise UsageError(f"case '{case.name}': unknown scene '{case.scene}'")
     viewport: ViewportInfo | None = None
     if any(isinstance(c.size, str) for c in cases):
         viewport = max_viewport(res, [t.chain for t in targets], settings.max_bytes)
         if log:
             log(viewport.describe())
-    records: list[StabilityRecord] = []
-    try:
-        for case in cases:
-            scene = scenes.get(case.scene)
-            if scene is None:
-                if case.scene not in builders:
-                    raise UsageError(f"case '{case.name}': unknown scene '{case.scene}'")
-                scene = scenes[case.scene] = builders[case.scene]()
-            size = _size_of(case, settings, viewport)
-            if isinstance(case.size, str):
-                scene = replace(scene, camera=wide_camera(scene.camera, size,
-                                                          reference_aspect=4.0 / 3.0)
-                                if size[0] > size[1] else scene.camera)
-            ref = None
-            if case.reference:
-                rays = MAX_VIEWPORT_RAYS if isinstance(case.size, str) else settings.rays
-                rkey = (case.scene, size, case.radius, rays, scene.camera)
-                ref = references.get(rkey)
-                if ref is None:
-                    ref = bake_matching_reference(scene, size, case.radius, rays,
-                                                  seed=settings.seed, progress=False,
-                                                  cache=settings.cache).ao
-                    references[rkey] = ref
-            vres = variants.get(case.variant)
-            if vres is None:
-                vres = variants[case.variant] = variant_resources(
-                    res, _variant_transform(case.variant))
-            trivial = masked_rmse(np.ones(size[::-1], np.float32), ref) if ref is not None \
-                else None
-            n_before = len(records)
-            for t in targets:
-                allowance = _allowance(case, trivial, baselines.get(
-                    (case.baseline, t.technique, t.filter)))
-                rec = _run_one(vres, case, t, scene, size, ref, allowance, settings, kept,
-                               compared)
-                if rec is not None:
-                    rec.trivial = trivial if rec.reference == "ray-traced" else None
-                    records.append(rec)
-                    if rec.error is not None and case.name in baseline_cases:
-                        baselines[(case.name, t.technique, t.filter)] = rec.error
-            if log:
-                done = records[n_before:]
-                bad = sum(1 for r in done if not r.passed)
-                worst = max((r.error for r in done if r.error is not None), default=None)
-                log(f"{case.name}: {len(done)} chains at {size[0]}x{size[1]}"
-                    + (f", worst error {worst:.4f}" if worst is not None else "")
-                    + (f", {bad} FAILED" if bad else ""))
-    finally:
-        for key, v in variants.items():
-            if key:
-                v.release()
-    return SweepResult(records, viewport, time.perf_counter() - start)
+    sizes = [_size_of(case, settings, viewport) for case in cases]
+    judge = _Judge(cases, settings, compared, log)
+    if runner is None or not runner.distributed:
+        variants: dict[str, Any] = {"": res}
+        references: dict[tuple, np.ndarray] = {}
+        try:
+            for case, size in zip(cases, sizes):
+                vres = variants.get(case.variant)
+                if vres is None:
+                    vres = variants[case.variant] = variant_resources(
+                        res, _variant_transform(case.variant))
+                judge.add(case, measure_case(vres, case, targets, size, settings,
+                                             _keeps(case, compared), references))
+        finally:
+            for key, v in variants.items():
+                if key:
+                    v.release()
+    else:
+        measured = runner.map(measure_task, [(spec, case, targets, size, settings,
+                                              _keeps(case, compared))
+                                             for case, size in zip(cases, sizes)],
+                              desc="stability cases", progress=progress)
+        for case, m in zip(cases, measured):
+            judge.add(case, m)
+    return SweepResult(judge.records, viewport, time.perf_counter() - start)
+
+
+def _keeps(case: Case, compared: set[str]) -> bool:
+    """Whether a case's images are needed: others compare with it, or it compares."""
+    return case.name in compared or bool(case.compare_to)
+
+
+class _Judge:
+    """Turns each case's measurements into records, in case order: a case's
+    bound needs its baseline case's errors, a comparison case the images of
+    the case it compares with."""
+
+    def __init__(self, cases: Sequence[Case], settings: SweepSettings, compared: set[str],
+                 log: Callable[[str], None] | None) -> None:
+        self.settings = settings
+        self.compared = compared
+        self.baseline_cases = {c.baseline for c in cases if c.baseline}
+        self.baselines: dict[tuple[str, str, str], float] = {}
+        self.kept: dict[tuple[str, str, str], np.ndarray] = {}
+        self.records: list[StabilityRecord] = []
+        self.log = log
+
+    def add(self, case: Case, m: CaseMeasure) -> None:
+        n_before = len(self.records)
+        for ch in m.chains:
+            allowance = _allowance(case, m.trivial, self.baselines.get(
+                (case.baseline, ch.technique, ch.filter)))
+            rec = _judge_one(case, ch, m.size, allowance, self.settings, self.kept,
+                             self.compared)
+            rec.trivial = m.trivial if rec.reference == "ray-traced" else None
+            self.records.append(rec)
+            if rec.error is not None and case.name in self.baseline_cases:
+                self.baselines[(case.name, ch.technique, ch.filter)] = rec.error
+        if self.log:
+            done = self.records[n_before:]
+            bad = sum(1 for r in done if not r.passed)
+            worst = max((r.error for r in done if r.error is not None), default=None)
+            self.log(f"{case.name}: {len(done)} chains at {m.size[0]}x{m.size[1]}"
+                     + (f", worst error {worst:.4f}" if worst is not None else "")
+                     + (f", {bad} FAILED" if bad else ""))
 
 
 def _allowance(case: Case, trivial: float | None, baseline: float | None) -> float | None:
@@ -334,17 +442,9 @@ def _size_of(case: Case, settings: SweepSettings, viewport: ViewportInfo | None
     return case.size
 
 
-def _run_one(res: Any, case: Case, target: Any, scene: Any, size: tuple[int, int],
-             ref: np.ndarray | None, allowance: float | None, settings: SweepSettings,
-             kept: dict, compared: set[str]) -> StabilityRecord | None:
+def _measure_one(res: Any, case: Case, target: Any, scene: Any, size: tuple[int, int],
+                 ref: np.ndarray | None, keep_image: bool) -> Measured | None:
     import moderngl
-
-    key = (case.name, target.technique, target.filter)
-
-    def record(nan=0, inf=0, oor=0, error=None, bound=None, passed=True, note="",
-               reference="") -> StabilityRecord:
-        return StabilityRecord(target.technique, target.filter, case.name, case.group,
-                               nan, inf, oor, error, bound, passed, size, reference, note)
 
     if case.only and target.technique not in case.only:
         return None
@@ -361,23 +461,40 @@ def _run_one(res: Any, case: Case, target: Any, scene: Any, size: tuple[int, int
                     graph.set_param(name, float(value))
             image = np.array(graph.render(scene).image, dtype=np.float32)
     except (CompositorError, moderngl.Error) as exc:
-        return record(passed=False, note=f"{type(exc).__name__}: {exc}")
+        return Measured(target.technique, target.filter, failure=f"{type(exc).__name__}: {exc}")
     nan, inf, oor = count_bad(image)
     ao = image[..., 0] if image.ndim == 3 else image
-    if case.name in compared:
-        kept[key] = ao
+    error = masked_rmse(ao, ref) if ref is not None and not case.compare_to else None
+    return Measured(target.technique, target.filter, nan, inf, oor, error,
+                    np.ascontiguousarray(ao) if keep_image else None)
+
+
+def _judge_one(case: Case, m: Measured, size: tuple[int, int], allowance: float | None,
+               settings: SweepSettings, kept: dict, compared: set[str]) -> StabilityRecord:
+    key = (case.name, m.technique, m.filter)
+
+    def record(nan=0, inf=0, oor=0, error=None, bound=None, passed=True, note="",
+               reference="") -> StabilityRecord:
+        return StabilityRecord(m.technique, m.filter, case.name, case.group,
+                               nan, inf, oor, error, bound, passed, size, reference, note)
+
+    if m.failure:
+        return record(passed=False, note=m.failure)
+    nan, inf, oor = m.nan, m.inf, m.out_of_range
+    if case.name in compared and m.ao is not None:
+        kept[key] = m.ao
     error = bound = None
     reference = ""
     passed = nan == 0 and inf == 0 and oor == 0
     note = ""
     if case.compare_to:
-        other = kept.get((case.compare_to, target.technique, target.filter))
+        other = kept.get((case.compare_to, m.technique, m.filter))
         reference = f"compare: {case.compare_to}"
         if other is None:
             return record(nan, inf, oor, passed=False, reference=reference,
                           note=f"no image of '{case.compare_to}' to compare with")
         with np.errstate(invalid="ignore"):
-            d = np.abs(ao.astype(np.float64) - other)
+            d = np.abs(m.ao.astype(np.float64) - other)
         finite = np.isfinite(d)
         error = float(d[finite].max()) if finite.all() else math.inf
         mean = float(d[finite].mean()) if finite.any() else math.inf
@@ -386,9 +503,9 @@ def _run_one(res: Any, case: Case, target: Any, scene: Any, size: tuple[int, int
         if case.mean_tolerance is not None:
             passed = passed and mean <= case.mean_tolerance
             note += f" (limit {case.mean_tolerance:g})"
-    elif ref is not None:
+    elif case.reference:
         reference = "ray-traced"
-        error = masked_rmse(ao, ref)
+        error = m.error
         if error is not None and allowance is not None and case.bounded:
             bound = allowance + settings.margin
         elif not case.bounded:

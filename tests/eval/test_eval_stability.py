@@ -316,7 +316,7 @@ def test_failed_record_fails_the_command(monkeypatch, capsys):
     """A failing case makes the exit status 1 and names the case."""
     import compositor.eval.stability as stab
 
-    real = stab._run_one
+    real = stab._judge_one
 
     def broken(*a, **kw):
         rec = real(*a, **kw)
@@ -324,7 +324,7 @@ def test_failed_record_fails_the_command(monkeypatch, capsys):
             rec.nan, rec.passed = 7, False
         return rec
 
-    monkeypatch.setattr(stab, "_run_one", broken)
+    monkeypatch.setattr(stab, "_judge_one", broken)
     rc = main(["stability", "--quick", "--no-progress", "--no-cache", "--techniques",
                "Volumetric", "--filters", "NoFilter", "--case", "viewport 1x1"])
     assert rc == 1
