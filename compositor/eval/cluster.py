@@ -41,6 +41,10 @@ CONNECT_TIMEOUT = 30.0
 OnDone = Callable[[int, Any], None]
 
 
+def _value(value: Any) -> Any:
+    return value
+
+
 def scheduler_address(option: str | None = None) -> str | None:
     """The scheduler to use: ``--scheduler``, else ``$DASK_SCHEDULER_ADDRESS``, else None."""
     address = option if option else os.environ.get(SCHEDULER_ENV, "")
@@ -130,8 +134,14 @@ class DaskRunner:
 
     def scatter(self, value: Any) -> Any:
         """Send ``value`` to the cluster once; tasks given the returned future
-        receive the value itself (a scene is shipped once, not per task)."""
-        return self.client.scatter(value, hash=False)
+        receive the value itself (a scene is shipped once, not per task).
+
+        Not ``Client.scatter``: scattered data lives only on the workers, and
+        when the worker holding it dies, every task needing it is cancelled.
+        A task returning the value keeps it in the scheduler's graph, which
+        runs it again wherever the value is lost.
+        """
+        return self.client.submit(_value, value, key=f"value-{uuid.uuid4().hex}", pure=False)
 
     def map(self, fn: Callable[..., Any], calls: Sequence[tuple], *, desc: str,
             progress: bool | None = False, on_done: OnDone | None = None) -> list[Any]:

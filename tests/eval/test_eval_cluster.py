@@ -1,0 +1,227 @@
+"""evaluate, stability and tiled references on a real Dask LocalCluster of 2 worker
+processes give what the in-process run gives, bit for bit, also when a worker is
+killed mid-run. Scenes are tiny: the machine has 2 cores shared with others."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+distributed = pytest.importorskip("distributed", reason="the 'dask' extra is not installed")
+
+from compositor.cli import main  # noqa: E402
+from compositor.eval import worker  # noqa: E402
+from compositor.eval.cache import ArrayCache  # noqa: E402
+from compositor.eval.cluster import DaskRunner, InProcess  # noqa: E402
+from compositor.eval.radius import RadiusSpec, bake_matching_reference  # noqa: E402
+from compositor.eval.tiles import TiledBake, bake_many, bake_tiled, tile_rows  # noqa: E402
+from compositor.scene.samples import load_sample  # noqa: E402
+
+SCENE_SET = """
+[[scene]]
+sample = "cornell"
+radii = [1.0, 2.0]
+
+[[scene]]
+sample = "nave"
+screen_radius = 0.05
+"""
+EVAL = ["--techniques", "Crytek,HemisphereMC", "--filters", "NoFilter", "--size", "48x36",
+        "--rays", "16", "--frames", "1", "--no-progress", "--tile-rows", "5"]
+
+
+def _cluster():
+    return distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                    dashboard_address=":0", silence_logs=40)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with _cluster() as c, distributed.Client(c, set_as_default=False) as client:
+        yield c, client
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+def _untimed(report: dict) -> dict:
+    """The report without what is measured in time (the only part a run may change)."""
+    def strip(d):
+        return {k: v for k, v in d.items() if k not in ("gpu_ms",)}
+
+    return {"records": [strip(r) for r in report["records"]],
+            "aggregate": [strip(a) for a in report.get("aggregate", [])]}
+
+
+@pytest.mark.parametrize("spec", [RadiusSpec.world(2.0), RadiusSpec.screen(0.05)],
+                         ids=["world", "screen"])
+def test_tiled_reference_is_the_whole_image_bake(cluster, spec):
+    _, client = cluster
+    scene = load_sample("cornell")
+    size = (53, 37)                        # bands of 5 rows: the last one is short
+    whole = bake_matching_reference(scene, size, spec, 16, cache=False)
+    local = bake_tiled(InProcess(), scene, size, spec, 16, rows=5, cache=False)
+    remote = bake_tiled(DaskRunner(client), scene, size, spec, 16, rows=5, cache=False)
+    assert _same(local.ao, whole.ao) and _same(remote.ao, whole.ao)
+    assert remote.info["tiles"] == 8 and remote.rays_cast == whole.rays_cast
+    assert np.isfinite(whole.ao).sum() > 500
+    if spec.mode == "screen":
+        assert remote.info["max_radius"] == whole.info["max_radius"]
+        assert remote.info["min_radius"] == whole.info["min_radius"]
+
+
+def test_tile_plan_covers_every_row_once():
+    for size, rays, rows in (((800, 600), 256, None), ((7, 5), 1, 2), ((1600, 1200), 512, None)):
+        plan = tile_rows(size, rays, rows)
+        assert plan[0][0] == 0 and plan[-1][1] == size[1]
+        assert all(a[1] == b[0] for a, b in zip(plan, plan[1:]))
+    assert len(tile_rows((1600, 1200), 512)) == 120
+
+
+def test_tiles_are_cached_as_they_come_and_a_stopped_bake_resumes(tmp_path):
+    scene = load_sample("cornell")
+    spec, size = RadiusSpec.world(2.0), (40, 30)
+    store = ArrayCache(tmp_path)
+    whole = bake_matching_reference(scene, size, spec, 8, cache=False)
+
+    class Stop(Exception):
+        pass
+
+    class StopsAfterThree(InProcess):
+        def map(self, fn, calls, *, desc, progress=False, on_done=None):
+            def done(i, result):
+                on_done(i, result)
+                if i == 2:
+                    raise Stop
+            return super().map(fn, calls, desc=desc, on_done=done)
+
+    with pytest.raises(Stop):
+        bake_tiled(StopsAfterThree(), scene, size, spec, 8, rows=4, cache=store)
+    again = TiledBake(scene, size, spec, 8, rows=4, cache=store)
+    assert len(again.todo) == len(again.plan) - 3
+    result = bake_many(InProcess(), [again])[0]
+    assert _same(result.ao, whole.ao) and result.info["tiles_from_cache"] == 3
+    assert not list((tmp_path / "reference-tiles").glob("*.npy"))   # dropped once whole
+    # the whole image is under the in-process bake's key: either finds the other's
+    cached = bake_matching_reference(scene, size, spec, 8, cache=store)
+    assert cached.cached and _same(cached.ao, whole.ao)
+
+
+def _scene_set(tmp_path):
+    path = tmp_path / "scenes.toml"
+    path.write_text(SCENE_SET, encoding="utf-8")
+    return path
+
+
+def test_evaluate_scene_set_on_the_cluster_is_the_in_process_report(cluster, tmp_path,
+                                                                      capsys):
+    c, client = cluster
+    scenes = _scene_set(tmp_path)
+    tune = ["--tune", "Crytek", "--tune-filter", "NoFilter", "--tune-renders", "5"]
+    assert main(["evaluate", "--scenes", str(scenes), *EVAL, *tune, "--no-cache",
+                 "-o", str(tmp_path / "here")]) == 0
+    assert main(["evaluate", "--scenes", str(scenes), *EVAL, *tune, "--no-cache",
+                 "--scheduler", c.scheduler_address, "-o", str(tmp_path / "there")]) == 0
+    capsys.readouterr()
+    here = json.loads((tmp_path / "here" / "report.json").read_text())
+    there = json.loads((tmp_path / "there" / "report.json").read_text())
+    assert _untimed(here) == _untimed(there)
+    assert len(here["records"]) == 3 * 3            # 3 cases x (2 chains + the tuned one)
+    assert {r["scene"] for r in here["records"]} == {"cornell", "nave"}
+    def searched(report):
+        return [{k: v for k, v in t["best"].items() if k != "gpu_ms"} for t in report["tune"]]
+
+    assert searched(here) == searched(there) and len(searched(here)) == 3
+    timed = {s["timed_on"] for s in there["settings"]["scenes"]}
+    assert "in-process" not in timed and all(":" in t for t in timed)
+    for name in ("report.md", "pareto.png", "sheet.png", "sheet-3-nave.png"):
+        assert (tmp_path / "there" / name).is_file()
+    # each worker made one GL context (one thread each) and one Embree scene per
+    # scene it baked tiles of, however many tasks it ran
+    made = client.run(worker.made)
+    assert all(m["resources"] <= 1 and m["ray_scenes"] <= 2 for m in made.values())
+    assert sum(m["resources"] for m in made.values()) >= 1
+
+
+def test_one_scene_on_the_cluster_writes_todays_report(cluster, tmp_path, capsys):
+    c, _ = cluster
+    args = ["evaluate", "--sample", "cornell", *EVAL, "--no-cache"]
+    assert main([*args, "-o", str(tmp_path / "a")]) == 0
+    assert main([*args, "--scheduler", c.scheduler_address, "-o", str(tmp_path / "b")]) == 0
+    capsys.readouterr()
+    a = json.loads((tmp_path / "a" / "report.json").read_text())
+    b = json.loads((tmp_path / "b" / "report.json").read_text())
+    assert "aggregate" not in a and _untimed(a) == _untimed(b)
+    assert a["settings"]["reference"]["key"] == b["settings"]["reference"]["key"]
+
+
+def test_scheduler_address_from_the_environment(cluster, tmp_path, capsys, monkeypatch):
+    c, _ = cluster
+    monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", c.scheduler_address)
+    out = tmp_path / "ref.npy"
+    assert main(["reference", "--size", "32x24", "--radius", "2", "--rays", "8",
+                 "--no-cache", "--tile-rows", "6", "--no-progress", "-o", str(out)]) == 0
+    assert "4 tiles (0 cached)" in capsys.readouterr().out
+    whole = bake_matching_reference(load_sample("cornell"), (32, 24), RadiusSpec.world(2.0),
+                                    8, cache=False)
+    assert _same(np.load(out), whole.ao)
+
+
+def test_stability_on_the_cluster_gives_the_same_records(cluster, capsys):
+    c, _ = cluster
+    args = ["stability", "--quick", "--json", "--no-progress", "--no-cache",
+            "--techniques", "Crytek,HemisphereMC", "--filters", "NoFilter",
+            "--group", "nominal", "--group", "radius", "--group", "float16",
+            "--group", "crytek-scaling"]
+    assert main(args) == 0
+    here = json.loads(capsys.readouterr().out)
+    assert main([*args, "--scheduler", c.scheduler_address]) == 0
+    there = json.loads(capsys.readouterr().out)
+    assert len(here["cases"]) >= 8 and here["cases"] == there["cases"]
+    assert any(r["reference"].startswith("compare:") for r in here["cases"])
+
+
+def test_a_worker_killed_mid_run_costs_a_retry_not_the_run(tmp_path, capsys):
+    """SIGKILL a worker while it runs a reference tile: the scheduler reschedules its
+    task, the nanny starts a new worker, and the report is the in-process one."""
+    scenes = _scene_set(tmp_path)
+    heavy = [a if a != "16" else "256" for a in EVAL]   # tiles long enough to be caught
+    assert main(["evaluate", "--scenes", str(scenes), *heavy, "--no-cache",
+                 "-o", str(tmp_path / "here")]) == 0
+    with _cluster() as c, distributed.Client(c, set_as_default=False) as client:
+        pids = client.run(os.getpid)
+        outcome: dict = {}
+
+        def run() -> None:
+            outcome["rc"] = main(["evaluate", "--scenes", str(scenes), *heavy, "--no-cache",
+                                  "--scheduler", c.scheduler_address,
+                                  "-o", str(tmp_path / "there")])
+
+        thread = threading.Thread(target=run)
+        thread.start()
+        killed = None
+        deadline = time.monotonic() + 60
+        while killed is None and time.monotonic() < deadline and thread.is_alive():
+            busy = {w: keys for w, keys in client.processing().items() if keys}
+            tiles = [w for w, keys in busy.items()
+                     if any(str(k).startswith("bake_band_task") for k in keys)]
+            if tiles:
+                killed = tiles[0]
+                os.kill(pids[killed], signal.SIGKILL)
+            else:
+                time.sleep(0.005)
+        thread.join(timeout=240)
+        assert killed is not None, "no tile was caught running"
+        assert outcome.get("rc") == 0
+        new_pids = client.run(os.getpid)
+        assert pids[killed] not in new_pids.values()
+    capsys.readouterr()
+    here = json.loads((tmp_path / "here" / "report.json").read_text())
+    there = json.loads((tmp_path / "there" / "report.json").read_text())
+    assert _untimed(here) == _untimed(there)
