@@ -27,6 +27,18 @@ uniforms are compared against the same reference as they are.
 (:mod:`compositor.eval.tune`), prints the default's and the best settings'
 time and error, and adds both to the report (the best as
 ``TECHNIQUE (tuned)``).
+
+``--scenes FILE`` evaluates every scene (and radius) of a scene set
+(:mod:`compositor.eval.scene_set`: TOML, JSON or a samples.cfg) into one
+report: a table per scene and radius, and the aggregate per technique x
+filter (mean time and metrics, worst PSNR and where), whose means are what
+``pareto.png`` plots (:mod:`compositor.eval.set_report`).
+
+``--scheduler ADDRESS`` (or ``$DASK_SCHEDULER_ADDRESS``) runs the reference
+tiles, the tuning and the renders on a Dask cluster
+(:mod:`compositor.eval.scene_eval`); the report is the in-process one but
+for the measured times, and ``settings.timed_on`` names the worker that
+timed each scene's chains (all of one scene on one worker).
 """
 from __future__ import annotations
 
