@@ -143,3 +143,30 @@ def test_set_report_per_scene_and_aggregate(tmp_path, capsys):
     assert "timed in this one process" in md
     for f in ("pareto.png", "sheet.png", "sheet-1-cornell.png", "sheet-2-cornell.png"):
         assert (out / f).stat().st_size > 1000
+
+
+def test_core_install_runs_without_dask_and_says_which_extra_to_install(tmp_path):
+    """Dask is an optional extra: with it unimportable, evaluate and reference run in
+    this process as before, and --scheduler is one line naming the extra."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    code = ("import sys; sys.modules['distributed'] = None; sys.modules['dask'] = None\n"
+            "from compositor.cli import main\n"
+            "rc = main(['reference', '--size', '16x12', '--radius', '2', '--rays', '4',\n"
+            "           '--no-cache', '-o', sys.argv[1] + '/a.npy'])\n"
+            "assert rc == 0, rc\n"
+            "rc = main(['reference', '--size', '16x12', '--radius', '2', '--rays', '4',\n"
+            "           '--scheduler', 'tcp://127.0.0.1:1', '-o', sys.argv[1] + '/b.npy'])\n"
+            "assert 'distributed' not in sys.modules or sys.modules['distributed'] is None\n"
+            "sys.exit(rc)\n")
+    env = {**__import__("os").environ, "PYTHONPATH": str(root)}
+    env.pop("DASK_SCHEDULER_ADDRESS", None)
+    p = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True,
+                       text=True, env=env, timeout=120)
+    assert p.returncode == 2, p.stderr
+    assert (tmp_path / "a.npy").is_file() and not (tmp_path / "b.npy").exists()
+    last = p.stderr.strip().splitlines()[-1]
+    assert "pip install 'ogre-compositor[dask]'" in last and "Traceback" not in p.stderr
