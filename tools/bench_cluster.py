@@ -1,6 +1,6 @@
 """Speed-up of 2 Dask workers over 1 on a scene set: ``compositor evaluate --scenes`` end to end.
 
-    python tools/bench_cluster.py [--scenes samples.cfg] [--size 160x120] [--rays 128] [--runs 3]
+    python tools/bench_cluster.py [--scenes samples.cfg] [--size 400x300] [--rays 256] [--runs 3]
 
 Two LocalClusters (1 and 2 worker processes, one thread each) are started
 and warmed up with one untimed evaluation each (every worker then has its GL
@@ -39,12 +39,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenes", default=str(default_samples_cfg()),
                     help="scene set (default: every scene of samples.cfg)")
-    ap.add_argument("--size", default="160x120")
-    ap.add_argument("--rays", type=int, default=128)
+    ap.add_argument("--size", default="400x300")
+    ap.add_argument("--rays", type=int, default=256)
     ap.add_argument("--frames", type=int, default=3)
     ap.add_argument("--filters", default="NoFilter,CrossBilateralFilter")
     ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--tile-rows", type=int, default=8)
+    ap.add_argument("--tile-rows", type=int, default=16)
     args = ap.parse_args(argv)
     distributed = import_distributed()
     w, h = (int(v) for v in args.size.split("x"))
