@@ -225,3 +225,18 @@ def test_a_worker_killed_mid_run_costs_a_retry_not_the_run(tmp_path, capsys):
     here = json.loads((tmp_path / "here" / "report.json").read_text())
     there = json.loads((tmp_path / "there" / "report.json").read_text())
     assert _untimed(here) == _untimed(there)
+
+
+def test_a_task_that_kills_every_worker_fails_the_run_in_one_line():
+    """A poison task is not rescheduled for ever: after the scheduler's allowed
+    failures it is a CompositorError naming the batch and the task."""
+    import dask
+
+    from compositor.errors import CompositorError
+
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        with _cluster() as c, distributed.Client(c, set_as_default=False) as client:
+            runner = DaskRunner(client)
+            assert runner.map(abs, [(-2,), (3,)], desc="fine") == [2, 3]
+            with pytest.raises(CompositorError, match=r"poison: task 0 killed every worker"):
+                runner.map(os._exit, [(3,)], desc="poison")
