@@ -11,6 +11,12 @@
   report.md, pareto.png, sheet.png; :mod:`~compositor.eval.evaluate` turns
   rendered images into records.
 - :mod:`~compositor.eval.shapes`: meshes with known AO (validation, benchmark).
+- :mod:`~compositor.eval.scene_set`, :mod:`~compositor.eval.scene_eval`,
+  :mod:`~compositor.eval.set_report`: ``evaluate --scenes`` (many scenes and
+  radii, one report with an aggregate).
+- :mod:`~compositor.eval.cluster` (in-process or a Dask cluster),
+  :mod:`~compositor.eval.worker` (what a worker process keeps between tasks),
+  :mod:`~compositor.eval.tiles` (a reference baked as bands of rows).
 
 Nothing is imported here, so that ``import compositor.eval.metrics`` does not
 load Embree, and the reference baker does not load matplotlib.
