@@ -344,7 +344,11 @@ def _augment_markdown(path: Path, settings: dict[str, Any], tuned) -> None:
               "(cSampleInScreenspace 1, cSampleLengthScreenSpace = the fraction); ")
            + "CreaseShading and UnsharpMask have no radius and keep their own scale. "
            f"Time: median of {settings['frames']} frames after a warm-up, summed over the "
-           "chain's passes (G-buffer included).", "",
+           "chain's passes (G-buffer included)."
+           + ("" if settings.get("timed_on", "in-process") == "in-process" else
+              f" Every chain was timed on one Dask worker ({settings['timed_on']}), in "
+              "turns, so the times compare with each other; the tuning's own default and "
+              "best times come from its task, on whichever worker ran it."), "",
            "No occlusion found (accessibility 1 everywhere) would score "
            + ", ".join(f"{k.upper()} {v:.4f}" for k, v in settings["no_occlusion"].items())
            + ": the bar a technique has to clear.", ""]

@@ -159,6 +159,8 @@ def test_one_scene_on_the_cluster_writes_todays_report(cluster, tmp_path, capsys
     b = json.loads((tmp_path / "b" / "report.json").read_text())
     assert "aggregate" not in a and _untimed(a) == _untimed(b)
     assert a["settings"]["reference"]["key"] == b["settings"]["reference"]["key"]
+    assert "timed on one Dask worker" in (tmp_path / "b" / "report.md").read_text()
+    assert "Dask worker" not in (tmp_path / "a" / "report.md").read_text()
 
 
 def test_scheduler_address_from_the_environment(cluster, tmp_path, capsys, monkeypatch):
