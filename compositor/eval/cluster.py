@@ -81,6 +81,9 @@ class InProcess:
     def scatter(self, value: Any) -> Any:
         return value
 
+    def host_threads(self) -> dict[str, int]:
+        return {}
+
     def map(self, fn: Callable[..., Any], calls: Sequence[tuple], *, desc: str,
             progress: bool | None = False, on_done: OnDone | None = None) -> list[Any]:
         out = []
@@ -132,6 +135,16 @@ class DaskRunner:
         workers = self.client.scheduler_info().get("workers", {})
         return f"Dask scheduler {self.client.scheduler.address}, {len(workers)} workers"
 
+    def host_threads(self) -> dict[str, int]:
+        """Task threads of all the workers on each host: how many tasks may run
+        on one machine at once (a task that spawns threads of its own gives
+        each its share of the machine's cores, :func:`task_threads`)."""
+        share: dict[str, int] = {}
+        for w in self.client.scheduler_info().get("workers", {}).values():
+            host = str(w.get("host", ""))
+            share[host] = share.get(host, 0) + max(1, int(w.get("nthreads", 1)))
+        return share
+
     def scatter(self, value: Any) -> Any:
         """Send ``value`` to the cluster once; tasks given the returned future
         receive the value itself (a scene is shipped once, not per task).
@@ -172,6 +185,25 @@ class DaskRunner:
             self.client.cancel([f for f in futures if not f.done()])
             raise
         return results
+
+
+def task_threads(share: dict[str, int]) -> int | None:
+    """Threads for a task on this worker: the machine's cores over the task
+    threads of every worker on it (``share``, :meth:`DaskRunner.host_threads`),
+    so that two workers on one machine do not each start a thread per core.
+    None outside a Dask worker (the caller's default: every core)."""
+    if not share:
+        return None
+    try:
+        from distributed import get_worker
+        from distributed.comm import get_address_host
+
+        host = get_address_host(get_worker().address)
+    except (ImportError, ValueError):
+        return None
+    from compositor.eval.reference import default_threads
+
+    return max(1, default_threads() // max(1, share.get(host, 1)))
 
 
 def open_runner(address: str | None = None, retries: int = DEFAULT_RETRIES

@@ -51,12 +51,16 @@ def tile_rows(size: tuple[int, int], rays: int, rows: int | None = None) -> list
 
 def bake_band_task(scene: Scene, key: str, camera: Camera, size: tuple[int, int],
                    settings: AOSettings, rows: tuple[int, int],
-                   radius_of: ScreenRadius | None, robust: bool) -> Band:
-    """One tile, on a worker (its Embree scene made once per process)."""
+                   radius_of: ScreenRadius | None, robust: bool,
+                   share: dict[str, int] | None = None) -> Band:
+    """One tile, on a worker (its Embree scene made once per process), with its
+    share of the machine's cores (:func:`compositor.eval.cluster.task_threads`)."""
     from compositor.eval import worker
+    from compositor.eval.cluster import task_threads
 
     rs = worker.ray_scene(scene, key, robust)
-    return bake_band(rs, camera, size, settings, rows, radius_of=radius_of)
+    return bake_band(rs, camera, size, settings, rows, radius_of=radius_of,
+                     threads=task_threads(share or {}))
 
 
 def _assemble(bands: list[Band], width: int, height: int) -> Band:
@@ -131,11 +135,11 @@ class TiledBake:
             else:
                 self.todo.append(i)
 
-    def calls(self, shipped: Any) -> list[tuple]:
+    def calls(self, shipped: Any, share: dict[str, int] | None = None) -> list[tuple]:
         """The arguments of :func:`bake_band_task` for every missing tile."""
         key = scene_digest(self.scene)
         return [(shipped, key, self.camera, (self.width, self.height), self.settings,
-                 self.plan[i], self.radius_of, self.robust) for i in self.todo]
+                 self.plan[i], self.radius_of, self.robust, share) for i in self.todo]
 
     def keep(self, k: int, band: Band) -> None:
         """Tile ``k`` of :meth:`calls` is done: keep it, and cache it at once."""
@@ -178,11 +182,12 @@ def bake_many(runner: Any, bakes: Sequence[TiledBake], shipped: Sequence[Any] | 
     (``shipped[i]``: bake i's scene as sent to the cluster, if it was)."""
     calls: list[tuple] = []
     owner: list[tuple[int, int]] = []
+    share = runner.host_threads() if any(b.todo for b in bakes) else {}
     for b, bake in enumerate(bakes):
         if not bake.todo:
             continue
         ref = shipped[b] if shipped is not None else runner.scatter(bake.scene)
-        for k, args in enumerate(bake.calls(ref)):
+        for k, args in enumerate(bake.calls(ref, share)):
             calls.append(args)
             owner.append((b, k))
     if calls:

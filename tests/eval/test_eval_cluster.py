@@ -242,3 +242,17 @@ def test_a_task_that_kills_every_worker_fails_the_run_in_one_line():
             assert runner.map(abs, [(-2,), (3,)], desc="fine") == [2, 3]
             with pytest.raises(CompositorError, match=r"poison: task 0 killed every worker"):
                 runner.map(os._exit, [(3,)], desc="poison")
+
+
+def test_workers_on_one_machine_share_its_cores(cluster):
+    """Two 1-thread workers on this machine: a tile's baker gets half the cores."""
+    from compositor.eval.cluster import task_threads
+    from compositor.eval.reference import default_threads
+
+    _, client = cluster
+    share = DaskRunner(client).host_threads()
+    assert sum(share.values()) == 2
+    got = [client.submit(task_threads, share, workers=[w], pure=False).result()
+           for w in client.scheduler_info()["workers"]]
+    assert got == [max(1, default_threads() // 2)] * 2
+    assert task_threads(share) is None                 # not on a worker: every core
