@@ -168,8 +168,10 @@ def test_scheduler_address_from_the_environment(cluster, tmp_path, capsys, monke
     monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", c.scheduler_address)
     out = tmp_path / "ref.npy"
     assert main(["reference", "--size", "32x24", "--radius", "2", "--rays", "8",
-                 "--no-cache", "--tile-rows", "6", "--no-progress", "-o", str(out)]) == 0
-    assert "4 tiles (0 cached)" in capsys.readouterr().out
+                 "--no-cache", "--tile-rows", "6", "--progress", "-o", str(out)]) == 0
+    cap = capsys.readouterr()
+    assert "4 tiles (0 cached)" in cap.out
+    assert "reference tiles (cornell)" in cap.err and "4/4" in cap.err   # tasks done
     whole = bake_matching_reference(load_sample("cornell"), (32, 24), RadiusSpec.world(2.0),
                                     8, cache=False)
     assert _same(np.load(out), whole.ao)
