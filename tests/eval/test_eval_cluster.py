@@ -192,8 +192,9 @@ def test_stability_on_the_cluster_gives_the_same_records(cluster, capsys):
 
 
 def test_a_worker_killed_mid_run_costs_a_retry_not_the_run(tmp_path, capsys):
-    """SIGKILL a worker while it runs a reference tile: the scheduler reschedules its
-    task, the nanny starts a new worker, and the report is the in-process one."""
+    """SIGKILL a worker while it runs a reference tile, and another while it renders:
+    the scheduler reschedules their tasks, the nannies start new workers, and the
+    report is the in-process one."""
     scenes = _scene_set(tmp_path)
     heavy = [a if a != "16" else "256" for a in EVAL]   # tiles long enough to be caught
     assert main(["evaluate", "--scenes", str(scenes), *heavy, "--no-cache",
@@ -209,22 +210,27 @@ def test_a_worker_killed_mid_run_costs_a_retry_not_the_run(tmp_path, capsys):
 
         thread = threading.Thread(target=run)
         thread.start()
-        killed = None
-        deadline = time.monotonic() + 60
-        while killed is None and time.monotonic() < deadline and thread.is_alive():
-            busy = {w: keys for w, keys in client.processing().items() if keys}
-            tiles = [w for w, keys in busy.items()
-                     if any(str(k).startswith("bake_band_task") for k in keys)]
-            if tiles:
-                killed = tiles[0]
-                os.kill(pids[killed], signal.SIGKILL)
-            else:
-                time.sleep(0.005)
+        killed: dict[str, int] = {}          # task kind -> pid of the worker killed in it
+        deadline = time.monotonic() + 120
+        while len(killed) < 2 and time.monotonic() < deadline and thread.is_alive():
+            busy = client.processing()
+            if any(w not in pids for w in busy):     # a nanny's new worker
+                pids = client.run(os.getpid, on_error="ignore")
+            for w, keys in busy.items():
+                kinds = {str(k).split("-")[0] for k in keys}
+                kind = next((k for k in ("bake_band_task", "evaluate_task")
+                             if k in kinds and k not in killed), None)
+                pid = pids.get(w)
+                if kind and pid and pid not in killed.values():
+                    os.kill(pid, signal.SIGKILL)
+                    killed[kind] = pid
+                    break
+            time.sleep(0.005)
         thread.join(timeout=240)
-        assert killed is not None, "no tile was caught running"
+        assert set(killed) == {"bake_band_task", "evaluate_task"}, killed
         assert outcome.get("rc") == 0
-        new_pids = client.run(os.getpid)
-        assert pids[killed] not in new_pids.values()
+        alive = client.run(os.getpid, on_error="ignore").values()
+        assert not set(killed.values()) & set(alive)
     capsys.readouterr()
     here = json.loads((tmp_path / "here" / "report.json").read_text())
     there = json.loads((tmp_path / "there" / "report.json").read_text())
