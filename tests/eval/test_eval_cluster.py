@@ -59,15 +59,19 @@ def _untimed(report: dict) -> dict:
             "aggregate": [strip(a) for a in report.get("aggregate", [])]}
 
 
-@pytest.mark.parametrize("spec", [RadiusSpec.world(2.0), RadiusSpec.screen(0.05)],
-                         ids=["world", "screen"])
-def test_tiled_reference_is_the_whole_image_bake(cluster, spec):
+@pytest.mark.parametrize("spec,falloff", [(RadiusSpec.world(2.0), "none"),
+                                          (RadiusSpec.screen(0.05), "none"),
+                                          (RadiusSpec.world(3.0), "linear")],
+                         ids=["world", "screen", "world-linear"])
+def test_tiled_reference_is_the_whole_image_bake(cluster, spec, falloff):
     _, client = cluster
     scene = load_sample("cornell")
     size = (53, 37)                        # bands of 5 rows: the last one is short
-    whole = bake_matching_reference(scene, size, spec, 16, cache=False)
-    local = bake_tiled(InProcess(), scene, size, spec, 16, rows=5, cache=False)
-    remote = bake_tiled(DaskRunner(client), scene, size, spec, 16, rows=5, cache=False)
+    whole = bake_matching_reference(scene, size, spec, 16, falloff=falloff, cache=False)
+    local = bake_tiled(InProcess(), scene, size, spec, 16, rows=5, falloff=falloff,
+                       cache=False)
+    remote = bake_tiled(DaskRunner(client), scene, size, spec, 16, rows=5, falloff=falloff,
+                        cache=False)
     assert _same(local.ao, whole.ao) and _same(remote.ao, whole.ao)
     assert remote.info["tiles"] == 8 and remote.rays_cast == whole.rays_cast
     assert np.isfinite(whole.ao).sum() > 500
