@@ -50,6 +50,21 @@ def data_root() -> Path:
     return here.parent
 
 
+#: The token a user's resources.cfg writes for the package's own data folder
+#: (``FileSystem=$COMPOSITOR_DATA/materials/**``), wherever pip put it.
+DATA_TOKEN = "COMPOSITOR_DATA"
+
+
+def expand_location(value: str) -> str:
+    """A location path of resources.cfg with ``$COMPOSITOR_DATA`` (or
+    ``${COMPOSITOR_DATA}``) replaced by :func:`data_root`, then environment
+    variables and ``~`` expanded."""
+    root = str(data_root())
+    for token in ("${" + DATA_TOKEN + "}", "$" + DATA_TOKEN):
+        value = value.replace(token, root)
+    return os.path.expanduser(os.path.expandvars(value))
+
+
 def default_resources_cfg() -> Path:
     return data_root() / "resources.cfg"
 
@@ -151,6 +166,9 @@ class ResourceGroup:
     #: Duplicate-name warnings found while indexing.
     diagnostics: list[ScriptError] = field(default_factory=list)
     _index: dict[str, ResourceFile] | None = field(default=None, repr=False)
+    #: Scripts whose flat name an earlier location already has: OGRE parses
+    #: every script file of a group, so these are parsed too.
+    _shadowed_scripts: list[ResourceFile] = field(default_factory=list, repr=False)
 
     def add_location(self, kind: str, path: Path | str, recursive: bool = False,
                      loc: SourceLoc | None = None) -> None:
@@ -164,6 +182,7 @@ class ResourceGroup:
     def _build_index(self) -> dict[str, ResourceFile]:
         index: dict[str, ResourceFile] = {}
         self.diagnostics = []
+        self._shadowed_scripts = []
         for location in self.locations:
             for member in location.members():
                 name = PurePosixPath(member).name
@@ -171,6 +190,9 @@ class ResourceGroup:
                     continue
                 rf = ResourceFile(name, location, member)
                 first = index.get(name)
+                if first is not None and Path(name).suffix.lower() in SCRIPT_EXTENSIONS:
+                    self._shadowed_scripts.append(rf)
+                    continue
                 if first is not None:
                     self.diagnostics.append(ScriptError(
                         f"duplicate resource '{name}' in group '{self.name}': "
@@ -216,7 +238,7 @@ class ResourceGroup:
     def script_files(self) -> list[ResourceFile]:
         """The group's scripts in OGRE's load order (by extension, then name)."""
         order = {ext: i for i, ext in enumerate(SCRIPT_ORDER + (".chain",))}
-        scripts = self.files(SCRIPT_EXTENSIONS)
+        scripts = self.files(SCRIPT_EXTENSIONS) + list(self._shadowed_scripts)
         return sorted(scripts, key=lambda f: (order.get(Path(f.name).suffix.lower(), 99),
                                               f.name))
 
@@ -259,7 +281,7 @@ class ResourceConfig:
             recursive = value.endswith("/**")
             if recursive:
                 value = value[:-3]
-            loc_path = Path(value)
+            loc_path = Path(expand_location(value))
             if not loc_path.is_absolute():
                 loc_path = base / loc_path
             groups.setdefault(current, ResourceGroup(current)).add_location(

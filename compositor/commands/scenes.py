@@ -2,12 +2,13 @@
 
     compositor scenes [--json]                       every scene of samples.cfg
     compositor scenes --sample NAME [--json]         one scene, mesh by mesh
-    compositor scenes --mesh FILE [--camera ...]     what load_mesh makes of a file
+    compositor scenes FILE | --mesh FILE [--camera ...]   what load_mesh makes of a file
 """
 from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 from compositor.scene.args import add_scene_arguments, scene_from_args
 from compositor.scene.model import Scene
@@ -17,6 +18,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("scenes", help="list the built-in scenes or inspect a mesh file",
                               description=__doc__.split("\n\n")[0])
     add_scene_arguments(p, default_sample=None)
+    p.add_argument("file", nargs="?", metavar="FILE", type=Path, default=None,
+                   help="a mesh file to inspect (the same as --mesh FILE)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
 
@@ -36,7 +39,9 @@ def describe(scene: Scene) -> dict:
         "background": list(scene.background),
         "meshes": [{"name": m.name, "triangles": int(len(m.faces)),
                     "vertices": int(len(m.vertices)), "material": m.material,
-                    "uvs": m.uvs is not None} for m in scene.meshes],
+                    "uvs": m.uvs is not None, "attributes": sorted(m.attributes)}
+                   for m in scene.meshes],
+        "notes": list(scene.notes),
     }
 
 
@@ -45,8 +50,13 @@ def _fmt(v) -> str:
 
 
 def run(args) -> int:
+    from compositor.errors import UsageError
     from compositor.scene.samples import load_sample, sample_names, sample_spec
 
+    if args.file is not None:
+        if args.sample is not None or args.mesh is not None:
+            raise UsageError("give a mesh FILE, --mesh FILE or --sample NAME, not two")
+        args.mesh = args.file
     if args.sample is None and args.mesh is None:
         rows = []
         for name in sample_names(args.samples_cfg):
@@ -81,5 +91,8 @@ def run(args) -> int:
           f"fovy {c['fovy']:g} near {c['near']:g} far {c['far']:g}")
     for m in d["meshes"]:
         print(f"  {m['name']:24s} {m['triangles']:7d} triangles {m['vertices']:7d} vertices"
-              f"  {m['material']}" + ("  uv" if m["uvs"] else ""))
+              f"  {m['material']}" + ("  uv" if m["uvs"] else "")
+              + "".join(f"  {a}" for a in m["attributes"]))
+    for note in d["notes"]:
+        print(f"  note: {note}")
     return 0

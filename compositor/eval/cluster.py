@@ -52,12 +52,11 @@ def scheduler_address(option: str | None = None) -> str | None:
 
 
 def import_distributed() -> Any:
-    """The ``distributed`` module, or a one-line error saying which extra to install."""
-    try:
-        import distributed
-    except ImportError:
-        raise UsageError("running on a Dask cluster needs dask and distributed: "
-                         "pip install 'ogre-compositor[dask]'") from None
+    """The ``distributed`` module. Without the ``dask`` extra this raises the
+    ModuleNotFoundError, which the CLI turns into its one line naming the
+    extra (:mod:`compositor.extras`)."""
+    import distributed
+
     return distributed
 
 

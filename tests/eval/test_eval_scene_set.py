@@ -166,7 +166,8 @@ def test_core_install_runs_without_dask_and_says_which_extra_to_install(tmp_path
     env.pop("DASK_SCHEDULER_ADDRESS", None)
     p = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True,
                        text=True, env=env, timeout=120)
-    assert p.returncode == 2, p.stderr
+    assert p.returncode == 1, p.stderr
     assert (tmp_path / "a.npy").is_file() and not (tmp_path / "b.npy").exists()
-    last = p.stderr.strip().splitlines()[-1]
-    assert "pip install 'ogre-compositor[dask]'" in last and "Traceback" not in p.stderr
+    assert p.stderr.strip().splitlines()[-1] == (
+        "compositor reference needs the 'dask' extra: pip install 'ogre-compositor[dask]'")
+    assert "Traceback" not in p.stderr

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from compositor.api import Resources
+from compositor.gl.context import is_software_renderer
 from compositor.scene.camera import Camera
 from compositor.scene.samples import load_sample
 from compositor.viewer.screenshot import read_metadata
@@ -248,7 +249,10 @@ def test_cli_frames_screenshot(display_env, tmp_path):
     report = json.loads(done.stdout)
     assert report["frames"] == 3 and report["screenshots"] == [str(shot)]
     assert report["shutdown"]["clean"], report["shutdown"]
-    assert report["stats"]["timing"] == "fenced"        # llvmpipe: timer queries lie
+    # fenced on a software rasteriser (its timer queries lie), GL queries on a GPU
+    renderer = report["stats"]["renderer"]
+    assert report["stats"]["timing"] == ("fenced" if is_software_renderer(renderer)
+                                         else "query")
     meta = read_metadata(shot)
     assert meta["chain"] == "SSAO/Crytek/BoxFilter"
     assert meta["compositors"] == "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/BoxFilter"
@@ -287,3 +291,16 @@ def test_cli_errors_are_messages(display_env, tmp_path):
     env.pop("DISPLAY")
     done = _cli(["view", "--frames", "1"], env, ROOT)
     assert done.returncode == 1 and "xvfb-run" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_cli_json_into_a_closed_pipe(display_env):
+    # `compositor view --json | head`: the reader has gone when the report is
+    # written; the command ends quietly with SIGPIPE's status, not "Broken pipe".
+    proc = subprocess.Popen([sys.executable, "-m", "compositor", "view", "--sample", "cornell",
+                             "--size", "64x48", "--frames", "1", "--hidden", "--json"],
+                            env=display_env, cwd=str(ROOT), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141, err
+    assert "Broken pipe" not in err and "Traceback" not in err
