@@ -293,6 +293,8 @@ def _write_set(args: argparse.Namespace, results, size, spec) -> int:
              f"{size[0]}x{size[1]}, {args.rays} rays")
     files = write_set_report(results, args.output, metric=args.metric, title=title,
                              settings=settings, how=how)
+    if getattr(args, "quiet", False):
+        return 0
     print(aggregate_markdown(aggregate([r for cr in results for r in cr.evaluation.records]),
                              args.metric))
     for cr in results:
