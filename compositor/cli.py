@@ -18,7 +18,7 @@ import os
 import re
 import sys
 
-from compositor.errors import CompositorError, ScriptErrors, UsageError
+from compositor.errors import CompositorError, ScriptErrors, UsageError, format_capped
 from compositor.extras import MissingExtra, missing_extra, require
 
 #: Subcommand modules, in the order ``--help`` lists them.
@@ -34,6 +34,7 @@ COMMANDS = (
     "stability",
     "bench",
     "sheet",
+    "cache",
 )
 
 
@@ -114,8 +115,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"compositor {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except ScriptErrors as exc:
-        for e in exc.errors:
-            print(e.format(), file=sys.stderr)
+        for text in format_capped(exc.errors):
+            print(text, file=sys.stderr)
         return 1
     except CompositorError as exc:
         print(f"compositor {args.command}: {exc}", file=sys.stderr)

@@ -48,7 +48,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from compositor.commands._output import check
+from compositor.commands._output import (check_replaceable, refuse_inputs_inside,
+                                         replaced_folder, resource_files)
 from compositor.errors import UsageError
 from compositor.commands._common import add_resource_arguments
 
@@ -163,7 +164,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.eval.worker import ResourceSpec
     from compositor.ssao.sample import SampleChoices
 
-    check(args.output, folder=True)
+    check_replaceable(args.output, "report.json")
     size = parse_size(args.size)
     if args.rays < 1:
         raise UsageError("--rays must be at least 1")
@@ -184,6 +185,9 @@ def run(args: argparse.Namespace) -> int:
 
     cases = _cases(args, spec)
     res = resources_from_args(args)
+    refuse_inputs_inside(args.output, [res.config.path, getattr(args, "mesh", None),
+                                       args.scenes, *(c.scene.source or None for c in cases),
+                                       *resource_files(res.groups.values())])
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques")
@@ -232,12 +236,15 @@ def run(args: argparse.Namespace) -> int:
     records, images = list(cr.evaluation.records), cr.evaluation.results()
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
-    files = write_report(records, args.output, reference=ref.ao, results=images,
-                         metric=args.metric, title=title)
     settings = _settings(args, scene, size, spec, ref)
     settings["timed_on"] = cr.timed_on
-    _augment_json(files.json, settings, tuned)
-    _augment_markdown(files.markdown, settings, tuned)
+    # The report is made whole in a folder of its own, then swapped in: a
+    # failure leaves the previous report as it was, not half of each.
+    with replaced_folder(args.output) as folder:
+        files = write_report(records, folder, reference=ref.ao, results=images,
+                             metric=args.metric, title=title)
+        _augment_json(files.json, settings, tuned)
+        _augment_markdown(files.markdown, settings, tuned)
     if args.quiet:
         return 0
     print(markdown_table(records, args.metric))
@@ -245,7 +252,7 @@ def run(args: argparse.Namespace) -> int:
         print(tuned.summary())
     for path in (files.json, files.markdown, files.pareto, files.sheet):
         if path is not None:
-            print(f"wrote {path}")
+            print(f"wrote {args.output / path.name}")
     return 0
 
 
@@ -291,8 +298,9 @@ def _write_set(args: argparse.Namespace, results, size, spec) -> int:
               "Every case was timed in this one process."))
     title = (f"SSAO error against run time: {len(results)} cases of {Path(args.scenes).name}, "
              f"{size[0]}x{size[1]}, {args.rays} rays")
-    files = write_set_report(results, args.output, metric=args.metric, title=title,
-                             settings=settings, how=how)
+    with replaced_folder(args.output) as folder:
+        files = write_set_report(results, folder, metric=args.metric, title=title,
+                                 settings=settings, how=how)
     if getattr(args, "quiet", False):
         return 0
     print(aggregate_markdown(aggregate([r for cr in results for r in cr.evaluation.records]),
@@ -302,7 +310,7 @@ def _write_set(args: argparse.Namespace, results, size, spec) -> int:
             print(f"{cr.case.label}: {cr.tuned.summary()}")
     for key in ("json", "markdown", "pareto", "sheet"):
         if key in files:
-            print(f"wrote {files[key]}")
+            print(f"wrote {args.output / files[key].name}")
     return 0
 
 

@@ -22,11 +22,11 @@ import sys
 
 import numpy as np
 
-from compositor.errors import UsageError
 from compositor.commands._common import size_type
+from compositor.errors import UsageError
 from compositor.eval.reference import DEFAULT_RAYS, FALLOFFS, bake_reference
 from compositor.scene.args import add_scene_arguments, scene_from_args
-from compositor.commands._output import check, made
+from compositor.commands._output import check, refuse_inputs
 from compositor.eval.cluster import add_scheduler_argument, open_runner, scheduler_address
 
 EXTRAS = ("eval",)
@@ -71,6 +71,8 @@ def run(args: argparse.Namespace) -> int:
     npy = out.with_suffix(".npy")
     if args.tile_rows is not None and args.tile_rows < 1:
         raise UsageError("--tile-rows must be at least 1")
+    refuse_inputs(out, [args.mesh])
+    refuse_inputs(npy, [args.mesh])
     scene = scene_from_args(args)
     if args.radius is None:
         from compositor.eval.radius import WORLD_LENGTH
@@ -90,10 +92,8 @@ def run(args: argparse.Namespace) -> int:
                                 falloff=args.falloff, seed=args.seed,
                                 cache=not args.no_cache, rows=args.tile_rows,
                                 progress=args.progress)
-    try:
-        np.save(made(npy), result.ao, allow_pickle=False)
-    except OSError as exc:
-        raise UsageError(f"cannot write '{npy}': {exc.strerror or exc}") from None
+    from compositor.cachedir import atomic_write
+    atomic_write(npy, lambda f: np.save(f, result.ao, allow_pickle=False), output=True)
     written = [npy]
     if suffix == ".png":
         from compositor.eval.images import save_preview

@@ -36,7 +36,7 @@ from compositor.eval.cache import ArrayCache, fields_key
 from compositor.eval.raycast import RayScene
 from compositor.eval.reference import (DEFAULT_BATCH_RAYS, DEFAULT_OFFSET, DEFAULT_RAYS,
                                        AOSettings, BakeResult, _check_size, bake_band,
-                                       bake_reference, reference_fields)
+                                       bake_reference, check_bake_memory, reference_fields)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -162,6 +162,7 @@ def bake_screen_reference(scene: Scene, size: tuple[int, int], fraction: float,
             return BakeResult(array, settings, camera, key, True,
                               time.perf_counter() - start, 0, str(store.paths(key)[0]),
                               info=info)
+    check_bake_memory(width, height, rays, threads, batch_rays)
     rs = RayScene(scene, robust=robust)
     band = bake_band(rs, camera, (width, height), keyed, radius_of=spec.radius_function(camera),
                      threads=threads, progress=progress, batch_rays=batch_rays,

@@ -27,8 +27,8 @@ import numpy as np
 from compositor.eval.cache import ArrayCache, scene_digest
 from compositor.eval.radius import (RadiusSpec, ScreenRadius, screen_fields, screen_result)
 from compositor.eval.reference import (DEFAULT_OFFSET, DEFAULT_RAYS, AOSettings, Band,
-                                       BakeResult, _check_size, bake_band, reference_fields,
-                                       world_result)
+                                       BakeResult, _check_size, bake_band, check_bake_memory,
+                                       reference_fields, world_result)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -58,9 +58,10 @@ def bake_band_task(scene: Scene, key: str, camera: Camera, size: tuple[int, int]
     from compositor.eval import worker
     from compositor.eval.cluster import task_threads
 
+    threads = task_threads(share or {})
+    check_bake_memory(int(size[0]), int(rows[1]) - int(rows[0]), settings.rays, threads)
     rs = worker.ray_scene(scene, key, robust)
-    return bake_band(rs, camera, size, settings, rows, radius_of=radius_of,
-                     threads=task_threads(share or {}))
+    return bake_band(rs, camera, size, settings, rows, radius_of=radius_of, threads=threads)
 
 
 def _assemble(bands: list[Band], width: int, height: int) -> Band:
