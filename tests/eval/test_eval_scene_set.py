@@ -171,3 +171,13 @@ def test_core_install_runs_without_dask_and_says_which_extra_to_install(tmp_path
     assert p.stderr.strip().splitlines()[-1] == (
         "compositor reference needs the 'dask' extra: pip install 'ogre-compositor[dask]'")
     assert "Traceback" not in p.stderr
+
+
+def test_the_report_folder_may_not_hold_the_scene_set(tmp_path, capsys):
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / "report.json").write_text("{}", encoding="utf-8")    # an earlier report
+    path = _write(out, "s.toml", '[[scene]]\nsample = "cornell"\n')
+    assert main(["evaluate", "--scenes", str(path), "-o", str(out)]) == 2
+    assert "one of this command's inputs" in capsys.readouterr().err
+    assert path.is_file()
