@@ -116,6 +116,11 @@ def _decode(path: Path, text: str) -> tuple[list[Any], str]:
                          SourceLoc(str(path), exc.lineno, exc.colno, line)) from None
         kind = "json"
         entries = data.get("scenes", data.get("scene")) if isinstance(data, dict) else data
+        unknown = [k for k in data if k not in ("scene", "scenes")] \
+            if isinstance(data, dict) else []
+        if unknown:
+            raise _error(f"unknown top-level key '{unknown[0]}'; a scene set is "
+                         f"{{\"scenes\": [...]}} or a list", SourceLoc(str(path), 1, 1, ""))
     else:
         import tomllib
 
@@ -251,11 +256,3 @@ def load_scene_set(path: str | Path, default_radius: RadiusSpec) -> list[SceneCa
             cases.append(SceneCase(name, scene, spec, at()))
     return cases
 
-
-def names(cases: Sequence[SceneCase]) -> list[str]:
-    """The scenes' names, each once, in the set's order."""
-    out: list[str] = []
-    for c in cases:
-        if c.name not in out:
-            out.append(c.name)
-    return out

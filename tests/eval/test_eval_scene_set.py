@@ -95,6 +95,7 @@ def test_json_list_or_object_and_samples_cfg(tmp_path):
      "non-empty list"),
     ("k.json", '[{"sample": "cornell",}]', (1, 23), "not JSON"),
     ("l.toml", 'title = "x"\n', (1, 1), "unknown top-level key"),
+    ("m.json", '{"title": 1, "scenes": [{"sample": "cornell"}]}', (1, 1), "unknown top-level"),
 ])
 def test_mistakes_are_located(tmp_path, name, text, where, message):
     path = _write(tmp_path, name, text)
