@@ -28,7 +28,7 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 from compositor.errors import CompositorError, ScriptError, SourceLoc, UsageError
 from compositor.eval.radius import RadiusSpec
