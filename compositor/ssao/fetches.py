@@ -192,6 +192,11 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
         return [PassFetches("SSAO/HorizonBased", [normal, Fetch("depth", 1),
                                                   Fetch("rotation", 1),
                                                   Fetch("depth", d * s, "rays", r, True)])]
+    if technique == "GTAO":
+        slices = _count(p, "cSliceCount", 2, 16)
+        steps = _count(p, "cStepsPerSide", 8, 32)
+        return [PassFetches("SSAO/GTAO", [normal, Fetch("depth", 1),
+                                          Fetch("depth", 2 * slices * steps, "rays", r, True)])]
     if technique == "Volumetric":
         n = _count(p, "cSampleCount", 32, 256)
         f = [normal, Fetch("depth", 1), Fetch("depth", n, "disk", 0.5 * r, True)]
@@ -246,7 +251,7 @@ MODULATE = PassFetches("SSAO/Post/Modulate", [Fetch("scene", 2)], None, "SSAO/Po
 
 #: What this module declares (the sample's own techniques and filters).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
-              "UnsharpMask")
+              "UnsharpMask", "GTAO")
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
 
 

@@ -35,9 +35,10 @@ PREFIX = "SSAO/"
 POST_PREFIX = "SSAO/Post/"
 DEBUG_PREFIX = "SSAO/Show"
 
-#: The OGRE sample's techniques, filters and G-buffer views, in its order.
+#: The OGRE sample's techniques, filters and G-buffer views, in its order;
+#: then the techniques this project adds (issue 13: GTAO).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
-              "UnsharpMask")
+              "UnsharpMask", "GTAO")
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
 DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
 
@@ -45,7 +46,7 @@ DEFAULT_TECHNIQUE = "HemisphereMC"
 DEFAULT_FILTER = "NoFilter"
 
 #: The techniques that take a screen- or world-space sample length.
-_SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric")
+_SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric", "GTAO")
 
 
 @dataclass(frozen=True)
@@ -135,6 +136,14 @@ EXTRA_PARAMS: tuple[ParamSpec, ...] = (
               ogre=False),
     ParamSpec("cNumSteps", "steps per direction", 1, 64, 7, kind="int",
               used_by=("HorizonBased",), ogre=False),
+    ParamSpec("cSliceCount", "slices", 1, 16, 2, kind="int", used_by=("GTAO",), ogre=False,
+              description="slices around the view vector (each 2 horizon searches)"),
+    ParamSpec("cStepsPerSide", "steps per side", 1, 32, 8, kind="int", used_by=("GTAO",),
+              ogre=False),
+    ParamSpec("cFalloffRange", "falloff range (of r)", 0, 1, 0.1, used_by=("GTAO",),
+              ogre=False, description="samples fade from (1 - f) r to r; 0 = binary"),
+    ParamSpec("cThinOccluder", "thin occluder compensation", 0, 2, 0, used_by=("GTAO",),
+              ogre=False, description="samples far in depth from p fade sooner (XeGTAO)"),
     ParamSpec("cSpatialSigma", "spatial sigma (px)", 0.25, 16, 3,
               used_by=("CrossBilateralFilter",), ogre=False),
     ParamSpec("cDepthScale", "depth scale", 0, 100, 10, used_by=("ShowDepth",), ogre=False),

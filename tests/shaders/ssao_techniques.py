@@ -43,6 +43,9 @@ TECHNIQUES: dict[str, Technique] = {
         "cKernelSize": 3.0}),
     "UnsharpMask": Technique("UnsharpMask", "UnsharpMaskFP.glsl", None, {
         "cKernelWidthBias": 1.0, "cLambda": 5.0}),
+    "GTAO": Technique("GTAO", "GTAOFP.glsl", None, {
+        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cFalloffRange": 0.1,
+        "cThinOccluder": 0.0}),
 }
 
 #: Techniques with a sample count uniform (name -> (uniform, default)).

@@ -1,0 +1,187 @@
+#version 330 core
+// SSAO/GTAO_fp: ground-truth ambient occlusion after Jimenez, Wu, Pesce and
+// Jarabo, "Practical Realtime Strategies for Accurate Indirect Occlusion"
+// (Activision, SIGGRAPH 2016 course), with the sampling and thin-occluder
+// compensation of Intel's XeGTAO (Lukasz Ambrozy, Filip Strugar, 2021).
+//
+// What it computes: the cosine-weighted visibility
+//   A(p) = (1/pi) integral over the hemisphere of V(w) max(n.w, 0) dw
+// split into slices around the view vector V (SSAOSlices.glsl): for N_s
+// slice angles phi in [0, pi), the horizon angles h0 <= n <= h1 of the depth
+// field in the slice (h0 on the -d side, h1 on the +d side, measured from V),
+// found by marching N_t steps per side within the radius r, and the paper's
+// analytic inner integral with the normal projected into the slice (angle n,
+// length |n_s|):
+//   a(h) = (cos n + 2 h sin n - cos(2 h - n)) / 4,
+//   A ~ sum over slices of |n_s| (a(h0) + a(h1))
+//       / sum over the same slices of |n_s| (cos n + n sin n),
+// with binary visibility within r, what ray casting within r gives for a
+// height field. The paper divides by N_s instead: the open slice's
+// |n_s| (cos n + n sin n) averages to 1 over all slice angles, but with a
+// pixel's 2 slices it reads 0.9 to 1.1 on a slanted open plane, and the
+// clamp to 1 turns that into a darkened dither on every slanted wall. The
+// ratio reads exactly 1 wherever nothing occludes and tends to the same
+// limit as the slice count grows (a ratio of two consistent estimates).
+// Horizons are clamped to the hemisphere: h0 >= n - pi/2, h1 <= n + pi/2.
+// Output A (1 = open).
+//
+// Samples: step j of N_t at s = ((j + jitter) / N_t)^2 * R_px + 1.3 px along
+// +-d (XeGTAO's quadratic distribution, denser near p where the horizon
+// changes fastest; 1.3 px keeps p's own pixel out). A sample at distance
+// |p->s| counts with weight w = clamp((r - dist) / (f r), 0, 1), f =
+// cFalloffRange (a fraction of r; 0 = binary, the reference's visibility),
+// and raises the horizon to mix(tangent, its own, w). Thin occluders
+// (cThinOccluder, XeGTAO's compensation, 0 = off): dist is measured with
+// the view-depth component of p->s stretched by (1 + c), so that samples
+// far in front of or behind p fade sooner (a thin pole in front of a wall
+// then leaves less halo, at the price of a lighter crease).
+// Per-pixel slice rotation and step jitter from the 4x4 tile: the pixel's
+// Bayer index b gives rotation (b + 1/2) / 16 of the slice spacing and
+// jitter radicalInverse(b) + 1/32: a 4x4 box (BoxFilter, EdgeAwareFilter)
+// averages 16 stratified (rotation, jitter) pairs, 16 N_s slices.
+// Default 2 slices x 2 sides x 8 steps = 32 samples (HemisphereMC's budget).
+//
+// Guards: background, NaN or saturated centre depth -> 1; radius NaN, Inf,
+// 0 or negative -> 1 (sampleRadius); the projected radius is clamped to the
+// screen diagonal, and below a pixel every sample lies beyond r (open);
+// off-screen samples read the border's 0, background, weight 0; a sample
+// whose horizon is NaN (a zero-length p->s) is dropped; an open side keeps
+// its exact end n +- pi/2 (no acos error on open surfaces); degenerate
+// slices (normal perpendicular to the slice, grazing view) weigh |n_s| ~ 0;
+// far-plane depths are geometry like any other, saturated float16 ones are
+// not (SSAO_DEPTH_MAX); falloff range clamped to [1e-4, 1] of r, thin
+// occluder to [0, 10]; counts clamped (slices 1..16, steps 1..32, 0 =
+// unset -> the defaults); output NaN -> 1, else clamped to [0, 1].
+
+#include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
+#include "SSAOSlices.glsl"
+
+uniform float cSliceCount;       // default 2 (0 = unset)
+uniform float cStepsPerSide;     // default 8 (0 = unset)
+uniform float cFalloffRange;     // fraction of r over which samples fade, default 0.1
+uniform float cThinOccluder;     // XeGTAO's thin-occluder compensation, default 0
+
+out vec4 fragColour;
+
+#define MAX_SLICES 16
+#define MAX_STEPS 32
+#define FAST_SLICES 2
+#define FAST_STEPS 8
+
+float gFalloffMul, gFalloffAdd;  // w = clamp(dist * mul + add, 0, 1)
+float gThin;                     // 1 + thin-occluder compensation
+float gJitter;
+
+// The 4x4 Bayer index of the pixel (SSAOCommon.glsl's tile order).
+const int GTAO_BAYER[16] = int[16](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
+
+// The horizon cosine one sample raises on a side whose open horizon has
+// cosine lowCos.
+float sampleHorizon(SliceFrame f, float side, float s, float lowCos)
+{
+    vec4 q = slicePoint(f.dir * (side * (s * gSRadiusPx + 1.3)));
+    vec3 delta = q.xyz - gSP;
+    vec4 h = sliceVector(f, delta);
+    float cosH = dot(h.xyz, gSV) * inversesqrt(dot(h.xyz, h.xyz));
+    float dist = length(vec3(delta.xy, delta.z * gThin));
+    float w = clamp(dist * gFalloffMul + gFalloffAdd, 0.0, 1.0) * q.w;
+    w = h.w > 0.0 ? w : 0.0;
+    w = isnan(cosH) ? 0.0 : w;
+    return mix(lowCos, isnan(cosH) ? lowCos : cosH, w);
+}
+
+float innerArc(SliceFrame f, float h)
+{
+    return (f.cosN + 2.0 * h * f.sinN - fastCosSin(2.0 * h - f.n).x) * 0.25;
+}
+
+// The slice's visibility with nothing in it: |n_s| (cos n + n sin n),
+// which averages to 1 over all slice angles but not over a pixel's few.
+float openVisibility(SliceFrame f)
+{
+    return f.projLen * (f.cosN + f.n * f.sinN);
+}
+
+// The slice's visibility from its two horizon cosines.
+float sliceVisibility(SliceFrame f, float cos0, float cos1, float low0, float low1)
+{
+    // open sides keep the exact ends; acos only where a sample raised them
+    float h0 = cos0 > low0 ? -sliceAcos(cos0) : f.n - SLICE_HALF_PI;
+    float h1 = cos1 > low1 ? sliceAcos(cos1) : f.n + SLICE_HALF_PI;
+    h0 = f.n + max(h0 - f.n, -SLICE_HALF_PI);
+    h1 = f.n + min(h1 - f.n, SLICE_HALF_PI);
+    return f.projLen * (innerArc(f, h0) + innerArc(f, h1));
+}
+
+vec2 fastSlice(float phi)
+{
+    SliceFrame f = sliceFrame(fastCosSin(phi).xy);
+    // open horizons: cos(n - pi/2) on the -d side, cos(n + pi/2) on +d
+    float low0 = f.sinN, low1 = -f.sinN;
+    float c0 = low0, c1 = low1;
+    for (int j = 0; j < FAST_STEPS; ++j) {
+        float t = (float(j) + gJitter) * (1.0 / float(FAST_STEPS));
+        float s = t * t;
+        c0 = max(c0, sampleHorizon(f, -1.0, s, low0));
+        c1 = max(c1, sampleHorizon(f, 1.0, s, low1));
+    }
+    return vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
+}
+
+void main()
+{
+    SurfacePoint sp = surfacePoint();    // before any branch: it takes derivatives
+    float z = sp.z;
+    float r = sampleRadius(z);
+    if (!validDepth(z) || !(r > 0.0)) {
+        fragColour = vec4(1.0);
+        return;
+    }
+    vec3 v = -sp.p / length(sp.p);
+    vec3 n = facingNormal(sp.stored, v, sp.face);
+    float radiusPx = min(r / (z * gFootprint), length(gViewport));
+    setupSlices(sp.p, n, radiusPx);
+
+    float fr = clamp(isnan(cFalloffRange) ? 0.1 : cFalloffRange, 1.0e-4, 1.0);
+    gFalloffMul = -1.0 / (fr * r);
+    gFalloffAdd = 1.0 / fr;
+    gThin = 1.0 + clamp(isnan(cThinOccluder) ? 0.0 : cThinOccluder, 0.0, 10.0);
+
+    int b = GTAO_BAYER[tileIndex(gl_FragCoord.xy)];
+    float rotation = (float(b) + 0.5) * (1.0 / 16.0);
+    // radical inverse of the 4-bit index: its bits reversed
+    int rb = ((b & 1) << 3) | ((b & 2) << 1) | ((b & 4) >> 1) | ((b & 8) >> 3);
+    gJitter = float(rb) * (1.0 / 16.0) + (1.0 / 32.0);
+
+    int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
+                                    : FAST_SLICES;
+    int nSteps = cStepsPerSide > 0.5 ? clamp(int(cStepsPerSide + 0.5), 1, MAX_STEPS)
+                                     : FAST_STEPS;
+    bool fast = nSlices == FAST_SLICES && nSteps == FAST_STEPS;
+
+    vec2 fastSum = vec2(0.0);
+    for (int k = 0; k < FAST_SLICES; ++k)
+        fastSum += fastSlice((float(k) + rotation) * (SLICE_PI / float(FAST_SLICES)));
+
+    // other counts: run-time loops, 0 trips by default
+    vec2 other = vec2(0.0);
+    int loops = fast ? 0 : nSlices;
+    for (int k = 0; k < loops; ++k) {
+        SliceFrame f = sliceFrame(fastCosSin((float(k) + rotation)
+                                             * (SLICE_PI / float(nSlices))).xy);
+        float low0 = f.sinN, low1 = -f.sinN;
+        float c0 = low0, c1 = low1;
+        for (int j = 0; j < nSteps; ++j) {
+            float t = (float(j) + gJitter) / float(nSteps);
+            float s = t * t;
+            c0 = max(c0, sampleHorizon(f, -1.0, s, low0));
+            c1 = max(c1, sampleHorizon(f, 1.0, s, low1));
+        }
+        other += vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
+    }
+    vec2 sum = fast ? fastSum : other;
+    // the ratio to the same slices' open visibility (see the header)
+    float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
+    fragColour = vec4(result, result, result, 1.0);
+}
