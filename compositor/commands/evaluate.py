@@ -97,6 +97,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                            "of the OGRE sample)")
     tune.add_argument("--tune-renders", metavar="N", type=int, default=None,
                       help="most renders the search may make (default 60)")
+    limit = p.add_argument_group("screen-space limit")
+    limit.add_argument("--limit", action="store_true",
+                       help="also score the screen-space limit (rays marched against the "
+                            "G-buffer, constant thickness) and each technique's gap to it")
+    limit.add_argument("--limit-rays", metavar="N", type=int, default=128,
+                       help="the limit's rays per pixel (default 128)")
+    limit.add_argument("--limit-thickness", metavar="A,B", default=None,
+                       help="thicknesses as fractions of r, inf = infinite "
+                            "(default 1,0.5,0.25,inf)")
     p.add_argument("--no-cache", action="store_true", help="bake the reference afresh")
     prog = p.add_mutually_exclusive_group()
     prog.add_argument("--progress", dest="progress", action="store_true", default=None,
@@ -147,6 +156,12 @@ def run(args: argparse.Namespace) -> int:
     if args.tune_renders is not None and args.tune_renders < 1:
         raise UsageError("--tune-renders must be at least 1")
     spec = radius_from_args(args)
+    if args.limit and args.limit_rays < 1:
+        raise UsageError("--limit-rays must be at least 1")
+    if args.limit:
+        from compositor.eval.limit import parse_thicknesses
+
+        thicknesses = parse_thicknesses(args.limit_thickness)
     sets = parse_sets(args.sets)
     _check_sets(sets)
     progress = sys.stderr.isatty() if args.progress is None else args.progress
@@ -202,6 +217,19 @@ def run(args: argparse.Namespace) -> int:
                               frames=args.frames, timing=args.timing, space=args.space,
                               on_result=on_result)
         records, results = list(ev.records), ev.results()
+        limit_text = None
+        if args.limit:
+            from compositor.eval.evaluate import evaluate_images
+            from compositor.eval.limit import gap_markdown, render_limits
+
+            say(f"the screen-space limit: {args.limit_rays} rays/px")
+            limits = render_limits(res, scene, size, radius=spec, rays=args.limit_rays,
+                                   thicknesses=thicknesses, timing=args.timing)
+            lrecs = evaluate_images(ref.ao, limits, scene=scene.name, radius=spec.value,
+                                    rays=args.rays, space=args.space)
+            limit_text = gap_markdown(records, lrecs)
+            records += lrecs
+            results += [(r.label, x.image) for r, x in zip(lrecs, limits)]
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
     files = write_report(records, args.output, reference=ref.ao, results=results,
@@ -209,7 +237,12 @@ def run(args: argparse.Namespace) -> int:
     settings = _settings(args, scene, size, spec, ref)
     _augment_json(files.json, settings, tuned)
     _augment_markdown(files.markdown, settings, tuned)
+    if limit_text:
+        text = files.markdown.read_text(encoding="utf-8")
+        files.markdown.write_text(text.rstrip("\n") + "\n\n" + limit_text, encoding="utf-8")
     print(markdown_table(records, args.metric))
+    if limit_text:
+        print(limit_text)
     if tuned is not None:
         print(tuned.summary())
     for path in (files.json, files.markdown, files.pareto, files.sheet):

@@ -234,6 +234,11 @@ def filter_fetches(filter: str, params: Mapping[str, float] | None = None) -> li
                             [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
                              Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
                             None, comp)]
+    if filter == "EdgeAwareFilter":
+        return [PassFetches("SSAO/Post/EdgeAwareFilter",
+                            [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
+                             Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
+                            None, comp)]
     if filter == "CrossBilateralFilter":
         out = [_mask(comp)]
         for axis, pattern in (("X", "line_x"), ("Y", "line_y")):
@@ -252,7 +257,7 @@ MODULATE = PassFetches("SSAO/Post/Modulate", [Fetch("scene", 2)], None, "SSAO/Po
 #: What this module declares (the sample's own techniques and filters).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
               "UnsharpMask", "GTAO")
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 
 def chain_fetches(technique: str, filter: str, params: Mapping[str, float] | None = None,

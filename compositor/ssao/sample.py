@@ -39,7 +39,7 @@ DEBUG_PREFIX = "SSAO/Show"
 #: then the techniques this project adds (issue 13: GTAO).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
               "UnsharpMask", "GTAO")
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
 
 DEFAULT_TECHNIQUE = "HemisphereMC"
@@ -140,10 +140,13 @@ EXTRA_PARAMS: tuple[ParamSpec, ...] = (
               description="slices around the view vector (each 2 horizon searches)"),
     ParamSpec("cStepsPerSide", "steps per side", 1, 32, 8, kind="int", used_by=("GTAO",),
               ogre=False),
-    ParamSpec("cFalloffRange", "falloff range (of r)", 0, 1, 0.1, used_by=("GTAO",),
+    ParamSpec("cFalloffRange", "falloff range (of r)", 0, 1, 0.02, used_by=("GTAO",),
               ogre=False, description="samples fade from (1 - f) r to r; 0 = binary"),
     ParamSpec("cThinOccluder", "thin occluder compensation", 0, 2, 0, used_by=("GTAO",),
               ogre=False, description="samples far in depth from p fade sooner (XeGTAO)"),
+    ParamSpec("cEdgeTolerance", "edge tolerance (of depth)", 0, 0.2, 0.02,
+              used_by=("EdgeAwareFilter",), ogre=False,
+              description="taps farther than 1.25 x this x depth from the tangent plane get 0"),
     ParamSpec("cSpatialSigma", "spatial sigma (px)", 0.25, 16, 3,
               used_by=("CrossBilateralFilter",), ogre=False),
     ParamSpec("cDepthScale", "depth scale", 0, 100, 10, used_by=("ShowDepth",), ogre=False),

@@ -29,7 +29,9 @@
 // +-d (XeGTAO's quadratic distribution, denser near p where the horizon
 // changes fastest; 1.3 px keeps p's own pixel out). A sample at distance
 // |p->s| counts with weight w = clamp((r - dist) / (f r), 0, 1), f =
-// cFalloffRange (a fraction of r; 0 = binary, the reference's visibility),
+// cFalloffRange (a fraction of r; default 0.02, nearly the reference's
+// binary visibility: against it 0.1 measured 0.1-0.9 dB worse on the
+// Cornell box and the nave, 200x150, r = 0.5 and 2),
 // and raises the horizon to mix(tangent, its own, w). Thin occluders
 // (cThinOccluder, XeGTAO's compensation, 0 = off): dist is measured with
 // the view-depth component of p->s stretched by (1 + c), so that samples
@@ -59,7 +61,7 @@
 
 uniform float cSliceCount;       // default 2 (0 = unset)
 uniform float cStepsPerSide;     // default 8 (0 = unset)
-uniform float cFalloffRange;     // fraction of r over which samples fade, default 0.1
+uniform float cFalloffRange;     // fraction of r over which samples fade, default 0.02
 uniform float cThinOccluder;     // XeGTAO's thin-occluder compensation, default 0
 
 out vec4 fragColour;
@@ -143,7 +145,7 @@ void main()
     float radiusPx = min(r / (z * gFootprint), length(gViewport));
     setupSlices(sp.p, n, radiusPx);
 
-    float fr = clamp(isnan(cFalloffRange) ? 0.1 : cFalloffRange, 1.0e-4, 1.0);
+    float fr = clamp(isnan(cFalloffRange) ? 0.02 : cFalloffRange, 1.0e-4, 1.0);
     gFalloffMul = -1.0 / (fr * r);
     gFalloffAdd = 1.0 / fr;
     gThin = 1.0 + clamp(isnan(cThinOccluder) ? 0.0 : cThinOccluder, 0.0, 10.0);

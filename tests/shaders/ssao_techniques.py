@@ -44,7 +44,7 @@ TECHNIQUES: dict[str, Technique] = {
     "UnsharpMask": Technique("UnsharpMask", "UnsharpMaskFP.glsl", None, {
         "cKernelWidthBias": 1.0, "cLambda": 5.0}),
     "GTAO": Technique("GTAO", "GTAOFP.glsl", None, {
-        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cFalloffRange": 0.1,
+        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cFalloffRange": 0.02,
         "cThinOccluder": 0.0}),
 }
 
@@ -110,9 +110,10 @@ def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dic
 # Filters (SSAO/Post/*)
 # --------------------------------------------------------------------------
 
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 FILTER_DEFAULTS = {
+    "EdgeAwareFilter": {"cEdgeTolerance": 0.02},
     "SmartBoxFilter": {"cPhotometricExponent": 10.0},
     "CrossBilateralFilter": {"cPhotometricExponent": 10.0, "cSpatialSigma": 3.0},
 }
@@ -137,6 +138,10 @@ def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBu
         out = runner.run("BoxFilterFP.glsl", size, {"sOcclusion": occ}, view, defines)
     elif name == "SmartBoxFilter":
         out = runner.run("SmartBoxFilterFP.glsl", size,
+                         {"sOcclusion": occ, **normals, "sDepth": depth},
+                         {**cam, **params}, defines)
+    elif name == "EdgeAwareFilter":
+        out = runner.run("EdgeAwareFilterFP.glsl", size,
                          {"sOcclusion": occ, **normals, "sDepth": depth},
                          {**cam, **params}, defines)
     elif name == "CrossBilateralFilter":
