@@ -36,6 +36,7 @@ DEFAULT_STEP = 0.25
 MIN_STEP = 1.0 / 64.0
 #: Parameters never tuned by default: the radius (the reference's) and counts (time).
 NOT_TUNED = frozenset(RADIUS_PARAMS) | {"cSampleCount", "cNumDirections", "cNumSteps",
+                                        "cSliceCount", "cStepsPerSide",
                                         "cIterativeScaling"}
 
 

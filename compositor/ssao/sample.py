@@ -142,6 +142,8 @@ EXTRA_PARAMS: tuple[ParamSpec, ...] = (
               ogre=False),
     ParamSpec("cFalloffRange", "falloff range (of r)", 0, 1, 0.02, used_by=("GTAO",),
               ogre=False, description="samples fade from (1 - f) r to r; 0 = binary"),
+    ParamSpec("cSampleDistribution", "step spacing (0 linear, 1 quadratic)", 0, 1, 0.5,
+              used_by=("GTAO",), ogre=False),
     ParamSpec("cThinOccluder", "thin occluder compensation", 0, 2, 0, used_by=("GTAO",),
               ogre=False, description="samples far in depth from p fade sooner (XeGTAO)"),
     ParamSpec("cEdgeTolerance", "edge tolerance (of depth)", 0, 0.2, 0.02,

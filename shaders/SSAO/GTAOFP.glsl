@@ -25,9 +25,13 @@
 // Horizons are clamped to the hemisphere: h0 >= n - pi/2, h1 <= n + pi/2.
 // Output A (1 = open).
 //
-// Samples: step j of N_t at s = ((j + jitter) / N_t)^2 * R_px + 1.3 px along
-// +-d (XeGTAO's quadratic distribution, denser near p where the horizon
-// changes fastest; 1.3 px keeps p's own pixel out). A sample at distance
+// Samples: step j of N_t at s = u (1 - q + q u) * R_px + 1.3 px along +-d,
+// u = (j + jitter) / N_t, q = cSampleDistribution (1 is XeGTAO's quadratic
+// spacing, dense near p where contact shadows are; 0 linear, which finds
+// the horizon near r better; 1.3 px keeps p's own pixel out). Default 0.5:
+// against the reference (EdgeAwareFilter, 200x150) it measured within 0.2
+// dB of the better end on the Cornell box and the nave at r = 0.5, 1, 2,
+// where either end loses up to 2.2 dB somewhere. A sample at distance
 // |p->s| counts with weight w = clamp((r - dist) / (f r), 0, 1), f =
 // cFalloffRange (a fraction of r; default 0.02, nearly the reference's
 // binary visibility: against it 0.1 measured 0.1-0.9 dB worse on the
@@ -53,7 +57,8 @@
 // far-plane depths are geometry like any other, saturated float16 ones are
 // not (SSAO_DEPTH_MAX); falloff range clamped to [1e-4, 1] of r, thin
 // occluder to [0, 10]; counts clamped (slices 1..16, steps 1..32, 0 =
-// unset -> the defaults); output NaN -> 1, else clamped to [0, 1].
+// unset -> the defaults), distribution to [0, 1]; output NaN -> 1, else
+// clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -63,6 +68,7 @@ uniform float cSliceCount;       // default 2 (0 = unset)
 uniform float cStepsPerSide;     // default 8 (0 = unset)
 uniform float cFalloffRange;     // fraction of r over which samples fade, default 0.02
 uniform float cThinOccluder;     // XeGTAO's thin-occluder compensation, default 0
+uniform float cSampleDistribution;  // 0 linear .. 1 quadratic step spacing, default 0.5
 
 out vec4 fragColour;
 
@@ -74,6 +80,7 @@ out vec4 fragColour;
 float gFalloffMul, gFalloffAdd;  // w = clamp(dist * mul + add, 0, 1)
 float gThin;                     // 1 + thin-occluder compensation
 float gJitter;
+float gQuad;                     // cSampleDistribution, guarded
 
 // The 4x4 Bayer index of the pixel (SSAOCommon.glsl's tile order).
 const int GTAO_BAYER[16] = int[16](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
@@ -124,7 +131,7 @@ vec2 fastSlice(float phi)
     float c0 = low0, c1 = low1;
     for (int j = 0; j < FAST_STEPS; ++j) {
         float t = (float(j) + gJitter) * (1.0 / float(FAST_STEPS));
-        float s = t * t;
+        float s = t * (1.0 - gQuad + gQuad * t);
         c0 = max(c0, sampleHorizon(f, -1.0, s, low0));
         c1 = max(c1, sampleHorizon(f, 1.0, s, low1));
     }
@@ -148,6 +155,7 @@ void main()
     float fr = clamp(isnan(cFalloffRange) ? 0.02 : cFalloffRange, 1.0e-4, 1.0);
     gFalloffMul = -1.0 / (fr * r);
     gFalloffAdd = 1.0 / fr;
+    gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
     gThin = 1.0 + clamp(isnan(cThinOccluder) ? 0.0 : cThinOccluder, 0.0, 10.0);
 
     int b = GTAO_BAYER[tileIndex(gl_FragCoord.xy)];
@@ -176,7 +184,7 @@ void main()
         float c0 = low0, c1 = low1;
         for (int j = 0; j < nSteps; ++j) {
             float t = (float(j) + gJitter) / float(nSteps);
-            float s = t * t;
+            float s = t * (1.0 - gQuad + gQuad * t);
             c0 = max(c0, sampleHorizon(f, -1.0, s, low0));
             c1 = max(c1, sampleHorizon(f, 1.0, s, low1));
         }

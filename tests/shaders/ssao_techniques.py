@@ -45,7 +45,7 @@ TECHNIQUES: dict[str, Technique] = {
         "cKernelWidthBias": 1.0, "cLambda": 5.0}),
     "GTAO": Technique("GTAO", "GTAOFP.glsl", None, {
         **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cFalloffRange": 0.02,
-        "cThinOccluder": 0.0}),
+        "cThinOccluder": 0.0, "cSampleDistribution": 0.5}),
 }
 
 #: Techniques with a sample count uniform (name -> (uniform, default)).
