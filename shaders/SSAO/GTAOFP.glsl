@@ -120,7 +120,11 @@ float sliceVisibility(SliceFrame f, float cos0, float cos1, float low0, float lo
     float h1 = cos1 > low1 ? sliceAcos(cos1) : f.n + SLICE_HALF_PI;
     h0 = f.n + max(h0 - f.n, -SLICE_HALF_PI);
     h1 = f.n + min(h1 - f.n, SLICE_HALF_PI);
-    return f.projLen * (innerArc(f, h0) + innerArc(f, h1));
+    // the open slice less what each raised side hides, so that an open side
+    // subtracts exactly 0 and an open point reads exactly 1 after the ratio
+    float hidden0 = cos0 > low0 ? innerArc(f, f.n - SLICE_HALF_PI) - innerArc(f, h0) : 0.0;
+    float hidden1 = cos1 > low1 ? innerArc(f, f.n + SLICE_HALF_PI) - innerArc(f, h1) : 0.0;
+    return openVisibility(f) - f.projLen * (hidden0 + hidden1);
 }
 
 vec2 fastSlice(float phi)
