@@ -192,11 +192,18 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
         return [PassFetches("SSAO/HorizonBased", [normal, Fetch("depth", 1),
                                                   Fetch("rotation", 1),
                                                   Fetch("depth", d * s, "rays", r, True)])]
-    if technique == "GTAO":
+    if technique in ("GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces"):
         slices = _count(p, "cSliceCount", 2, 16)
         steps = _count(p, "cStepsPerSide", 8, 32)
-        return [PassFetches("SSAO/GTAO", [normal, Fetch("depth", 1),
-                                          Fetch("depth", 2 * slices * steps, "rays", r, True)])]
+        n = 2 * slices * steps
+        # each step reads its pixel's depth and normal (the plane it lies on),
+        # with back faces also the back-face depth
+        f = [normal, Fetch("depth", 1), Fetch("depth", n, "rays", r, True),
+             Fetch("normal", n, "rays", r, True)]
+        if technique == "VisibilityBitmaskBackFaces":
+            return [PassFetches("SSAO/VisibilityBitmaskBackFaces",
+                                f + [Fetch("depth", n, "rays", r, True)])]
+        return [PassFetches(f"SSAO/{technique}", f)]
     if technique == "Volumetric":
         n = _count(p, "cSampleCount", 32, 256)
         f = [normal, Fetch("depth", 1), Fetch("depth", n, "disk", 0.5 * r, True)]
@@ -256,7 +263,7 @@ MODULATE = PassFetches("SSAO/Post/Modulate", [Fetch("scene", 2)], None, "SSAO/Po
 
 #: What this module declares (the sample's own techniques and filters).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
-              "UnsharpMask", "GTAO")
+              "UnsharpMask", "GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 

@@ -36,17 +36,21 @@ POST_PREFIX = "SSAO/Post/"
 DEBUG_PREFIX = "SSAO/Show"
 
 #: The OGRE sample's techniques, filters and G-buffer views, in its order;
-#: then the techniques this project adds (issue 13: GTAO).
+#: then the techniques this project adds (issue 13: GTAO, the visibility bitmask).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
-              "UnsharpMask", "GTAO")
+              "UnsharpMask", "GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
 
 DEFAULT_TECHNIQUE = "HemisphereMC"
 DEFAULT_FILTER = "NoFilter"
 
+#: The techniques that march slices around the view vector.
+_SLICES = ("GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
+
 #: The techniques that take a screen- or world-space sample length.
-_SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric", "GTAO")
+_SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric", "GTAO",
+             "VisibilityBitmask", "VisibilityBitmaskBackFaces")
 
 
 @dataclass(frozen=True)
@@ -136,14 +140,17 @@ EXTRA_PARAMS: tuple[ParamSpec, ...] = (
               ogre=False),
     ParamSpec("cNumSteps", "steps per direction", 1, 64, 7, kind="int",
               used_by=("HorizonBased",), ogre=False),
-    ParamSpec("cSliceCount", "slices", 1, 16, 2, kind="int", used_by=("GTAO",), ogre=False,
+    ParamSpec("cSliceCount", "slices", 1, 16, 2, kind="int", used_by=_SLICES, ogre=False,
               description="slices around the view vector (each 2 horizon searches)"),
-    ParamSpec("cStepsPerSide", "steps per side", 1, 32, 8, kind="int", used_by=("GTAO",),
+    ParamSpec("cStepsPerSide", "steps per side", 1, 32, 8, kind="int", used_by=_SLICES,
               ogre=False),
     ParamSpec("cFalloffRange", "falloff range (of r)", 0, 1, 0.02, used_by=("GTAO",),
               ogre=False, description="samples fade from (1 - f) r to r; 0 = binary"),
     ParamSpec("cSampleDistribution", "step spacing (0 linear, 1 quadratic)", 0, 1, 0.5,
-              used_by=("GTAO",), ogre=False),
+              used_by=_SLICES, ogre=False),
+    ParamSpec("cThickness", "thickness (of r, 0 = infinite)", 0, 2, 0.75,
+              used_by=("VisibilityBitmask", "VisibilityBitmaskBackFaces"), ogre=False,
+              description="what a sample hides: from its point to t behind it"),
     ParamSpec("cThinOccluder", "thin occluder compensation", 0, 2, 0, used_by=("GTAO",),
               ogre=False, description="samples far in depth from p fade sooner (XeGTAO)"),
     ParamSpec("cEdgeTolerance", "edge tolerance (of depth)", 0, 0.2, 0.02,

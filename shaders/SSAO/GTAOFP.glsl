@@ -82,9 +82,6 @@ float gThin;                     // 1 + thin-occluder compensation
 float gJitter;
 float gQuad;                     // cSampleDistribution, guarded
 
-// The 4x4 Bayer index of the pixel (SSAOCommon.glsl's tile order).
-const int GTAO_BAYER[16] = int[16](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
-
 // The horizon cosine one sample raises on a side whose open horizon has
 // cosine lowCos.
 float sampleHorizon(SliceFrame f, float side, float s, float lowCos)
@@ -98,18 +95,6 @@ float sampleHorizon(SliceFrame f, float side, float s, float lowCos)
     w = h.w > 0.0 ? w : 0.0;
     w = isnan(cosH) ? 0.0 : w;
     return mix(lowCos, isnan(cosH) ? lowCos : cosH, w);
-}
-
-float innerArc(SliceFrame f, float h)
-{
-    return (f.cosN + 2.0 * h * f.sinN - fastCosSin(2.0 * h - f.n).x) * 0.25;
-}
-
-// The slice's visibility with nothing in it: |n_s| (cos n + n sin n),
-// which averages to 1 over all slice angles but not over a pixel's few.
-float openVisibility(SliceFrame f)
-{
-    return f.projLen * (f.cosN + f.n * f.sinN);
 }
 
 // The slice's visibility from its two horizon cosines.
@@ -162,11 +147,9 @@ void main()
     gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
     gThin = 1.0 + clamp(isnan(cThinOccluder) ? 0.0 : cThinOccluder, 0.0, 10.0);
 
-    int b = GTAO_BAYER[tileIndex(gl_FragCoord.xy)];
-    float rotation = (float(b) + 0.5) * (1.0 / 16.0);
-    // radical inverse of the 4-bit index: its bits reversed
-    int rb = ((b & 1) << 3) | ((b & 2) << 1) | ((b & 4) >> 1) | ((b & 8) >> 3);
-    gJitter = float(rb) * (1.0 / 16.0) + (1.0 / 32.0);
+    vec2 noise = sliceTileNoise();
+    float rotation = noise.x;
+    gJitter = noise.y;
 
     int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
                                     : FAST_SLICES;

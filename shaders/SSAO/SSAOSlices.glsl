@@ -101,13 +101,32 @@ SliceFrame sliceFrame(vec2 dir)
     return f;
 }
 
-// The view-space point the G-buffer holds in the pixel that a screen
-// offset (pixels) from p lands in; .w = 1 when it is geometry, else 0.
+// The surface point a screen offset (pixels) from p sees; .w = 1 when it is
+// geometry, else 0. Not the G-buffer's point at the centre of the pixel the
+// offset lands in, but the point of that pixel's plane (its point and
+// stored normal) on the exact view ray of the offset: the sample then lies
+// in the slice, and on a plane it moves continuously with the offset
+// instead of in pixel steps. That matters where a surface is foreshortened:
+// a floor seen at a grazing angle holds r in a few rows of pixels, and the
+// pixel centres' horizon stops up to a row short of r (GTAO read 0.03-0.15
+// too light at a crease, tests/shaders/test_ssao_gtao.py). Planes seen
+// within 3 degrees of edge-on, zero or broken normals, and extrapolations
+// leaving (0.5, 2) times the pixel's depth keep the pixel's point.
 vec4 slicePoint(vec2 offsetPx)
 {
-    vec2 cell = floor(gl_FragCoord.xy + offsetPx) + 0.5;
-    float zq = textureLod(sDepth, cell * gInvViewport, 0.0).r;
-    return vec4(viewRay(cell) * zq, validDepth(zq) ? 1.0 : 0.0);
+    vec2 pos = gl_FragCoord.xy + offsetPx;
+    vec2 cell = floor(pos) + 0.5;
+    vec2 uv = cell * gInvViewport;
+    float zq = textureLod(sDepth, uv, 0.0).r;
+    vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz;
+    vec3 s = viewRay(cell) * zq;
+    vec3 ray = viewRay(pos);
+    float denom = dot(ns, ray);
+    float n2 = dot(ns, ns);
+    float lam = dot(ns, s) / denom;
+    bool plane = n2 > 0.5 && n2 < 2.0 && abs(denom) > 0.0523 * sqrt(n2 * dot(ray, ray))
+                 && lam > 0.5 * zq && lam < 2.0 * zq;
+    return vec4(plane ? ray * lam : s, validDepth(zq) ? 1.0 : 0.0);
 }
 
 // p->s mapped into the slice (see the header): run along T, height above
@@ -120,6 +139,35 @@ vec4 sliceVector(SliceFrame f, vec3 delta)
 {
     float height = (dot(delta, gSN) - gSNoise) * f.invLen2 * f.projLen;
     return vec4(f.T * dot(delta, f.T) + f.projN * (height * f.invLen2 * f.projLen), height);
+}
+
+// The paper's inner integral: integral from 0 to h of cos(theta - n)
+// |sin theta| dtheta (for h < 0 the integral from h to 0), one closed form
+// for both signs: (cos n + 2 h sin n - cos(2 h - n)) / 4.
+float innerArc(SliceFrame f, float h)
+{
+    return (f.cosN + 2.0 * h * f.sinN - fastCosSin(2.0 * h - f.n).x) * 0.25;
+}
+
+// The slice's visibility with nothing in it: |n_s| (cos n + n sin n),
+// which averages to 1 over all slice angles but not over a pixel's few.
+float openVisibility(SliceFrame f)
+{
+    return f.projLen * (f.cosN + f.n * f.sinN);
+}
+
+// The 4x4 Bayer index of the pixel (SSAOCommon.glsl's tile order).
+const int SLICE_BAYER[16] = int[16](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
+
+// (slice rotation, step jitter) of the pixel, both in (0, 1): the Bayer
+// index b gives rotation (b + 1/2) / 16 and its radical inverse (bits
+// reversed) + 1/32 the jitter, so a 4x4 tile holds 16 stratified pairs (a
+// Hammersley set) that a 4x4 box averages.
+vec2 sliceTileNoise()
+{
+    int b = SLICE_BAYER[tileIndex(gl_FragCoord.xy)];
+    int rb = ((b & 1) << 3) | ((b & 2) << 1) | ((b & 4) >> 1) | ((b & 8) >> 3);
+    return vec2((float(b) + 0.5) * (1.0 / 16.0), float(rb) * (1.0 / 16.0) + (1.0 / 32.0));
 }
 
 #endif

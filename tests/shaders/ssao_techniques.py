@@ -46,7 +46,20 @@ TECHNIQUES: dict[str, Technique] = {
     "GTAO": Technique("GTAO", "GTAOFP.glsl", None, {
         **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cFalloffRange": 0.02,
         "cThinOccluder": 0.0, "cSampleDistribution": 0.5}),
+    "VisibilityBitmask": Technique("VisibilityBitmask", "VisibilityBitmaskFP.glsl", None, {
+        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 0.75,
+        "cSampleDistribution": 0.5}),
+    # its back-face layer here: every surface a slab BACK_FACE_SLAB thick
+    "VisibilityBitmaskBackFaces": Technique(
+        "VisibilityBitmaskBackFaces", "VisibilityBitmaskBackFacesFP.glsl", None, {
+            **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 0.75,
+            "cSampleDistribution": 0.5}),
 }
+
+#: The thickness of the analytic back-face layer VisibilityBitmaskBackFaces
+#: gets (world units behind every surface; where the G-buffer is
+#: background, none).
+BACK_FACE_SLAB = 1.0
 
 #: Techniques with a sample count uniform (name -> (uniform, default)).
 SAMPLE_COUNTS = {"Crytek": "cSampleCount", "HemisphereMC": "cSampleCount",
@@ -67,6 +80,11 @@ def run_technique(runner: ShaderRunner, name: str, gbuf: GBuffer,
             "sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
         if tech.kernel_sampler:
             textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
+        if name == "VisibilityBitmaskBackFaces":
+            z = gbuf.view_depth()
+            with np.errstate(invalid="ignore"):
+                back = np.where(z > 0.0, z + BACK_FACE_SLAB, 0.0).astype(np.float32)
+            textures["sBackDepth"] = Texture(back, address="clamp")
         out = runner.run(tech.fragment, size, textures, {**cam, **params}, defines)
     # the occlusion texture is PF_FLOAT32_R: only red survives
     return out[..., 0]

@@ -18,7 +18,8 @@ from ssao_techniques import SAMPLE_COUNTS, TECHNIQUES, run_technique
 
 SIZE = (64, 48)
 ALL = list(TECHNIQUES)
-SAMPLING = ["Crytek", "HemisphereMC", "HorizonBased", "Volumetric", "GTAO"]   # have a sample radius
+SAMPLING = ["Crytek", "HemisphereMC", "HorizonBased", "Volumetric", "GTAO",
+            "VisibilityBitmask", "VisibilityBitmaskBackFaces"]   # have a sample radius
 
 #: At 64x48 a pixel is ~0.4 units wide at the room's depth, and one pixel of
 #: the floor near the back wall spans ~2 units of depth: the crease kernel
@@ -142,7 +143,8 @@ def test_crease_is_darker_than_wall_centre(runner, name, room_gbuffer):
     assert _block(ao, corner) < _block(ao, centre) - 0.01
 
 
-@pytest.mark.parametrize("name", ["HemisphereMC", "HorizonBased", "Volumetric", "GTAO"])
+@pytest.mark.parametrize("name", ["HemisphereMC", "HorizonBased", "Volumetric", "GTAO",
+                                  "VisibilityBitmask"])
 def test_physically_based_creases_are_clearly_darker(runner, name, room_gbuffer):
     """The three physically based techniques see a 90-degree crease strongly
     (the reference AO of a point at a crease is 1/2 for r -> infinity)."""
@@ -166,7 +168,8 @@ def _wall_behind_occluder():
     return gbuf, wall_px
 
 
-@pytest.mark.parametrize("name", ["HemisphereMC", "HorizonBased", "Volumetric", "CreaseShading", "GTAO"])
+@pytest.mark.parametrize("name", ["HemisphereMC", "HorizonBased", "Volumetric", "CreaseShading",
+                                  "GTAO", "VisibilityBitmask"])
 def test_distant_occluder_casts_no_halo(runner, name):
     """An occluder 15 units (7.5 r) in front of a wall leaves the wall open:
     the range checks fade occluders farther than r."""

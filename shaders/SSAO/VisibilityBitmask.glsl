@@ -1,0 +1,168 @@
+// VisibilityBitmask.glsl: the body of SSAO/VisibilityBitmask_fp
+// (VisibilityBitmaskFP.glsl) and of its back-face variant
+// (VisibilityBitmaskBackFacesFP.glsl, which defines SSAO_BACKFACE_DEPTH and
+// declares sBackDepth before including it): ambient occlusion with a visibility bitmask
+// after Therrien, Levesque and Gilet, "Screen Space Indirect Lighting with
+// Visibility Bitmask" (The Visual Computer, 2023), on GTAO's slices (Jimenez
+// et al. 2016; SSAOSlices.glsl).
+//
+// What it computes: the same cosine-weighted visibility as SSAO/GTAO, but
+// each slice keeps a 32-bit field of sectors instead of two horizon angles,
+// so that light passes behind surfaces of finite thickness. A sample s (the
+// G-buffer point of a step along +-d, within r of p) is a segment from its
+// front point to the point a thickness t behind it along its view ray; the
+// angles theta_f, theta_b of the two (from V, in the slice, positive towards
+// D) bound the sectors it hides. Sectors are equal shares of the slice's
+// cosine-weighted measure, not equal angles: the sector of angle theta is
+// u(theta) = F(theta) / F_total with F the paper's inner integral from
+// n - pi/2 (so each bit is 1/32 of the slice's visibility and a popcount
+// is the hidden share):
+//   A ~ sum over slices of |n_s| (cos n + n sin n) (1 - bits / 32)
+//       / sum over the same slices of |n_s| (cos n + n sin n)
+// (the ratio of SSAO/GTAO, exactly 1 where nothing occludes). With
+// infinite thickness it is GTAO's horizon (every sector below the highest
+// sample is hidden only if some sample covers it: the bit field fills in
+// what the samples' segments cover, no more).
+// cThickness: t as a fraction of r (default 0.75: the screen-space limit
+// was best at t = r for r = 0.5 and 1 and at 0.5 r for r = 2 on the Cornell
+// box; 0 or less = infinite).
+// Back-face thickness (beyond the paper; SSAO_BACKFACE_DEPTH, with
+// sBackDepth the view depth of the nearest back face per pixel, from
+// SSAO/VisibilityBitmaskBackFaces' render_scene of back faces): where the
+// sample's pixel has a back face behind its front face, the segment ends
+// there, the real thickness of a closed object; elsewhere (open meshes, the
+// room's walls) the constant t.
+// Sampling as SSAO/GTAO: 2 slices x 2 sides x 8 steps, spacing between
+// linear and quadratic (cSampleDistribution), slice rotation and step
+// jitter over the 4x4 tile; sectors by rounding both ends (no bias either
+// way on average).
+//
+// Guards: background, NaN or saturated centre -> 1; radius NaN, Inf, 0 or
+// negative -> 1; the projected radius is clamped to the screen diagonal;
+// samples beyond r, background, off screen (border 0), or at or below p's
+// tangent plane (SSAOSlices.glsl) hide nothing; angles are clamped to the
+// hemisphere [n - pi/2, n + pi/2]; a degenerate slice (|n_s| ~ 0) weighs
+// 0; a back depth that is not behind the front (open meshes, NaN) is not
+// used; thickness NaN -> 0.75, clamped to [0, 1e6] r; counts clamped
+// (slices 1..16, steps 1..32, 0 = unset); output NaN -> 1, else in [0, 1].
+
+#include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
+#include "SSAOSlices.glsl"
+
+uniform float cSliceCount;           // default 2 (0 = unset)
+uniform float cStepsPerSide;         // default 8 (0 = unset)
+uniform float cThickness;            // fraction of r, default 0.75; <= 0: infinite
+uniform float cSampleDistribution;   // 0 linear .. 1 quadratic step spacing, default 0.5
+
+out vec4 fragColour;
+
+#define MAX_SLICES 16
+#define MAX_STEPS 32
+#define FAST_SLICES 2
+#define FAST_STEPS 8
+
+float gR;            // r
+float gThick;        // thickness, world units
+float gQuad;
+float gJitter;
+
+// The slice's signed angle of a vector of the slice (mapped by sliceVector).
+float sliceAngle(SliceFrame f, vec4 h)
+{
+    float c = dot(h.xyz, gSV) * inversesqrt(dot(h.xyz, h.xyz));
+    float a = (dot(h.xyz, f.D) >= 0.0 ? 1.0 : -1.0) * sliceAcos(clamp(c, -1.0, 1.0));
+    return clamp(a, f.n - SLICE_HALF_PI, f.n + SLICE_HALF_PI);
+}
+
+// The sector (0..32) of angle a: 32 F(a) / F_total.
+float sector(SliceFrame f, float a, float f0, float invTotal)
+{
+    float fa = f0 + (a >= 0.0 ? innerArc(f, a) : -innerArc(f, a));
+    return clamp(fa * invTotal, 0.0, 1.0) * 32.0;
+}
+
+// The sectors one sample hides.
+uint sampleBits(SliceFrame f, float side, float s, float f0, float invTotal)
+{
+    vec2 offsetPx = f.dir * (side * (s * gSRadiusPx + 1.3));
+    vec4 q = slicePoint(offsetPx);
+    vec3 delta = q.xyz - gSP;
+    float dq = length(q.xyz);
+    float back = 1.0 + gThick / max(dq, 1.0e-30);
+#ifdef SSAO_BACKFACE_DEPTH
+    vec2 cell = floor(gl_FragCoord.xy + offsetPx) + 0.5;
+    float zb = textureLod(sBackDepth, cell * gInvViewport, 0.0).r;
+    float zf = -q.z;
+    bool measured = validDepth(zb) && zb > zf * (1.0 + SSAO_DEPTH_EPSILON) && zf > 0.0;
+    back = measured ? zb / zf : back;
+#endif
+    vec4 hf = sliceVector(f, delta);
+    vec4 hb = sliceVector(f, q.xyz * back - gSP);
+    float uf = sector(f, sliceAngle(f, hf), f0, invTotal);
+    float ub = sector(f, sliceAngle(f, hb), f0, invTotal);
+    uint lo = uint(round(min(uf, ub)));
+    uint hi = uint(round(max(uf, ub)));
+    uint count = hi - lo;
+    uint mask = count >= 32u ? 0xFFFFFFFFu : ((1u << count) - 1u) << lo;
+    // within r, geometry, and some part of the segment above the tangent plane
+    bool hides = q.w > 0.0 && dot(delta, delta) < gR * gR && max(hf.w, hb.w) > 0.0
+                 && !isnan(uf + ub);
+    return hides ? mask : 0u;
+}
+
+// (visibility, open visibility) of one slice.
+vec2 sliceOf(float phi, int steps)
+{
+    SliceFrame f = sliceFrame(fastCosSin(phi).xy);
+    float total = f.cosN + f.n * f.sinN;              // F_total, > 0 for |n| < pi/2
+    float invTotal = total > 1.0e-6 ? 1.0 / total : 0.0;
+    float f0 = innerArc(f, f.n - SLICE_HALF_PI);      // F(0): the share below theta = 0
+    uint bits = 0u;
+    for (int j = 0; j < steps; ++j) {
+        float t = (float(j) + gJitter) / float(steps);
+        float s = t * (1.0 - gQuad + gQuad * t);
+        bits |= sampleBits(f, -1.0, s, f0, invTotal);
+        bits |= sampleBits(f, 1.0, s, f0, invTotal);
+    }
+    float open = openVisibility(f);
+    return vec2(open * (1.0 - float(bitCount(bits)) * (1.0 / 32.0)), open);
+}
+
+void main()
+{
+    SurfacePoint sp = surfacePoint();    // before any branch: it takes derivatives
+    float z = sp.z;
+    float r = sampleRadius(z);
+    if (!validDepth(z) || !(r > 0.0)) {
+        fragColour = vec4(1.0);
+        return;
+    }
+    vec3 v = -sp.p / length(sp.p);
+    vec3 n = facingNormal(sp.stored, v, sp.face);
+    float radiusPx = min(r / (z * gFootprint), length(gViewport));
+    setupSlices(sp.p, n, radiusPx);
+    gR = r;
+    float th = isnan(cThickness) ? 0.75 : cThickness;
+    gThick = th > 0.0 ? min(th, 1.0e6) * r : 1.0e30;
+    gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
+    vec2 noise = sliceTileNoise();
+    gJitter = noise.y;
+
+    int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
+                                    : FAST_SLICES;
+    int nSteps = cStepsPerSide > 0.5 ? clamp(int(cStepsPerSide + 0.5), 1, MAX_STEPS)
+                                     : FAST_STEPS;
+    bool fast = nSlices == FAST_SLICES && nSteps == FAST_STEPS;
+
+    vec2 sum = vec2(0.0);
+    for (int k = 0; k < FAST_SLICES; ++k)
+        sum += sliceOf((float(k) + noise.x) * (SLICE_PI / float(FAST_SLICES)), FAST_STEPS);
+    vec2 other = vec2(0.0);
+    int loops = fast ? 0 : nSlices;
+    for (int k = 0; k < loops; ++k)
+        other += sliceOf((float(k) + noise.x) * (SLICE_PI / float(nSlices)), nSteps);
+    sum = fast ? sum : other;
+    float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
+    fragColour = vec4(result, result, result, 1.0);
+}
