@@ -97,6 +97,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                            "of the OGRE sample)")
     tune.add_argument("--tune-renders", metavar="N", type=int, default=None,
                       help="most renders the search may make (default 60)")
+    sweep = p.add_argument_group("error against time")
+    sweep.add_argument("--sweep", action="store_true",
+                       help="each technique over its cost settings (sample counts, slices x "
+                            "steps) with one filter instead of the technique x filter grid; "
+                            "sweep.png draws the curves (with --limit, the limit as lines)")
+    sweep.add_argument("--sweep-filter", metavar="FILTER", default="EdgeAwareFilter",
+                       help="the filter of the sweep (default EdgeAwareFilter)")
     limit = p.add_argument_group("screen-space limit")
     limit.add_argument("--limit", action="store_true",
                        help="also score the screen-space limit (rays marched against the "
@@ -178,7 +185,13 @@ def run(args: argparse.Namespace) -> int:
         if techniques is None:
             techniques = [] if args.chain else list(choices.techniques)
         filters = parse_names(args.filters, "--filters") or list(choices.filters)
-        targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
+        if args.sweep:
+            from compositor.eval.sweep import sweep_targets
+
+            targets = (sweep_targets(res.catalog, techniques, args.sweep_filter)
+                       if techniques else [])
+        else:
+            targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
         targets += chain_targets(args.chain)
         if not targets and not args.tune:
             raise UsageError("nothing to evaluate: give --techniques or --chain")
@@ -218,6 +231,8 @@ def run(args: argparse.Namespace) -> int:
                               on_result=on_result)
         records, results = list(ev.records), ev.results()
         limit_text = None
+        lrecs: list = []
+        technique_records = list(records)
         if args.limit:
             from compositor.eval.evaluate import evaluate_images
             from compositor.eval.limit import gap_markdown, render_limits
@@ -240,6 +255,17 @@ def run(args: argparse.Namespace) -> int:
     if limit_text:
         text = files.markdown.read_text(encoding="utf-8")
         files.markdown.write_text(text.rstrip("\n") + "\n\n" + limit_text, encoding="utf-8")
+    if args.sweep:
+        from compositor.eval.limit import thickness_label
+        from compositor.eval.sweep import sweep_markdown, sweep_plot
+
+        lines = [r for r in lrecs if r.filter != thickness_label(0.0)]
+        plot = sweep_plot(technique_records, args.output / "sweep.png", metric=args.metric
+                          if args.metric != "rmse" else "psnr", limits=lines, title=title)
+        text = files.markdown.read_text(encoding="utf-8")
+        files.markdown.write_text(text.rstrip("\n") + "\n\n"
+                                  + sweep_markdown(technique_records, lines), encoding="utf-8")
+        print(f"wrote {plot}")
     print(markdown_table(records, args.metric))
     if limit_text:
         print(limit_text)

@@ -76,7 +76,7 @@ def render_limits(res: Any, scene: Any, size: tuple[int, int], *, radius: Any,
     out: list[Rendered] = []
     for t in thicknesses:
         target = Target(LIMIT_TECHNIQUE, thickness_label(t), LIMIT_CHAIN,
-                        settings=(("cThickness", float(t)), ("cRayCount", float(rays)),
+                        settings=(("cMarchThickness", float(t)), ("cRayCount", float(rays)),
                                   ("cRaySteps", float(steps))))
         out.append(render_target(res, target, scene, size, radius=radius, frames=1,
                                  timing=timing))

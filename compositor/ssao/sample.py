@@ -148,7 +148,7 @@ EXTRA_PARAMS: tuple[ParamSpec, ...] = (
               ogre=False, description="samples fade from (1 - f) r to r; 0 = binary"),
     ParamSpec("cSampleDistribution", "step spacing (0 linear, 1 quadratic)", 0, 1, 0.5,
               used_by=_SLICES, ogre=False),
-    ParamSpec("cThickness", "thickness (of r, 0 = infinite)", 0, 2, 0.75,
+    ParamSpec("cThickness", "thickness (of r, 0 = infinite)", 0, 4, 1.5,
               used_by=("VisibilityBitmask", "VisibilityBitmaskBackFaces"), ogre=False,
               description="what a sample hides: from its point to t behind it"),
     ParamSpec("cThinOccluder", "thin occluder compensation", 0, 2, 0, used_by=("GTAO",),

@@ -82,19 +82,57 @@ float gThin;                     // 1 + thin-occluder compensation
 float gJitter;
 float gQuad;                     // cSampleDistribution, guarded
 
-// The horizon cosine one sample raises on a side whose open horizon has
-// cosine lowCos.
-float sampleHorizon(SliceFrame f, float side, float s, float lowCos)
+float gBoundary;                 // r (1 - falloff range): where weights reach 1
+
+// The horizon cosine a view-space offset from p raises (weighted by its
+// falloff) on a side whose open horizon has cosine lowCos.
+float horizonOf(SliceFrame f, vec3 delta, float valid, float lowCos)
 {
-    vec4 q = slicePoint(f.dir * (side * (s * gSRadiusPx + 1.3)));
-    vec3 delta = q.xyz - gSP;
     vec4 h = sliceVector(f, delta);
     float cosH = dot(h.xyz, gSV) * inversesqrt(dot(h.xyz, h.xyz));
     float dist = length(vec3(delta.xy, delta.z * gThin));
-    float w = clamp(dist * gFalloffMul + gFalloffAdd, 0.0, 1.0) * q.w;
+    float w = clamp(dist * gFalloffMul + gFalloffAdd, 0.0, 1.0) * valid;
     w = h.w > 0.0 ? w : 0.0;
     w = isnan(cosH) ? 0.0 : w;
     return mix(lowCos, isnan(cosH) ? lowCos : cosH, w);
+}
+
+// One side's march: the highest horizon cosine of its steps. Where a step
+// leaves r and the step before was within r on the same plane (normals
+// alike, the two points coplanar), the plane between them is followed to
+// where it leaves r, and that point counts too: the horizon of binary
+// visibility within r is set by the occluder's farthest point within r,
+// which steps rarely hit (on a floor seen at a grazing angle one step spans
+// a tenth of r); between two samples of one plane the surface is known.
+float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
+{
+    float hc = lowCos;
+    vec3 prevD = vec3(0.0);
+    vec3 prevN = vec3(0.0);
+    float prevIn = 0.0;          // 1: the previous step was geometry within r
+    for (int j = 0; j < steps; ++j) {
+        float t = (float(j) + gJitter) / float(steps);
+        float s = t * (1.0 - gQuad + gQuad * t);
+        vec3 ns;
+        vec4 q = slicePoint(f.dir * (side * (s * gSRadiusPx + 1.3)), ns);
+        vec3 d = q.xyz - gSP;
+        hc = max(hc, horizonOf(f, d, q.w, lowCos));
+        // the plane between the previous step and this one, to r
+        vec3 e = d - prevD;
+        float a = dot(e, e);
+        float b = dot(prevD, e);
+        float c = dot(prevD, prevD) - gBoundary * gBoundary;
+        float lam = (-b + sqrt(max(b * b - a * c, 0.0))) / max(a, 1.0e-30);
+        bool coplanar = abs(dot(prevN, e)) < 0.05 * sqrt(a) * length(prevN)
+                        && dot(prevN, ns) > 0.95 * length(prevN) * length(ns);
+        bool leaves = prevIn > 0.0 && q.w > 0.0 && dot(d, d) >= gBoundary * gBoundary
+                      && coplanar && lam >= 0.0 && lam <= 1.0;
+        hc = leaves ? max(hc, horizonOf(f, prevD + lam * e, 1.0, lowCos)) : hc;
+        prevIn = q.w > 0.0 && dot(d, d) < gBoundary * gBoundary ? 1.0 : 0.0;
+        prevD = d;
+        prevN = ns;
+    }
+    return hc;
 }
 
 // The slice's visibility from its two horizon cosines.
@@ -117,13 +155,8 @@ vec2 fastSlice(float phi)
     SliceFrame f = sliceFrame(fastCosSin(phi).xy);
     // open horizons: cos(n - pi/2) on the -d side, cos(n + pi/2) on +d
     float low0 = f.sinN, low1 = -f.sinN;
-    float c0 = low0, c1 = low1;
-    for (int j = 0; j < FAST_STEPS; ++j) {
-        float t = (float(j) + gJitter) * (1.0 / float(FAST_STEPS));
-        float s = t * (1.0 - gQuad + gQuad * t);
-        c0 = max(c0, sampleHorizon(f, -1.0, s, low0));
-        c1 = max(c1, sampleHorizon(f, 1.0, s, low1));
-    }
+    float c0 = sideHorizon(f, -1.0, low0, FAST_STEPS);
+    float c1 = sideHorizon(f, 1.0, low1, FAST_STEPS);
     return vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
 }
 
@@ -144,6 +177,7 @@ void main()
     float fr = clamp(isnan(cFalloffRange) ? 0.02 : cFalloffRange, 1.0e-4, 1.0);
     gFalloffMul = -1.0 / (fr * r);
     gFalloffAdd = 1.0 / fr;
+    gBoundary = r * (1.0 - fr);
     gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
     gThin = 1.0 + clamp(isnan(cThinOccluder) ? 0.0 : cThinOccluder, 0.0, 10.0);
 
@@ -168,13 +202,8 @@ void main()
         SliceFrame f = sliceFrame(fastCosSin((float(k) + rotation)
                                              * (SLICE_PI / float(nSlices))).xy);
         float low0 = f.sinN, low1 = -f.sinN;
-        float c0 = low0, c1 = low1;
-        for (int j = 0; j < nSteps; ++j) {
-            float t = (float(j) + gJitter) / float(nSteps);
-            float s = t * (1.0 - gQuad + gQuad * t);
-            c0 = max(c0, sampleHorizon(f, -1.0, s, low0));
-            c1 = max(c1, sampleHorizon(f, 1.0, s, low1));
-        }
+        float c0 = sideHorizon(f, -1.0, low0, nSteps);
+        float c1 = sideHorizon(f, 1.0, low1, nSteps);
         other += vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
     }
     vec2 sum = fast ? fastSum : other;

@@ -112,13 +112,13 @@ SliceFrame sliceFrame(vec2 dir)
 // too light at a crease, tests/shaders/test_ssao_gtao.py). Planes seen
 // within 3 degrees of edge-on, zero or broken normals, and extrapolations
 // leaving (0.5, 2) times the pixel's depth keep the pixel's point.
-vec4 slicePoint(vec2 offsetPx)
+vec4 slicePoint(vec2 offsetPx, out vec3 ns)
 {
     vec2 pos = gl_FragCoord.xy + offsetPx;
     vec2 cell = floor(pos) + 0.5;
     vec2 uv = cell * gInvViewport;
     float zq = textureLod(sDepth, uv, 0.0).r;
-    vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz;
+    ns = textureLod(sNormalDepth, uv, 0.0).xyz;
     vec3 s = viewRay(cell) * zq;
     vec3 ray = viewRay(pos);
     float denom = dot(ns, ray);

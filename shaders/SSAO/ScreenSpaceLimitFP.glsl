@@ -8,7 +8,7 @@
 // a randomised R2 low-discrepancy sequence, as the reference baker draws
 // them), each marched in M steps up to exactly r, and a ray is blocked when
 // a step lies behind the visible surface by less than the thickness t
-// (cThickness, a fraction of r; 0 or less = infinite). Output
+// (cMarchThickness, a fraction of r; 0 or less = infinite). Output
 //   A = 1 - (blocked rays) / N.
 // A step's "visible surface" is the plane of the pixel it projects to
 // (that pixel's point and stored normal), intersected with the step's view
@@ -35,7 +35,7 @@
 
 uniform float cRayCount;         // rays per pixel, default 128
 uniform float cRaySteps;         // steps per ray, default 32
-uniform float cThickness;        // thickness as a fraction of r; <= 0: infinite
+uniform float cMarchThickness;        // thickness as a fraction of r; <= 0: infinite
 
 out vec4 fragColour;
 
@@ -88,7 +88,7 @@ void main()
     tangentFrame(n, t, b);
     int rays = cRayCount > 0.5 ? clamp(int(cRayCount + 0.5), 1, 4096) : 128;
     int steps = cRaySteps > 0.5 ? clamp(int(cRaySteps + 0.5), 1, 256) : 32;
-    float thick = cThickness > 0.0 ? cThickness * r : 1.0e38;
+    float thick = cMarchThickness > 0.0 ? cMarchThickness * r : 1.0e38;
     thick = isnan(thick) ? 1.0e38 : thick;
 
     uvec2 px = uvec2(gl_FragCoord.xy);

@@ -23,9 +23,12 @@
 // infinite thickness it is GTAO's horizon (every sector below the highest
 // sample is hidden only if some sample covers it: the bit field fills in
 // what the samples' segments cover, no more).
-// cThickness: t as a fraction of r (default 0.75: the screen-space limit
-// was best at t = r for r = 0.5 and 1 and at 0.5 r for r = 2 on the Cornell
-// box; 0 or less = infinite).
+// cThickness: t as a fraction of r (default 1.5; 0 or less = infinite).
+// The screen-space limit is best at t = 0.25r to r (evaluate --limit); the
+// bitmask's 16 samples per slice leave gaps between their segments, which a
+// thicker t closes: against the reference (EdgeAwareFilter, 200x150, the
+// Cornell box and the nave at r = 0.5, 1, 2) 1.5 measured best of 0.5,
+// 0.75, 1.5 and infinite at every point but one (0.05 dB).
 // Back-face thickness (beyond the paper; SSAO_BACKFACE_DEPTH, with
 // sBackDepth the view depth of the nearest back face per pixel, from
 // SSAO/VisibilityBitmaskBackFaces' render_scene of back faces): where the
@@ -43,8 +46,11 @@
 // tangent plane (SSAOSlices.glsl) hide nothing; angles are clamped to the
 // hemisphere [n - pi/2, n + pi/2]; a degenerate slice (|n_s| ~ 0) weighs
 // 0; a back depth that is not behind the front (open meshes, NaN) is not
-// used; thickness NaN -> 0.75, clamped to [0, 1e6] r; counts clamped
+// used; thickness NaN -> 1.5, clamped to [0, 1e6] r; counts clamped
 // (slices 1..16, steps 1..32, 0 = unset); output NaN -> 1, else in [0, 1].
+
+#ifndef SSAO_VISIBILITY_BITMASK_GLSL
+#define SSAO_VISIBILITY_BITMASK_GLSL
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -52,7 +58,7 @@
 
 uniform float cSliceCount;           // default 2 (0 = unset)
 uniform float cStepsPerSide;         // default 8 (0 = unset)
-uniform float cThickness;            // fraction of r, default 0.75; <= 0: infinite
+uniform float cThickness;            // fraction of r, default 1.5; <= 0: infinite
 uniform float cSampleDistribution;   // 0 linear .. 1 quadratic step spacing, default 0.5
 
 out vec4 fragColour;
@@ -82,11 +88,46 @@ float sector(SliceFrame f, float a, float f0, float invTotal)
     return clamp(fa * invTotal, 0.0, 1.0) * 32.0;
 }
 
-// The sectors one sample hides.
-uint sampleBits(SliceFrame f, float side, float s, float f0, float invTotal)
+// The number of set bits (GLSL 3.30 has no bitCount): the classic SWAR
+// reduction, 12 integer operations.
+uint popCount(uint x)
+{
+    x = x - ((x >> 1) & 0x55555555u);
+    x = (x & 0x33333333u) + ((x >> 2) & 0x33333333u);
+    x = (x + (x >> 4)) & 0x0F0F0F0Fu;
+    return (x * 0x01010101u) >> 24;
+}
+
+// The bits of sectors lo..hi (0..32, rounded: no bias either way on average).
+uint sectorBits(float a, float b)
+{
+    uint lo = uint(round(min(a, b)));
+    uint hi = uint(round(max(a, b)));
+    uint count = hi - lo;
+    return count >= 32u ? 0xFFFFFFFFu : ((1u << count) - 1u) << lo;
+}
+
+// The state of one side's march: the previous step's point (p->s), its
+// normal, its front sector, and whether it hid anything (geometry within r).
+struct SideMarch {
+    vec3 prevD;
+    vec3 prevN;
+    float prevU;
+    bool prevIn;
+};
+
+// The sectors one step hides: its segment (front point to the point a
+// thickness behind it along its view ray), and where the step before lay
+// on the same plane (normals alike, the two points coplanar), the surface
+// between the two -- out to r if this step left it: the plane between two
+// samples is known, and the farthest point within r sets the horizon of
+// binary visibility (as in SSAO/GTAO's sideHorizon).
+uint stepBits(SliceFrame f, float side, float s, float f0, float invTotal,
+              inout SideMarch m)
 {
     vec2 offsetPx = f.dir * (side * (s * gSRadiusPx + 1.3));
-    vec4 q = slicePoint(offsetPx);
+    vec3 ns;
+    vec4 q = slicePoint(offsetPx, ns);
     vec3 delta = q.xyz - gSP;
     float dq = length(q.xyz);
     float back = 1.0 + gThick / max(dq, 1.0e-30);
@@ -101,14 +142,30 @@ uint sampleBits(SliceFrame f, float side, float s, float f0, float invTotal)
     vec4 hb = sliceVector(f, q.xyz * back - gSP);
     float uf = sector(f, sliceAngle(f, hf), f0, invTotal);
     float ub = sector(f, sliceAngle(f, hb), f0, invTotal);
-    uint lo = uint(round(min(uf, ub)));
-    uint hi = uint(round(max(uf, ub)));
-    uint count = hi - lo;
-    uint mask = count >= 32u ? 0xFFFFFFFFu : ((1u << count) - 1u) << lo;
+    bool within = dot(delta, delta) < gR * gR;
     // within r, geometry, and some part of the segment above the tangent plane
-    bool hides = q.w > 0.0 && dot(delta, delta) < gR * gR && max(hf.w, hb.w) > 0.0
-                 && !isnan(uf + ub);
-    return hides ? mask : 0u;
+    bool hides = q.w > 0.0 && within && max(hf.w, hb.w) > 0.0 && !isnan(uf + ub);
+    uint bits = hides ? sectorBits(uf, ub) : 0u;
+
+    vec3 e = delta - m.prevD;
+    float a = dot(e, e);
+    bool coplanar = abs(dot(m.prevN, e)) < 0.05 * sqrt(a) * length(m.prevN)
+                    && dot(m.prevN, ns) > 0.95 * length(m.prevN) * length(ns);
+    // leaving r: the plane's point at r between the two steps
+    float b = dot(m.prevD, e);
+    float c = dot(m.prevD, m.prevD) - gR * gR;
+    float lam = clamp((-b + sqrt(max(b * b - a * c, 0.0))) / max(a, 1.0e-30), 0.0, 1.0);
+    vec3 x = within ? delta : m.prevD + lam * e;
+    vec4 hx = sliceVector(f, x);
+    float ux = within ? uf : sector(f, sliceAngle(f, hx), f0, invTotal);
+    bool between = m.prevIn && q.w > 0.0 && coplanar && hx.w > 0.0 && !isnan(ux);
+    bits |= between ? sectorBits(m.prevU, ux) : 0u;
+
+    m.prevD = delta;
+    m.prevN = ns;
+    m.prevU = uf;
+    m.prevIn = hides && hf.w > 0.0;
+    return bits;
 }
 
 // (visibility, open visibility) of one slice.
@@ -119,14 +176,16 @@ vec2 sliceOf(float phi, int steps)
     float invTotal = total > 1.0e-6 ? 1.0 / total : 0.0;
     float f0 = innerArc(f, f.n - SLICE_HALF_PI);      // F(0): the share below theta = 0
     uint bits = 0u;
+    SideMarch m0 = SideMarch(vec3(0.0), vec3(0.0), 0.0, false);
+    SideMarch m1 = m0;
     for (int j = 0; j < steps; ++j) {
         float t = (float(j) + gJitter) / float(steps);
         float s = t * (1.0 - gQuad + gQuad * t);
-        bits |= sampleBits(f, -1.0, s, f0, invTotal);
-        bits |= sampleBits(f, 1.0, s, f0, invTotal);
+        bits |= stepBits(f, -1.0, s, f0, invTotal, m0);
+        bits |= stepBits(f, 1.0, s, f0, invTotal, m1);
     }
     float open = openVisibility(f);
-    return vec2(open * (1.0 - float(bitCount(bits)) * (1.0 / 32.0)), open);
+    return vec2(open * (1.0 - float(popCount(bits)) * (1.0 / 32.0)), open);
 }
 
 void main()
@@ -143,7 +202,7 @@ void main()
     float radiusPx = min(r / (z * gFootprint), length(gViewport));
     setupSlices(sp.p, n, radiusPx);
     gR = r;
-    float th = isnan(cThickness) ? 0.75 : cThickness;
+    float th = isnan(cThickness) ? 1.5 : cThickness;
     gThick = th > 0.0 ? min(th, 1.0e6) * r : 1.0e30;
     gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
     vec2 noise = sliceTileNoise();
@@ -166,3 +225,5 @@ void main()
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
     fragColour = vec4(result, result, result, 1.0);
 }
+
+#endif

@@ -55,7 +55,7 @@ def _limit(res, scene: Scene, thickness: float) -> np.ndarray:
         g.set_param("cSampleInScreenspace", 0.0)
         g.set_param("cSampleLengthWorldSpace", RADIUS)
         g.set_param("cRayCount", float(RAYS))
-        g.set_param("cThickness", thickness)
+        g.set_param("cMarchThickness", thickness)
         return g.render(scene).image[..., 0].copy()
 
 

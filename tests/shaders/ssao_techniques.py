@@ -47,12 +47,12 @@ TECHNIQUES: dict[str, Technique] = {
         **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cFalloffRange": 0.02,
         "cThinOccluder": 0.0, "cSampleDistribution": 0.5}),
     "VisibilityBitmask": Technique("VisibilityBitmask", "VisibilityBitmaskFP.glsl", None, {
-        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 0.75,
+        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 1.5,
         "cSampleDistribution": 0.5}),
     # its back-face layer here: every surface a slab BACK_FACE_SLAB thick
     "VisibilityBitmaskBackFaces": Technique(
         "VisibilityBitmaskBackFaces", "VisibilityBitmaskBackFacesFP.glsl", None, {
-            **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 0.75,
+            **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 1.5,
             "cSampleDistribution": 0.5}),
 }
 

@@ -8,12 +8,12 @@ r = 2, 160x120, each value the mean of the 4x4 tile around the point (the
 16 slice rotations a box filter averages).
 
 Stated tolerances, measured: with 16 slices x 32 steps and binary falloff
-GTAO is 0.025-0.045 lighter than the closed form at every point (the floor's
-pixels are foreshortened 3-4x from this camera, so the sample nearest the r
-boundary is up to a pixel of floor short of it): |error| <= 0.06. The
-default 2 slices x 8 steps is 0.05-0.15 lighter (few samples reach the
-boundary): error in [-0.02, 0.17], and never darker than the closed form by
-more than noise. Both must beat "no occlusion" by a wide margin.
+GTAO is within 0.016 of the closed form at every point, with the default 2
+slices x 8 steps within 0.025, both a little light (the floor's pixels are
+foreshortened 3-4x from this camera; samples follow each pixel's plane and,
+between two samples of one plane, the plane out to r). So: converged
+|error| <= 0.025, default error in [-0.01, 0.04]. Before samples followed
+the planes the default read 0.06-0.15 too light here.
 """
 from __future__ import annotations
 
@@ -61,13 +61,13 @@ def _expected() -> np.ndarray:
 def test_converged_gtao_meets_the_closed_forms(runner, corner_gbuffer):
     ao = run_technique(runner, "GTAO", corner_gbuffer, cSampleLengthWorldSpace=R, **CONVERGED)
     err = _tile_means(ao) - _expected()
-    assert np.all(np.abs(err) <= 0.06), err
+    assert np.all(np.abs(err) <= 0.025), err
 
 
 def test_default_gtao_is_close_and_errs_light(runner, corner_gbuffer):
     ao = run_technique(runner, "GTAO", corner_gbuffer, cSampleLengthWorldSpace=R)
     err = _tile_means(ao) - _expected()
-    assert np.all(err >= -0.02) and np.all(err <= 0.17), err
+    assert np.all(err >= -0.01) and np.all(err <= 0.04), err
     # "no occlusion found" would be 1 - expected: 0.14 to 0.61 off
     assert np.all(np.abs(err) < 0.5 * (1.0 - _expected()) + 0.05), err
 
@@ -79,7 +79,7 @@ def test_more_slices_and_steps_converge(runner, corner_gbuffer):
                          **CONVERGED)
     e_coarse = np.abs(_tile_means(coarse) - _expected()).mean()
     e_fine = np.abs(_tile_means(fine) - _expected()).mean()
-    assert e_fine < 0.6 * e_coarse, (e_fine, e_coarse)
+    assert e_fine < 0.75 * e_coarse, (e_fine, e_coarse)
 
 
 def test_thin_occluder_compensation_lightens_a_crease(runner, corner_gbuffer):

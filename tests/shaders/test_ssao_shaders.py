@@ -18,7 +18,9 @@ INCLUDES = sorted(p.name for p in SHADER_DIR.glob("*.glsl") if p.name not in STA
 #: shared conventions of SSAOCommon.glsl, not copies.
 COMMON_USERS = ["CrytekFP.glsl", "HemisphereMCFP.glsl", "HorizonBasedFP.glsl", "VolumetricFP.glsl",
                 "CreaseShadingFP.glsl", "GaussianBlurXFP.glsl", "UnsharpMaskFP.glsl",
-                "BoxFilterFP.glsl", "SmartBoxFilterFP.glsl", "CrossBilateralFilterFP.glsl"]
+                "BoxFilterFP.glsl", "SmartBoxFilterFP.glsl", "CrossBilateralFilterFP.glsl",
+                "GTAOFP.glsl", "VisibilityBitmask.glsl",
+                "EdgeAwareFilterFP.glsl", "ScreenSpaceLimitFP.glsl"]
 
 #: Defines the shaders understand, with values to try.
 VARIANTS = {
@@ -37,6 +39,9 @@ CITATIONS = {
     "UnsharpMaskFP.glsl": "Luft",
     "GaussianBlurXFP.glsl": "Luft",
     "CrossBilateralFilterFP.glsl": "Tomasi",
+    "GTAOFP.glsl": "Jimenez",
+    "VisibilityBitmask.glsl": "Therrien",
+    "EdgeAwareFilterFP.glsl": "XeGTAO",
 }
 
 

@@ -1,0 +1,59 @@
+"""evaluate --sweep: each technique over its cost settings, and the curves' plot."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from compositor import Resources
+from compositor.cli import main
+from compositor.eval.records import EvalRecord
+from compositor.eval.sweep import SWEEPS, base_technique, sweep_markdown, sweep_plot, sweep_targets
+
+
+@pytest.fixture(scope="module")
+def catalog():
+    with Resources.from_cfg() as res:
+        yield res.catalog
+
+
+def test_every_setting_of_every_swept_technique_is_a_target(catalog):
+    targets = sweep_targets(catalog, ["GTAO", "HemisphereMC", "UnsharpMask"], "NoFilter")
+    names = [t.technique for t in targets]
+    assert names[:len(SWEEPS["GTAO"])] == [f"GTAO {label}" for label, _ in SWEEPS["GTAO"]]
+    assert "UnsharpMask" in names                      # no cost settings: one point
+    t = targets[names.index("HemisphereMC 64")]
+    assert dict(t.settings) == {"cSampleCount": 64.0} and t.filter == "NoFilter"
+
+
+def _rec(technique: str, ms: float, psnr: float) -> EvalRecord:
+    return EvalRecord(technique, "NoFilter", ms, 0.1, 0.1, psnr, 0.9, 0.1, "s", (4, 4), 1.0, 8)
+
+
+def test_records_group_by_their_technique(tmp_path):
+    recs = [_rec("GTAO 1x4", 2.0, 20.0), _rec("GTAO 2x8", 4.0, 24.0), _rec("UnsharpMask", 1.0, 12.0)]
+    assert [base_technique(r) for r in recs] == ["GTAO", "GTAO", "UnsharpMask"]
+    path = sweep_plot(recs, tmp_path / "sweep.png", limits=[_rec("limit", 1.0, 30.0)])
+    assert path.stat().st_size > 1000
+    text = sweep_markdown(recs)
+    assert "| GTAO | 2x8 | 4.00 | 24.00 |" in text and "| UnsharpMask | default |" in text
+
+
+def test_sweep_command_writes_the_curves(tmp_path, monkeypatch):
+    monkeypatch.setenv("COMPOSITOR_CACHE_DIR", str(tmp_path / "cache"))
+    out = tmp_path / "report"
+    rc = main(["evaluate", "--sample", "cornell", "--size", "48x36", "--rays", "16",
+               "--techniques", "GTAO,UnsharpMask", "--sweep", "--sweep-filter", "NoFilter",
+               "--frames", "1", "--limit", "--limit-rays", "8", "--limit-thickness", "1",
+               "--no-progress", "-o", str(out)])
+    assert rc == 0
+    assert (out / "sweep.png").is_file()
+    data = json.loads((out / "report.json").read_text())
+    techniques = [r["technique"] for r in data["records"]]
+    assert techniques.count("UnsharpMask") == 1
+    assert sum(t.startswith("GTAO ") for t in techniques) == len(SWEEPS["GTAO"])
+    assert "Screen-space limit" in techniques
+    md = (out / "report.md").read_text()
+    assert "## Error against time: the sweep" in md and "## The screen-space limit" in md
+    assert np.isfinite([r["psnr"] for r in data["records"] if r["psnr"] is not None]).all()
