@@ -46,7 +46,9 @@
 // tangent plane (SSAOSlices.glsl) hide nothing; angles are clamped to the
 // hemisphere [n - pi/2, n + pi/2]; a degenerate slice (|n_s| ~ 0) weighs
 // 0; a back depth that is not behind the front (open meshes, NaN) is not
-// used; thickness NaN -> 1.5, clamped to [0, 1e6] r; counts clamped
+// used; thickness NaN -> 1.5, clamped to [0, 1e6] r and to 1e4 times the
+// sample's distance from the eye (the back point's angle is then infinity's
+// to 1e-4 rad, and no square overflows); counts clamped
 // (slices 1..16, steps 1..32, 0 = unset); output NaN -> 1, else in [0, 1].
 
 #ifndef SSAO_VISIBILITY_BITMASK_GLSL
@@ -130,7 +132,9 @@ uint stepBits(SliceFrame f, float side, float s, float f0, float invTotal,
     vec4 q = slicePoint(offsetPx, ns);
     vec3 delta = q.xyz - gSP;
     float dq = length(q.xyz);
-    float back = 1.0 + gThick / max(dq, 1.0e-30);
+    // the back point only matters by its angle: beyond 1e4 |q| behind the
+    // front, infinity's angle is within 1e-4 rad, and squares stay finite
+    float back = 1.0 + min(gThick, 1.0e4 * dq) / max(dq, 1.0e-30);
 #ifdef SSAO_BACKFACE_DEPTH
     vec2 cell = floor(gl_FragCoord.xy + offsetPx) + 0.5;
     float zb = textureLod(sBackDepth, cell * gInvViewport, 0.0).r;

@@ -125,3 +125,46 @@ def test_edge_aware_filter_removes_the_tile_pattern_on_a_slanted_plane(runner):
     assert np.abs(out[far] - 0.5).max() < 0.02
     # the board (0) is not lightened by the wall around it
     assert out[board_px].max() < 0.05
+
+
+# --------------------------------------------------------------------------
+# The visibility bitmask on the same closed forms, and its thickness
+# --------------------------------------------------------------------------
+
+BITMASK_CONVERGED = dict(cSliceCount=16.0, cStepsPerSide=32.0)
+
+
+@pytest.mark.parametrize("name", ["VisibilityBitmask", "VisibilityBitmaskBackFaces"])
+def test_converged_bitmask_meets_the_closed_forms(runner, corner_gbuffer, name):
+    """Planes seen from the front are thick: the bitmask must find what GTAO finds
+    (measured within 0.02 at every point)."""
+    ao = run_technique(runner, name, corner_gbuffer, cSampleLengthWorldSpace=R,
+                       **BITMASK_CONVERGED)
+    err = _tile_means(ao) - _expected()
+    assert np.all(np.abs(err) <= 0.03), err
+
+
+def test_bitmask_default_is_close(runner, corner_gbuffer):
+    ao = run_technique(runner, "VisibilityBitmask", corner_gbuffer, cSampleLengthWorldSpace=R)
+    err = _tile_means(ao) - _expected()
+    assert np.all(err >= -0.02) and np.all(err <= 0.06), err
+
+
+def test_thicker_occluders_hide_more(runner):
+    """A sample hides the sectors from its front point to t behind it: a larger
+    t hides a superset, so accessibility can only fall as t grows, and a thin
+    board above a floor lets light pass under it with a small t."""
+    from ssao_scenes import Quad
+
+    cam = Camera(position=(0.0, 3.0, 8.0), target=(0.0, 0.0, 0.0))
+    floor = Plane((0, 0, 0), (0, 1, 0))
+    board = Quad((0.0, 0.6, 0.0), (1.5, 0.0, 0.0), (0.0, 0.0, 1.5))
+    gbuf = render(cam, 96, 72, [floor, board])
+    runs = [run_technique(runner, "VisibilityBitmask", gbuf, cSampleLengthWorldSpace=R,
+                          cThickness=t) for t in (0.1, 0.5, 1.5, 0.0)]
+    hit = gbuf.hit
+    for thin, thick in zip(runs, runs[1:]):
+        assert np.all(thin[hit] >= thick[hit] - 1e-6)
+    # under and beside the board (a few hundred of the 6600 pixels) light passes
+    gain = (runs[0] - runs[-1])[hit]
+    assert gain.max() > 0.1 and gain.mean() > 0.005, (gain.max(), gain.mean())
