@@ -110,6 +110,9 @@ float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
     vec3 prevD = vec3(0.0);
     vec3 prevN = vec3(0.0);
     float prevIn = 0.0;          // 1: the previous step was geometry within r
+    vec3 edge = vec3(0.0);       // the last plane's point at r (p->x)
+    float edgeOk = 0.0;
+    float r2 = gBoundary * gBoundary;
     for (int j = 0; j < steps; ++j) {
         float t = (float(j) + gJitter) / float(steps);
         float s = t * (1.0 - gQuad + gQuad * t);
@@ -117,22 +120,26 @@ float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
         vec4 q = slicePoint(f.dir * (side * (s * gSRadiusPx + 1.3)), ns);
         vec3 d = q.xyz - gSP;
         hc = max(hc, horizonOf(f, d, q.w, lowCos));
-        // the plane between the previous step and this one, to r
+        // the plane between the previous step and this one, out to r (the
+        // stored normals are unit: no lengths needed)
         vec3 e = d - prevD;
         float a = dot(e, e);
         float b = dot(prevD, e);
-        float c = dot(prevD, prevD) - gBoundary * gBoundary;
+        float c = dot(prevD, prevD) - r2;
         float lam = (-b + sqrt(max(b * b - a * c, 0.0))) / max(a, 1.0e-30);
-        bool coplanar = abs(dot(prevN, e)) < 0.05 * sqrt(a) * length(prevN)
-                        && dot(prevN, ns) > 0.95 * length(prevN) * length(ns);
-        bool leaves = prevIn > 0.0 && q.w > 0.0 && dot(d, d) >= gBoundary * gBoundary
-                      && coplanar && lam >= 0.0 && lam <= 1.0;
-        hc = leaves ? max(hc, horizonOf(f, prevD + lam * e, 1.0, lowCos)) : hc;
-        prevIn = q.w > 0.0 && dot(d, d) < gBoundary * gBoundary ? 1.0 : 0.0;
+        bool coplanar = abs(dot(prevN, e)) < 0.05 * sqrt(a) && dot(prevN, ns) > 0.95;
+        float dd = dot(d, d);
+        bool leaves = prevIn > 0.0 && q.w > 0.0 && dd >= r2 && coplanar && lam >= 0.0
+                      && lam <= 1.0;
+        edge = leaves ? prevD + lam * e : edge;
+        edgeOk = leaves ? 1.0 : edgeOk;
+        prevIn = q.w > 0.0 && dd < r2 ? 1.0 : 0.0;
         prevD = d;
         prevN = ns;
     }
-    return hc;
+    // one horizon for the side's last plane edge (one per step would double
+    // the march's arithmetic for the rare step that leaves r on a plane)
+    return max(hc, horizonOf(f, edge, edgeOk, lowCos));
 }
 
 // The slice's visibility from its two horizon cosines.
