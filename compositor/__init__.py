@@ -3,11 +3,16 @@
 The public API is imported lazily, so ``import compositor`` stays cheap for
 commands that never render::
 
-    from compositor import Resources, Scene, Camera
-    res = Resources.from_cfg()
-    with res.compile("B&W", (640, 480)) as graph:
-        frame = graph.render(scene)
+    from compositor import Resources
+    from compositor.scene.samples import load_sample
+
+    res = Resources.from_cfg()                    # the package's own scripts
+    with res.compile("SSAO/HemisphereMC/CrossBilateralFilter", (640, 480)) as graph:
+        frame = graph.render(load_sample("cornell"))
         frame.save("out.png")
+
+``Scene``, ``Mesh`` and ``Camera`` build a scene of your own; ``compositor.testing``
+is the pytest plugin for golden images.
 """
 from __future__ import annotations
 
@@ -32,10 +37,18 @@ _EXPORTS = {
     "ResourceNotFound": "compositor.errors",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = sorted(_EXPORTS) + ["__version__"]
+
+
+def __dir__() -> list[str]:
+    # The lazily imported names are part of the module (tab completion, help()).
+    return sorted(set(__all__) | {n for n in globals() if n.startswith("__")})
 
 
 def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        from compositor.cli import version
+        return version()
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'compositor' has no attribute '{name}'")

@@ -1,14 +1,17 @@
 """The Python API: resources, compiled graphs, frames.
 
     from compositor import Resources
+    from compositor.scene.samples import load_sample
+
     res = Resources.from_cfg()                        # the project's resources.cfg
-    graph = res.compile("SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600))
-    frame = graph.render(scene, camera)
+    graph = res.compile("SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600),
+                        keep=["mrt"])
+    frame = graph.render(load_sample("cornell"))
     frame.image                   # H x W x 4 float32, top row first
-    frame.texture("mrt", 1)       # any surface of the graph (see Frame.texture)
+    frame.texture("mrt", 1)       # a kept surface of the graph (see Frame.texture)
     frame.stats                   # per-pass gpu_ms/cpu_ms, culled passes, bytes
     graph.set_param("cSampleLengthScreenSpace", 0.1)
-    graph.release()
+    graph.release()               # or ``with res.compile(...) as graph:``
 
 :class:`Resources` owns the resource groups, the compiled scripts (loaded on
 first use through the script compiler and reloaded by :meth:`Resources.reload`)
@@ -19,6 +22,7 @@ the old one running when the new one fails.
 """
 from __future__ import annotations
 
+import weakref
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -54,7 +58,9 @@ class Resources:
         self._caches: GLCaches | None = None
         self._catalog: Catalog | None = None
         self.scheme_materials = dict(scheme_materials or {})
-        self._graphs: list[Graph] = []
+        # Weak: a graph nobody holds is garbage collected, and its finalizer
+        # hands its GL objects to the context to release (Graph.__init__).
+        self._graphs: weakref.WeakSet[Graph] = weakref.WeakSet()
 
     # -- construction ------------------------------------------------------
     @classmethod
@@ -113,7 +119,9 @@ class Resources:
     @property
     def catalog(self) -> Catalog:
         if self._catalog is None:
-            self._catalog = Catalog(self.libraries, self.groups, self.scheme_materials)
+            from compositor.builtin import with_builtins
+            libraries, groups = with_builtins(self.libraries, self.groups)
+            self._catalog = Catalog(libraries, groups, self.scheme_materials)
         return self._catalog
 
     def reload(self) -> None:
@@ -146,32 +154,37 @@ class Resources:
         return chain_spec(spec, self.catalog)
 
     def plan(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
-             output_format: str = "PF_FLOAT32_RGBA", limits: Limits | None = None
-             ) -> RenderGraph:
+             output_format: str = "PF_FLOAT32_RGBA", limits: Limits | None = None,
+             allow_ignored: bool = False) -> RenderGraph:
         """The render graph of ``chain`` without any GL (for inspection); the
-        limits checked are the context's if one exists, else generous defaults."""
+        limits checked are the context's if one exists, else generous defaults.
+        ``allow_ignored``: build even when the scripts ask for what is ignored
+        here (compositor logic, a texture unit with no texture), with warnings."""
         if limits is None:
             limits = self._context.limits if self._context is not None else Limits()
         try:
             return build_graph(self.catalog, chain, size,
                                BuildOptions(output_format=output_format, keep=tuple(keep),
-                                            limits=limits))
+                                            limits=limits, allow_ignored=allow_ignored))
         except GraphError as exc:
             raise self._with_script_errors(exc) from None
 
     def compile(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
                 output_format: str = "PF_FLOAT32_RGBA", timing: str = "auto",
-                target: moderngl.Framebuffer | None = None) -> "Graph":
+                target: moderngl.Framebuffer | None = None,
+                allow_ignored: bool = False) -> "Graph":
         """``chain`` compiled for ``size`` and made ready to render.
 
         ``keep``: textures to read back after a frame (not shared with
         others); ``output_format``: the offscreen output's pixel format;
         ``timing``: auto|query|fenced|off; ``target``: render the output into
-        this framebuffer (a window's ``ctx.screen``) instead of a texture.
+        this framebuffer (a window's ``ctx.screen``) instead of a texture;
+        ``allow_ignored``: see :meth:`plan`.
         """
+        self.context.collect()
         graph = Graph(self, chain, tuple(size), keep=tuple(keep), output_format=output_format,
-                      timing=timing, target=target)
-        self._graphs.append(graph)
+                      timing=timing, target=target, allow_ignored=allow_ignored)
+        self._graphs.add(graph)
         return graph
 
     def render(self, chain: ChainLike, size: tuple[int, int], scene: Scene | None = None,
@@ -190,6 +203,8 @@ class Resources:
         return GraphError(exc.message + note, exc.loc)
 
     def release(self) -> None:
+        if self._context is not None:
+            self._context.collect()
         for g in list(self._graphs):
             g.release()
         if self._caches is not None:
@@ -208,22 +223,27 @@ class Graph:
 
     def __init__(self, resources: Resources, chain: ChainLike, size: tuple[int, int], *,
                  keep: tuple[str, ...], output_format: str, timing: str,
-                 target: moderngl.Framebuffer | None) -> None:
+                 target: moderngl.Framebuffer | None, allow_ignored: bool = False) -> None:
         self.resources = resources
         self._chain = chain
         self._keep = keep
         self._output_format = output_format
         self._timing = timing
         self._target = target
+        self._allow_ignored = allow_ignored
         self._overrides: dict[str, Any] = {}
         self.warnings: list[str] = []
         self.plan, self._executor = self._make(chain, size, None)
+        # The executor of the moment, for the finalizer, which must not hold the graph.
+        self._current: list[Executor] = [self._executor]
+        self._finalizer = weakref.finalize(self, _release_current,
+                                           resources.context, self._current)
 
     def _make(self, chain: ChainLike, size: tuple[int, int], old: Executor | None
               ) -> tuple[RenderGraph, Executor]:
         res = self.resources
         plan = res.plan(chain, size, keep=self._keep, output_format=self._output_format,
-                        limits=res.context.limits)
+                        limits=res.context.limits, allow_ignored=self._allow_ignored)
         try:
             ex = Executor(res.context, plan, res.catalog, res.caches, target=self._target,
                           timing=self._timing, borrow_from=old)
@@ -262,7 +282,11 @@ class Graph:
     def render(self, scene: Scene | None = None, camera: Camera | None = None, *,
                time: float | None = None, finish: bool = True) -> Frame:
         """Render one frame of ``scene`` (its own camera unless ``camera``)."""
-        return self._executor.render(scene, camera, time_s=time, finish=finish)
+        self.resources.context.collect()
+        frame = self._executor.render(scene, camera, time_s=time, finish=finish)
+        # A frame reads its textures from this graph: it keeps the graph alive.
+        frame._graph = self
+        return frame
 
     def set_param(self, name: str, value: Any) -> None:
         """Set a ``param_named`` uniform for the following frames (no rebuild)."""
@@ -281,6 +305,7 @@ class Graph:
         self.resources.caches.pool.commit(ex)
         old.release()
         self.plan, self._executor, self._chain = plan, ex, chain
+        self._current[0] = ex
 
     def resize(self, size: tuple[int, int]) -> None:
         self.rebuild(size=size)
@@ -302,13 +327,18 @@ class Graph:
         return to_dot(self.plan)
 
     def release(self) -> None:
+        self._finalizer.detach()
         if self._executor is not None:
             self._executor.release()
-        if self in self.resources._graphs:
-            self.resources._graphs.remove(self)
+        self.resources._graphs.discard(self)
 
     def __enter__(self) -> "Graph":
         return self
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def _release_current(context: GLContext, current: list[Executor]) -> None:
+    """A garbage-collected graph's executor goes to its context's next collect()."""
+    context.defer_release(current[0])

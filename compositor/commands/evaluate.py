@@ -40,6 +40,8 @@ from compositor.commands._output import check
 from compositor.errors import UsageError
 from compositor.commands._common import add_resource_arguments
 
+EXTRAS = ("eval",)
+
 DEFAULT_SIZE = "400x300"
 DEFAULT_RAYS = 256
 
@@ -90,8 +92,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     tune = p.add_argument_group("tuning")
     tune.add_argument("--tune", metavar="TECHNIQUE", default=None,
                       help="search this technique's parameters for the least MSE")
-    tune.add_argument("--tune-filter", metavar="FILTER", default="CrossBilateralFilter",
-                      help="the filter it is tuned with (default CrossBilateralFilter)")
+    tune.add_argument("--tune-filter", metavar="FILTER", default=None,
+                      help="the filter it is tuned with (default: the first of --filters, "
+                           "else CrossBilateralFilter)")
     tune.add_argument("--tune-params", metavar="A,B", default=None,
                       help="the uniforms to tune (default: the technique's shape parameters "
                            "of the OGRE sample)")
@@ -184,7 +187,12 @@ def run(args: argparse.Namespace) -> int:
         techniques = parse_names(args.techniques, "--techniques")
         if techniques is None:
             techniques = [] if args.chain else list(choices.techniques)
-        filters = parse_names(args.filters, "--filters") or list(choices.filters)
+        asked = parse_names(args.filters, "--filters")
+        filters = asked or list(choices.filters)
+        if args.tune_filter is None:
+            # Tuned with a filter the user did not ask for, the tuned row would not
+            # compare with the rows beside it.
+            args.tune_filter = asked[0] if asked else "CrossBilateralFilter"
         if args.sweep:
             from compositor.eval.sweep import sweep_targets
 
@@ -255,6 +263,7 @@ def run(args: argparse.Namespace) -> int:
     if limit_text:
         text = files.markdown.read_text(encoding="utf-8")
         files.markdown.write_text(text.rstrip("\n") + "\n\n" + limit_text, encoding="utf-8")
+    plot = None
     if args.sweep:
         from compositor.eval.limit import thickness_label
         from compositor.eval.sweep import sweep_markdown, sweep_plot
@@ -265,13 +274,14 @@ def run(args: argparse.Namespace) -> int:
         text = files.markdown.read_text(encoding="utf-8")
         files.markdown.write_text(text.rstrip("\n") + "\n\n"
                                   + sweep_markdown(technique_records, lines), encoding="utf-8")
-        print(f"wrote {plot}")
+    if args.quiet:
+        return 0
     print(markdown_table(records, args.metric))
     if limit_text:
         print(limit_text)
     if tuned is not None:
         print(tuned.summary())
-    for path in (files.json, files.markdown, files.pareto, files.sheet):
+    for path in (files.json, files.markdown, files.pareto, files.sheet, plot):
         if path is not None:
             print(f"wrote {path}")
     return 0

@@ -15,12 +15,26 @@ from compositor.scene.camera import Camera
 
 @dataclass
 class Mesh:
+    """One mesh of a :class:`Scene`: triangles in world space and the material
+    script they are drawn with.
+
+    Arrays are per vertex (``vertices``, ``normals``, optional ``uvs``) and per
+    face (``faces``: three vertex indices, counter-clockwise seen from the
+    front). ``material`` names a ``material`` of the resource group; the
+    G-buffer pass of a chain draws it with that material's technique of the
+    pass's scheme. Build one from numpy arrays, or load files with
+    :func:`compositor.scene.load.load_mesh`.
+    """
+
     name: str
     vertices: np.ndarray          # (N, 3) float32, world space
     normals: np.ndarray           # (N, 3) float32, unit
     faces: np.ndarray             # (M, 3) uint32, counter-clockwise = front
     uvs: np.ndarray | None = None  # (N, 2) float32
     material: str = "BaseWhite"   # the material script name it is drawn with
+    #: Further vertex attributes by OGRE's GLSL names (``tangent``, ``binormal``,
+    #: ``colour``, ``secondary_colour``, ``uv1``..``uv7``): (N, k) float32.
+    attributes: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -50,6 +64,8 @@ class Scene:
     source: str = ""              # file it came from, for messages and cache keys
     light: Light = field(default_factory=Light)
     ambient: tuple[float, float, float] = (0.2, 0.2, 0.2)
+    #: What loading left out on purpose (an OGRE mesh's skeleton), for listings.
+    notes: list[str] = field(default_factory=list)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         if not self.meshes:

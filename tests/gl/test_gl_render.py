@@ -197,8 +197,15 @@ def test_ogre_glsl_120_shaders_run(make_resources):
     m = material("T/Old", "T/Old_fp", unit(), vp="T/Old_vp", params=[named("gain", "float", 3)])
     c = compositor("A", target("rt", quad("T/Gradient")), output(quad("T/Old", (0, "rt"))),
                    textures=[tex("rt")])
-    img, _ = run(make_resources(vp, fp, m, c), ["A"], (8, 4))
-    np.testing.assert_allclose(img, gradient(8, 4) * 3, rtol=1e-6)
+    res = make_resources(vp, fp, m, c)
+    img, _ = run(res, ["A"], (8, 4))
+    # A quad vertex program written for OGRE (no compositor_convention(gl)
+    # pragma) runs in OGRE's v convention: render targets are stored top row
+    # first, and the gradient, drawn by the project's quad into one, reads
+    # back upside down through OGRE's quad, as in OGRE.
+    with res.compile(["A"], (8, 4)) as g:
+        assert g.executor.ogre_v
+    np.testing.assert_allclose(img, gradient(8, 4)[::-1] * 3, rtol=1e-6)
 
 
 def test_include_resolves_through_the_resource_group(make_resources):
@@ -297,6 +304,24 @@ def test_filtering_and_addressing_of_a_unit(make_resources, tmp_path):
         t = x - i0
         expected.append((i0 % 2) * (1 - t) + ((i0 + 1) % 2) * t)
     np.testing.assert_allclose(out["LW"], expected, atol=2 / 255)
+
+
+def test_mirrored_addressing_of_a_unit(make_resources, tmp_path):
+    # Mirror is set through raw GL on the sampler's GL name (compositor.compat);
+    # moderngl 5.13's Sampler has no public glo, and this render raised before.
+    _png(tmp_path / "two.png", np.array([[[0, 0, 0, 255], [255, 255, 255, 255]]], np.uint8))
+    shift = named("shift", "float2", 0.75, 0.0)
+    point = ("point", "point", "none")
+    mats = {mode: material(f"T/P{mode}", "T/Shift_fp",
+                           unit("two.png", filtering=point, address=(mode, mode, mode)),
+                           params=[shift]) for mode in ("mirror", "wrap", "clamp")}
+    comps = [compositor(k, output(quad(m.name))) for k, m in mats.items()]
+    res = make_resources(*mats.values(), *comps, locations=[tmp_path])
+    out = {k: run(res, [k], (4, 1))[0][0, :, 0] for k in mats}
+    # u + 0.75 at texel centres: 0.875, 1.125, 1.375, 1.625.
+    np.testing.assert_array_equal(out["mirror"], [1, 1, 1, 0])   # 1.625 -> 0.375
+    np.testing.assert_array_equal(out["wrap"], [1, 0, 0, 1])
+    np.testing.assert_array_equal(out["clamp"], [1, 1, 1, 1])
 
 
 def test_set_param_changes_following_frames(make_resources):
