@@ -13,7 +13,8 @@ input allows::
     ev = evaluate_targets(res, scene, targets, ref.ao, ...)
     sweep_plot(ev.records, "sweep.png", limits=limit_records)
 
-Settings are labelled in the record's ``technique`` as ``GTAO 4x16``;
+Settings are labelled in the record's ``technique`` as ``GTAO 4x16`` (and
+``HemisphereMC 32 march 4`` for its marching option);
 ``params`` keeps the values. A technique without cost settings (the
 regular kernels of CreaseShading and UnsharpMask) is one point.
 
@@ -37,7 +38,10 @@ _SLICES = tuple((f"{s}x{t}", (("cSliceCount", float(s)), ("cStepsPerSide", float
                 for s, t in ((1, 4), (2, 4), (2, 8), (4, 8), (4, 16), (8, 16)))
 _COUNTS = tuple((f"{n}", (("cSampleCount", float(n)),)) for n in (8, 16, 32, 64, 128))
 SWEEPS: dict[str, tuple[tuple[str, tuple[tuple[str, float], ...]], ...]] = {
-    "HemisphereMC": _COUNTS,
+    # and its marching option: 32 directions, M points each
+    "HemisphereMC": _COUNTS + tuple((f"32 march {m}", (("cSampleCount", 32.0),
+                                                        ("cMarchSteps", float(m))))
+                                    for m in (2, 4, 8)),
     "Crytek": _COUNTS,
     "Volumetric": _COUNTS,
     "HorizonBased": tuple((f"{d}x{s}", (("cNumDirections", float(d)), ("cNumSteps", float(s))))

@@ -178,8 +178,11 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
     normal = Fetch("normal", 1)
     if technique == "HemisphereMC":
         n = _count(p, "cSampleCount", 32, 256)
-        f = [normal, Fetch("depth", 1), Fetch("depth", n, "disk", r, True)]
-        if n != 32:
+        march = int(round(float(p.get("cMarchSteps", 0.0)))) if math.isfinite(
+            float(p.get("cMarchSteps", 0.0))) else 0
+        march = max(0, min(16, march))
+        f = [normal, Fetch("depth", 1), Fetch("depth", n * max(march, 1), "disk", r, True)]
+        if n != 32 or march:
             f.append(Fetch("kernel", n, "point"))
         return [PassFetches("SSAO/HemisphereMC", f)]
     if technique == "Crytek":

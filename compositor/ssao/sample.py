@@ -133,6 +133,9 @@ PARAMS: tuple[ParamSpec, ...] = (
 EXTRA_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("cSampleCount", "sample count", 1, 256, 32, kind="int",
               used_by=("Crytek", "HemisphereMC", "Volumetric"), ogre=False),
+    ParamSpec("cMarchSteps", "march steps (0 = one point)", 0, 16, 0, kind="int",
+              used_by=("HemisphereMC",), ogre=False,
+              description="each direction marched at M points to r: blocked if any is"),
     ParamSpec("cIterativeScaling", "iterative scaling", 0, 1, 0, kind="bool",
               used_by=("Crytek",), ogre=False,
               description="Kajalin's iterative sample lengths instead of the closed form"),

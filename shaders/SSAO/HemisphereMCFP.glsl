@@ -39,8 +39,13 @@
 // (depth quantisation and the sub-pixel mismatch between a sample and the
 // pixel centre it reads would otherwise self-occlude slanted planes); radius
 // <= 0 or non-finite -> 1; count clamped to 1..256 (0 = unset -> 32);
-// exponent NaN -> 1, clamped to [0, 16]; output NaN -> 1, else clamped to
-// [0, 1].
+// exponent NaN -> 1, clamped to [0, 16]; march steps clamped to 0..16;
+// output NaN -> 1, else clamped to [0, 1].
+// Option (issue 13): cMarchSteps = M > 0 marches each direction at M points
+// r (j+1)/M and counts it blocked if any point is (the reference's binary
+// visibility within r; the seed's one point per direction at d_i tests
+// occlusion within d_i only). It runs the general loop (M fetches per
+// direction); the default M = 0 is the paper's form, unchanged.
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -50,6 +55,7 @@ uniform sampler2D sKernel;           // 32x16 hemisphere directions, 0.5 + 0.5 v
 
 uniform float cSampleLengthExponent;     // 0..5, default 1
 uniform float cSampleCount;              // 1..256, default 32 (0 = unset)
+uniform float cMarchSteps;               // 0 = one point per direction (default), 1..16
 
 out vec4 fragColour;
 
@@ -121,7 +127,8 @@ void main()
     // llvmpipe runs every side of every branch, so the default (32 samples,
     // e = 1) is computed at the top level, unrolled over constants, always;
     // other settings add a loop whose trip count is 0 by default.
-    bool fast = count == KERNEL_SIZE && e == 1.0;
+    int march = cMarchSteps > 0.5 ? clamp(int(cMarchSteps + 0.5), 1, 16) : 0;
+    bool fast = count == KERNEL_SIZE && e == 1.0 && march == 0;
     float occlusion = 0.0;
     for (int i = 0; i < KERNEL_SIZE; ++i)
         occlusion += occlusionAt(HEMISPHERE_KERNEL[i], float(i + 1) / float(KERNEL_SIZE));
@@ -131,7 +138,14 @@ void main()
     for (int i = 0; i < loops; ++i) {
         vec3 k = texelFetch(sKernel, ivec2(i & 31, (i >> 5) & 15), 0).xyz * 2.0 - 1.0;
         // d_i = r ((i+1)/n)^e, to 1e-3 (fastExp2, fastLog2)
-        other += occlusionAt(k, fastExp2(e * fastLog2(float(i + 1) * step_)));
+        float o = march == 0 ? occlusionAt(k, fastExp2(e * fastLog2(float(i + 1) * step_)))
+                             : 0.0;
+        // marching (cMarchSteps): the direction is blocked if any of its
+        // points at r (j+1)/M is, the reference's visibility within r
+        // instead of one point's at d_i
+        for (int j = 0; j < march; ++j)
+            o = max(o, occlusionAt(k, float(j + 1) / float(march)));
+        other += o;
     }
     occlusion = fast ? occlusion : other;
     float ao = saneAO(1.0 - occlusion / float(count));

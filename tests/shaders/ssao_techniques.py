@@ -33,7 +33,7 @@ TECHNIQUES: dict[str, Technique] = {
         **_LENGTHS, "cOffsetScale": 0.01, "cDefaultAccessibility": 0.5,
         "cEdgeHighlight": 0.0, "cSampleCount": 32.0, "cIterativeScaling": 0.0}),
     "HemisphereMC": Technique("HemisphereMC", "HemisphereMCFP.glsl", "sKernel", {
-        **_LENGTHS, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0}),
+        **_LENGTHS, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0, "cMarchSteps": 0.0}),
     "HorizonBased": Technique("HorizonBased", "HorizonBasedFP.glsl", "sRand", {
         **_LENGTHS, "cAngleBias": 0.2, "cNumDirections": 4.0, "cNumSteps": 7.0}),
     "Volumetric": Technique("Volumetric", "VolumetricFP.glsl", "sKernel", {
