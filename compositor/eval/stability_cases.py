@@ -232,6 +232,22 @@ def cases() -> list[Case]:
                         requires=("cNumDirections", "cNumSteps"), samples=d * s,
                         quick=(d, s) in ((1, 1), (16, 16)),
                         what=f"HorizonBased: {d * s} samples"))
+    for sl, st in ((1, 1), (2, 8), (4, 16), (16, 32)):
+        out.append(Case(f"slices {sl} x steps {st}", "samples", "cornell",
+                        params=(("cSliceCount", sl), ("cStepsPerSide", st)),
+                        requires=("cSliceCount", "cStepsPerSide"), samples=2 * sl * st,
+                        quick=(sl, st) in ((1, 1), (16, 32)),
+                        what=f"GTAO and the bitmasks: {2 * sl * st} samples"))
+    for m in (1, 4, 16):
+        out.append(Case(f"march steps {m}", "samples", "cornell",
+                        params=(("cMarchSteps", m),), requires=("cMarchSteps",),
+                        samples=32, quick=m in (1, 16),
+                        what=f"HemisphereMC marching {m} points per direction"))
+    for t in (0.0, 1e-6, 1e6):
+        out.append(Case(f"thickness {t:g}", "samples", "cornell",
+                        params=(("cThickness", t),), requires=("cThickness",),
+                        quick=t != 1e-6,
+                        what=f"the bitmasks' thickness {t:g} r (0 = infinite)"))
     for rings in (1, 3, 5, 7):
         out.append(Case(f"crease rings {rings}", "samples", "cornell",
                         variant=f"crease-rings-{rings}", only=("CreaseShading",),
