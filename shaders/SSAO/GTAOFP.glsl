@@ -46,6 +46,16 @@
 // jitter radicalInverse(b) + 1/32: a 4x4 box (BoxFilter, EdgeAwareFilter)
 // averages 16 stratified (rotation, jitter) pairs, 16 N_s slices.
 // Default 2 slices x 2 sides x 8 steps = 32 samples (HemisphereMC's budget).
+// (The two defaults above were measured with pixel-centre samples, before
+// the next paragraph's.)
+// Beyond the paper: a sample is the point of its pixel's plane on the exact
+// ray of its offset (SSAOSlices.glsl slicePoint: in the slice, continuous on
+// foreshortened floors), and where a step leaves r while the step before was
+// within r on the same plane, the plane is followed to r and that point's
+// horizon counts too (sideHorizon): the farthest point within r sets the
+// horizon of binary visibility, which steps rarely hit. At the corner of
+// tests/shaders/test_ssao_gtao.py these took the default from 0.06-0.15 too
+// light to within 0.025.
 //
 // Guards: background, NaN or saturated centre depth -> 1; radius NaN, Inf,
 // 0 or negative -> 1 (sampleRadius); the projected radius is clamped to the
