@@ -28,7 +28,7 @@ from typing import Any, Mapping, Sequence
 
 import moderngl
 
-from compositor.errors import CompositorError, GraphError, UsageError
+from compositor.errors import CompositorError, GraphError, ScriptErrors, UsageError
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext, shared_context
 from compositor.gl.executor import Executor
@@ -87,13 +87,19 @@ class Resources:
         """Add a folder (or ``.zip``) of your own scripts, shaders and images to
         a group (made if needed), as a ``FileSystem=`` line of resources.cfg
         would; scripts are recompiled on next use."""
+        if "\0" in str(path):
+            raise UsageError("a resource location's path contains a NUL character")
         path = Path(path).resolve()
         if not path.exists():
             raise UsageError(f"resource location '{path}' does not exist")
+        is_zip = path.is_file() and path.suffix.lower() == ".zip"
+        if not is_zip and not path.is_dir():
+            raise UsageError(f"resource location '{path}' is a file; a location is a folder "
+                             f"or a .zip file (to use one script, add its folder)")
         if self.config is None:
             self.config = ResourceConfig({})
         rg = self.config.groups.setdefault(group, ResourceGroup(group))
-        if path.is_file() and path.suffix.lower() == ".zip":
+        if is_zip:
             rg.add_location("Zip", path)
         else:
             rg.add_location("FileSystem", path, recursive=recursive)
@@ -163,11 +169,18 @@ class Resources:
         if limits is None:
             limits = self._context.limits if self._context is not None else Limits()
         try:
-            return build_graph(self.catalog, chain, size,
+            plan = build_graph(self.catalog, chain, size,
                                BuildOptions(output_format=output_format, keep=tuple(keep),
                                             limits=limits, allow_ignored=allow_ignored))
         except GraphError as exc:
-            raise self._with_script_errors(exc) from None
+            raise self._with_script_errors(exc, chain) from None
+        # What the graph uses must have compiled cleanly: a dropped line of a
+        # material renders wrong or black, which must not pass in silence.
+        from compositor.graph.used import errors_of_used
+        errors = errors_of_used(plan, self.catalog, self.libraries)
+        if errors:
+            raise ScriptErrors(errors)
+        return plan
 
     def compile(self, chain: ChainLike, size: tuple[int, int], *, keep: Sequence[str] = (),
                 output_format: str = "PF_FLOAT32_RGBA", timing: str = "auto",
@@ -193,10 +206,23 @@ class Resources:
         with self.compile(chain, size, **kw) as graph:
             return graph.render(scene, camera).image
 
-    def _with_script_errors(self, exc: GraphError) -> GraphError:
+    def _with_script_errors(self, exc: GraphError, chain: ChainLike | None = None
+                            ) -> CompositorError:
         errors = [d for lib in (self._libraries or {}).values() for d in lib.errors]
         if not errors:
             return exc
+        if chain is not None:
+            # An error inside a compositor of the chain (a texture with a bad
+            # size or format, a negative MRT index) is the cause: say it first,
+            # not "target 'rt' is not a texture" with the cause in a note.
+            from compositor.graph.used import errors_of_chain
+            try:
+                names = self.chain(chain).enabled
+            except CompositorError:
+                names = []
+            own = errors_of_chain(names, self.catalog, self._libraries)
+            if own:
+                return ScriptErrors(own)
         n = len(errors)
         note = (f" (note: the resource group has {n} script error{'s' if n > 1 else ''}, "
                 f"which may be why; first: {errors[0].headline()})")
@@ -244,11 +270,13 @@ class Graph:
         res = self.resources
         plan = res.plan(chain, size, keep=self._keep, output_format=self._output_format,
                         limits=res.context.limits, allow_ignored=self._allow_ignored)
+        _check_memory(plan, res.context.is_software)
         try:
             ex = Executor(res.context, plan, res.catalog, res.caches, target=self._target,
                           timing=self._timing, borrow_from=old)
         except GraphError as exc:
             raise res._with_script_errors(exc) from None
+        plan.warnings.extend(w for w in ex.preparer.warnings if w not in plan.warnings)
         for name, value in self._overrides.items():
             try:
                 ex.set_param(name, value)
@@ -289,7 +317,15 @@ class Graph:
         return frame
 
     def set_param(self, name: str, value: Any) -> None:
-        """Set a ``param_named`` uniform for the following frames (no rebuild)."""
+        """Set a ``param_named`` uniform for the following frames (no rebuild);
+        NaN and infinities are refused (shaders turn them into a blank image)."""
+        import numpy as np
+        try:
+            finite = bool(np.isfinite(np.asarray(value, dtype=np.float64)).all())
+        except (TypeError, ValueError):
+            finite = True          # not numbers: the executor says what it takes
+        if not finite:
+            raise UsageError(f"set_param {name}: the value must be finite, got {value!r}")
         self._executor.set_param(name, value)
         self._overrides[name] = value
 
@@ -337,6 +373,21 @@ class Graph:
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def _check_memory(plan: RenderGraph, software: bool) -> None:
+    """Refuse a graph whose textures (in system memory on a software
+    rasteriser) and output read-back cannot fit, before GL fails part way."""
+    from compositor.memory import check_fits
+    out = plan.output.surfaces[0].desc
+    depth = plan.output.depth.desc.nbytes if plan.output.depth is not None else 0
+    readback = out.width * out.height * 4 * 4          # float32 RGBA
+    textures = plan.allocated_bytes() + out.nbytes + depth if software else 0
+    w, h = plan.size
+    check_fits(textures + readback,
+               f"the render graph at {w}x{h} ({len(plan.slots)} textures"
+               + (f" + the output {out.width}x{out.height} {out.storage}" if software else "")
+               + ", and the read-back)")
 
 
 def _release_current(context: GLContext, current: list[Executor]) -> None:

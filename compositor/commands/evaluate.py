@@ -36,7 +36,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from compositor.commands._output import check
+from compositor.commands._output import (check_replaceable, refuse_inputs_inside,
+                                         replaced_folder, resource_files)
 from compositor.errors import UsageError
 from compositor.commands._common import add_resource_arguments
 
@@ -157,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.scene.args import scene_from_args
     from compositor.ssao.sample import SampleChoices
 
-    check(args.output, folder=True)
+    check_replaceable(args.output, "report.json")
     size = parse_size(args.size)
     if args.rays < 1:
         raise UsageError("--rays must be at least 1")
@@ -181,6 +182,8 @@ def run(args: argparse.Namespace) -> int:
             print(text, file=sys.stderr, flush=True)
 
     res = resources_from_args(args)
+    refuse_inputs_inside(args.output, [res.config.path, getattr(args, "mesh", None),
+                                       *resource_files(res.groups.values())])
     scene = scene_from_args(args)
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
@@ -255,25 +258,31 @@ def run(args: argparse.Namespace) -> int:
             results += [(r.label, x.image) for r, x in zip(lrecs, limits)]
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
-    files = write_report(records, args.output, reference=ref.ao, results=results,
-                         metric=args.metric, title=title)
     settings = _settings(args, scene, size, spec, ref)
-    _augment_json(files.json, settings, tuned)
-    _augment_markdown(files.markdown, settings, tuned)
-    if limit_text:
-        text = files.markdown.read_text(encoding="utf-8")
-        files.markdown.write_text(text.rstrip("\n") + "\n\n" + limit_text, encoding="utf-8")
+    # The report is made whole in a folder of its own, then swapped in: a
+    # failure leaves the previous report as it was, not half of each.
     plot = None
-    if args.sweep:
-        from compositor.eval.limit import thickness_label
-        from compositor.eval.sweep import sweep_markdown, sweep_plot
+    with replaced_folder(args.output) as folder:
+        files = write_report(records, folder, reference=ref.ao, results=results,
+                             metric=args.metric, title=title)
+        _augment_json(files.json, settings, tuned)
+        _augment_markdown(files.markdown, settings, tuned)
+        if limit_text:
+            text = files.markdown.read_text(encoding="utf-8")
+            files.markdown.write_text(text.rstrip("\n") + "\n\n" + limit_text,
+                                      encoding="utf-8")
+        if args.sweep:
+            from compositor.eval.limit import thickness_label
+            from compositor.eval.sweep import sweep_markdown, sweep_plot
 
-        lines = [r for r in lrecs if r.filter != thickness_label(0.0)]
-        plot = sweep_plot(technique_records, args.output / "sweep.png", metric=args.metric
-                          if args.metric != "rmse" else "psnr", limits=lines, title=title)
-        text = files.markdown.read_text(encoding="utf-8")
-        files.markdown.write_text(text.rstrip("\n") + "\n\n"
-                                  + sweep_markdown(technique_records, lines), encoding="utf-8")
+            lines = [r for r in lrecs if r.filter != thickness_label(0.0)]
+            plot = sweep_plot(technique_records, folder / "sweep.png",
+                              metric=args.metric if args.metric != "rmse" else "psnr",
+                              limits=lines, title=title)
+            text = files.markdown.read_text(encoding="utf-8")
+            files.markdown.write_text(text.rstrip("\n") + "\n\n"
+                                      + sweep_markdown(technique_records, lines),
+                                      encoding="utf-8")
     if args.quiet:
         return 0
     print(markdown_table(records, args.metric))
@@ -283,7 +292,7 @@ def run(args: argparse.Namespace) -> int:
         print(tuned.summary())
     for path in (files.json, files.markdown, files.pareto, files.sheet, plot):
         if path is not None:
-            print(f"wrote {path}")
+            print(f"wrote {args.output / path.name}")
     return 0
 
 

@@ -168,6 +168,14 @@ class _Emitter:
             fmt = lookup(self.options.output_format)
         except UnknownFormat as exc:
             raise GraphError(f"output format: {exc}") from None
+        if fmt.depth:
+            raise GraphError(f"output format {fmt.name} is a depth format: the output is a colour "
+                             f"surface; give a colour format such as PF_FLOAT32_RGBA or "
+                             f"PF_BYTE_RGBA")
+        if fmt.dtype[0] in "iu":
+            raise GraphError(f"output format {fmt.name} is an integer format: the output is "
+                             f"read and written as colour, which GL leaves undefined for "
+                             f"integer targets; give a float or normalised format")
         w, h = self.size
         tex = LogicalTexture(OUTPUT, "output", "", "output", w, h)
         tex.surfaces.append(self.factory.make(tex, 0, fmt))
@@ -289,7 +297,13 @@ class _Emitter:
         self._emitted_outputs.add(inst.position)
         out = inst.technique.output_target
         if out is None:
-            return   # OGRE's default output target: input none, no passes
+            # OGRE's default output target: input none, no passes. OGRE
+            # accepts it; the picture is black, so say so.
+            self.warnings.append(GraphWarning(
+                f"compositor '{inst.name}' has no target_output: nothing renders its output, "
+                f"which stays black (add 'target_output {{ input previous }}' or passes)",
+                inst.technique.loc or inst.loc))
+            return
         self._emit_target(inst, out, into, scheme, mask, only_initial)
 
     def _emit_scene(self, into: LogicalTexture, scheme: str, mask: int, only_initial: bool
