@@ -35,17 +35,22 @@ PREFIX = "SSAO/"
 POST_PREFIX = "SSAO/Post/"
 DEBUG_PREFIX = "SSAO/Show"
 
-#: The OGRE sample's techniques, filters and G-buffer views, in its order.
+#: The OGRE sample's techniques, filters and G-buffer views, in its order;
+#: then the techniques this project adds (issue 13: GTAO, the visibility bitmask).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
-              "UnsharpMask")
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+              "UnsharpMask", "GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
 
 DEFAULT_TECHNIQUE = "HemisphereMC"
 DEFAULT_FILTER = "NoFilter"
 
+#: The techniques that march slices around the view vector.
+_SLICES = ("GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
+
 #: The techniques that take a screen- or world-space sample length.
-_SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric")
+_SAMPLING = ("Crytek", "HemisphereMC", "HorizonBased", "Volumetric", "GTAO",
+             "VisibilityBitmask", "VisibilityBitmaskBackFaces")
 
 
 @dataclass(frozen=True)
@@ -128,6 +133,9 @@ PARAMS: tuple[ParamSpec, ...] = (
 EXTRA_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("cSampleCount", "sample count", 1, 256, 32, kind="int",
               used_by=("Crytek", "HemisphereMC", "Volumetric"), ogre=False),
+    ParamSpec("cMarchSteps", "march steps (0 = one point)", 0, 16, 0, kind="int",
+              used_by=("HemisphereMC",), ogre=False,
+              description="each direction marched at M points to r: blocked if any is"),
     ParamSpec("cIterativeScaling", "iterative scaling", 0, 1, 0, kind="bool",
               used_by=("Crytek",), ogre=False,
               description="Kajalin's iterative sample lengths instead of the closed form"),
@@ -135,6 +143,22 @@ EXTRA_PARAMS: tuple[ParamSpec, ...] = (
               ogre=False),
     ParamSpec("cNumSteps", "steps per direction", 1, 64, 7, kind="int",
               used_by=("HorizonBased",), ogre=False),
+    ParamSpec("cSliceCount", "slices", 1, 16, 2, kind="int", used_by=_SLICES, ogre=False,
+              description="slices around the view vector (each 2 horizon searches)"),
+    ParamSpec("cStepsPerSide", "steps per side", 1, 32, 8, kind="int", used_by=_SLICES,
+              ogre=False),
+    ParamSpec("cFalloffRange", "falloff range (of r)", 0, 1, 0.02, used_by=("GTAO",),
+              ogre=False, description="samples fade from (1 - f) r to r; 0 = binary"),
+    ParamSpec("cSampleDistribution", "step spacing (0 linear, 1 quadratic)", 0, 1, 0.5,
+              used_by=_SLICES, ogre=False),
+    ParamSpec("cThickness", "thickness (of r, 0 = infinite)", 0, 4, 1.5,
+              used_by=("VisibilityBitmask", "VisibilityBitmaskBackFaces"), ogre=False,
+              description="what a sample hides: from its point to t behind it"),
+    ParamSpec("cThinOccluder", "thin occluder compensation", 0, 2, 0, used_by=("GTAO",),
+              ogre=False, description="samples far in depth from p fade sooner (XeGTAO)"),
+    ParamSpec("cEdgeTolerance", "edge tolerance (of depth)", 0, 0.2, 0.02,
+              used_by=("EdgeAwareFilter",), ogre=False,
+              description="taps farther than 1.25 x this x depth from the tangent plane get 0"),
     ParamSpec("cSpatialSigma", "spatial sigma (px)", 0.25, 16, 3,
               used_by=("CrossBilateralFilter",), ogre=False),
     ParamSpec("cDepthScale", "depth scale", 0, 100, 10, used_by=("ShowDepth",), ogre=False),
