@@ -114,6 +114,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                            "of the OGRE sample)")
     tune.add_argument("--tune-renders", metavar="N", type=int, default=None,
                       help="most renders the search may make (default 60)")
+    sweep = p.add_argument_group("error against time")
+    sweep.add_argument("--sweep", action="store_true",
+                       help="each technique over its cost settings (sample counts, slices x "
+                            "steps) with one filter instead of the technique x filter grid; "
+                            "sweep.png draws the curves (with --limit, the limit as lines)")
+    sweep.add_argument("--sweep-filter", metavar="FILTER", default="EdgeAwareFilter",
+                       help="the filter of the sweep (default EdgeAwareFilter)")
+    limit = p.add_argument_group("screen-space limit")
+    limit.add_argument("--limit", action="store_true",
+                       help="also score the screen-space limit (rays marched against the "
+                            "G-buffer, constant thickness) and each technique's gap to it")
+    limit.add_argument("--limit-rays", metavar="N", type=int, default=128,
+                       help="the limit's rays per pixel (default 128)")
+    limit.add_argument("--limit-thickness", metavar="A,B", default=None,
+                       help="thicknesses as fractions of r, inf = infinite "
+                            "(default 1,0.5,0.25,inf)")
     p.add_argument("--no-cache", action="store_true", help="bake the reference afresh")
     p.add_argument("--scenes", metavar="FILE", type=Path, default=None,
                    help="evaluate every scene of this scene set (TOML, JSON or samples.cfg; "
@@ -175,6 +191,12 @@ def run(args: argparse.Namespace) -> int:
     if args.tile_rows is not None and args.tile_rows < 1:
         raise UsageError("--tile-rows must be at least 1")
     spec = radius_from_args(args)
+    if args.limit and args.limit_rays < 1:
+        raise UsageError("--limit-rays must be at least 1")
+    if args.limit:
+        from compositor.eval.limit import parse_thicknesses
+
+        thicknesses = parse_thicknesses(args.limit_thickness)
     sets = parse_sets(args.sets)
     _check_sets(sets)
     progress = sys.stderr.isatty() if args.progress is None else args.progress
@@ -183,6 +205,8 @@ def run(args: argparse.Namespace) -> int:
         if progress:
             print(text, file=sys.stderr, flush=True)
 
+    if args.scenes is not None and args.limit:
+        raise UsageError("--limit scores one scene: give --sample or --mesh, not --scenes")
     cases = _cases(args, spec)
     res = resources_from_args(args)
     refuse_inputs_inside(args.output, [res.config.path, getattr(args, "mesh", None),
@@ -199,7 +223,13 @@ def run(args: argparse.Namespace) -> int:
             # Tuned with a filter the user did not ask for, the tuned row would not
             # compare with the rows beside it.
             args.tune_filter = asked[0] if asked else "CrossBilateralFilter"
-        targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
+        if args.sweep:
+            from compositor.eval.sweep import sweep_targets
+
+            targets = (sweep_targets(res.catalog, techniques, args.sweep_filter)
+                       if techniques else [])
+        else:
+            targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
         targets += chain_targets(args.chain)
         if not targets and not args.tune:
             raise UsageError("nothing to evaluate: give --techniques or --chain")
@@ -226,6 +256,21 @@ def run(args: argparse.Namespace) -> int:
                                      targets, opts,
                                      tune_target=tune_target[0] if tune_target else None,
                                      progress=progress, log=say if progress else None)
+        limits = None
+        if args.limit:
+            from compositor.eval.evaluate import evaluate_images
+            from compositor.eval.limit import render_limits
+
+            # Rendered here, not on a worker: the limit is a bound to read the
+            # techniques against, and its time is not compared with theirs.
+            cr = results[0]
+            say(f"the screen-space limit: {args.limit_rays} rays/px")
+            rendered = render_limits(res, cr.case.scene, size, radius=spec,
+                                     rays=args.limit_rays, thicknesses=thicknesses,
+                                     timing=args.timing)
+            limits = (rendered, evaluate_images(cr.reference.ao, rendered,
+                                                scene=cr.case.name, radius=spec.value,
+                                                rays=args.rays, space=args.space))
     for cr in results:
         for rec in cr.evaluation.records:
             say(f"  {cr.case.name}: {rec.label}: {rec.gpu_ms:.2f} ms, RMSE {rec.rmse:.4f}")
@@ -234,23 +279,52 @@ def run(args: argparse.Namespace) -> int:
     cr = results[0]
     scene, ref, tuned = cr.case.scene, cr.reference, cr.tuned
     records, images = list(cr.evaluation.records), cr.evaluation.results()
+    limit_text = None
+    lrecs: list = []
+    technique_records = list(records)
+    if limits is not None:
+        from compositor.eval.limit import gap_markdown
+
+        rendered, lrecs = limits
+        limit_text = gap_markdown(records, lrecs)
+        records += lrecs
+        images += [(r.label, x.image) for r, x in zip(lrecs, rendered)]
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
     settings = _settings(args, scene, size, spec, ref)
     settings["timed_on"] = cr.timed_on
     # The report is made whole in a folder of its own, then swapped in: a
     # failure leaves the previous report as it was, not half of each.
+    plot = None
     with replaced_folder(args.output) as folder:
         files = write_report(records, folder, reference=ref.ao, results=images,
                              metric=args.metric, title=title)
         _augment_json(files.json, settings, tuned)
         _augment_markdown(files.markdown, settings, tuned)
+        if limit_text:
+            text = files.markdown.read_text(encoding="utf-8")
+            files.markdown.write_text(text.rstrip("\n") + "\n\n" + limit_text,
+                                      encoding="utf-8")
+        if args.sweep:
+            from compositor.eval.limit import thickness_label
+            from compositor.eval.sweep import sweep_markdown, sweep_plot
+
+            lines = [r for r in lrecs if r.filter != thickness_label(0.0)]
+            plot = sweep_plot(technique_records, folder / "sweep.png",
+                              metric=args.metric if args.metric != "rmse" else "psnr",
+                              limits=lines, title=title)
+            text = files.markdown.read_text(encoding="utf-8")
+            files.markdown.write_text(text.rstrip("\n") + "\n\n"
+                                      + sweep_markdown(technique_records, lines),
+                                      encoding="utf-8")
     if args.quiet:
         return 0
     print(markdown_table(records, args.metric))
+    if limit_text:
+        print(limit_text)
     if tuned is not None:
         print(tuned.summary())
-    for path in (files.json, files.markdown, files.pareto, files.sheet):
+    for path in (files.json, files.markdown, files.pareto, files.sheet, plot):
         if path is not None:
             print(f"wrote {args.output / path.name}")
     return 0
@@ -301,6 +375,20 @@ def _write_set(args: argparse.Namespace, results, size, spec) -> int:
     with replaced_folder(args.output) as folder:
         files = write_set_report(results, folder, metric=args.metric, title=title,
                                  settings=settings, how=how)
+        if args.sweep:
+            from compositor.eval.sweep import sweep_markdown, sweep_plot
+
+            # The curves of the set: each setting's means over the cases.
+            means = [a.as_record(size, args.rays) for a in
+                     aggregate([r for cr in results for r in cr.evaluation.records])]
+            files["sweep"] = sweep_plot(means, folder / "sweep.png",
+                                        metric=args.metric if args.metric != "rmse" else "psnr",
+                                        title=f"{title}: mean over the cases")
+            text = files["markdown"].read_text(encoding="utf-8")
+            files["markdown"].write_text(text.rstrip("\n") + "\n\n" + sweep_markdown(means)
+                                         .replace("## Error against time: the sweep",
+                                                  "## Error against time: the sweep, mean "
+                                                  "over the cases"), encoding="utf-8")
     if getattr(args, "quiet", False):
         return 0
     print(aggregate_markdown(aggregate([r for cr in results for r in cr.evaluation.records]),
@@ -308,7 +396,7 @@ def _write_set(args: argparse.Namespace, results, size, spec) -> int:
     for cr in results:
         if cr.tuned is not None:
             print(f"{cr.case.label}: {cr.tuned.summary()}")
-    for key in ("json", "markdown", "pareto", "sheet"):
+    for key in ("json", "markdown", "pareto", "sheet", "sweep"):
         if key in files:
             print(f"wrote {args.output / files[key].name}")
     return 0

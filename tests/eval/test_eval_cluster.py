@@ -167,6 +167,27 @@ def test_one_scene_on_the_cluster_writes_todays_report(cluster, tmp_path, capsys
     assert "Dask worker" not in (tmp_path / "a" / "report.md").read_text()
 
 
+def test_sweep_and_limit_on_the_cluster_write_the_in_process_report(cluster, tmp_path,
+                                                                     capsys):
+    c, _ = cluster
+    args = ["evaluate", "--sample", "cornell", "--sweep", "--techniques", "HemisphereMC",
+            "--sweep-filter", "NoFilter", "--limit", "--limit-rays", "8",
+            *[a for a in EVAL if a not in ("--techniques", "Crytek,HemisphereMC",
+                                            "--filters", "NoFilter")], "--no-cache"]
+    assert main([*args, "-o", str(tmp_path / "a")]) == 0
+    assert main([*args, "--scheduler", c.scheduler_address, "-o", str(tmp_path / "b")]) == 0
+    capsys.readouterr()
+    a = json.loads((tmp_path / "a" / "report.json").read_text())
+    b = json.loads((tmp_path / "b" / "report.json").read_text())
+    assert _untimed(a) == _untimed(b)
+    names = [r["technique"] for r in a["records"]]
+    assert sum(n.startswith("HemisphereMC ") for n in names) >= 5       # the sweep's points
+    from compositor.eval.limit import LIMIT_TECHNIQUE
+
+    assert sum(r["technique"] == LIMIT_TECHNIQUE for r in a["records"]) == 4   # its 4 t
+    assert (tmp_path / "b" / "sweep.png").is_file()
+
+
 def test_scheduler_address_from_the_environment(cluster, tmp_path, capsys, monkeypatch):
     c, _ = cluster
     monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", c.scheduler_address)
