@@ -27,6 +27,18 @@ uniforms are compared against the same reference as they are.
 (:mod:`compositor.eval.tune`), prints the default's and the best settings'
 time and error, and adds both to the report (the best as
 ``TECHNIQUE (tuned)``).
+
+``--scenes FILE`` evaluates every scene (and radius) of a scene set
+(:mod:`compositor.eval.scene_set`: TOML, JSON or a samples.cfg) into one
+report: a table per scene and radius, and the aggregate per technique x
+filter (mean time and metrics, worst PSNR and where), whose means are what
+``pareto.png`` plots (:mod:`compositor.eval.set_report`).
+
+``--scheduler ADDRESS`` (or ``$DASK_SCHEDULER_ADDRESS``) runs the reference
+tiles, the tuning and the renders on a Dask cluster
+(:mod:`compositor.eval.scene_eval`); the report is the in-process one but
+for the measured times, and ``settings.timed_on`` names the worker that
+timed each scene's chains (all of one scene on one worker).
 """
 from __future__ import annotations
 
@@ -50,6 +62,7 @@ DEFAULT_RAYS = 256
 def register(subparsers: argparse._SubParsersAction) -> None:
     from compositor.eval.evaluate import DEFAULT_FRAMES
     from compositor.eval.reference import FALLOFFS
+    from compositor.eval.cluster import add_scheduler_argument
     from compositor.scene.args import add_scene_arguments
 
     p = subparsers.add_parser(
@@ -118,6 +131,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="thicknesses as fractions of r, inf = infinite "
                             "(default 1,0.5,0.25,inf)")
     p.add_argument("--no-cache", action="store_true", help="bake the reference afresh")
+    p.add_argument("--scenes", metavar="FILE", type=Path, default=None,
+                   help="evaluate every scene of this scene set (TOML, JSON or samples.cfg; "
+                        "see compositor.eval.scene_set) into one report, per scene and "
+                        "aggregated")
+    add_scheduler_argument(p)
+    p.add_argument("--tile-rows", metavar="N", type=int, default=None,
+                   help="rows per reference tile on a --scheduler (default: about 8 Mrays "
+                        "a tile)")
     prog = p.add_mutually_exclusive_group()
     prog.add_argument("--progress", dest="progress", action="store_true", default=None,
                       help="progress on stderr (default: when stderr is a terminal)")
@@ -151,11 +172,12 @@ def _check_sets(sets: list[tuple[str, Any]]) -> None:
 def run(args: argparse.Namespace) -> int:
     from compositor.commands._common import (parse_names, parse_sets, parse_size,
                                              resources_from_args)
-    from compositor.eval.evaluate import (Rendered, Target, chain_targets, check_sets,
-                                          evaluate_targets, sample_targets, settable_names)
-    from compositor.eval.radius import bake_matching_reference
+    from compositor.eval.cluster import open_runner
+    from compositor.eval.evaluate import (chain_targets, check_sets, sample_targets,
+                                          settable_names)
     from compositor.eval.report import markdown_table, write_report
-    from compositor.scene.args import scene_from_args
+    from compositor.eval.scene_eval import EvalOptions, TuneRequest, evaluate_cases
+    from compositor.eval.worker import ResourceSpec
     from compositor.ssao.sample import SampleChoices
 
     check_replaceable(args.output, "report.json")
@@ -166,6 +188,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--frames must be at least 1")
     if args.tune_renders is not None and args.tune_renders < 1:
         raise UsageError("--tune-renders must be at least 1")
+    if args.tile_rows is not None and args.tile_rows < 1:
+        raise UsageError("--tile-rows must be at least 1")
     spec = radius_from_args(args)
     if args.limit and args.limit_rays < 1:
         raise UsageError("--limit-rays must be at least 1")
@@ -181,10 +205,13 @@ def run(args: argparse.Namespace) -> int:
         if progress:
             print(text, file=sys.stderr, flush=True)
 
+    if args.scenes is not None and args.limit:
+        raise UsageError("--limit scores one scene: give --sample or --mesh, not --scenes")
+    cases = _cases(args, spec)
     res = resources_from_args(args)
     refuse_inputs_inside(args.output, [res.config.path, getattr(args, "mesh", None),
+                                       args.scenes, *(c.scene.source or None for c in cases),
                                        *resource_files(res.groups.values())])
-    scene = scene_from_args(args)
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques")
@@ -212,58 +239,65 @@ def run(args: argparse.Namespace) -> int:
         plans = [res.plan(t.chain, size) for t in targets + tune_target]
         if sets:
             check_sets(sets, [settable_names(p) for p in plans])
-        say(f"baking the reference: {scene.name}, {size[0]}x{size[1]}, {args.rays} rays/px, "
-            f"{spec.describe()}")
-        ref = bake_matching_reference(scene, size, spec, args.rays, falloff=args.falloff,
-                                      progress=progress, cache=not args.no_cache)
-
-        tuned = None
+        tune = None
         if args.tune:
-            from compositor.eval.tune import DEFAULT_BUDGET, tune_technique
+            from compositor.eval.tune import DEFAULT_BUDGET
 
-            say(f"tuning {args.tune} / {args.tune_filter}")
-            tuned = tune_technique(res, scene, ref.ao, args.tune, args.tune_filter, size,
-                                   radius=spec, sets=sets, names=parse_names(args.tune_params, "--tune-params"),
-                                   budget=args.tune_renders or DEFAULT_BUDGET,
-                                   frames=args.frames, timing=args.timing,
-                                   log=say if progress else None)
-            # The best settings are one more chain of the evaluation, timed in
-            # the same round-robin as the others, so its time compares.
-            t = tune_target[0]
-            targets.append(Target(f"{args.tune} (tuned)", args.tune_filter, t.chain,
-                                  settings=tuple(tuned.search.best.items())))
-
-        def on_result(r: Rendered, rec) -> None:
-            say(f"  {rec.label}: {rec.gpu_ms:.2f} ms, RMSE {rec.rmse:.4f}")
-
-        ev = evaluate_targets(res, scene, targets, ref.ao, size=size, radius=spec,
-                              rays=args.rays, scene_name=scene.name, sets=sets,
-                              frames=args.frames, timing=args.timing, space=args.space,
-                              on_result=on_result)
-        records, results = list(ev.records), ev.results()
-        limit_text = None
-        lrecs: list = []
-        technique_records = list(records)
+            names = parse_names(args.tune_params, "--tune-params")
+            tune = TuneRequest(args.tune, args.tune_filter,
+                               tuple(names) if names is not None else None,
+                               args.tune_renders or DEFAULT_BUDGET)
+        opts = EvalOptions(size=size, rays=args.rays, falloff=args.falloff,
+                           sets=tuple(sets), frames=args.frames, timing=args.timing,
+                           space=args.space, cache=not args.no_cache,
+                           tile_rows=args.tile_rows, tune=tune)
+        with open_runner(args.scheduler) as runner:
+            results = evaluate_cases(runner, ResourceSpec.from_args(args), res, cases,
+                                     targets, opts,
+                                     tune_target=tune_target[0] if tune_target else None,
+                                     progress=progress, log=say if progress else None)
+        limits = None
         if args.limit:
             from compositor.eval.evaluate import evaluate_images
-            from compositor.eval.limit import gap_markdown, render_limits
+            from compositor.eval.limit import render_limits
 
+            # Rendered here, not on a worker: the limit is a bound to read the
+            # techniques against, and its time is not compared with theirs.
+            cr = results[0]
             say(f"the screen-space limit: {args.limit_rays} rays/px")
-            limits = render_limits(res, scene, size, radius=spec, rays=args.limit_rays,
-                                   thicknesses=thicknesses, timing=args.timing)
-            lrecs = evaluate_images(ref.ao, limits, scene=scene.name, radius=spec.value,
-                                    rays=args.rays, space=args.space)
-            limit_text = gap_markdown(records, lrecs)
-            records += lrecs
-            results += [(r.label, x.image) for r, x in zip(lrecs, limits)]
+            rendered = render_limits(res, cr.case.scene, size, radius=spec,
+                                     rays=args.limit_rays, thicknesses=thicknesses,
+                                     timing=args.timing)
+            limits = (rendered, evaluate_images(cr.reference.ao, rendered,
+                                                scene=cr.case.name, radius=spec.value,
+                                                rays=args.rays, space=args.space))
+    for cr in results:
+        for rec in cr.evaluation.records:
+            say(f"  {cr.case.name}: {rec.label}: {rec.gpu_ms:.2f} ms, RMSE {rec.rmse:.4f}")
+    if args.scenes is not None:
+        return _write_set(args, results, size, spec)
+    cr = results[0]
+    scene, ref, tuned = cr.case.scene, cr.reference, cr.tuned
+    records, images = list(cr.evaluation.records), cr.evaluation.results()
+    limit_text = None
+    lrecs: list = []
+    technique_records = list(records)
+    if limits is not None:
+        from compositor.eval.limit import gap_markdown
+
+        rendered, lrecs = limits
+        limit_text = gap_markdown(records, lrecs)
+        records += lrecs
+        images += [(r.label, x.image) for r, x in zip(lrecs, rendered)]
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
     settings = _settings(args, scene, size, spec, ref)
+    settings["timed_on"] = cr.timed_on
     # The report is made whole in a folder of its own, then swapped in: a
     # failure leaves the previous report as it was, not half of each.
     plot = None
     with replaced_folder(args.output) as folder:
-        files = write_report(records, folder, reference=ref.ao, results=results,
+        files = write_report(records, folder, reference=ref.ao, results=images,
                              metric=args.metric, title=title)
         _augment_json(files.json, settings, tuned)
         _augment_markdown(files.markdown, settings, tuned)
@@ -293,6 +327,78 @@ def run(args: argparse.Namespace) -> int:
     for path in (files.json, files.markdown, files.pareto, files.sheet, plot):
         if path is not None:
             print(f"wrote {args.output / path.name}")
+    return 0
+
+
+def _cases(args: argparse.Namespace, spec) -> list:
+    """The scene set of --scenes, or the one scene of --sample / --mesh."""
+    from compositor.errors import SourceLoc
+    from compositor.eval.scene_set import SceneCase, load_scene_set
+    from compositor.scene.args import scene_from_args
+
+    if args.scenes is not None:
+        if args.sample is not None or args.mesh is not None or args.camera is not None:
+            raise UsageError("--scenes gives the scenes and their cameras: leave out "
+                             "--sample, --mesh and --camera")
+        return load_scene_set(args.scenes, spec)
+    scene = scene_from_args(args)
+    return [SceneCase(scene.name, scene, spec, SourceLoc("<command line>"))]
+
+
+def _write_set(args: argparse.Namespace, results, size, spec) -> int:
+    from compositor.eval.set_report import aggregate, aggregate_markdown, write_set_report
+
+    scenes = []
+    for cr in results:
+        s = _settings(args, cr.case.scene, size, cr.case.radius, cr.reference)
+        s["timed_on"] = cr.timed_on
+        scenes.append(s)
+    settings = {"scene_set": str(args.scenes), "size": list(size), "rays": args.rays,
+                "falloff": args.falloff, "frames": args.frames, "space": args.space,
+                "sets": {k: v for k, v in (s.split("=", 1) for s in args.sets)},
+                "scenes": scenes}
+    machines = sorted({cr.timed_on for cr in results})
+    how = ("## How this was measured\n\n"
+           f"Each case's reference: ray-traced AO, {args.rays} rays per pixel, falloff "
+           f"{args.falloff}, with the case's radius (given to the techniques as well). "
+           f"Time: median of {args.frames} frames after a warm-up, summed over the chain's "
+           "passes. Every chain of a case was timed in one run on one machine, in turns "
+           "frame by frame, so the times of one case compare. "
+           + (f"The cases were timed on {len(machines)} workers ({', '.join(machines)}); "
+              "times of different cases may come from different machines, so compare "
+              "techniques within a case, or by the aggregate, whose every mean is over the "
+              "same cases and machines."
+              if len(machines) > 1 or machines != ["in-process"] else
+              "Every case was timed in this one process."))
+    title = (f"SSAO error against run time: {len(results)} cases of {Path(args.scenes).name}, "
+             f"{size[0]}x{size[1]}, {args.rays} rays")
+    with replaced_folder(args.output) as folder:
+        files = write_set_report(results, folder, metric=args.metric, title=title,
+                                 settings=settings, how=how)
+        if args.sweep:
+            from compositor.eval.sweep import sweep_markdown, sweep_plot
+
+            # The curves of the set: each setting's means over the cases.
+            means = [a.as_record(size, args.rays) for a in
+                     aggregate([r for cr in results for r in cr.evaluation.records])]
+            files["sweep"] = sweep_plot(means, folder / "sweep.png",
+                                        metric=args.metric if args.metric != "rmse" else "psnr",
+                                        title=f"{title}: mean over the cases")
+            text = files["markdown"].read_text(encoding="utf-8")
+            files["markdown"].write_text(text.rstrip("\n") + "\n\n" + sweep_markdown(means)
+                                         .replace("## Error against time: the sweep",
+                                                  "## Error against time: the sweep, mean "
+                                                  "over the cases"), encoding="utf-8")
+    if getattr(args, "quiet", False):
+        return 0
+    print(aggregate_markdown(aggregate([r for cr in results for r in cr.evaluation.records]),
+                             args.metric))
+    for cr in results:
+        if cr.tuned is not None:
+            print(f"{cr.case.label}: {cr.tuned.summary()}")
+    for key in ("json", "markdown", "pareto", "sheet", "sweep"):
+        if key in files:
+            print(f"wrote {args.output / files[key].name}")
     return 0
 
 
@@ -346,7 +452,11 @@ def _augment_markdown(path: Path, settings: dict[str, Any], tuned) -> None:
               "(cSampleInScreenspace 1, cSampleLengthScreenSpace = the fraction); ")
            + "CreaseShading and UnsharpMask have no radius and keep their own scale. "
            f"Time: median of {settings['frames']} frames after a warm-up, summed over the "
-           "chain's passes (G-buffer included).", "",
+           "chain's passes (G-buffer included)."
+           + ("" if settings.get("timed_on", "in-process") == "in-process" else
+              f" Every chain was timed on one Dask worker ({settings['timed_on']}), in "
+              "turns, so the times compare with each other; the tuning's own default and "
+              "best times come from its task, on whichever worker ran it."), "",
            "No occlusion found (accessibility 1 everywhere) would score "
            + ", ".join(f"{k.upper()} {v:.4f}" for k, v in settings["no_occlusion"].items())
            + ": the bar a technique has to clear.", ""]
