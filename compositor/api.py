@@ -116,7 +116,7 @@ class Resources:
             if self.config is None:
                 raise UsageError("no resource configuration to load scripts from")
             try:
-                from compositor.script.load import load_config
+                from compositor.library.load import load_config
             except ImportError as exc:
                 raise UsageError(f"the script compiler is not available ({exc})") from None
             self._libraries = load_config(self.config)

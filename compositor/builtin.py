@@ -37,7 +37,7 @@ def with_builtins(libraries: Mapping[str, Library], groups: Mapping[str, Resourc
     if BUILTIN_GROUP in libs or all(any(name in lib.materials for lib in libs.values())
                                     for name in BUILTIN_MATERIALS):
         return libs, grps
-    from compositor.script.load import load_group
+    from compositor.library.load import load_group
 
     group = builtin_group()
     libs[BUILTIN_GROUP] = load_group(group, cache=cache)

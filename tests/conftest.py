@@ -13,7 +13,7 @@ import pytest
 
 from compositor.library import Library
 from compositor.resources import ResourceConfig, ResourceGroup
-from compositor.script.load import compile_text
+from compositor.library.load import compile_text
 
 from shared_paths import SHARED  # noqa: E402  (tests/ is on sys.path)
 

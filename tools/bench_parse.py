@@ -66,7 +66,7 @@ def _run(args: argparse.Namespace, saved: str | None) -> int:
         os.environ["COMPOSITOR_CACHE_DIR"] = str(Path(tmp) / "cache")
         t0 = time.perf_counter()
         from compositor.resources import ResourceConfig
-        from compositor.script import load as loader
+        from compositor.library import load as loader
         from compositor.script.parser import _lark
         _lark()
         t_import = time.perf_counter() - t0

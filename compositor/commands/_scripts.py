@@ -15,7 +15,7 @@ from compositor.errors import UsageError
 from compositor.library import Library
 from compositor.resources import (DEFAULT_GROUP, ResourceConfig, ResourceGroup,
                                   default_resources_cfg, single_file_display)
-from compositor.script.load import load_config
+from compositor.library.load import load_config
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -16,9 +16,9 @@ import sys
 
 from compositor.commands import _scripts
 from compositor.errors import MAX_PER_FILE, MAX_TOTAL, ScriptError, format_capped
-from compositor.script import link
-from compositor.script.files import missing_files
-from compositor.script.load import load_config
+from compositor.library import link
+from compositor.graph.files import missing_files
+from compositor.library.load import load_config
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -1,7 +1,7 @@
 """``compositor dump [PATHS | --resources CFG] [--json]``: print definitions.
 
 ``--json`` prints every definition with the field names of OGRE's own model
-dump (see :mod:`compositor.defs.dump` for where ours differs by design);
+dump (see :mod:`compositor.library.dump` for where ours differs by design);
 without it, a short outline. Diagnostics are part of the JSON; the exit
 status is 0 unless the scripts cannot be read at all.
 """
@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from compositor.commands import _scripts
-from compositor.defs.dump import dump_libraries, outline
+from compositor.library.dump import dump_libraries, outline
 from compositor.commands._output import check, refuse_inputs, resource_files, write_text
 
 

@@ -6,6 +6,6 @@ objects into them: :mod:`.material` (material, technique, pass,
 texture_unit), :mod:`.compositor` (compositor, technique, target, pass),
 :mod:`.program` (GPU programs, parameters, shared_params), :mod:`.sampler`,
 :mod:`.chain` (our chain class); :mod:`.keywords` is their shared
-keyword-table machinery, :mod:`.translate` dispatches by class and
-:mod:`.dump` prints definitions with OGRE's model field names.
+keyword-table machinery. Which translator a top-level object goes to is the
+registry of kinds (:mod:`compositor.library.kinds`).
 """

@@ -24,7 +24,7 @@ Semantics:
 - Chains inherit like every object: ``chain B : A { compositor X }`` is A's
   entries, then X; ``abstract chain`` declares one that is only a base.
 - The compositors must exist in the chain's resource group; the loader
-  checks that once the whole group is compiled (:mod:`compositor.script.link`).
+  checks that once the whole group is compiled (:mod:`compositor.library.link`).
 - As in OGRE, ``input previous`` of the first enabled compositor is the
   scene, and only the last enabled compositor's ``target_output`` reaches
   the viewport (the render graph's rules).

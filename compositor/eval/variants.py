@@ -34,11 +34,7 @@ LibraryTransform = Callable[[Library], Library]
 def _copy(library: Library) -> Library:
     """A new Library sharing every definition (the dicts are new, so
     replacing one definition leaves the original library as it was)."""
-    return Library(group=library.group, materials=dict(library.materials),
-                   compositors=dict(library.compositors), programs=dict(library.programs),
-                   shared_params=dict(library.shared_params), chains=dict(library.chains),
-                   unknown=list(library.unknown), diagnostics=list(library.diagnostics),
-                   files=list(library.files), samplers=dict(library.samplers))
+    return library.copy()
 
 
 #: Each float32 colour format and its float16 counterpart.

@@ -2,18 +2,17 @@
 
 OGRE's material, compositor and program names are global, while files
 (shader sources, images) are found in the resource group of the definition
-that names them. A :class:`Catalog` keeps both: merged name tables (the first
-group to define a name wins, as with :meth:`Library.merge`) and, for each
-definition, the group it came from.
+that names them. A :class:`Catalog` keeps both: one merged name table per kind
+of :data:`~compositor.library.kinds.KINDS` (``catalog.materials``, ...; the
+first group to define a name wins, so a user's group overrides the built-in
+one that comes last) and, for each definition, the group it came from.
 """
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
-from compositor.defs.model import (ChainDef, CompositorDef, GpuProgramDef, MaterialDef,
-                                   SharedParamsDef)
 from compositor.errors import ResourceNotFound, SourceLoc
-from compositor.library import Library
+from compositor.library import KINDS, Kind, Library
 from compositor.resources import ResourceFile, ResourceGroup
 
 #: OGRE's group whose resources are looked up in every group.
@@ -30,31 +29,16 @@ class Catalog:
             groups = {groups.name: groups}
         self.libraries: dict[str, Library] = dict(libraries)
         self.groups: dict[str, ResourceGroup] = dict(groups or {})
-        self.materials: dict[str, MaterialDef] = {}
-        self.compositors: dict[str, CompositorDef] = {}
-        self.programs: dict[str, GpuProgramDef] = {}
-        self.chains: dict[str, ChainDef] = {}
-        self.shared_params: dict[str, SharedParamsDef] = {}
-        self.samplers: dict[str, object] = {}      # SamplerDef, when the library has them
-        self._program_group: dict[str, str] = {}
-        self._material_group: dict[str, str] = {}
+        self.tables: dict[str, dict[str, Any]] = {k.table: {} for k in KINDS.values()}
+        # (table, name) -> the group whose definition won
+        self._group_of: dict[tuple[str, str], str] = {}
         for gname, lib in self.libraries.items():
-            for k, v in lib.materials.items():
-                if k not in self.materials:
-                    self.materials[k] = v
-                    self._material_group[k] = gname
-            for k, v in lib.programs.items():
-                if k not in self.programs:
-                    self.programs[k] = v
-                    self._program_group[k] = gname
-            for k, v in lib.compositors.items():
-                self.compositors.setdefault(k, v)
-            for k, v in lib.chains.items():
-                self.chains.setdefault(k, v)
-            for k, v in lib.shared_params.items():
-                self.shared_params.setdefault(k, v)
-            for k, v in getattr(lib, "samplers", {}).items():
-                self.samplers.setdefault(k, v)
+            for kind in KINDS.values():
+                table = self.tables[kind.table]
+                for k, v in lib.table(kind).items():
+                    if k not in table:
+                        table[k] = v
+                        self._group_of[(kind.table, k)] = gname
         #: scheme -> material used for objects whose material lacks the scheme
         #: (what OGRE's SSAO sample does with a MaterialManager listener).
         self.scheme_materials: dict[str, str] = dict(scheme_materials or {})
@@ -62,15 +46,33 @@ class Catalog:
         #: (off only to study a script corpus whose files are not at hand).
         self.check_files = True
 
+    def __getattr__(self, name: str) -> dict[str, Any]:
+        # only reached for what is not an attribute: the kinds' tables
+        tables = self.__dict__.get("tables")
+        if tables is not None and name in tables:
+            return tables[name]
+        raise AttributeError(f"'Catalog' object has no attribute '{name}'")
+
+    def get(self, kind: str | Kind, name: str) -> Any:
+        """The definition of ``kind`` (a name of :data:`KINDS` or a kind) called
+        ``name``, from the first group that defines it, or None."""
+        kind = KINDS[kind] if isinstance(kind, str) else kind
+        return self.tables.get(kind.table, {}).get(name)
+
     # -- groups ------------------------------------------------------------
+    def group_of(self, kind: str | Kind, name: str) -> str:
+        """The group whose definition of ``name`` the catalog holds."""
+        kind = KINDS[kind] if isinstance(kind, str) else kind
+        return self._group_of.get((kind.table, name), self.default_group)
+
     def group_of_program(self, name: str) -> str:
-        return self._program_group.get(name, self.default_group)
+        return self.group_of("program", name)
 
     def group_of_material(self, name: str) -> str:
         m = self.materials.get(name)
         if m is not None and m.group in self.groups:
             return m.group
-        return self._material_group.get(name, self.default_group)
+        return self.group_of("material", name)
 
     @property
     def default_group(self) -> str:

@@ -16,7 +16,7 @@ from typing import Iterable, Iterator, Mapping
 from compositor.errors import ScriptError, SourceLoc
 from compositor.graph.catalog import Catalog
 from compositor.graph.model import RenderGraph
-from compositor.library import Library
+from compositor.library import Library, all_definitions
 
 
 def used_locations(plan: RenderGraph, catalog: Catalog) -> Iterator[tuple[str, SourceLoc]]:
@@ -50,13 +50,7 @@ def _starts(libraries: Iterable[Library]) -> dict[str, list[int]]:
     """file -> sorted first lines of its top-level objects."""
     starts: dict[str, set[int]] = {}
     for lib in libraries:
-        for table in (lib.materials, lib.compositors, lib.programs, lib.shared_params,
-                      lib.chains, lib.samplers):
-            for d in table.values():
-                loc = getattr(d, "loc", None)
-                if loc is not None and loc.line > 0:
-                    starts.setdefault(loc.file, set()).add(loc.line)
-        for d in lib.unknown:
+        for d in [d for _, d in all_definitions(lib)] + lib.unknown:
             loc = getattr(d, "loc", None)
             if loc is not None and loc.line > 0:
                 starts.setdefault(loc.file, set()).add(loc.line)

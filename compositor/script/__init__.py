@@ -1,12 +1,10 @@
-"""The script compiler: OGRE's generic script syntax to definitions.
+"""The script language: text -> syntax tree, nothing of what the objects mean.
 
 ``grammar.lark`` (the syntax, LALR) and :mod:`.parser` (tokens to syntax
 nodes, with error recovery) -> :mod:`.compiler` (imports, inheritance,
-``abstract``, variables) -> the translators of :mod:`compositor.defs` ->
-:mod:`.link` (a group's duplicates and cross-references) -> a
-:class:`~compositor.library.Library`. :mod:`.load` is the entry point
-(:func:`~compositor.script.load.load_group`,
-:func:`~compositor.script.load.load_config`,
-:func:`~compositor.script.load.compile_text`); :mod:`.cache` keeps compiled
-scripts on disk, keyed by content.
+``abstract``, variables, on the tree; imports are resolved by a callback the
+caller gives) -> the compiled tree of top-level objects. :mod:`.nodes` is the
+tree, :mod:`.report` collects located errors. What the objects mean (their
+definitions) is :mod:`compositor.defs`; loading a group, translating, linking
+and caching is :mod:`compositor.library`.
 """

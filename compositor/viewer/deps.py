@@ -32,11 +32,8 @@ from compositor.graph.model import PassNode, RenderGraph, ResolvedPass
 if TYPE_CHECKING:
     from compositor.scene.model import Scene
 
-#: (kind, name) of a definition: kind is chain|compositor|material|program|shared_params.
+#: (kind, name) of a definition: kind is a name of compositor.library.KINDS.
 DefKey = tuple[str, str]
-
-_TABLES = {"chain": "chains", "compositor": "compositors", "material": "materials",
-           "program": "programs", "shared_params": "shared_params"}
 
 
 @dataclass
@@ -67,7 +64,7 @@ class Dependencies:
         """Definitions that differ in ``catalog`` (or are gone), as "kind name"."""
         out = []
         for (kind, name), old in self.definitions.items():
-            new = getattr(catalog, _TABLES[kind]).get(name)
+            new = catalog.get(kind, name)
             if new != old:
                 out.append(f"{kind} {name}")
         return out

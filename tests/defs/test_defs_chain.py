@@ -1,7 +1,7 @@
 """Chains: our object class (see compositor.defs.chain)."""
 from __future__ import annotations
 
-from compositor.script.load import load_group
+from compositor.library.load import load_group
 
 COMPOSITORS = "".join(f"compositor {n} {{ technique {{ target_output {{ }} }} }}\n"
                       for n in ("G", "AO", "Blur", "Mod"))

@@ -30,7 +30,7 @@ IGNORED = {"Dither", "Gaussian Blur", "HDR", "Halftone"}
 
 @pytest.fixture(scope="module")
 def catalog() -> Catalog:
-    from compositor.script.load import load_config
+    from compositor.library.load import load_config
     cfg = ResourceConfig.from_paths([CORPUS])
     cat = Catalog(load_config(cfg), cfg.groups)
     cat.check_files = False

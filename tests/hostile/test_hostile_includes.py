@@ -11,7 +11,7 @@ import pytest
 from compositor.errors import ShaderError
 from compositor.graph.catalog import Catalog
 from compositor.graph.model import ResolvedProgram
-from compositor.script.load import load_group
+from compositor.library.load import load_group
 
 PROGRAM = "fragment_program FP glsl { source main.glsl }\n"
 LEAF = "float leaf_value() { return 1.0; }  // a line of ordinary length, padded out\n"

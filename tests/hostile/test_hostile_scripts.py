@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 from compositor.resources import ResourceConfig
-from compositor.script.load import load_group
+from compositor.library.load import load_group
 
 
 def _write(d: Path, files: dict[str, str]) -> Path:
@@ -75,7 +75,7 @@ def test_import_chain_of_1000_files(hostile, tmp_path):
 
 
 def test_each_imported_file_is_compiled_once_per_load(tmp_path, monkeypatch):
-    from compositor.script import load as loader
+    from compositor.library import load as loader
     parsed: list[str] = []
     real = loader.parse
 

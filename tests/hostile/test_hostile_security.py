@@ -11,7 +11,7 @@ import pytest
 from compositor.errors import ResourceNotFound
 from compositor.graph.catalog import Catalog
 from compositor.resources import ResourceConfig
-from compositor.script.load import load_config
+from compositor.library.load import load_config
 
 GOOD = "material Good { technique { pass { ambient 1 0 0 } } }\n"
 

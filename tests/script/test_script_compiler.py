@@ -1,7 +1,7 @@
 """The compiler on the generic tree: abstract, inheritance, variables, imports."""
 from __future__ import annotations
 
-from compositor.script.load import compile_text, load_group
+from compositor.library.load import compile_text, load_group
 
 BASE = """
 abstract material Base

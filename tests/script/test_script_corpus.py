@@ -3,7 +3,7 @@
 ``ogre-1.12-model.json`` is what OGRE 1.12.10 made of these files (see the
 corpus README). Our dump must match it field by field for all 246 materials
 and 35 compositors, with two normalisations that are documented differences
-(:mod:`compositor.defs.dump`): pixel formats are compared by their native
+(:mod:`compositor.library.dump`): pixel formats are compared by their native
 name, and a target's unset material scheme, which OGRE's runtime shader
 system fills with ``ShaderGeneratorDefaultScheme``, is compared as that.
 
@@ -23,10 +23,10 @@ import json
 
 import pytest
 
-from compositor.defs.dump import dump_libraries
+from compositor.library.dump import dump_libraries
 from compositor.defs.pixel_formats import native
 from compositor.resources import ResourceConfig
-from compositor.script.load import load_group
+from compositor.library.load import load_group
 
 #: Model entries that depend on scripts absent from the corpus, and why.
 ABSENT_DEPENDENCIES = {

@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from compositor.errors import ScriptError
-from compositor.script.load import compile_text, decode
+from compositor.library.load import compile_text, decode
 from compositor.script.report import Reporter
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)

@@ -9,7 +9,7 @@ import pytest
 from compositor.api import Resources
 from compositor.errors import GraphError
 from compositor.resources import ResourceConfig
-from compositor.script.load import load_group
+from compositor.library.load import load_group
 
 
 def test_float4x4_parameter_is_a_float4_as_in_ogre(compile_script, messages):

@@ -28,7 +28,7 @@ DEBUG_VIEWS = ["ShowDepth", "ShowNormals", "ShowViewPos"]
 
 @pytest.fixture(scope="module")
 def library():
-    from compositor.script.load import load_config
+    from compositor.library.load import load_config
 
     libs = load_config(ResourceConfig.parse(default_resources_cfg()), cache=False)
     return libs["General"]

@@ -13,7 +13,7 @@ The public entry points:
 
 Each script is compiled on its own (text -> nodes -> compiled tree ->
 definitions) and the result is cached on disk by content
-(:mod:`compositor.script.cache`); :mod:`compositor.script.link` then checks
+(:mod:`compositor.library.cache`); :mod:`compositor.library.link` then checks
 what needs the whole group.
 """
 from __future__ import annotations
@@ -23,12 +23,11 @@ from dataclasses import dataclass, field
 from pathlib import PurePosixPath
 
 from compositor.defs.keywords import Ctx
-from compositor.defs.translate import Definitions, translate
 from compositor.errors import ResourceNotFound, ScriptError, SourceLoc
-from compositor.library import Library
+from compositor.library import Library, link
+from compositor.library.cache import Dependency, Entry, ScriptCache, entry_key
+from compositor.library.translate import Definitions, translate
 from compositor.resources import DEFAULT_GROUP, ResourceConfig, ResourceFile, ResourceGroup
-from compositor.script import link
-from compositor.script.cache import Dependency, Entry, ScriptCache, entry_key
 from compositor.script.compiler import (ImportStmt, Script, build, compile_script,
                                         import_path_problem, process_imports, process_objects)
 from compositor.script.nodes import Source

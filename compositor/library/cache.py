@@ -4,8 +4,9 @@ A script's compiled result (its definitions and its diagnostics, errors
 included) is stored under a key made of
 
 - the compiler's own fingerprint (a digest of the source of the script
-  compiler and translators, so that changing the compiler invalidates
-  everything it compiled),
+  compiler, the translators and this layer, so that changing the compiler
+  invalidates everything it compiled) and the registry of kinds (a kind
+  registered at run time changes what a script compiles to),
 - the file's content digest, its display path and its resource group's name
   (both appear in the definitions it produced).
 
@@ -32,9 +33,10 @@ from pathlib import Path
 from typing import Any
 
 from compositor.cachedir import atomic_write, cache_dir, note_written, prepare_namespace, touch
+from compositor.library.kinds import fingerprint as kinds_fingerprint
 
 #: Bump when the pickled layout changes in a way the fingerprint cannot see.
-FORMAT = 1
+FORMAT = 2
 
 _FINGERPRINT: str | None = None
 
@@ -43,11 +45,11 @@ def fingerprint() -> str:
     """A digest of the code that turns script text into definitions."""
     global _FINGERPRINT
     if _FINGERPRINT is None:
-        here = Path(__file__).resolve().parent
+        package = Path(__file__).resolve().parent.parent
         h = hashlib.sha1(f"format={FORMAT}".encode())
-        files = sorted(here.glob("*.py")) + sorted(here.glob("*.lark")) + \
-            sorted((here.parent / "defs").glob("*.py")) + \
-            [here.parent / "errors.py", here.parent / "library.py"]
+        files = [p for layer in ("script", "defs", "library")
+                 for p in sorted((package / layer).glob("*.py"))
+                 + sorted((package / layer).glob("*.lark"))] + [package / "errors.py"]
         for p in files:
             try:
                 h.update(p.name.encode())
@@ -72,13 +74,13 @@ class Entry:
     """What the cache keeps for one compiled script."""
 
     deps: list[Dependency]
-    result: Any                  # compositor.script.load.FileResult
+    result: Any                  # compositor.library.load.FileResult
     meta: dict = field(default_factory=dict)
 
 
 def entry_key(content_digest: str, display: str, group: str) -> str:
     h = hashlib.sha1()
-    for part in (fingerprint(), content_digest, display, group):
+    for part in (fingerprint(), kinds_fingerprint(), content_digest, display, group):
         h.update(part.encode("utf-8", "surrogateescape"))
         h.update(b"\0")
     return h.hexdigest()

@@ -30,27 +30,15 @@ from compositor.errors import ScriptError
 from compositor.library import Library
 from compositor.script.report import Reporter, did_you_mean
 
-_KINDS = (("materials", "material"), ("compositors", "compositor"), ("programs", "program"),
-          ("shared_params", "shared_params"), ("samplers", "sampler"), ("chains", "chain"))
-
 _TU_DEFAULTS = {f.name: f.default for f in fields(TextureUnitDef) if f.name in SAMPLER_FIELDS}
 
 
 def merge(lib: Library, results: Iterable, rep: Reporter) -> None:
-    """Add each script's definitions to ``lib``, reporting duplicates."""
+    """Add each script's definitions to ``lib`` (:meth:`Library.merge`),
+    reporting duplicates."""
     for r in results:
         lib.files.append(r.display)
-        defs = r.defs
-        for attr, what in _KINDS:
-            table = getattr(lib, attr)
-            for d in getattr(defs, attr):
-                first = table.get(d.name)
-                if first is not None:
-                    rep.error(d.loc, f"{what} '{d.name}' already defined at {first.loc}",
-                              ("the first definition is kept, as OGRE keeps it",))
-                    continue
-                table[d.name] = d
-        lib.unknown.extend(defs.unknown)
+        rep.extend(lib.merge(r.defs))
 
 
 class _Lookup:

@@ -25,14 +25,16 @@ Where the dump differs from OGRE's by design:
 """
 from __future__ import annotations
 
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterable
 
 from compositor.defs.model import (ChainDef, ClearPassDef, CompositorDef, CompositorTechniqueDef,
                                    ComputePassDef, GpuProgramDef, MaterialDef, ParamDef, PassDef,
                                    RenderQuadPassDef, RenderScenePassDef, SamplerDef,
                                    SharedParamsDef, StencilPassDef, TargetDef, TechniqueDef,
                                    TextureUnitDef)
-from compositor.library import Library
+
+if TYPE_CHECKING:       # the registry of kinds names this module's dumps
+    from compositor.library import Library
 
 _BUFFER_BITS = {"colour": 1, "depth": 2, "stencil": 4}
 
@@ -204,18 +206,16 @@ def chain(c: ChainDef) -> dict:
 
 
 def dump_libraries(libs: Iterable[Library]) -> dict:
-    """Every definition of every library, as OGRE's model dump lays it out."""
-    out: dict[str, list] = {"compositors": [], "materials": [], "programs": [],
-                            "shared_params": [], "samplers": [], "chains": [], "unknown": [],
-                            "diagnostics": []}
+    """Every definition of every library, as OGRE's model dump lays it out:
+    one list per kind (by its table's name), then ``unknown`` and
+    ``diagnostics``."""
+    from compositor.library.kinds import KINDS     # it imports this module's dumps
+    kinds = list(KINDS.values())
+    out: dict[str, list] = {k.table: [] for k in kinds}
+    out.update(unknown=[], diagnostics=[])
     for lib in libs:
-        out["compositors"].extend(compositor(c) for c in lib.compositors.values())
-        out["materials"].extend(material(m) for m in lib.materials.values())
-        out["programs"].extend(program(p, lib.group) for p in lib.programs.values())
-        out["shared_params"].extend(shared_params(s, lib.group)
-                                    for s in lib.shared_params.values())
-        out["samplers"].extend(sampler(s, lib.group) for s in lib.samplers.values())
-        out["chains"].extend(chain(c) for c in lib.chains.values())
+        for kind in kinds:
+            out[kind.table].extend(kind.dump(d, lib.group) for d in lib.table(kind).values())
         out["unknown"].extend({"class": u.cls, "name": u.name, "group": lib.group,
                                "origin": u.origin, "parent": u.parent, "loc": _loc(u.loc)}
                               for u in lib.unknown)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import json
 
-from compositor.defs.dump import dump_libraries, outline
+from compositor.library.dump import dump_libraries, outline
 from compositor.defs.pixel_formats import all_names, is_compressed, is_depth, native
 
 SCRIPT = """

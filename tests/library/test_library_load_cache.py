@@ -7,9 +7,9 @@ import pickle
 import pytest
 
 from compositor.resources import ResourceConfig
-from compositor.script import load as loader
-from compositor.script.cache import ScriptCache, cache_dir
-from compositor.script.load import compile_text, load_config, load_group
+from compositor.library import load as loader
+from compositor.library.cache import ScriptCache, cache_dir
+from compositor.library.load import compile_text, load_config, load_group
 
 PROGRAM = "vertex_program VP glsl { source vp.glsl }\nfragment_program FP glsl { source fp.glsl }\n"
 MATERIAL = ("material M { technique { pass {\n"
