@@ -1,0 +1,158 @@
+"""The import rules of docs/architecture.md, enforced.
+
+Every module of the package is parsed (ast, nothing imported) and each
+``import compositor.X...`` / ``from compositor.X... import`` it contains,
+lazy and TYPE_CHECKING ones included, must name a layer its own layer may
+import. A rule only ever gets stricter: when a later step of issue 11 cuts an
+import, remove it from the table here.
+"""
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parent.parent / "compositor"
+
+#: layer -> the layers it may import (a layer is a subpackage or a top-level
+#: module of ``compositor``; a layer may always import itself).
+ALLOWED: dict[str, set[str]] = {
+    # foundations
+    "errors": set(),
+    "compat": set(),
+    "memory": {"errors"},
+    "extras": {"errors"},
+    "cachedir": {"errors"},
+    "resources": {"errors"},
+    # script text -> syntax tree: nothing of what objects mean
+    "script": {"errors", "compat", "cachedir"},
+    # syntax tree -> definitions: the typed model and one translator per class
+    "defs": {"errors", "script"},
+    # OGRE's ScriptCompilerManager: kinds, load, translate, link, cache
+    "library": {"errors", "cachedir", "resources", "script", "defs"},
+    "builtin": {"resources", "library"},
+    # The render graph. Issue 11 still has to cut: graph/catalog.py and
+    # graph/used.py importing library and resources (the frame-graph core is
+    # to import nothing of defs, GL or text, fed by an OGRE front end),
+    # graph/materials.py resolving programs and files, and the lazy imports of
+    # gl.textures in graph/materials.py and graph/files.py.
+    "graph": {"errors", "defs", "library", "resources", "gl"},
+    # GL. Issue 11 still has to cut: the executor resolving scene materials
+    # through graph.catalog/graph.materials at draw time, and gl/textures.py
+    # reading resources itself.
+    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resources", "graph", "scene"},
+    "scene": {"errors", "compat", "resources"},
+    # the Python API over all of the above
+    "api": {"errors", "memory", "resources", "library", "builtin", "graph", "gl", "scene"},
+    # Applications of the API. Issue 11 still has to cut the eval <-> ssao
+    # cycle (ssao/sheet.py importing eval.reference), viewer -> commands
+    # (viewer/bench.py) and eval -> api taking Any where it means resources.
+    "eval": {"errors", "cachedir", "memory", "defs", "library", "graph", "scene", "ssao",
+             "api"},
+    "ssao": {"errors", "resources", "defs", "graph", "scene", "eval"},
+    "viewer": {"errors", "cachedir", "resources", "graph", "gl", "scene", "api", "ssao",
+               "commands"},
+    "testing": {"cachedir", "api", "gl", "scene"},
+    "commands": {"errors", "cachedir", "extras", "resources", "library", "graph", "gl",
+                 "scene", "api", "eval", "ssao", "viewer"},
+    "cli": {"errors", "extras"},
+    "__main__": {"cli"},
+    "__init__": {"errors", "cli", "api", "gl", "graph", "scene"},
+}
+
+
+def _layer(path: Path) -> str:
+    parts = path.relative_to(PACKAGE).with_suffix("").parts
+    return parts[0]
+
+
+def _module(path: Path) -> list[str]:
+    parts = list(path.relative_to(PACKAGE).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ["compositor", *parts]
+
+
+def _imports(path: Path) -> list[tuple[int, str]]:
+    """(line, absolute module name) of every compositor import in ``path``."""
+    out = []
+    tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+    package = _module(path) if path.name == "__init__.py" else _module(path)[:-1]
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.extend((node.lineno, a.name) for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[:len(package) - node.level + 1]
+                name = ".".join(base + ([node.module] if node.module else []))
+            else:
+                name = node.module or ""
+            out.append((node.lineno, name))
+            if name == "compositor":      # from compositor import api, ...
+                out.extend((node.lineno, f"compositor.{a.name}") for a in node.names)
+    return sorted((line, name) for line, name in out
+                  if name == "compositor" or name.startswith("compositor."))
+
+
+MODULES = sorted(PACKAGE.rglob("*.py"))
+
+
+def violations(rules: dict[str, set[str]]) -> list[str]:
+    found = []
+    for path in MODULES:
+        layer = _layer(path)
+        allowed = rules.get(layer)
+        for line, name in _imports(path):
+            parts = name.split(".")
+            if len(parts) < 2:
+                continue
+            target = parts[1]
+            if allowed is None:
+                found.append(f"{path.relative_to(PACKAGE.parent)}: layer '{layer}' has no "
+                             f"import rule in tests/test_architecture.py (and "
+                             f"docs/architecture.md)")
+                break
+            if target != layer and target not in allowed:
+                found.append(f"{path.relative_to(PACKAGE.parent)}:{line}: {layer} may not "
+                             f"import {target} ('{name}')")
+    return found
+
+
+def test_every_module_imports_only_what_its_layer_may():
+    assert violations(ALLOWED) == []
+
+
+def test_every_layer_has_a_rule():
+    layers = {_layer(p) for p in MODULES}
+    assert layers <= set(ALLOWED), sorted(layers - set(ALLOWED))
+
+
+def test_script_is_text_to_tree_only():
+    # the cycle issue 11 names: script -> defs/library -> script
+    assert not ALLOWED["script"] & {"defs", "library", "graph", "gl", "resources"}
+    assert "library" not in ALLOWED["defs"]
+
+
+def test_the_rules_see_an_import_that_breaks_them(tmp_path, monkeypatch):
+    bad = tmp_path / "compositor" / "script" / "bad.py"
+    bad.parent.mkdir(parents=True)
+    bad.write_text("def f():\n    from compositor.library.load import load_group\n"
+                   "from .nodes import Obj\nfrom .. import defs\n")
+    monkeypatch.setattr(__import__(__name__), "PACKAGE", tmp_path / "compositor")
+    monkeypatch.setattr(__import__(__name__), "MODULES", [bad])
+    assert violations(ALLOWED) == [
+        "compositor/script/bad.py:2: script may not import library ('compositor.library.load')",
+        "compositor/script/bad.py:4: script may not import defs ('compositor.defs')",
+    ]
+
+
+def test_every_allowed_import_is_used():
+    # an import cut by a later step must leave the table too: rules only tighten
+    used: dict[str, set[str]] = {layer: set() for layer in ALLOWED}
+    for path in MODULES:
+        for _, name in _imports(path):
+            parts = name.split(".")
+            if len(parts) > 1:
+                used[_layer(path)].add(parts[1])
+    unused = {layer: sorted(ALLOWED[layer] - used[layer]) for layer in ALLOWED
+              if ALLOWED[layer] - used[layer]}
+    assert unused == {}
