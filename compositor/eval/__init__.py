@@ -2,7 +2,7 @@
 
 - :mod:`~compositor.eval.reference`: the AO definition, :func:`bake_reference`
   (images, cached) and :func:`ambient_occlusion` (points); built on
-  :mod:`~compositor.eval.sampling` (directions), :mod:`~compositor.eval.raycast`
+  :mod:`~compositor.eval.directions` (directions), :mod:`~compositor.eval.raycast`
   (Embree scene), :mod:`~compositor.eval.primary` (pixels as the G-buffer sees
   them), :mod:`~compositor.eval.cache` and :mod:`~compositor.eval.progress`.
 - :mod:`~compositor.eval.metrics`: RMSE, MAE, PSNR, SSIM, FLIP on the pixels with geometry.

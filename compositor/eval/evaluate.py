@@ -121,7 +121,7 @@ def sample_targets(catalog: Any, techniques: Sequence[str], filters: Sequence[st
                    ) -> list[Target]:
     """Every technique x filter of the SSAO sample (the declared chains where the
     scripts have them), checking the names against the compiled scripts."""
-    from compositor.ssao.sample import SampleChoices, sample_chain
+    from compositor.ssao.choices import SampleChoices, sample_chain
 
     choices = SampleChoices.from_catalog(catalog)
     for what, names, known in (("technique", techniques, choices.techniques),

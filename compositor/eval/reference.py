@@ -21,7 +21,7 @@ hemisphere to 1. With a distance falloff (off by default) a hit at distance
 Estimator
 ---------
 Directions are drawn with density ``cos(theta)/pi`` (see
-:mod:`compositor.eval.sampling`), which cancels the cosine and the ``1/pi``::
+:mod:`compositor.eval.directions`), which cancels the cosine and the ``1/pi``::
 
     AO_hat(p) = 1/N * sum_k V(p, w_k)
 
@@ -80,7 +80,7 @@ from compositor.eval.cache import ArrayCache, fields_key, scene_digest
 from compositor.eval.primary import primary_hits
 from compositor.eval.progress import Progress
 from compositor.eval.raycast import RayScene
-from compositor.eval.sampling import (SAMPLER_VERSION, direction_table, point_randomisation,
+from compositor.eval.directions import (SAMPLER_VERSION, direction_table, point_randomisation,
                                       rotated_frames)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene

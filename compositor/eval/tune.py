@@ -11,7 +11,7 @@ calibration of the radius, not the same ``r``).
 
 Search: a bounded compass (coordinate pattern) search in parameter space
 normalised to [0, 1] by the OGRE sample's slider ranges
-(:data:`compositor.ssao.sample.PARAMS`): from the script's defaults, try
+(:data:`compositor.ssao.choices.PARAMS`): from the script's defaults, try
 each coordinate a step up and down, move to any improvement, halve the step
 when no move improves, stop at ``min_step`` or after ``budget`` renders.
 Deterministic (the renders are: fixed noise textures), derivative free, and
@@ -67,9 +67,9 @@ def tuning_axes(technique: str, defaults: dict[str, Any],
     ``names`` None: the OGRE sample's sliders of ``technique`` less
     :data:`NOT_TUNED` (the sample length when that leaves nothing). Otherwise
     the uniforms named, each with the sample's range if it has one, else a
-    range guessed from its default (:func:`compositor.ssao.sample.spec_for`).
+    range guessed from its default (:func:`compositor.ssao.choices.spec_for`).
     """
-    from compositor.ssao.sample import PARAMS, spec_for
+    from compositor.ssao.choices import PARAMS, spec_for
 
     notes: list[str] = []
     if names is None:

@@ -21,7 +21,7 @@ from compositor.eval.stability import (ERROR_MARGIN, StabilityRecord, SweepSetti
                                        _allowance, count_bad, format_table, markdown_summary,
                                        masked_rmse, max_viewport, run_sweep)
 from compositor.eval.stability_cases import NOMINAL, Case, cases, scene_builders, select
-from compositor.ssao.sample import FILTERS, TECHNIQUES
+from compositor.ssao.choices import FILTERS, TECHNIQUES
 
 
 @pytest.fixture(scope="module")

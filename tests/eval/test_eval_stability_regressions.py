@@ -15,7 +15,7 @@ from compositor.eval.radius import RadiusSpec
 from compositor.eval.reference import bake_reference
 from compositor.eval.stability import count_bad, masked_rmse
 from compositor.eval.variants import float16_gbuffer, variant_resources
-from compositor.ssao.sample import TECHNIQUES
+from compositor.ssao.choices import TECHNIQUES
 
 SIZE = (48, 36)
 

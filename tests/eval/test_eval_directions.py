@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from compositor.eval.sampling import (PLASTIC, START_RANGE, DirectionTable, cosine_directions,
+from compositor.eval.directions import (PLASTIC, START_RANGE, DirectionTable, cosine_directions,
                                       point_randomisation, r2_sequence, rotated_frames,
                                       tangent_frames)
 
