@@ -114,7 +114,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def radius_from_args(args: argparse.Namespace):
     """The :class:`~compositor.eval.radius.RadiusSpec` of --radius / --screen-radius."""
     from compositor.eval.radius import RadiusSpec, WORLD_LENGTH
-    from compositor.ssao.sample import SPECS
+    from compositor.ssao.choices import SPECS
 
     if args.screen_radius is not None:
         return RadiusSpec.screen(args.screen_radius)
@@ -140,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.eval.radius import bake_matching_reference
     from compositor.eval.report import markdown_table, write_report
     from compositor.scene.args import scene_from_args
-    from compositor.ssao.sample import SampleChoices
+    from compositor.ssao.choices import SampleChoices
 
     check_replaceable(args.output, "report.json")
     size = parse_size(args.size)

@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     if args.radius is None:
         from compositor.eval.radius import WORLD_LENGTH
-        from compositor.ssao.sample import SPECS
+        from compositor.ssao.choices import SPECS
 
         args.radius = float(SPECS[WORLD_LENGTH].default_uniform)
     result = bake_reference(scene, args.size, args.radius, args.rays,

@@ -65,7 +65,7 @@ def chain_from_args(args: argparse.Namespace, res):
         return args.chain or ""
     if args.chain:
         raise UsageError("give --chain or --technique, not both")
-    from compositor.ssao.sample import sample_chain
+    from compositor.ssao.choices import sample_chain
     return sample_chain(res.catalog, technique, args.filter or "NoFilter", args.modulate)
 
 

@@ -77,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.eval.stability import (SweepSettings, format_table, markdown_summary,
                                            run_sweep)
     from compositor.eval.stability_cases import cases, select
-    from compositor.ssao.sample import SampleChoices
+    from compositor.ssao.choices import SampleChoices
 
     all_cases = cases()
     if args.group:

@@ -1,7 +1,7 @@
 """The SSAO chains a command runs: technique x filter grids and their names.
 
 The sample's techniques, filters and their chains come from the viewer's
-sample description (:mod:`compositor.ssao.sample`, read only), which finds
+sample description (:mod:`compositor.ssao.choices`, read only), which finds
 them in the compiled scripts: a user's own ``SSAO/<Name>`` compositor can be
 benchmarked and shown on a sheet like the sample's own.
 """
@@ -35,7 +35,7 @@ class Cell:
 
 
 def _choices(catalog: Catalog):
-    from compositor.ssao.sample import SampleChoices
+    from compositor.ssao.choices import SampleChoices
 
     choices = SampleChoices.from_catalog(catalog)
     if not choices.usable:
@@ -61,7 +61,7 @@ def grid(catalog: Catalog, techniques: str | None = None, filters: str | None = 
     """Every technique x filter cell (subsets: comma-separated names), in the
     sample's order, each with its chain (the declared one when the scripts
     have it)."""
-    from compositor.ssao.sample import sample_chain
+    from compositor.ssao.choices import sample_chain
 
     choices = _choices(catalog)
     ts = _pick(techniques, choices.techniques, "technique")

@@ -42,7 +42,7 @@ from compositor.viewer.input import InputHandler
 from compositor.viewer.overlay import FrameHistory, overlay_lines
 from compositor.viewer.params import ParamInfo, graph_params
 from compositor.viewer.reload import HotReload
-from compositor.ssao.sample import SampleChoices, sample_chain
+from compositor.ssao.choices import SampleChoices, sample_chain
 from compositor.viewer.screenshot import save_png, screenshot_name, unique_path, view_metadata
 from compositor.viewer.state import ViewerState
 from compositor.viewer.window import Window

@@ -18,7 +18,7 @@ from compositor.gl.timing import MODES as TIMING_MODES
 from compositor.viewer.camera import FlyCamera
 from compositor.viewer.input import help_lines
 from compositor.viewer.params import ParamInfo
-from compositor.ssao.sample import SPECS
+from compositor.ssao.choices import SPECS
 from compositor.viewer.state import ViewerState
 
 PANEL_WIDTH = 380.0

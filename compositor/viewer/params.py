@@ -6,7 +6,7 @@ left out), :func:`graph_params` finds the script's value (the program's
 ``default_params``, then the material's program reference: the later one
 wins, as OGRE applies them), its type, the materials that set it, and the
 slider to show: the OGRE sample's range and units for the sample's uniforms
-(:mod:`compositor.ssao.sample`), a range guessed from the value for any
+(:mod:`compositor.ssao.choices`), a range guessed from the value for any
 other. Rows come in the order the chain runs its passes.
 """
 from __future__ import annotations
@@ -19,7 +19,7 @@ from compositor.graph.catalog import Catalog
 from compositor.graph.materials import resolve_material
 from compositor.graph.model import RenderGraph, ResolvedPass
 from compositor.viewer.deps import scene_materials
-from compositor.ssao.sample import ParamSpec, spec_for
+from compositor.ssao.choices import ParamSpec, spec_for
 
 if TYPE_CHECKING:
     from compositor.scene.model import Scene

@@ -19,7 +19,7 @@ from typing import Any, Sequence
 
 from compositor.errors import UsageError
 from compositor.gl.timing import MODES as TIMING_MODES
-from compositor.ssao.sample import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SampleChoices,
+from compositor.ssao.choices import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SampleChoices,
                                       chain_name)
 
 

@@ -7,7 +7,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from compositor.scene.camera import Camera
-from compositor.ssao.sample import DEBUG_VIEWS, FILTERS, TECHNIQUES  # noqa: F401 (re-export)
+from compositor.ssao.choices import DEBUG_VIEWS, FILTERS, TECHNIQUES  # noqa: F401 (re-export)
 
 GBUFFER = "SSAO/GBuffer:mrt"
 

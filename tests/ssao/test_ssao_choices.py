@@ -11,7 +11,7 @@ from compositor.api import Resources
 from compositor.defs.model import CompositorDef
 from compositor.graph.catalog import Catalog
 from compositor.library import Library
-from compositor.ssao.sample import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, SPECS,
+from compositor.ssao.choices import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, SPECS,
                                     TECHNIQUES, SampleChoices, generic_spec, sample_chain,
                                     spec_for, split_chain)
 

@@ -8,7 +8,7 @@ from compositor.viewer.camera import FlyCamera
 from compositor.viewer.input import (BINDINGS, MOD_ALT, MOD_SHIFT, MOUSE_LEFT, MOUSE_RIGHT,
                                      MOVEMENT, PRESS, RELEASE, REPEAT, InputHandler, Key,
                                      help_lines)
-from compositor.ssao.sample import SampleChoices
+from compositor.ssao.choices import SampleChoices
 from compositor.viewer.state import ViewerState
 
 

@@ -8,7 +8,7 @@ from compositor.api import Resources
 from compositor.gl.context import shared_context
 from compositor.viewer.app import ShutdownReport
 from compositor.viewer.params import defaults, graph_params
-from compositor.ssao.sample import SPECS, sample_chain
+from compositor.ssao.choices import SPECS, sample_chain
 
 
 @pytest.fixture(scope="module")

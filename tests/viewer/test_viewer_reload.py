@@ -12,7 +12,7 @@ from compositor.api import Resources
 from compositor.scene.samples import load_sample
 from compositor.viewer.deps import graph_dependencies
 from compositor.viewer.reload import HotReload
-from compositor.ssao.sample import sample_chain
+from compositor.ssao.choices import sample_chain
 from compositor.viewer.watch import Changes
 
 ROOT = Path(__file__).resolve().parents[2]

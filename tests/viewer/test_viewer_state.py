@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from compositor.errors import UsageError
-from compositor.ssao.sample import SampleChoices
+from compositor.ssao.choices import SampleChoices
 from compositor.viewer.state import ViewerState
 
 CHOICES = SampleChoices(techniques=["HemisphereMC", "Crytek", "HorizonBased"],
