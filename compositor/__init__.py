@@ -4,7 +4,7 @@ The public API is imported lazily, so ``import compositor`` stays cheap for
 commands that never render::
 
     from compositor import Resources
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     res = Resources.from_cfg()                    # the package's own scripts
     with res.compile("SSAO/HemisphereMC/CrossBilateralFilter", (640, 480)) as graph:

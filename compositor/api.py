@@ -1,7 +1,7 @@
 """The Python API: resources, compiled graphs, frames.
 
     from compositor import Resources
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     res = Resources.from_cfg()                        # the project's resources.cfg
     graph = res.compile("SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600),

@@ -353,7 +353,7 @@ def compositor_render(compositor_resources, request) -> Callable[..., Any]:
             made.append(res)
         if scene is None:
             if sample is not None:
-                from compositor.scene.samples import load_sample
+                from compositor.scene.presets import load_sample
                 scene = load_sample(sample)
             elif mesh is not None:
                 from compositor.scene.load import load_mesh

@@ -15,7 +15,7 @@ Two figures, medians of ``--repeat`` (efficiency) and ``--full-repeat`` (bake) r
    800x600, 256 rays per pixel, radius 2, no cache), wall seconds.
    Target: under 15 s on this machine's 2 cores.
 
-The scene is ``compositor.scene.samples.load_sample("cornell")`` when that
+The scene is ``compositor.scene.presets.load_sample("cornell")`` when that
 module exists, else the stand-in of :func:`compositor.eval.shapes.cornell_standin`
 (the script says which it used).
 
@@ -45,12 +45,12 @@ from compositor.eval.reference import (DEFAULT_BATCH_RAYS, AOIntegrator, AOSetti
 def load_cornell():
     """(scene, description): the sample's Cornell box if available, else the stand-in."""
     try:
-        from compositor.scene.samples import load_sample
+        from compositor.scene.presets import load_sample
     except ImportError:
         load_sample = None
     if load_sample is not None:
         try:
-            return load_sample("cornell"), "compositor.scene.samples 'cornell'"
+            return load_sample("cornell"), "compositor.scene.presets 'cornell'"
         except Exception as exc:  # a broken sample must not hide the benchmark
             print(f"note: load_sample('cornell') failed ({exc}); using the stand-in",
                   file=sys.stderr)

@@ -51,7 +51,7 @@ def _fmt(v) -> str:
 
 def run(args) -> int:
     from compositor.errors import UsageError
-    from compositor.scene.samples import load_sample, sample_names, sample_spec
+    from compositor.scene.presets import load_sample, sample_names, sample_spec
 
     if args.file is not None:
         if args.sample is not None or args.mesh is not None:

@@ -5,7 +5,7 @@ vertices, unit normals, counter-clockwise faces whose winding agrees with the
 normals), plus :func:`cornell_standin`, the Cornell box of the SSAO sample's
 description (a 10-unit room open at the front with a tall block and a
 sphere), built from these primitives. The benchmark and the tests use them;
-the real sample scenes come from :mod:`compositor.scene.samples`.
+the real sample scenes come from :mod:`compositor.scene.presets`.
 """
 from __future__ import annotations
 

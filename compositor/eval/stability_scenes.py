@@ -33,7 +33,7 @@ from compositor.scene.primitives import MeshBuilder, sphere
 
 
 def cornell() -> Scene:
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     return load_sample("cornell")
 

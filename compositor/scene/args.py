@@ -59,7 +59,7 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
     """The scene the options name; user errors are CompositorErrors."""
     from compositor.errors import UsageError
     from compositor.scene.load import load_mesh
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     camera = getattr(args, "camera", None)
     mesh = getattr(args, "mesh", None)

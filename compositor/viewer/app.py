@@ -132,7 +132,7 @@ class ViewerApp:
     def _open(self) -> None:
         from compositor.api import Resources
         from compositor.resources import default_resources_cfg
-        from compositor.scene.samples import sample_names
+        from compositor.scene.presets import sample_names
 
         o = self.options
         cfg = o.resources if o.resources is not None else default_resources_cfg()
@@ -206,7 +206,7 @@ class ViewerApp:
             from compositor.scene.load import load_mesh
             scene = load_mesh(Path(name[len(MESH_PREFIX):]))
         else:
-            from compositor.scene.samples import load_sample
+            from compositor.scene.presets import load_sample
             scene = load_sample(name, self.options.samples_cfg)
         self._scenes[name] = scene
         return scene

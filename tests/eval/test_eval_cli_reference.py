@@ -58,7 +58,7 @@ def test_png_output_writes_the_preview_and_the_data(room_obj, tmp_path, capsys):
 
 def test_the_command_agrees_with_the_library(tmp_path):
     """The CLI on a built-in sample writes what bake_reference computes."""
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     out = tmp_path / "c.npy"
     assert main(["reference", "--sample", "cornell", "--size", "24x18", "--radius", "2",

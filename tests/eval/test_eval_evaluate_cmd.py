@@ -25,7 +25,7 @@ from compositor.eval.reference import bake_reference
 from compositor.eval.shapes import box
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 
 SIZE = "80x60"
 FIELDS = ("technique", "filter", "gpu_ms", "rmse", "mae", "psnr", "ssim", "flip", "scene",

@@ -119,7 +119,7 @@ def test_cornell_creases_are_never_black():
     """The Cornell box (the sample if present, else the stand-in) in its own camera:
     finite values in [0, 1], and the wall-ceiling creases near 1/2, not 0."""
     try:
-        from compositor.scene.samples import load_sample
+        from compositor.scene.presets import load_sample
 
         scene = load_sample("cornell")
     except Exception:  # the sample is another module's; the stand-in has the same room

@@ -14,7 +14,7 @@ from compositor.eval.evaluate import render_target, sample_targets, tune_objecti
 from compositor.eval.radius import RadiusSpec
 from compositor.eval.reference import bake_reference
 from compositor.eval.tune import Axis, compass_search, tune_technique, tuning_axes
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from compositor.api import Resources
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 
 CHAIN = "SSAO/HemisphereMC/CrossBilateralFilter"
 SIZE = (160, 120)

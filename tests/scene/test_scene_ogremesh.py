@@ -261,7 +261,7 @@ def test_mesh_xml_errors_are_located(tmp_path):
 
 
 def test_samples_cfg_names_a_mesh_scene(tmp_path, models):
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
     cfg = tmp_path / "samples.cfg"
     cfg.write_text(f"Scene=ogre_cornell\nMesh={models / 'cornell.mesh'}\n"
                    "Camera=0,5,20, 0,5,0, 45, 0.1,400\n"

@@ -55,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     w, h = (int(v) for v in args.size.split("x"))
 
     from compositor.api import Resources
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     scene = load_sample(args.sample)
     with tempfile.TemporaryDirectory() as tmp:

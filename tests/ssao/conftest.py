@@ -31,14 +31,14 @@ def res(glctx):
 
 @pytest.fixture(scope="session")
 def cornell():
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     return load_sample("cornell")
 
 
 @pytest.fixture(scope="session")
 def nave():
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     return load_sample("nave")
 

@@ -285,7 +285,7 @@ def resize(out: Path, args: dict) -> dict:
 def mixed(out: Path, args: dict) -> dict:
     """Headless rendering, a window, headless again, in one process."""
     from compositor.api import Resources
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
     scene = load_sample("cornell")
     chain = "SSAO/Crytek/NoFilter"
     with Resources.from_cfg() as res:

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from compositor.api import Resources
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 from compositor.viewer.deps import graph_dependencies
 from compositor.viewer.reload import HotReload
 from compositor.ssao.choices import sample_chain

@@ -26,7 +26,7 @@ import pytest
 from compositor.api import Resources
 from compositor.gl.context import is_software_renderer
 from compositor.scene.camera import Camera
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 from compositor.viewer.screenshot import read_metadata
 
 pytestmark = pytest.mark.window

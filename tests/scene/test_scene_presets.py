@@ -11,7 +11,7 @@ import trimesh
 from compositor.errors import CompositorError, ResourceNotFound, ScriptError, UsageError
 from compositor.resources import ResourceConfig, default_samples_cfg
 from compositor.scene.camera import Camera
-from compositor.scene.samples import load_sample, parse, sample_names, sample_spec
+from compositor.scene.presets import load_sample, parse, sample_names, sample_spec
 
 from scene_testlib import box_corners, cast, embree, primary, project, winding_normals
 
@@ -242,3 +242,14 @@ def test_the_shipped_samples_cfg_parses():
     nave_cam = cfg.scenes["nave"].camera
     assert nave_cam.fovy == 45 and nave_cam.near == 0.1 and nave_cam.far == 400
     assert math.isclose(nave_cam.position[2], 24.2)
+
+
+def test_the_former_module_name_still_works_and_says_the_new_one():
+    import importlib
+    import sys
+
+    from compositor.scene import presets
+    sys.modules.pop("compositor.scene.samples", None)
+    with pytest.warns(DeprecationWarning, match="compositor.scene.presets"):
+        old = importlib.import_module("compositor.scene.samples")
+    assert old.load_sample is presets.load_sample and old.sample_names is presets.sample_names
