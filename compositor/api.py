@@ -40,7 +40,7 @@ from compositor.graph.describe import describe, to_dot
 from compositor.graph.model import RenderGraph
 from compositor.graph.textures import Limits
 from compositor.library import Library
-from compositor.resources import ResourceConfig, ResourceGroup, default_resources_cfg
+from compositor.resource_groups import ResourceConfig, ResourceGroup, default_resources_cfg
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Mapping
 
 from compositor.library import Library
-from compositor.resources import ResourceGroup, data_root
+from compositor.resource_groups import ResourceGroup, data_root
 
 #: OGRE's name for the group of its own resources.
 BUILTIN_GROUP = "OgreInternal"

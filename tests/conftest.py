@@ -12,7 +12,7 @@ from typing import Callable
 import pytest
 
 from compositor.library import Library
-from compositor.resources import ResourceConfig, ResourceGroup
+from compositor.resource_groups import ResourceConfig, ResourceGroup
 from compositor.library.load import compile_text
 
 from shared_paths import SHARED  # noqa: E402  (tests/ is on sys.path)

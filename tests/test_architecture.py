@@ -22,37 +22,37 @@ ALLOWED: dict[str, set[str]] = {
     "memory": {"errors"},
     "extras": {"errors"},
     "cachedir": {"errors"},
-    "resources": {"errors"},
+    "resource_groups": {"errors"},
     # script text -> syntax tree: nothing of what objects mean
     "script": {"errors", "compat", "cachedir"},
     # syntax tree -> definitions: the typed model and one translator per class
     "defs": {"errors", "script"},
     # OGRE's ScriptCompilerManager: kinds, load, translate, link, cache
-    "library": {"errors", "cachedir", "resources", "script", "defs"},
-    "builtin": {"resources", "library"},
+    "library": {"errors", "cachedir", "resource_groups", "script", "defs"},
+    "builtin": {"resource_groups", "library"},
     # The render graph. Issue 11 still has to cut: graph/catalog.py and
-    # graph/used.py importing library and resources (the frame-graph core is
+    # graph/used.py importing library and resource_groups (the frame-graph core is
     # to import nothing of defs, GL or text, fed by an OGRE front end),
     # graph/materials.py resolving programs and files, and the lazy imports of
     # gl.textures in graph/materials.py and graph/files.py.
-    "graph": {"errors", "defs", "library", "resources", "gl"},
+    "graph": {"errors", "defs", "library", "resource_groups", "gl"},
     # GL. Issue 11 still has to cut: the executor resolving scene materials
     # through graph.catalog/graph.materials at draw time, and gl/textures.py
-    # reading resources itself.
-    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resources", "graph", "scene"},
-    "scene": {"errors", "compat", "resources"},
+    # reading resource_groups itself.
+    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resource_groups", "graph", "scene"},
+    "scene": {"errors", "compat", "resource_groups"},
     # the Python API over all of the above
-    "api": {"errors", "memory", "resources", "library", "builtin", "graph", "gl", "scene"},
+    "api": {"errors", "memory", "resource_groups", "library", "builtin", "graph", "gl", "scene"},
     # Applications of the API. Issue 11 still has to cut the eval <-> ssao
     # cycle (ssao/sheet.py importing eval.reference), viewer -> commands
     # (viewer/bench.py) and eval -> api taking Any where it means resources.
     "eval": {"errors", "cachedir", "memory", "defs", "library", "graph", "scene", "ssao",
              "api"},
-    "ssao": {"errors", "resources", "defs", "graph", "scene", "eval"},
-    "viewer": {"errors", "cachedir", "resources", "graph", "gl", "scene", "api", "ssao",
+    "ssao": {"errors", "resource_groups", "defs", "graph", "scene", "eval"},
+    "viewer": {"errors", "cachedir", "resource_groups", "graph", "gl", "scene", "api", "ssao",
                "commands"},
     "testing": {"cachedir", "api", "gl", "scene"},
-    "commands": {"errors", "cachedir", "extras", "resources", "library", "graph", "gl",
+    "commands": {"errors", "cachedir", "extras", "resource_groups", "library", "graph", "gl",
                  "scene", "api", "eval", "ssao", "viewer"},
     "cli": {"errors", "extras"},
     "__main__": {"cli"},
@@ -128,7 +128,7 @@ def test_every_layer_has_a_rule():
 
 def test_script_is_text_to_tree_only():
     # the cycle issue 11 names: script -> defs/library -> script
-    assert not ALLOWED["script"] & {"defs", "library", "graph", "gl", "resources"}
+    assert not ALLOWED["script"] & {"defs", "library", "graph", "gl", "resource_groups"}
     assert "library" not in ALLOWED["defs"]
 
 

@@ -60,7 +60,7 @@ def test_check_without_paths_uses_the_default_resources_cfg(tmp_path, monkeypatc
     import argparse
 
     from compositor.commands import _scripts
-    from compositor.resources import default_resources_cfg
+    from compositor.resource_groups import default_resources_cfg
     args = argparse.Namespace(paths=[], resources=None, no_cache=False)
     assert _scripts.resource_config(args).path == default_resources_cfg()
     (tmp_path / "materials").mkdir()
@@ -126,7 +126,7 @@ def test_non_editable_install_finds_its_packaged_resources(tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env["PYTHONPATH"] = str(target)
     env["COMPOSITOR_CACHE_DIR"] = str(tmp_path / "cache")
-    probe = ("import compositor.resources as r, sys; print(r.default_resources_cfg()); "
+    probe = ("import compositor.resource_groups as r, sys; print(r.default_resources_cfg()); "
              "from compositor.cli import main; sys.exit(main(['check']))")
     run = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, env=env,
                          capture_output=True, text=True, timeout=120)

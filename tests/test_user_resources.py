@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from compositor.cli import main
-from compositor.resources import ResourceConfig, data_root, expand_location
+from compositor.resource_groups import ResourceConfig, data_root, expand_location
 
 CHAIN = """chain My/Depth
 {

@@ -65,7 +65,7 @@ def _run(args: argparse.Namespace, saved: str | None) -> int:
     with tempfile.TemporaryDirectory(prefix="bench-parse-") as tmp:
         os.environ["COMPOSITOR_CACHE_DIR"] = str(Path(tmp) / "cache")
         t0 = time.perf_counter()
-        from compositor.resources import ResourceConfig
+        from compositor.resource_groups import ResourceConfig
         from compositor.library import load as loader
         from compositor.script.parser import _lark
         _lark()

@@ -25,7 +25,7 @@ def add_resource_arguments(p: argparse.ArgumentParser) -> None:
 def resources_from_args(args: argparse.Namespace):
     """The :class:`~compositor.api.Resources` of ``--resources`` and ``--location``."""
     from compositor.api import Resources
-    from compositor.resources import default_resources_cfg
+    from compositor.resource_groups import default_resources_cfg
     cfg = args.resources if args.resources is not None else default_resources_cfg()
     if not Path(cfg).is_file():
         raise UsageError(f"resource config '{cfg}' does not exist")

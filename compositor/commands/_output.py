@@ -26,7 +26,7 @@ from compositor.cachedir import atomic_write
 from compositor.errors import OutputError, UsageError
 
 if TYPE_CHECKING:
-    from compositor.resources import ResourceGroup
+    from compositor.resource_groups import ResourceGroup
 
 
 def check(path: str | Path, suffixes: Sequence[str] = (), what: str = "-o",

@@ -660,7 +660,7 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
     culling swapped, as OGRE's GL3+ does, and quads are OGRE's (corners at
     +-1, ``uv0`` with v = 0 at the top). In GL's convention (v = 0 at the
     bottom row) the quad is one full-screen triangle, which measures faster."""
-    from compositor.resources import data_root
+    from compositor.resource_groups import data_root
     own = (data_root() / "shaders").resolve()
     for p in graph.live_passes:
         if p.type != "render_quad":

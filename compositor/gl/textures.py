@@ -32,7 +32,7 @@ from compositor.errors import CompositorError, SourceLoc
 from compositor.gl.rawgl import RawGL
 from compositor.gl.tracker import ObjectTracker
 from compositor.gl.dds import DDSError, is_dds, read_dds
-from compositor.resources import ResourceFile
+from compositor.resource_groups import ResourceFile
 
 
 class ImageError(CompositorError):

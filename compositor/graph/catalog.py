@@ -13,7 +13,7 @@ from typing import Any, Mapping
 
 from compositor.errors import ResourceNotFound, SourceLoc
 from compositor.library import KINDS, Kind, Library
-from compositor.resources import ResourceFile, ResourceGroup
+from compositor.resource_groups import ResourceFile, ResourceGroup
 
 #: OGRE's group whose resources are looked up in every group.
 AUTODETECT_GROUP = "Autodetect"

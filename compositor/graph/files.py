@@ -15,7 +15,7 @@ from compositor.graph.catalog import Catalog
 # whose language its render system does not support (an HLSL one on GL)
 from compositor.graph.materials import GLSL_LANGUAGES
 from compositor.library import Library
-from compositor.resources import ResourceGroup
+from compositor.resource_groups import ResourceGroup
 
 
 

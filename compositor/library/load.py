@@ -27,7 +27,7 @@ from compositor.errors import ResourceNotFound, ScriptError, SourceLoc
 from compositor.library import Library, link
 from compositor.library.cache import Dependency, Entry, ScriptCache, entry_key
 from compositor.library.translate import Definitions, translate
-from compositor.resources import DEFAULT_GROUP, ResourceConfig, ResourceFile, ResourceGroup
+from compositor.resource_groups import DEFAULT_GROUP, ResourceConfig, ResourceFile, ResourceGroup
 from compositor.script.compiler import (ImportStmt, Script, build, compile_script,
                                         import_path_problem, process_imports, process_objects)
 from compositor.script.nodes import Source

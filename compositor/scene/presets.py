@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from compositor.errors import ResourceNotFound, ScriptError, SourceLoc, UsageError
-from compositor.resources import (DEFAULT_GROUP, ResourceConfig, SampleEntry,
+from compositor.resource_groups import (DEFAULT_GROUP, ResourceConfig, SampleEntry,
                                   default_resources_cfg, default_samples_cfg, parse_samples_cfg)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene

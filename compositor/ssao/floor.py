@@ -23,7 +23,7 @@ import moderngl
 import numpy as np
 
 from compositor.errors import GraphError
-from compositor.resources import data_root
+from compositor.resource_groups import data_root
 from compositor.ssao.fetches import Fetch, PassFetches
 
 #: Footprint pattern -> FetchFloorFP.glsl's FLOOR<K>_PATTERN.

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from compositor.resources import data_root
+from compositor.resource_groups import data_root
 
 HEMISPHERE_TEXTURE = "ssao_hemisphere_kernels_32x16.png"
 VOLUMETRIC_TEXTURE = "ssao_volumetric_disk_32x16.png"

@@ -131,7 +131,7 @@ class ViewerApp:
     # ------------------------------------------------------------------
     def _open(self) -> None:
         from compositor.api import Resources
-        from compositor.resources import default_resources_cfg
+        from compositor.resource_groups import default_resources_cfg
         from compositor.scene.presets import sample_names
 
         o = self.options

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from compositor.errors import ScriptError
-from compositor.resources import SCRIPT_EXTENSIONS
+from compositor.resource_groups import SCRIPT_EXTENSIONS
 from compositor.viewer.deps import Dependencies
 from compositor.viewer.watch import Changes, FileWatcher
 

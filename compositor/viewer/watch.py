@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
 
-from compositor.resources import Location, ResourceGroup
+from compositor.resource_groups import Location, ResourceGroup
 
 #: Names that are never resources: editor backups, swap and lock files.
 _TRANSIENT_SUFFIXES = ("~", ".swp", ".swx", ".swo", ".tmp", ".bak", ".orig")

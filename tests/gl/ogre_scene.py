@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from compositor.api import Resources
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 from compositor.scene.camera import Camera
 from compositor.scene.load import load_mesh
 from compositor.scene.model import Light, Scene

@@ -128,7 +128,7 @@ def test_quad_normals_of_ogres_quad_are_far_corner_rays(make_resources, through_
 def test_a_project_shader_keeps_gls_convention_without_the_pragma(make_resources, tmp_path,
                                                                   monkeypatch):
     import importlib
-    resources_module = importlib.import_module("compositor.resources")
+    resources_module = importlib.import_module("compositor.resource_groups")
     (tmp_path / "shaders").mkdir()
     (tmp_path / "shaders" / "plain_vp.glsl").write_text(
         "#version 330 core\nuniform mat4 worldViewProj;\nin vec4 vertex;\nin vec2 uv0;\n"

@@ -10,7 +10,7 @@ from compositor.defs.model import ChainDef, ChainEntryDef
 from compositor.errors import SourceLoc
 from compositor.graph import BuildOptions, Catalog, build_graph, describe, to_dot
 from compositor.graph.model import OUTPUT, SCENE_COMPOSITOR
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 
 SIZE = (64, 32)
 

@@ -8,7 +8,7 @@ from graph_defs import (LOCATIONS, compositor, library, material, named, output,
 from compositor.defs.model import ComputePassDef, StencilPassDef
 from compositor.errors import GraphError, ResourceNotFound
 from compositor.graph import BuildOptions, Catalog, Limits, build_graph
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 
 
 def build(*defs, chain=("A",), size=(32, 16), **kw):

@@ -11,7 +11,7 @@ from compositor.errors import GraphError
 from compositor.graph import Catalog, build_graph
 from compositor.graph.build import BuildOptions
 from compositor.graph.model import SCENE_COMPOSITOR
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
 

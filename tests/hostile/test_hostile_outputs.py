@@ -260,7 +260,7 @@ def test_replaced_folder_keeps_the_old_folder_when_the_block_fails(tmp_path):
 
 
 def test_evaluate_refuses_a_report_folder_that_holds_its_mesh(hostile, tmp_path):
-    from compositor.resources import data_root
+    from compositor.resource_groups import data_root
     _old_report(tmp_path / "rep")
     mesh = tmp_path / "rep" / "cornell.glb"
     shutil.copy(data_root() / "media" / "meshes" / "cornell.glb", mesh)

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from compositor.resources import MAX_FILE_BYTES, ResourceConfig
+from compositor.resource_groups import MAX_FILE_BYTES, ResourceConfig
 
 GOOD = "material Good { technique { pass { ambient 1 0 0 } } }\n"
 
@@ -176,7 +176,7 @@ def test_a_device_or_fifo_named_as_a_path_does_not_hang(hostile, tmp_path):
 
 
 def test_a_location_lists_a_bounded_number_of_entries(tmp_path, monkeypatch):
-    from compositor import resources
+    from compositor import resource_groups as resources
     monkeypatch.setattr(resources, "MAX_LOCATION_ENTRIES", 10)
     d = tmp_path / "big"
     for i in range(4):
@@ -196,7 +196,7 @@ def test_damaged_zips_give_located_problems_or_read_errors_only(tmp_path):
     (zipfile raises NotImplementedError, UnicodeDecodeError, zlib.error...)."""
     import io
     import random
-    from compositor.resources import Location
+    from compositor.resource_groups import Location
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
         zf.writestr("a.material", GOOD * 20)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 from compositor.library.load import load_group
 
 

@@ -10,7 +10,7 @@ import pytest
 
 from compositor.errors import ResourceNotFound
 from compositor.graph.catalog import Catalog
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 from compositor.library.load import load_config
 
 GOOD = "material Good { technique { pass { ambient 1 0 0 } } }\n"

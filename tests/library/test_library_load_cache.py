@@ -6,7 +6,7 @@ import pickle
 
 import pytest
 
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 from compositor.library import load as loader
 from compositor.library.cache import ScriptCache, cache_dir
 from compositor.library.load import compile_text, load_config, load_group

@@ -269,7 +269,7 @@ def test_samples_cfg_names_a_mesh_scene(tmp_path, models):
     scene = load_sample("ogre_cornell", cfg)
     assert scene.name == "ogre_cornell" and scene.triangle_count == 138
     assert [m.material for m in scene.meshes] == ["BaseWhite"]      # the file's own
-    from compositor.resources import ResourceConfig
+    from compositor.resource_groups import ResourceConfig
     res = ResourceConfig.from_paths([models])
     heads = load_sample("heads", cfg, resources=res)                  # found in the group
     assert {m.material for m in heads.meshes} == {"BaseWhiteNoLighting"}

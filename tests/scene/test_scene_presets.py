@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from compositor.errors import CompositorError, ResourceNotFound, ScriptError, UsageError
-from compositor.resources import ResourceConfig, default_samples_cfg
+from compositor.resource_groups import ResourceConfig, default_samples_cfg
 from compositor.scene.camera import Camera
 from compositor.scene.presets import load_sample, parse, sample_names, sample_spec
 

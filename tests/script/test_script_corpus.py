@@ -25,7 +25,7 @@ import pytest
 
 from compositor.library.dump import dump_libraries
 from compositor.defs.pixel_formats import native
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 from compositor.library.load import load_group
 
 #: Model entries that depend on scripts absent from the corpus, and why.

@@ -8,7 +8,7 @@ import pytest
 
 from compositor.api import Resources
 from compositor.errors import GraphError
-from compositor.resources import ResourceConfig
+from compositor.resource_groups import ResourceConfig
 from compositor.library.load import load_group
 
 
@@ -85,7 +85,7 @@ def test_ignored_features_fail_unless_asked(tmp_path):
     (tmp_path / "flat_fp.glsl").write_text(
         "#version 330 core\nuniform sampler2D empty;\nout vec4 c;\n"
         "void main() { c = vec4(0.5) + texture(empty, vec2(0.5)); }\n")
-    from compositor.resources import data_root
+    from compositor.resource_groups import data_root
     res = Resources.from_paths(tmp_path, data_root() / "materials", data_root() / "shaders")
     with pytest.raises(GraphError, match=r"t.compositor:6:9: error: .*compositor_logic 'MyLogic' "
                                          r"is C\+\+ code in OGRE and is ignored here.*"

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from compositor.defs.model import MaterialDef
-from compositor.resources import ResourceConfig, default_resources_cfg
+from compositor.resource_groups import ResourceConfig, default_resources_cfg
 from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, expand_includes
 from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from compositor.resources import Location
+from compositor.resource_groups import Location
 from compositor.viewer.watch import Changes, FileWatcher
 
 

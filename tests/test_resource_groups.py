@@ -6,7 +6,7 @@ import zipfile
 import pytest
 
 from compositor.errors import ResourceNotFound, ScriptError, UsageError
-from compositor.resources import (ResourceConfig, data_root, default_resources_cfg,
+from compositor.resource_groups import (ResourceConfig, data_root, default_resources_cfg,
                                   default_samples_cfg, parse_samples_cfg)
 
 
