@@ -16,10 +16,13 @@ resource group's scripts into definitions and keeps them:
 """
 from __future__ import annotations
 
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterable
 
 from compositor.errors import ScriptError
 from compositor.library.kinds import KINDS, Kind
+
+if TYPE_CHECKING:
+    from compositor.library.translate import Definitions
 
 
 class Library:
@@ -93,7 +96,7 @@ class Library:
         table[defn.name] = defn
         return None
 
-    def merge(self, other: "Library | Any") -> list[ScriptError]:
+    def merge(self, other: "Library | Definitions") -> list[ScriptError]:
         """Add ``other``'s definitions (a :class:`Library` or one script's
         :class:`~compositor.library.translate.Definitions`) after this one's.
 
