@@ -1,8 +1,9 @@
-"""From compiled script objects to definitions: one translator per class.
+"""From compiled script objects to definitions: one translator per kind.
 
 The compiler hands over the top-level objects of a script (imports,
 inheritance and variables resolved, abstract objects left out); this module
-sends each to the translator of its class and collects what they make.
+sends each to the translator of its kind in the registry
+(:mod:`compositor.library.kinds`) and collects what they make.
 """
 from __future__ import annotations
 
@@ -39,6 +40,7 @@ _NESTED = {"technique": "a material or compositor", "pass": "a technique or targ
            "texture_unit": "a pass", "target": "a compositor technique",
            "target_output": "a compositor technique", "default_params": "a program",
            "vertex_program_ref": "a pass", "fragment_program_ref": "a pass"}
+
 
 def translate(nodes: list[Node], ctx: Ctx) -> Definitions:
     """The definitions the top-level ``nodes`` of one compiled script make."""
