@@ -7,7 +7,7 @@ import pytest
 
 from compositor.errors import ResourceNotFound, ScriptError, UsageError
 from compositor.resource_groups import (ResourceConfig, data_root, default_resources_cfg,
-                                  default_samples_cfg, parse_samples_cfg)
+                                        default_samples_cfg, parse_samples_cfg)
 
 
 @pytest.fixture

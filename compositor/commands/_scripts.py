@@ -14,7 +14,7 @@ from pathlib import Path
 from compositor.errors import UsageError
 from compositor.library import Library
 from compositor.resource_groups import (DEFAULT_GROUP, ResourceConfig, ResourceGroup,
-                                  default_resources_cfg, single_file_display)
+                                        default_resources_cfg, single_file_display)
 from compositor.library.load import load_config
 
 

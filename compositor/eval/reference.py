@@ -81,7 +81,7 @@ from compositor.eval.primary import primary_hits
 from compositor.eval.progress import Progress
 from compositor.eval.raycast import RayScene
 from compositor.eval.directions import (SAMPLER_VERSION, direction_table, point_randomisation,
-                                      rotated_frames)
+                                        rotated_frames)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 

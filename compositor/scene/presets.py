@@ -31,7 +31,8 @@ from pathlib import Path
 
 from compositor.errors import ResourceNotFound, ScriptError, SourceLoc, UsageError
 from compositor.resource_groups import (DEFAULT_GROUP, ResourceConfig, SampleEntry,
-                                  default_resources_cfg, default_samples_cfg, parse_samples_cfg)
+                                        default_resources_cfg, default_samples_cfg,
+                                        parse_samples_cfg)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 

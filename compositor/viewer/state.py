@@ -20,7 +20,7 @@ from typing import Any, Sequence
 from compositor.errors import UsageError
 from compositor.gl.timing import MODES as TIMING_MODES
 from compositor.ssao.choices import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SampleChoices,
-                                      chain_name)
+                                     chain_name)
 
 
 def _cycle(items: Sequence[Any], current: Any, step: int) -> Any:

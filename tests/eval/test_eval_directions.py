@@ -8,8 +8,8 @@ import pytest
 from scipy import stats
 
 from compositor.eval.directions import (PLASTIC, START_RANGE, DirectionTable, cosine_directions,
-                                      point_randomisation, r2_sequence, rotated_frames,
-                                      tangent_frames)
+                                        point_randomisation, r2_sequence, rotated_frames,
+                                        tangent_frames)
 
 
 def _normals(k=200, seed=0):

@@ -12,8 +12,8 @@ from compositor.defs.model import CompositorDef
 from compositor.graph.catalog import Catalog
 from compositor.library import Library
 from compositor.ssao.choices import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, SPECS,
-                                    TECHNIQUES, SampleChoices, generic_spec, sample_chain,
-                                    spec_for, split_chain)
+                                     TECHNIQUES, SampleChoices, generic_spec, sample_chain,
+                                     spec_for, split_chain)
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
 
