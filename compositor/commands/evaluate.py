@@ -101,6 +101,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                            "of the OGRE sample)")
     tune.add_argument("--tune-renders", metavar="N", type=int, default=None,
                       help="most renders the search may make (default 60)")
+    sweep = p.add_argument_group("error against time")
+    sweep.add_argument("--sweep", action="store_true",
+                       help="each technique over its cost settings (sample counts, slices x "
+                            "steps) with one filter instead of the technique x filter grid; "
+                            "sweep.png draws the curves (with --limit, the limit as lines)")
+    sweep.add_argument("--sweep-filter", metavar="FILTER", default="EdgeAwareFilter",
+                       help="the filter of the sweep (default EdgeAwareFilter)")
+    limit = p.add_argument_group("screen-space limit")
+    limit.add_argument("--limit", action="store_true",
+                       help="also score the screen-space limit (rays marched against the "
+                            "G-buffer, constant thickness) and each technique's gap to it")
+    limit.add_argument("--limit-rays", metavar="N", type=int, default=128,
+                       help="the limit's rays per pixel (default 128)")
+    limit.add_argument("--limit-thickness", metavar="A,B", default=None,
+                       help="thicknesses as fractions of r, inf = infinite "
+                            "(default 1,0.5,0.25,inf)")
     p.add_argument("--no-cache", action="store_true", help="bake the reference afresh")
     prog = p.add_mutually_exclusive_group()
     prog.add_argument("--progress", dest="progress", action="store_true", default=None,
@@ -151,6 +167,12 @@ def run(args: argparse.Namespace) -> int:
     if args.tune_renders is not None and args.tune_renders < 1:
         raise UsageError("--tune-renders must be at least 1")
     spec = radius_from_args(args)
+    if args.limit and args.limit_rays < 1:
+        raise UsageError("--limit-rays must be at least 1")
+    if args.limit:
+        from compositor.eval.limit import parse_thicknesses
+
+        thicknesses = parse_thicknesses(args.limit_thickness)
     sets = parse_sets(args.sets)
     _check_sets(sets)
     progress = sys.stderr.isatty() if args.progress is None else args.progress
@@ -174,7 +196,13 @@ def run(args: argparse.Namespace) -> int:
             # Tuned with a filter the user did not ask for, the tuned row would not
             # compare with the rows beside it.
             args.tune_filter = asked[0] if asked else "CrossBilateralFilter"
-        targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
+        if args.sweep:
+            from compositor.eval.sweep import sweep_targets
+
+            targets = (sweep_targets(res.catalog, techniques, args.sweep_filter)
+                       if techniques else [])
+        else:
+            targets = (sample_targets(res.catalog, techniques, filters) if techniques else [])
         targets += chain_targets(args.chain)
         if not targets and not args.tune:
             raise UsageError("nothing to evaluate: give --techniques or --chain")
@@ -213,22 +241,56 @@ def run(args: argparse.Namespace) -> int:
                               frames=args.frames, timing=args.timing, space=args.space,
                               on_result=on_result)
         records, results = list(ev.records), ev.results()
+        limit_text = None
+        lrecs: list = []
+        technique_records = list(records)
+        if args.limit:
+            from compositor.eval.evaluate import evaluate_images
+            from compositor.eval.limit import gap_markdown, render_limits
+
+            say(f"the screen-space limit: {args.limit_rays} rays/px")
+            limits = render_limits(res, scene, size, radius=spec, rays=args.limit_rays,
+                                   thicknesses=thicknesses, timing=args.timing)
+            lrecs = evaluate_images(ref.ao, limits, scene=scene.name, radius=spec.value,
+                                    rays=args.rays, space=args.space)
+            limit_text = gap_markdown(records, lrecs)
+            records += lrecs
+            results += [(r.label, x.image) for r, x in zip(lrecs, limits)]
     title = (f"SSAO error against run time: {scene.name}, {size[0]}x{size[1]}, "
              f"{spec.describe()}, {args.rays} rays")
     settings = _settings(args, scene, size, spec, ref)
     # The report is made whole in a folder of its own, then swapped in: a
     # failure leaves the previous report as it was, not half of each.
+    plot = None
     with replaced_folder(args.output) as folder:
         files = write_report(records, folder, reference=ref.ao, results=results,
                              metric=args.metric, title=title)
         _augment_json(files.json, settings, tuned)
         _augment_markdown(files.markdown, settings, tuned)
+        if limit_text:
+            text = files.markdown.read_text(encoding="utf-8")
+            files.markdown.write_text(text.rstrip("\n") + "\n\n" + limit_text,
+                                      encoding="utf-8")
+        if args.sweep:
+            from compositor.eval.limit import thickness_label
+            from compositor.eval.sweep import sweep_markdown, sweep_plot
+
+            lines = [r for r in lrecs if r.filter != thickness_label(0.0)]
+            plot = sweep_plot(technique_records, folder / "sweep.png",
+                              metric=args.metric if args.metric != "rmse" else "psnr",
+                              limits=lines, title=title)
+            text = files.markdown.read_text(encoding="utf-8")
+            files.markdown.write_text(text.rstrip("\n") + "\n\n"
+                                      + sweep_markdown(technique_records, lines),
+                                      encoding="utf-8")
     if args.quiet:
         return 0
     print(markdown_table(records, args.metric))
+    if limit_text:
+        print(limit_text)
     if tuned is not None:
         print(tuned.summary())
-    for path in (files.json, files.markdown, files.pareto, files.sheet):
+    for path in (files.json, files.markdown, files.pareto, files.sheet, plot):
         if path is not None:
             print(f"wrote {args.output / path.name}")
     return 0
