@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     from compositor.commands._common import parse_size
     from compositor.eval.limit import LIMIT_CHAIN
     from compositor.eval.reference import bake_reference
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--sample", default="cornell")
