@@ -26,8 +26,8 @@ from compositor.eval.radius import RadiusSpec
 from compositor.eval.scene_eval import EvalOptions, evaluate_cases
 from compositor.eval.scene_set import load_scene_set
 from compositor.eval.worker import ResourceSpec
-from compositor.resources import default_samples_cfg
-from compositor.ssao.sample import SampleChoices
+from compositor.resource_groups import default_samples_cfg
+from compositor.ssao.choices import SampleChoices
 
 
 def _untimed(results) -> list:

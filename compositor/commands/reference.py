@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     if args.radius is None:
         from compositor.eval.radius import WORLD_LENGTH
-        from compositor.ssao.sample import SPECS
+        from compositor.ssao.choices import SPECS
 
         args.radius = float(SPECS[WORLD_LENGTH].default_uniform)
     if scheduler_address(args.scheduler) is None and args.tile_rows is None:

@@ -189,7 +189,7 @@ def _radii(entry: dict, at: Any, default: RadiusSpec) -> list[RadiusSpec]:
 def load_scene_set(path: str | Path, default_radius: RadiusSpec) -> list[SceneCase]:
     """The cases of the scene set at ``path`` (TOML, JSON or samples.cfg)."""
     from compositor.scene.load import load_mesh
-    from compositor.scene.samples import load_sample, sample_names
+    from compositor.scene.presets import load_sample, sample_names
 
     path = Path(path)
     try:

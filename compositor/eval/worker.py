@@ -50,7 +50,7 @@ class ResourceSpec:
         """A new :class:`~compositor.api.Resources` (the caller releases it)."""
         from compositor.api import Resources
         from compositor.errors import UsageError
-        from compositor.resources import default_resources_cfg
+        from compositor.resource_groups import default_resources_cfg
 
         cfg = self.cfg or str(default_resources_cfg())
         if not Path(cfg).is_file():

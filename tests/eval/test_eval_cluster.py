@@ -20,7 +20,7 @@ from compositor.eval.cache import ArrayCache  # noqa: E402
 from compositor.eval.cluster import DaskRunner, InProcess  # noqa: E402
 from compositor.eval.radius import RadiusSpec, bake_matching_reference  # noqa: E402
 from compositor.eval.tiles import TiledBake, bake_many, bake_tiled, tile_rows  # noqa: E402
-from compositor.scene.samples import load_sample  # noqa: E402
+from compositor.scene.presets import load_sample  # noqa: E402
 
 SCENE_SET = """
 [[scene]]

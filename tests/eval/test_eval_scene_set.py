@@ -9,7 +9,7 @@ from compositor.cli import main
 from compositor.errors import ScriptError
 from compositor.eval.radius import RadiusSpec
 from compositor.eval.scene_set import load_scene_set
-from compositor.resources import default_samples_cfg
+from compositor.resource_groups import default_samples_cfg
 
 DEFAULT = RadiusSpec.world(2.0)
 

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from compositor.defs.model import MaterialDef
-from compositor.resources import ResourceConfig, default_resources_cfg
+from compositor.resource_groups import ResourceConfig, default_resources_cfg
 from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, expand_includes
 from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES
 
@@ -28,7 +28,7 @@ DEBUG_VIEWS = ["ShowDepth", "ShowNormals", "ShowViewPos"]
 
 @pytest.fixture(scope="module")
 def library():
-    from compositor.script.load import load_config
+    from compositor.library.load import load_config
 
     libs = load_config(ResourceConfig.parse(default_resources_cfg()), cache=False)
     return libs["General"]
