@@ -1,7 +1,7 @@
 """The Python API: resources, compiled graphs, frames.
 
     from compositor import Resources
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     res = Resources.from_cfg()                        # the project's resources.cfg
     graph = res.compile("SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600),
@@ -40,7 +40,7 @@ from compositor.graph.describe import describe, to_dot
 from compositor.graph.model import RenderGraph
 from compositor.graph.textures import Limits
 from compositor.library import Library
-from compositor.resources import ResourceConfig, ResourceGroup, default_resources_cfg
+from compositor.resource_groups import ResourceConfig, ResourceGroup, default_resources_cfg
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -116,7 +116,7 @@ class Resources:
             if self.config is None:
                 raise UsageError("no resource configuration to load scripts from")
             try:
-                from compositor.script.load import load_config
+                from compositor.library.load import load_config
             except ImportError as exc:
                 raise UsageError(f"the script compiler is not available ({exc})") from None
             self._libraries = load_config(self.config)

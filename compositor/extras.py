@@ -18,6 +18,8 @@ EXTRAS: dict[str, tuple[str, ...]] = {
     "eval": ("embreex", "skimage", "flip_evaluator", "matplotlib"),
     "viewer": ("glfw", "imgui_bundle"),
     "pytest": ("pytest", "pytest_regressions"),
+    # only with --scheduler (compositor.eval.cluster checks it there)
+    "dask": ("dask", "distributed"),
 }
 
 _EXTRA_OF = {module: extra for extra, modules in EXTRAS.items() for module in modules}

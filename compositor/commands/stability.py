@@ -15,6 +15,10 @@ bound is set). The exit status is 1 when any case fails.
 record per case x chain: ``technique``, ``filter``, ``case``, ``nan``,
 ``inf``, ``out_of_range``, ``error`` (null where no reference is defined),
 and ``group``, ``bound``, ``passed``, ``size``, ``reference``, ``note``.
+
+``--scheduler ADDRESS`` (or ``$DASK_SCHEDULER_ADDRESS``) runs one task per
+case on a Dask cluster; the records are judged here in case order, so they
+are the same as in-process.
 """
 from __future__ import annotations
 
@@ -30,6 +34,8 @@ EXTRAS = ("eval",)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
+    from compositor.eval.cluster import add_scheduler_argument
+
     p = subparsers.add_parser(
         "stability", help="NaN/Inf/range and error growth of every technique x filter on "
                           "extreme cases",
@@ -64,6 +70,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", metavar="FILE.md", type=Path, default=None,
                    help="also write a Markdown summary per case and the full table")
     p.add_argument("--no-cache", action="store_true", help="bake references afresh")
+    add_scheduler_argument(p)
     prog = p.add_mutually_exclusive_group()
     prog.add_argument("--progress", dest="progress", action="store_true", default=None,
                       help="one line per case on stderr (default: when stderr is a terminal)")
@@ -77,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.eval.stability import (SweepSettings, format_table, markdown_summary,
                                            run_sweep)
     from compositor.eval.stability_cases import cases, select
-    from compositor.ssao.sample import SampleChoices
+    from compositor.ssao.choices import SampleChoices
 
     all_cases = cases()
     if args.group:
@@ -122,6 +129,9 @@ def run(args: argparse.Namespace) -> int:
     def log(text: str) -> None:
         print(text, file=sys.stderr, flush=True)
 
+    from compositor.eval.cluster import open_runner
+    from compositor.eval.worker import ResourceSpec
+
     res = resources_from_args(args)
     from compositor.commands._output import refuse_inputs, resource_files
     refuse_inputs(args.output, [res.config.path, *resource_files(res.groups.values())])
@@ -129,8 +139,10 @@ def run(args: argparse.Namespace) -> int:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques") or list(choices.techniques)
         filters = parse_names(args.filters, "--filters") or list(choices.filters)
-        result = run_sweep(res, chosen, techniques, filters, settings,
-                           log=log if progress else None)
+        with open_runner(args.scheduler) as runner:
+            result = run_sweep(res, chosen, techniques, filters, settings,
+                               log=log if progress else None, runner=runner,
+                               spec=ResourceSpec.from_args(args), progress=progress)
     failed = result.failed
     if args.json:
         out = {"cases": [r.to_json() for r in result.records],

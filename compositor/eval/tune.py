@@ -11,7 +11,7 @@ calibration of the radius, not the same ``r``).
 
 Search: a bounded compass (coordinate pattern) search in parameter space
 normalised to [0, 1] by the OGRE sample's slider ranges as the materials
-declare them (:func:`compositor.ssao.sample.sample_specs`): from the script's defaults, try
+declare them (:func:`compositor.ssao.choices.sample_specs`): from the script's defaults, try
 each coordinate a step up and down, move to any improvement, halve the step
 when no move improves, stop at ``min_step`` or after ``budget`` renders.
 Deterministic (the renders are: fixed noise textures), derivative free, and
@@ -36,6 +36,7 @@ DEFAULT_STEP = 0.25
 MIN_STEP = 1.0 / 64.0
 #: Parameters never tuned by default: the radius (the reference's) and counts (time).
 NOT_TUNED = frozenset(RADIUS_PARAMS) | {"cSampleCount", "cNumDirections", "cNumSteps",
+                                        "cSliceCount", "cStepsPerSide",
                                         "cIterativeScaling"}
 
 
@@ -68,11 +69,11 @@ def tuning_axes(technique: str, defaults: dict[str, Any],
     ``names`` None: the OGRE sample's sliders of ``technique`` less
     :data:`NOT_TUNED` (the sample length when that leaves nothing). Otherwise
     the uniforms named, each with the range its script declares if it has one
-    (``specs``: :func:`compositor.ssao.sample.sample_specs`), else a range
+    (``specs``: :func:`compositor.ssao.choices.sample_specs`), else a range
     guessed from its default (:func:`compositor.defs.slider.spec_for`).
     """
     from compositor.defs.slider import spec_for
-    from compositor.ssao.sample import PARAMS
+    from compositor.ssao.choices import PARAMS
 
     specs = specs or {}
     notes: list[str] = []
@@ -293,7 +294,7 @@ def tune_technique(res: Any, scene: Any, reference: np.ndarray, technique: str,
             if name in known:
                 graph.set_param(name, value)
                 defaults[name.rpartition(":")[2]] = value
-        from compositor.ssao.sample import sample_specs
+        from compositor.ssao.choices import sample_specs
         axes, notes = tuning_axes(technique, defaults, names, sample_specs(res.catalog))
         for a in axes:
             if a.uniform not in known:

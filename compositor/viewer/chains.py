@@ -3,7 +3,7 @@
 Any of them is a chain the browser builds (a compositor alone is a chain of
 one, as ``compositor render --chain NAME`` takes it). Declared ``chain``
 objects come first, then compositors, each sorted by name; the SSAO sample's
-technique and filter pickers (:mod:`compositor.ssao.sample`) are one use of
+technique and filter pickers (:mod:`compositor.ssao.choices`) are one use of
 the browser on top of this list, not the only one.
 """
 from __future__ import annotations

@@ -3,7 +3,7 @@
 The browser shows any chain or compositor of the resource groups
 (:func:`compositor.viewer.chains.browsable_chains`). A preset adds pickers
 that build a chain out of parts the scripts hold (the SSAO sample:
-technique x filter [x modulate], :class:`compositor.ssao.browser.SsaoPreset`).
+technique x filter [x modulate], :class:`compositor.viewer.ssao_preset.SsaoPreset`).
 The application and the panel talk to a preset only through this interface,
 so neither knows the SSAO sample; the preset's choices and picks live in the
 :class:`~compositor.viewer.state.ViewerState` (the keys cycle them).
@@ -39,6 +39,6 @@ class Preset(Protocol):
 
 def default_preset() -> Preset:
     """The browser's preset: the SSAO sample (imported only when a browser opens)."""
-    from compositor.ssao.browser import SsaoPreset
+    from compositor.viewer.ssao_preset import SsaoPreset
 
     return SsaoPreset()

@@ -6,7 +6,7 @@ import math
 import pytest
 
 from compositor.defs.slider import SliderSyntaxError, guessed_spec, parse, spec_for
-from compositor.script.load import compile_text
+from compositor.library.load import compile_text
 
 PROGRAM = """\
 fragment_program P glsl

@@ -14,7 +14,7 @@ from compositor.eval.evaluate import render_target, sample_targets, tune_objecti
 from compositor.eval.radius import RadiusSpec
 from compositor.eval.reference import bake_reference
 from compositor.eval.tune import Axis, compass_search, tune_technique, tuning_axes
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def test_start_outside_the_range_is_clipped():
 def specs():
     """The sample's sliders as the project's materials declare them."""
     from compositor.api import Resources
-    from compositor.ssao.sample import sample_specs
+    from compositor.ssao.choices import sample_specs
 
     return sample_specs(Resources.from_cfg().catalog)
 

@@ -20,8 +20,8 @@ from ssao_scenes import GBuffer
 
 @functools.lru_cache(maxsize=None)
 def _library():
-    from compositor.resources import ResourceConfig, default_resources_cfg
-    from compositor.script.load import load_config
+    from compositor.resource_groups import ResourceConfig, default_resources_cfg
+    from compositor.library.load import load_config
 
     return load_config(ResourceConfig.parse(default_resources_cfg()), cache=False)["General"]
 
@@ -63,7 +63,19 @@ TECHNIQUES: dict[str, Technique] = {
     # The blur's tap spacing is set by both passes; the harness runs both with one value.
     "UnsharpMask": Technique("UnsharpMask", "UnsharpMaskFP.glsl", None,
                              ("SSAO/UnsharpMask/GaussianBlurX", "SSAO/UnsharpMask")),
+    "GTAO": Technique("GTAO", "GTAOFP.glsl", None, ("SSAO/GTAO",)),
+    "VisibilityBitmask": Technique("VisibilityBitmask", "VisibilityBitmaskFP.glsl", None,
+                                   ("SSAO/VisibilityBitmask",)),
+    # its back-face layer here: every surface a slab BACK_FACE_SLAB thick
+    "VisibilityBitmaskBackFaces": Technique(
+        "VisibilityBitmaskBackFaces", "VisibilityBitmaskBackFacesFP.glsl", None,
+        ("SSAO/VisibilityBitmaskBackFaces",)),
 }
+
+#: The thickness of the analytic back-face layer VisibilityBitmaskBackFaces
+#: gets (world units behind every surface; where the G-buffer is
+#: background, none).
+BACK_FACE_SLAB = 1.0
 
 #: Techniques with a sample count uniform (name -> (uniform, default)).
 SAMPLE_COUNTS = {"Crytek": "cSampleCount", "HemisphereMC": "cSampleCount",
@@ -84,6 +96,11 @@ def run_technique(runner: ShaderRunner, name: str, gbuf: GBuffer,
             "sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
         if tech.kernel_sampler:
             textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
+        if name == "VisibilityBitmaskBackFaces":
+            z = gbuf.view_depth()
+            with np.errstate(invalid="ignore"):
+                back = np.where(z > 0.0, z + BACK_FACE_SLAB, 0.0).astype(np.float32)
+            textures["sBackDepth"] = Texture(back, address="clamp")
         out = runner.run(tech.fragment, size, textures, {**cam, **params}, defines)
     # the occlusion texture is PF_FLOAT32_R: only red survives
     return out[..., 0]
@@ -127,12 +144,13 @@ def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dic
 # Filters (SSAO/Post/*)
 # --------------------------------------------------------------------------
 
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 class _FilterDefaults(Mapping):
     """filter -> its material's parameters, read when first asked for."""
 
-    _MATERIALS = {"SmartBoxFilter": "SSAO/Post/SmartBoxFilter",
+    _MATERIALS = {"EdgeAwareFilter": "SSAO/Post/EdgeAwareFilter",
+                  "SmartBoxFilter": "SSAO/Post/SmartBoxFilter",
                   # X and Y share their values (test_ssao_scripts checks it)
                   "CrossBilateralFilter": "SSAO/HorizonBased/CrossBilateralFilter/X"}
 
@@ -168,6 +186,10 @@ def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBu
         out = runner.run("BoxFilterFP.glsl", size, {"sOcclusion": occ}, view, defines)
     elif name == "SmartBoxFilter":
         out = runner.run("SmartBoxFilterFP.glsl", size,
+                         {"sOcclusion": occ, **normals, "sDepth": depth},
+                         {**cam, **params}, defines)
+    elif name == "EdgeAwareFilter":
+        out = runner.run("EdgeAwareFilterFP.glsl", size,
                          {"sOcclusion": occ, **normals, "sDepth": depth},
                          {**cam, **params}, defines)
     elif name == "CrossBilateralFilter":

@@ -8,7 +8,7 @@ from compositor.api import Resources
 from compositor.gl.context import shared_context
 from compositor.viewer.app import ShutdownReport
 from compositor.viewer.params import defaults, graph_params
-from compositor.ssao.sample import sample_chain, sample_specs
+from compositor.ssao.choices import sample_chain, sample_specs
 
 
 @pytest.fixture(scope="module")
@@ -118,7 +118,7 @@ def test_shutdown_report_allowance():
 
 
 def test_the_ssao_preset_names_the_ogre_sliders_and_the_tooltip_says_declared_or_guessed(res):
-    from compositor.ssao.browser import SsaoPreset
+    from compositor.viewer.ssao_preset import SsaoPreset
     from compositor.viewer.panel import tooltip
 
     preset = SsaoPreset()

@@ -15,7 +15,7 @@ import pytest
 
 from compositor.api import Resources
 from compositor.gl.context import shared_context
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 from compositor.viewer.chains import browsable_chains
 from compositor.viewer.deps import graph_dependencies
 from compositor.viewer.params import graph_params
