@@ -1,12 +1,14 @@
 """Write the built-in scenes (media/meshes/*.glb).
 
-    python -m tools.make_scenes            # write media/meshes/cornell.glb, nave.glb
+    python -m tools.make_scenes            # write media/meshes/*.glb and the cathedral's texture
     python -m tools.make_scenes --check    # compare with the checked-in files
     python -m tools.make_scenes --stats    # triangles, bounds, closedness, depth range
 
 The scenes are built from primitives (``compositor.scene.primitives``) by
-``tools/scene_cornell.py`` and ``tools/scene_nave.py``, deterministically: a
-rerun writes the same bytes. Their cameras live in ``samples.cfg``.
+``tools/scene_cornell.py``, ``tools/scene_nave.py`` and
+``tools/scene_cathedral.py`` (with its stone texture,
+media/textures/cathedral_stone_64x64.png), deterministically: a rerun writes
+the same bytes. Their cameras live in ``samples.cfg``.
 """
 from __future__ import annotations
 
@@ -22,7 +24,8 @@ import numpy as np  # noqa: E402
 
 from compositor.scene.export import glb_bytes  # noqa: E402
 from compositor.scene.model import Scene  # noqa: E402
-from tools import scene_cornell, scene_nave  # noqa: E402
+from tools import scene_cathedral, scene_cornell, scene_nave  # noqa: E402
+from tools.png8 import encode_rgba8, write_rgba8  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_OUT = ROOT / "media" / "meshes"
@@ -31,6 +34,12 @@ DEFAULT_OUT = ROOT / "media" / "meshes"
 SCENES: dict[str, Callable[[], Scene]] = {
     "cornell.glb": scene_cornell.build,
     "nave.glb": scene_nave.build,
+    "cathedral.glb": scene_cathedral.build,
+}
+TEXTURES = ROOT / "media" / "textures"
+#: texture file name -> generator of its pixels
+IMAGES: dict[str, Callable[[], np.ndarray]] = {
+    "cathedral_stone_64x64.png": scene_cathedral.stone_texture,
 }
 
 
@@ -42,6 +51,15 @@ def generate(out_dir: str | Path = DEFAULT_OUT) -> list[Path]:
         path = out_dir / name
         path.write_bytes(glb_bytes(build().meshes))
         written.append(path)
+    return written
+
+
+def generate_textures(out_dir: str | Path = TEXTURES) -> list[Path]:
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, make in IMAGES.items():
+        written.append(write_rgba8(out_dir / name, make()))
     return written
 
 
@@ -63,12 +81,21 @@ def check(out_dir: str | Path = DEFAULT_OUT) -> list[str]:
             continue
         for key, w in want.items():
             g = got[key]
+            if (w.uvs is None) != (g.uvs is None) or g.material != w.material or (
+                    w.uvs is not None and not np.allclose(g.uvs, w.uvs, atol=1e-6)):
+                problems.append(f"{path}: mesh '{key}' texture coordinates or material differ")
+        for key, w in want.items():
+            g = got[key]
             same = (g.vertices.shape == w.vertices.shape and g.faces.shape == w.faces.shape
                     and np.array_equal(g.vertices, w.vertices)
                     and np.array_equal(g.faces, w.faces)
                     and np.allclose(g.normals, w.normals, atol=1e-6))
             if not same:
                 problems.append(f"{path}: mesh '{key}' differs from the generator's output")
+    for name, make in IMAGES.items():
+        path = TEXTURES / name
+        if not path.is_file() or path.read_bytes() != encode_rgba8(make()):
+            problems.append(f"{path}: missing or differs from the generator's output")
     return problems
 
 
@@ -99,13 +126,14 @@ def main(argv: list[str] | None = None) -> int:
         for p in problems:
             print(p, file=sys.stderr)
         if not problems:
-            print(f"{len(SCENES)} scenes in {args.out} match the generators")
+            print(f"{len(SCENES)} scenes in {args.out} and {len(IMAGES)} textures match the "
+                  "generators")
         return 1 if problems else 0
     if args.stats:
         for build in SCENES.values():
             print(stats(build()))
         return 0
-    for path in generate(args.out):
+    for path in [*generate(args.out), *generate_textures()]:
         print(f"wrote {path} ({path.stat().st_size} bytes)")
     return 0
 

@@ -15,7 +15,7 @@ def test_checked_in_scenes_match_the_generators():
 def test_rerun_writes_identical_bytes(tmp_path):
     a = make_scenes.generate(tmp_path / "a")
     b = make_scenes.generate(tmp_path / "b")
-    assert [p.name for p in a] == ["cornell.glb", "nave.glb"]
+    assert [p.name for p in a] == ["cornell.glb", "nave.glb", "cathedral.glb"]
     for pa, pb in zip(a, b):
         assert pa.read_bytes() == pb.read_bytes()
 
@@ -35,7 +35,21 @@ def test_check_notices_a_changed_scene(tmp_path, monkeypatch):
     assert make_scenes.main(["--check", "--out", str(tmp_path)]) == 1
 
 
-@pytest.mark.parametrize("build", [make_scenes.scene_cornell.build, make_scenes.scene_nave.build])
+def test_check_notices_changed_texture_coordinates(tmp_path):
+    from compositor.scene.export import save_glb
+    from tools import scene_cathedral
+
+    make_scenes.generate(tmp_path)
+    scene = scene_cathedral.build()
+    floor = next(m for m in scene.meshes if m.name == "floor")
+    floor.uvs = floor.uvs + np.float32(0.25)
+    save_glb(scene.meshes, tmp_path / "cathedral.glb")
+    problems = make_scenes.check(tmp_path)
+    assert any("cathedral.glb" in p and "floor" in p and "texture" in p for p in problems)
+
+
+@pytest.mark.parametrize("build", [make_scenes.scene_cornell.build, make_scenes.scene_nave.build,
+                                   make_scenes.scene_cathedral.build])
 def test_stats_lists_every_mesh(build):
     scene = build()
     text = make_scenes.stats(scene)
