@@ -124,7 +124,8 @@ def sample_targets(catalog: Any, techniques: Sequence[str], filters: Sequence[st
     from compositor.ssao.sample import SampleChoices, sample_chain
 
     choices = SampleChoices.from_catalog(catalog)
-    for what, names, known in (("technique", techniques, choices.techniques),
+    for what, names, known in (("technique", techniques,
+                                choices.techniques + choices.variants),
                                ("filter", filters, choices.filters)):
         for n in names:
             if n not in known:

@@ -44,13 +44,17 @@ def _choices(catalog: Catalog):
     return choices
 
 
-def _pick(given: str | None, known: Sequence[str], what: str) -> list[str]:
+def _pick(given: str | None, known: Sequence[str], what: str,
+          variants: Sequence[str] = ()) -> list[str]:
+    """The names of ``given``, each one of ``known`` or ``variants``; all of
+    ``known`` (the variants only when named) when nothing is given."""
     if not given:
         return list(known)
     names = [n.strip() for n in given.split(",") if n.strip()]
-    unknown = [n for n in names if n not in known]
+    unknown = [n for n in names if n not in known and n not in variants]
     if unknown:
-        raise UsageError(f"unknown {what} {', '.join(unknown)}; known: {', '.join(known)}")
+        raise UsageError(f"unknown {what} {', '.join(unknown)}; known: "
+                         f"{', '.join([*known, *variants])}")
     if not names:
         raise UsageError(f"--{what}s names no {what}")
     return names
@@ -64,7 +68,7 @@ def grid(catalog: Catalog, techniques: str | None = None, filters: str | None = 
     from compositor.ssao.sample import sample_chain
 
     choices = _choices(catalog)
-    ts = _pick(techniques, choices.techniques, "technique")
+    ts = _pick(techniques, choices.techniques, "technique", choices.variants)
     fs = _pick(filters, choices.filters, "filter")
     if modulate and not choices.has_modulate:
         raise UsageError("--modulate: the scripts have no SSAO/Post/Modulate")

@@ -190,10 +190,13 @@ class SampleChoices:
     debug_views: list[str] = field(default_factory=list)
     has_gbuffer: bool = False
     has_modulate: bool = False
+    #: Techniques' variants (``SSAO/<Group>/<Technique>`` compositors, e.g.
+    #: ``HalfRes/Crytek``): chosen by name, never part of the default set.
+    variants: list[str] = field(default_factory=list)
 
     @classmethod
     def from_catalog(cls, catalog: Catalog) -> "SampleChoices":
-        techniques, filters, views = [], [], []
+        techniques, filters, views, variants = [], [], [], []
         for name in catalog.compositors:
             if not name.startswith(PREFIX) or name == GBUFFER:
                 continue
@@ -209,9 +212,11 @@ class SampleChoices:
                 tail = name[len(PREFIX):]
                 if "/" not in tail:
                     techniques.append(tail)
+                elif tail.count("/") == 1 and not tail.startswith("GBuffer/"):
+                    variants.append(tail)
         return cls(_ordered(techniques, TECHNIQUES), _ordered(filters, FILTERS),
                    _ordered(views, DEBUG_VIEWS), GBUFFER in catalog.compositors,
-                   MODULATE in catalog.compositors)
+                   MODULATE in catalog.compositors, sorted(variants))
 
     @property
     def usable(self) -> bool:
