@@ -274,6 +274,10 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
             for name, ms in passes.items():
                 key = key_of.get(name)
                 if key not in declared:
+                    # a technique's variant (SSAO/HalfRes/<T>) declares no
+                    # fetches: its passes still count as the technique's time
+                    if key is not None and key[0] == f"SSAO/{cell.technique}":
+                        sums["own"][0] += ms
                     continue
                 fetch_by_pass[name] = declared[key].total
                 floor_by_pass[name] = _median(floor_ms[key])

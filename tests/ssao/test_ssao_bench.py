@@ -216,3 +216,16 @@ def test_the_documented_ogre_baseline_loads():
     assert set(base.frames) == {(t, "NoFilter") for t in ("HemisphereMC", "Crytek",
                                                           "HorizonBased", "Volumetric",
                                                           "UnsharpMask")}
+
+
+def test_a_half_resolution_variant_counts_its_passes(res, cornell):
+    """HalfRes/<T> is benched by name: no floor (its passes declare no
+    fetches), but its technique time is the sum of its own passes (background
+    mask, technique at half size, upsample), not zero."""
+    (cell,) = grid(res.catalog, "HalfRes/HorizonBased", "NoFilter")
+    rep = run_bench(res, cornell, [cell], (64, 48), frames=2)
+    (rec,) = rep.records
+    own = [ms for name, ms in rec.passes.items() if name.startswith("SSAO/HalfRes/HorizonBased")]
+    assert len(own) == 3
+    assert rec.technique_ms == pytest.approx(sum(own))
+    assert rec.technique_ms > 0 and rec.ratio is None

@@ -1,0 +1,274 @@
+"""OGRE 1.12's side of README's Speed tables: the original SSAO sample's
+scripts (../shared/ogre-scripts/SSAO, OGRE's own shaders) rendering one of
+our scenes, whole frames timed, written as a baseline file that
+``compositor bench --baseline FILE`` reads.
+
+    .venv/bin/python tools/ogre_bench.py --sample cathedral --frames 15 \\
+        -o docs/baselines/ogre-1.12-cathedral-800x600.json
+
+Needs Debian's OGRE (``apt-get install python3-ogre-1.12 xvfb``: the bindings
+are for /usr/bin/python3) and runs it under ``xvfb-run``. Two processes: this
+one (the project's venv) writes the scene's meshes as flat binary arrays, a
+child ``/usr/bin/python3`` (this file with ``--ogre``) builds them as OGRE
+meshes (ManualObject), with OGRE's built-in BaseWhite as the plain scene
+does here, and for the plain scene and every technique x filter of the
+sample renders warm-up frames, then ``--frames`` frames each wall-clock timed
+around ``renderOneFrame`` (the swap to the Xvfb window waits for llvmpipe to
+finish the frame); medians. The G-buffer is OGRE's: its run-time shader
+system's ``gbuffer normal_viewdepth viewpos`` (scheme GBuffer), as the
+sample's C++ hands it to every object through handleSchemeNotFound.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import statistics
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = ROOT.parent.parent / "shared" if not (ROOT.parent / "shared").is_dir() else ROOT.parent / "shared"
+TECHNIQUES = ["HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "UnsharpMask",
+              "CreaseShading"]
+FILTERS = ["NoFilter", "CrossBilateralFilter"]
+
+
+# -- the project's side ------------------------------------------------------
+def export_scene(sample: str, folder: Path) -> dict:
+    sys.path.insert(0, str(ROOT))
+    import numpy as np
+
+    from compositor.scene.samples import load_sample
+
+    scene = load_sample(sample)
+    meshes = []
+    for i, m in enumerate(scene.meshes):
+        v = np.concatenate([m.vertices, m.normals], axis=1).astype("<f4")
+        (folder / f"m{i}.v").write_bytes(v.tobytes())
+        (folder / f"m{i}.i").write_bytes(np.ascontiguousarray(m.faces, dtype="<u4").tobytes())
+        meshes.append({"name": m.name, "vertices": len(m.vertices), "faces": len(m.faces)})
+    c = scene.camera
+    return {"scene": scene.name, "triangles": scene.triangle_count, "meshes": meshes,
+            "camera": {"position": list(map(float, c.position)),
+                       "target": list(map(float, c.target)), "fovy": float(c.fovy),
+                       "near": float(c.near), "far": float(c.far)},
+            "background": list(scene.background)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sample", default="cornell")
+    ap.add_argument("--size", default="800x600")
+    ap.add_argument("--frames", type=int, default=15)
+    ap.add_argument("--warmup", type=int, default=5)
+    ap.add_argument("--techniques", default=",".join(TECHNIQUES))
+    ap.add_argument("--filters", default=",".join(FILTERS))
+    ap.add_argument("--ogre-media", type=Path, default=None,
+                    help="OGRE 1.12's Samples/Media (a source checkout): the SSAO sample's "
+                         "GLSL programs, which neither Debian nor ../shared holds")
+    ap.add_argument("-o", "--output", type=Path, required=True)
+    ap.add_argument("--ogre", type=Path, help=argparse.SUPPRESS)   # the child's job file
+    args = ap.parse_args(argv)
+    if args.ogre:
+        return ogre_main(args.ogre)
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        job = export_scene(args.sample, folder)
+        w, h = (int(x) for x in args.size.lower().split("x"))
+        job.update({"folder": str(folder), "size": [w, h], "frames": args.frames,
+                    "warmup": args.warmup, "media": str(SHARED / "ogre-media"),
+                    "scripts": str(SHARED / "ogre-scripts"),
+                    "sample_media": str(args.ogre_media) if args.ogre_media else None,
+                    "cells": [[t, f] for t in args.techniques.split(",")
+                              for f in args.filters.split(",")],
+                    "result": str(folder / "result.json")})
+        (folder / "job.json").write_text(json.dumps(job))
+        for attempt in range(3):            # OGRE under Xvfb segfaults now and then at start
+            r = subprocess.run(["xvfb-run", "-a", "-s", f"-screen 0 {w + 64}x{h + 64}x24",
+                                "/usr/bin/python3", __file__, "-o", "-", "--ogre",
+                                str(folder / "job.json")])
+            # the result is written before OGRE shuts down, which may crash
+            if (folder / "result.json").is_file():
+                break
+            print(f"OGRE run failed (exit {r.returncode}), retrying", file=sys.stderr)
+        else:
+            print("OGRE never finished a run", file=sys.stderr)
+            return 1
+        result = json.loads((folder / "result.json").read_text())
+    load = os.getloadavg()
+    out = {"label": f"OGRE 1.12 (Debian's python3-ogre-1.12), the original SSAO sample's "
+                    f"scripts, scene {job['scene']} ({job['triangles']} triangles), {w}x{h}, "
+                    f"Mesa llvmpipe under Xvfb, whole frames wall clock, medians of "
+                    f"{args.frames}",
+           "measured": datetime.datetime.now().isoformat(timespec="minutes"),
+           "how": f"python tools/ogre_bench.py --sample {args.sample} --size {args.size} "
+                  f"--frames {args.frames}; load average after {load[0]:.1f}",
+           "scene": job["scene"], "size": [w, h],
+           "baseline": {"frame_ms": result["plain"]},
+           "records": [{"technique": t, "filter": f, "frame_ms": ms}
+                       for (t, f), ms in ((tuple(k.split("/")), v)
+                                          for k, v in result["cells"].items())],
+           "failed": result.get("failed", [])}
+    text = json.dumps(out, indent=1) + "\n"
+    if str(args.output) == "-":
+        sys.stdout.write(text)
+    else:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        args.output.write_text(text)
+        print(f"wrote {args.output}")
+    return 0
+
+
+# -- OGRE's side (/usr/bin/python3, Debian's bindings) -------------------------
+def ogre_main(job_file: Path) -> int:
+    import Ogre
+    import Ogre.Bites
+    import Ogre.RTShader
+
+    job = json.loads(Path(job_file).read_text())
+    w, h = job["size"]
+
+    class SchemeHandler(Ogre.MaterialManager_Listener):
+        """The sample's handleSchemeNotFound: every object draws the GBuffer
+        scheme with SSAO/GBuffer's RTSS technique."""
+
+        def handleSchemeNotFound(self, index, scheme, mat, lod, rend):
+            if scheme != "GBuffer":
+                return None
+            g = Ogre.MaterialManager.getSingleton().getByName("SSAO/GBuffer")
+            for t in g.getTechniques():
+                if t.getSchemeName() == "GBuffer":
+                    return t
+            return None
+
+    class App(Ogre.Bites.ApplicationContext):
+        def oneTimeConfig(self):
+            # no config dialog: OGRE's GL3Plus render system, as the sample ran
+            root = self.getRoot()
+            rs = root.getRenderSystemByName("OpenGL 3+ Rendering Subsystem")
+            root.setRenderSystem(rs)
+            return True
+
+        def locateResources(self):
+            # not Bites' own: Debian's resources.cfg names packs it does not ship
+            rgm = Ogre.ResourceGroupManager.getSingleton()
+            for sub in ("RTShaderLib/materials", "RTShaderLib/GLSL", "ShadowVolume"):
+                rgm.addResourceLocation(f"/usr/share/OGRE/Media/{sub}", "FileSystem",
+                                        "OgreInternal")
+            media = Path(job["media"])
+            for sub in ("materials/programs/GLSL", "materials/programs/GLSL120",
+                        "materials/programs/GLSL150", "materials/programs/GLSL400",
+                        "materials/textures"):
+                rgm.addResourceLocation(str(media / sub), "FileSystem", "SSAO")
+            rgm.addResourceLocation(job["scripts"], "FileSystem", "SSAO")
+            rgm.addResourceLocation(str(Path(job["scripts"]) / "SSAO"), "FileSystem", "SSAO")
+            if job.get("sample_media"):
+                sm = Path(job["sample_media"])
+                for sub in ("materials/programs/SSAO", "materials/programs/GLSL",
+                            "materials/programs/GLSL150", "materials/textures/SSAO"):
+                    if (sm / sub).is_dir():
+                        rgm.addResourceLocation(str(sm / sub), "FileSystem", "SSAO")
+
+    app = App("ogre_bench")
+    app.initApp()
+    root = app.getRoot()
+    win = app.getRenderWindow()
+    win.resize(w, h)
+    scn = root.createSceneManager()
+    shadergen = Ogre.RTShader.ShaderGenerator.getSingleton()
+    shadergen.addSceneManager(scn)
+    handler = SchemeHandler()
+    Ogre.MaterialManager.getSingleton().addListener(handler)
+    scn.setAmbientLight(Ogre.ColourValue(0.2, 0.2, 0.2))
+    light = scn.createLight()
+    light.setType(Ogre.Light.LT_DIRECTIONAL)
+    light.setDiffuseColour(Ogre.ColourValue(0.8, 0.8, 0.8))
+    ln = scn.getRootSceneNode().createChildSceneNode()
+    ln.attachObject(light)
+    ln.setDirection(Ogre.Vector3(0.3, -0.5, -1.0), Ogre.Node.TS_WORLD)
+    folder = Path(job["folder"])
+    for i, m in enumerate(job["meshes"]):
+        vb = (folder / f"m{i}.v").read_bytes()
+        ib = (folder / f"m{i}.i").read_bytes()
+        mo = scn.createManualObject(f"mesh{i}")
+        mo.begin("BaseWhite", Ogre.RenderOperation.OT_TRIANGLE_LIST)
+        for k, vals in enumerate(struct.iter_unpack("<6f", vb)):
+            mo.position(vals[0], vals[1], vals[2])
+            mo.normal(vals[3], vals[4], vals[5])
+        for a, b, c in struct.iter_unpack("<3I", ib):
+            mo.triangle(a, b, c)
+        mo.end()
+        mesh = mo.convertToMesh(f"bench_mesh{i}")
+        ent = scn.createEntity(mesh)
+        scn.getRootSceneNode().createChildSceneNode().attachObject(ent)
+    cam = scn.createCamera("cam")
+    c = job["camera"]
+    cam.setNearClipDistance(c["near"])
+    cam.setFarClipDistance(c["far"])
+    cam.setFOVy(Ogre.Radian(Ogre.Degree(c["fovy"])))
+    cam.setAspectRatio(w / h)
+    cn = scn.getRootSceneNode().createChildSceneNode()
+    cn.attachObject(cam)
+    cn.setPosition(Ogre.Vector3(*c["position"]))
+    cn.lookAt(Ogre.Vector3(*c["target"]), Ogre.Node.TS_WORLD)
+    vp = win.addViewport(cam)
+    vp.setBackgroundColour(Ogre.ColourValue(*job["background"][:3]))
+    cm = Ogre.CompositorManager.getSingleton()
+
+    def frames() -> float:
+        for _ in range(job["warmup"]):
+            root.renderOneFrame()
+        ts = []
+        for _ in range(job["frames"]):
+            t = time.perf_counter()
+            root.renderOneFrame()
+            ts.append((time.perf_counter() - t) * 1e3)
+        return round(statistics.median(ts), 2)
+
+    result = {"plain": frames(), "cells": {}, "failed": []}
+    for t, f in job["cells"]:
+        names = ["SSAO/GBuffer", f"SSAO/{t}", f"SSAO/Post/{f}"]
+        # a compositor whose materials OGRE cannot use renders nothing: its
+        # frame is not the sample's, so it is not timed
+        unsupported = []
+        for n in names:
+            comp = Ogre.CompositorManager.getSingleton().getByName(n, "SSAO")
+            if comp is None:
+                unsupported.append(f"{n} (not defined)")
+                continue
+            comp.load()
+            if comp.getNumSupportedTechniques() == 0:
+                unsupported.append(f"{n} (no supported technique)")
+        if unsupported:
+            result["failed"].append(f"{t}/{f}: " + ", ".join(unsupported))
+            print(t, f, "not run:", unsupported, flush=True)
+            continue
+        try:
+            for n in names:
+                cm.addCompositor(vp, n)
+                cm.setCompositorEnabled(vp, n, True)
+            result["cells"][f"{t}/{f}"] = frames()
+        except Exception as exc:              # a compositor OGRE cannot build
+            result["failed"].append(f"{t}/{f}: {exc}")
+        finally:
+            for n in reversed(names):
+                try:
+                    cm.removeCompositor(vp, n)
+                except Exception:
+                    pass
+        print(t, f, result["cells"].get(f"{t}/{f}"), flush=True)
+    Path(job["result"]).write_text(json.dumps(result))
+    app.closeApp()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
