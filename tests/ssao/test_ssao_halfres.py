@@ -12,6 +12,7 @@ from ssao_run import GBUFFER, TECHNIQUES, render
 
 HALF = ["HalfRes/Crytek", "HalfRes/HemisphereMC", "HalfRes/HorizonBased",
         "HalfRes/Volumetric"]
+FILTERED = [h.replace("HalfRes/", "HalfResFiltered/") for h in HALF]
 SIZE = (160, 120)
 #: least correlation of half and full resolution (8x8 block means). Crytek's
 #: half-resolution picture departs more from its full-resolution one (0.63
@@ -23,7 +24,7 @@ AGREE = {"Crytek": 0.5, "HemisphereMC": 0.9, "HorizonBased": 0.9, "Volumetric": 
 def test_variants_are_named_not_defaults(res):
     c = SampleChoices.from_catalog(res.catalog)
     assert c.techniques == list(TECHNIQUES)
-    assert c.variants == sorted(HALF)
+    assert c.variants == sorted(HALF + FILTERED)
     cells = grid(res.catalog, ",".join(HALF), "NoFilter,CrossBilateralFilter")
     assert [cell.label for cell in cells][:2] == ["HalfRes/Crytek/NoFilter",
                                                    "HalfRes/Crytek/CrossBilateralFilter"]
@@ -40,6 +41,26 @@ def test_the_technique_runs_on_a_quarter_of_the_pixels(res, technique):
     full = plan.texture("SSAO/GBuffer:occlusion")
     assert (full.width, full.height) == (161, 120)
     assert (half.width, half.height) in {(80, 60), (81, 60)}
+
+
+@pytest.mark.parametrize("technique", FILTERED)
+def test_filtered_variant_filters_at_half_resolution(res, technique):
+    plan = res.plan(f"SSAO/GBuffer,SSAO/{technique},SSAO/Post/NoFilter", (160, 120))
+    for name in ("occlusionHalf", "blurHalf", "filteredHalf"):
+        tex = plan.texture(f"SSAO/{technique}:{name}")
+        assert (tex.width, tex.height) == (80, 60), name
+
+
+@pytest.mark.parametrize("technique", ["Crytek", "HorizonBased"])
+def test_filtered_variant_stays_close_to_the_full_resolution_filter(res, cornell, technique):
+    full, (mrt,) = render(res, f"SSAO/{technique}/CrossBilateralFilter", SIZE, cornell,
+                          textures=[(GBUFFER, 2)])
+    half, _ = render(res, f"SSAO/GBuffer,SSAO/HalfResFiltered/{technique},SSAO/Post/NoFilter",
+                     SIZE, cornell)
+    geo = mrt[..., 0] > 0
+    half = half[..., 0]
+    assert np.all(np.isfinite(half)) and np.all(half[~geo] == 1.0)
+    assert float(np.abs(half[geo] - full[..., 0][geo]).mean()) < 0.05
 
 
 @pytest.fixture(scope="module")
