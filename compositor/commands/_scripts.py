@@ -14,7 +14,7 @@ from pathlib import Path
 from compositor.errors import UsageError
 from compositor.library import Library
 from compositor.resources import (DEFAULT_GROUP, ResourceConfig, ResourceGroup,
-                                  default_resources_cfg)
+                                  default_resources_cfg, single_file_display)
 from compositor.script.load import load_config
 
 
@@ -41,6 +41,9 @@ def resource_config(args: argparse.Namespace) -> ResourceConfig:
         group = cfg.groups.setdefault(DEFAULT_GROUP, ResourceGroup(DEFAULT_GROUP))
         if path.is_file() and path.suffix.lower() == ".zip":
             group.add_location("Zip", path)
+        elif not path.is_dir():
+            raise UsageError(f"--location '{loc}' is a file; a location is a folder or a .zip "
+                             f"file")
         else:
             group.add_location("FileSystem", path, recursive=True)
     return cfg
@@ -62,7 +65,7 @@ def _base_config(args: argparse.Namespace) -> ResourceConfig:
 
 def selected_files(args: argparse.Namespace) -> set[str] | None:
     """The script files named on the command line (None: all of the group)."""
-    files = {str(Path(p).resolve()) for p in args.paths if Path(p).is_file()
+    files = {str(single_file_display(p)) for p in args.paths if Path(p).is_file()
              and Path(p).suffix.lower() != ".zip"}
     return files or None
 

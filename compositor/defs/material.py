@@ -33,7 +33,7 @@ from __future__ import annotations
 
 from compositor.defs.keywords import (BadValue, Ctx, Keyword, KeywordTable, boolean,
                                       check_choice, check_numbers, choice, colour, enum, flag,
-                                      integer, keep, number, string)
+                                      index, integer, keep, number, string)
 from compositor.defs import pixel_formats
 from compositor.defs.model import (CompositorTextureRef, MaterialDef, PassDef,
                                    TechniqueDef, TextureUnitDef)
@@ -52,6 +52,7 @@ TEXTURE_TYPES = {"1d": "1d", "2d": "2d", "3d": "3d", "cubic": "cubic", "2darray"
 
 def _texture(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
     t.texture = p.values[0].value
+    t.texture_loc = p.loc(p.values[0])
     for v in p.values[1:]:
         word = v.value
         if word in TEXTURE_TYPES:
@@ -87,6 +88,7 @@ def _anim_texture(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
     else:                                                    # NAME... DURATION
         number(p, len(vals) - 1, c, "a duration in seconds")
     t.texture = vals[0].value
+    t.texture_loc = p.loc(vals[0])
     t.attributes["anim_texture"] = tuple(v.value for v in vals)
 
 
@@ -103,6 +105,7 @@ def _cubic_texture(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
         c.warning(p, "separateUV is no longer supported by OGRE; the faces form one cube map",
                   vals[-1])
     t.texture = vals[0].value
+    t.texture_loc = p.loc(vals[0])
     t.texture_type = "cubic"
     t.attributes["cubic_texture"] = tuple(v.value for v in vals)
 
@@ -115,7 +118,7 @@ def _content_type(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
             raise BadValue(p.values[0], "'content_type compositor' expects a compositor and a "
                                         "texture: 'content_type compositor COMPOSITOR TEXTURE "
                                         "[MRT_INDEX]'")
-        mrt = integer(p, 3, c, "an MRT index", unsigned=True) if len(p.values) > 3 else 0
+        mrt = index(p, 3, c, "an MRT index") if len(p.values) > 3 else 0
         t.compositor_ref = CompositorTextureRef(p.values[1].value, p.values[2].value, mrt,
                                                 loc=p.loc())
     elif len(p.values) > 1:
