@@ -11,7 +11,8 @@ round renders one frame of every chain in turn (forward, then backward
 order), each finished and wall-clock timed (scene included, 8-bit output as
 a window's): load hits all of them alike, and the ratios of the medians hold
 on a busy machine where the absolute times do not. Printed: medians, each
-over the plain scene, and a ``HalfRes/<T>`` chain over its ``<T>``.
+over the plain scene, and a ``HalfRes/<T>`` chain over its ``<T>`` (a
+``HalfResFiltered/<T>/NoFilter`` over ``<T>/CrossBilateralFilter``).
 """
 from __future__ import annotations
 
@@ -67,7 +68,14 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for lab in labels:
         tech, _, filt = lab.rpartition("/")
-        full = lab.replace("HalfRes/", "", 1) if lab.startswith("HalfRes/") else None
+        # the full-resolution chain of the same picture: HalfResFiltered/<T>
+        # with NoFilter does what <T> with the cross-bilateral filter does
+        if lab.startswith("HalfResFiltered/") and filt == "NoFilter":
+            full = tech.replace("HalfResFiltered/", "", 1) + "/CrossBilateralFilter"
+        elif lab.startswith("HalfRes/"):
+            full = lab.replace("HalfRes/", "", 1)
+        else:
+            full = None
         rows.append({"chain": lab, "frame_ms": round(med[lab], 2),
                      "over_plain": round(med[lab] / plain, 3),
                      "over_full_resolution": (round(med[lab] / med[full], 3)

@@ -87,8 +87,8 @@ def main(argv: list[str] | None = None) -> int:
                     "warmup": args.warmup, "media": str(SHARED / "ogre-media"),
                     "scripts": str(SHARED / "ogre-scripts"),
                     "sample_media": str(args.ogre_media) if args.ogre_media else None,
-                    "cells": [[t, f] for t in args.techniques.split(",")
-                              for f in args.filters.split(",")],
+                    "cells": [[t, f] for t in args.techniques.split(",") if t
+                              for f in args.filters.split(",") if f],
                     "result": str(folder / "result.json")})
         (folder / "job.json").write_text(json.dumps(job))
         for attempt in range(3):            # OGRE under Xvfb segfaults now and then at start
