@@ -104,10 +104,12 @@ def main(argv: list[str] | None = None) -> int:
             return 1
         result = json.loads((folder / "result.json").read_text())
     load = os.getloadavg()
-    out = {"label": f"OGRE 1.12 (Debian's python3-ogre-1.12), the original SSAO sample's "
-                    f"scripts, scene {job['scene']} ({job['triangles']} triangles), {w}x{h}, "
-                    f"Mesa llvmpipe under Xvfb, whole frames wall clock, medians of "
-                    f"{args.frames}",
+    what = ("the original SSAO sample's scripts" if job["cells"] else
+            "the plain scene only (no compositor), every mesh drawn with OGRE's built-in "
+            "BaseWhite (back faces culled, as OGRE's default)")
+    out = {"label": f"OGRE 1.12 (Debian's python3-ogre-1.12), {what}, scene {job['scene']} "
+                    f"({job['triangles']} triangles), {w}x{h}, Mesa llvmpipe under Xvfb, "
+                    f"whole frames wall clock, medians of {args.frames}",
            "measured": datetime.datetime.now().isoformat(timespec="minutes"),
            "how": f"python tools/ogre_bench.py --sample {args.sample} --size {args.size} "
                   f"--frames {args.frames}; load average after {load[0]:.1f}",

@@ -229,3 +229,16 @@ def test_a_half_resolution_variant_counts_its_passes(res, cornell):
     assert len(own) == 3
     assert rec.technique_ms == pytest.approx(sum(own))
     assert rec.technique_ms > 0 and rec.ratio is None
+
+
+@pytest.mark.parametrize("scene", ["cornell", "cathedral"])
+def test_the_ogre_plain_scene_baselines_load(scene):
+    """tools/ogre_bench.py's plain-scene files: the scene, size and OGRE's
+    plain frame, no technique records (OGRE's SSAO programs are not here)."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "docs" / "baselines" / \
+        f"ogre-1.12-plain-{scene}-800x600.json"
+    base = load_baseline(path)
+    assert base.scene == scene and base.size == (800, 600)
+    assert base.frames == {} and base.scene_only_ms is not None and base.scene_only_ms > 0
