@@ -1,5 +1,4 @@
 #version 330 core
-#extension GL_ARB_texture_gather : require
 // SSAO/HalfRes/Upsample_fp: a half-resolution occlusion brought to full
 // resolution, depth-aware (joint bilateral upsampling, Kopf et al. 2007).
 //
@@ -20,6 +19,9 @@
 // only) the nearest low sample is taken; NaN occlusion reads 1. Branch-free
 // and no texelFetch (both cost on llvmpipe, docs/ssao.md): one gather of the
 // four occlusions, four depth fetches and the pixel's own.
+
+// textureGather in GLSL 3.30 (llvmpipe has it; core from 4.00)
+#extension GL_ARB_texture_gather : require
 
 uniform sampler2D sOcclusionHalf;    // the half-resolution occlusion, from `input 0`
 uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z, 0 = background

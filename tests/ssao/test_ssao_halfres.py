@@ -17,7 +17,7 @@ SIZE = (160, 120)
 #: least correlation of half and full resolution (8x8 block means). Crytek's
 #: half-resolution picture departs more from its full-resolution one (0.63
 #: measured; why is not analysed), though it is no worse against the
-#: ray-traced reference (README "Speed": cornell RMSE 0.194 against 0.198)
+#: ray-traced reference (README "Speed": Cornell RMSE 0.193 against 0.196)
 AGREE = {"Crytek": 0.5, "HemisphereMC": 0.9, "HorizonBased": 0.9, "Volumetric": 0.9}
 
 
