@@ -39,6 +39,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--techniques", default=None)
     ap.add_argument("--filters", default="NoFilter,CrossBilateralFilter")
     ap.add_argument("--frames", type=int, default=15)
+    ap.add_argument("--variant-set", metavar="NAME=VALUE", action="append", default=[],
+                    help="also time every chain with this parameter set (repeatable: "
+                         "all of them together), interleaved with the chains as they are")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     w, h = (int(x) for x in args.size.lower().split("x"))
@@ -50,6 +53,18 @@ def main(argv: list[str] | None = None) -> int:
         graphs = [res.compile("", (w, h), timing="off", output_format="PF_BYTE_RGBA")]
         graphs += [res.compile(c.chain, (w, h), timing="off", output_format="PF_BYTE_RGBA")
                    for c in cells]
+        if args.variant_set:
+            from compositor.commands._common import parse_sets
+
+            sets = parse_sets(args.variant_set)
+            tag = " [" + ",".join(args.variant_set) + "]"
+            for c in cells:
+                g = res.compile(c.chain, (w, h), timing="off", output_format="PF_BYTE_RGBA")
+                for name, value in sets:
+                    if name.rpartition(":")[2] in {n.rpartition(":")[2] for n in g.params}:
+                        g.set_param(name, value)
+                graphs.append(g)
+                labels.append(c.label + tag)
         try:
             for g in graphs:                       # warm-up: compile variants, first draws
                 for _ in range(2):
@@ -67,7 +82,8 @@ def main(argv: list[str] | None = None) -> int:
     load_after = os.getloadavg()[0]
     rows = []
     for lab in labels:
-        tech, _, filt = lab.rpartition("/")
+        base_label, _, _ = lab.partition(" [")
+        tech, _, filt = base_label.rpartition("/")
         # the full-resolution chain of the same picture: HalfResFiltered/<T>
         # with NoFilter does what <T> with the cross-bilateral filter does
         if lab.startswith("HalfResFiltered/") and filt == "NoFilter":
@@ -76,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
             full = lab.replace("HalfRes/", "", 1)
         else:
             full = None
+        if base_label != lab:                # a --variant-set chain: over the chain as it is
+            full = base_label
         rows.append({"chain": lab, "frame_ms": round(med[lab], 2),
                      "over_plain": round(med[lab] / plain, 3),
                      "over_full_resolution": (round(med[lab] / med[full], 3)
