@@ -178,8 +178,11 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
     normal = Fetch("normal", 1)
     if technique == "HemisphereMC":
         n = _count(p, "cSampleCount", 32, 256)
-        f = [normal, Fetch("depth", 1), Fetch("depth", n, "disk", r, True)]
-        if n != 32:
+        march = int(round(float(p.get("cMarchSteps", 0.0)))) if math.isfinite(
+            float(p.get("cMarchSteps", 0.0))) else 0
+        march = max(0, min(16, march))
+        f = [normal, Fetch("depth", 1), Fetch("depth", n * max(march, 1), "disk", r, True)]
+        if n != 32 or march:
             f.append(Fetch("kernel", n, "point"))
         return [PassFetches("SSAO/HemisphereMC", f)]
     if technique == "Crytek":
@@ -192,6 +195,18 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
         return [PassFetches("SSAO/HorizonBased", [normal, Fetch("depth", 1),
                                                   Fetch("rotation", 1),
                                                   Fetch("depth", d * s, "rays", r, True)])]
+    if technique in ("GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces"):
+        slices = _count(p, "cSliceCount", 2, 16)
+        steps = _count(p, "cStepsPerSide", 8, 32)
+        n = 2 * slices * steps
+        # each step reads its pixel's depth and normal (the plane it lies on),
+        # with back faces also the back-face depth
+        f = [normal, Fetch("depth", 1), Fetch("depth", n, "rays", r, True),
+             Fetch("normal", n, "rays", r, True)]
+        if technique == "VisibilityBitmaskBackFaces":
+            return [PassFetches("SSAO/VisibilityBitmaskBackFaces",
+                                f + [Fetch("depth", n, "rays", r, True)])]
+        return [PassFetches(f"SSAO/{technique}", f)]
     if technique == "Volumetric":
         n = _count(p, "cSampleCount", 32, 256)
         f = [normal, Fetch("depth", 1), Fetch("depth", n, "disk", 0.5 * r, True)]
@@ -229,6 +244,11 @@ def filter_fetches(filter: str, params: Mapping[str, float] | None = None) -> li
                             [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
                              Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
                             None, comp)]
+    if filter == "EdgeAwareFilter":
+        return [PassFetches("SSAO/Post/EdgeAwareFilter",
+                            [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
+                             Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
+                            None, comp)]
     if filter == "CrossBilateralFilter":
         out = [_mask(comp)]
         for axis, pattern in (("X", "line_x"), ("Y", "line_y")):
@@ -246,8 +266,8 @@ MODULATE = PassFetches("SSAO/Post/Modulate", [Fetch("scene", 2)], None, "SSAO/Po
 
 #: What this module declares (the sample's own techniques and filters).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
-              "UnsharpMask")
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+              "UnsharpMask", "GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 
 def chain_fetches(technique: str, filter: str, params: Mapping[str, float] | None = None,

@@ -33,7 +33,7 @@ TECHNIQUES: dict[str, Technique] = {
         **_LENGTHS, "cOffsetScale": 0.01, "cDefaultAccessibility": 0.5,
         "cEdgeHighlight": 0.0, "cSampleCount": 32.0, "cIterativeScaling": 0.0}),
     "HemisphereMC": Technique("HemisphereMC", "HemisphereMCFP.glsl", "sKernel", {
-        **_LENGTHS, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0}),
+        **_LENGTHS, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0, "cMarchSteps": 0.0}),
     "HorizonBased": Technique("HorizonBased", "HorizonBasedFP.glsl", "sRand", {
         **_LENGTHS, "cAngleBias": 0.2, "cNumDirections": 4.0, "cNumSteps": 7.0}),
     "Volumetric": Technique("Volumetric", "VolumetricFP.glsl", "sKernel", {
@@ -43,7 +43,23 @@ TECHNIQUES: dict[str, Technique] = {
         "cKernelSize": 3.0}),
     "UnsharpMask": Technique("UnsharpMask", "UnsharpMaskFP.glsl", None, {
         "cKernelWidthBias": 1.0, "cLambda": 5.0}),
+    "GTAO": Technique("GTAO", "GTAOFP.glsl", None, {
+        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cFalloffRange": 0.02,
+        "cThinOccluder": 0.0, "cSampleDistribution": 0.5}),
+    "VisibilityBitmask": Technique("VisibilityBitmask", "VisibilityBitmaskFP.glsl", None, {
+        **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 1.5,
+        "cSampleDistribution": 0.5}),
+    # its back-face layer here: every surface a slab BACK_FACE_SLAB thick
+    "VisibilityBitmaskBackFaces": Technique(
+        "VisibilityBitmaskBackFaces", "VisibilityBitmaskBackFacesFP.glsl", None, {
+            **_LENGTHS, "cSliceCount": 2.0, "cStepsPerSide": 8.0, "cThickness": 1.5,
+            "cSampleDistribution": 0.5}),
 }
+
+#: The thickness of the analytic back-face layer VisibilityBitmaskBackFaces
+#: gets (world units behind every surface; where the G-buffer is
+#: background, none).
+BACK_FACE_SLAB = 1.0
 
 #: Techniques with a sample count uniform (name -> (uniform, default)).
 SAMPLE_COUNTS = {"Crytek": "cSampleCount", "HemisphereMC": "cSampleCount",
@@ -64,6 +80,11 @@ def run_technique(runner: ShaderRunner, name: str, gbuf: GBuffer,
             "sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
         if tech.kernel_sampler:
             textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
+        if name == "VisibilityBitmaskBackFaces":
+            z = gbuf.view_depth()
+            with np.errstate(invalid="ignore"):
+                back = np.where(z > 0.0, z + BACK_FACE_SLAB, 0.0).astype(np.float32)
+            textures["sBackDepth"] = Texture(back, address="clamp")
         out = runner.run(tech.fragment, size, textures, {**cam, **params}, defines)
     # the occlusion texture is PF_FLOAT32_R: only red survives
     return out[..., 0]
@@ -107,9 +128,10 @@ def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dic
 # Filters (SSAO/Post/*)
 # --------------------------------------------------------------------------
 
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 FILTER_DEFAULTS = {
+    "EdgeAwareFilter": {"cEdgeTolerance": 0.02},
     "SmartBoxFilter": {"cPhotometricExponent": 10.0},
     "CrossBilateralFilter": {"cPhotometricExponent": 10.0, "cSpatialSigma": 3.0},
 }
@@ -134,6 +156,10 @@ def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBu
         out = runner.run("BoxFilterFP.glsl", size, {"sOcclusion": occ}, view, defines)
     elif name == "SmartBoxFilter":
         out = runner.run("SmartBoxFilterFP.glsl", size,
+                         {"sOcclusion": occ, **normals, "sDepth": depth},
+                         {**cam, **params}, defines)
+    elif name == "EdgeAwareFilter":
+        out = runner.run("EdgeAwareFilterFP.glsl", size,
                          {"sOcclusion": occ, **normals, "sDepth": depth},
                          {**cam, **params}, defines)
     elif name == "CrossBilateralFilter":
