@@ -214,8 +214,9 @@ class SampleChoices:
     debug_views: list[str] = field(default_factory=list)
     has_gbuffer: bool = False
     has_modulate: bool = False
-    #: Techniques' variants (``SSAO/<Group>/<Technique>`` compositors, e.g.
-    #: ``HalfRes/Crytek``): chosen by name, never part of the default set.
+    #: Techniques' variants (``SSAO/<Group>/<Technique>`` compositors whose
+    #: last part is a technique, e.g. ``HalfRes/Crytek``): chosen by name,
+    #: never part of the default set.
     variants: list[str] = field(default_factory=list)
 
     @classmethod
@@ -240,7 +241,10 @@ class SampleChoices:
                     variants.append(tail)
         return cls(_ordered(techniques, TECHNIQUES), _ordered(filters, FILTERS),
                    _ordered(views, DEBUG_VIEWS), GBUFFER in catalog.compositors,
-                   MODULATE in catalog.compositors, sorted(variants))
+                   MODULATE in catalog.compositors,
+                   # a variant names its technique last; other helpers
+                   # (SSAO/Limit/DepthMarch) are no technique's variant
+                   sorted(v for v in variants if v.rpartition("/")[2] in techniques))
 
     @property
     def usable(self) -> bool:

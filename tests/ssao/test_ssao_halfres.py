@@ -116,3 +116,16 @@ def test_upsample_is_depth_aware_at_silhouettes(res, cornell, pairs):
     err_sharp = float(np.abs(sharp[..., 0] - reference[..., 0])[edge].mean())
     err_blend = float(np.abs(blend[..., 0] - reference[..., 0])[edge].mean())
     assert err_sharp < err_blend
+
+
+def test_a_helper_compositor_is_no_variant():
+    """SSAO/<Group>/<Name> is a variant only where <Name> is a technique."""
+    from compositor.defs.model import CompositorDef
+    from compositor.graph.catalog import Catalog
+    from compositor.library import Library
+
+    lib = Library()
+    for name in ("SSAO/GBuffer", "SSAO/Crytek", "SSAO/Post/NoFilter", "SSAO/Fast/Crytek",
+                 "SSAO/Limit/DepthMarch"):
+        lib.compositors[name] = CompositorDef(name)
+    assert SampleChoices.from_catalog(Catalog(lib)).variants == ["Fast/Crytek"]
