@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Mapping
 
 from compositor.library import Library
-from compositor.resources import ResourceGroup, data_root
+from compositor.resource_groups import ResourceGroup, data_root
 
 #: OGRE's name for the group of its own resources.
 BUILTIN_GROUP = "OgreInternal"
@@ -37,7 +37,7 @@ def with_builtins(libraries: Mapping[str, Library], groups: Mapping[str, Resourc
     if BUILTIN_GROUP in libs or all(any(name in lib.materials for lib in libs.values())
                                     for name in BUILTIN_MATERIALS):
         return libs, grps
-    from compositor.script.load import load_group
+    from compositor.library.load import load_group
 
     group = builtin_group()
     libs[BUILTIN_GROUP] = load_group(group, cache=cache)

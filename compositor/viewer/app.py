@@ -42,7 +42,7 @@ from compositor.viewer.input import InputHandler
 from compositor.viewer.overlay import FrameHistory, overlay_lines
 from compositor.viewer.params import ParamInfo, graph_params
 from compositor.viewer.reload import HotReload
-from compositor.ssao.sample import SampleChoices, sample_chain
+from compositor.ssao.choices import SampleChoices, sample_chain
 from compositor.viewer.screenshot import save_png, screenshot_name, unique_path, view_metadata
 from compositor.viewer.state import ViewerState
 from compositor.viewer.window import Window
@@ -131,8 +131,8 @@ class ViewerApp:
     # ------------------------------------------------------------------
     def _open(self) -> None:
         from compositor.api import Resources
-        from compositor.resources import default_resources_cfg
-        from compositor.scene.samples import sample_names
+        from compositor.resource_groups import default_resources_cfg
+        from compositor.scene.presets import sample_names
 
         o = self.options
         cfg = o.resources if o.resources is not None else default_resources_cfg()
@@ -206,7 +206,7 @@ class ViewerApp:
             from compositor.scene.load import load_mesh
             scene = load_mesh(Path(name[len(MESH_PREFIX):]))
         else:
-            from compositor.scene.samples import load_sample
+            from compositor.scene.presets import load_sample
             scene = load_sample(name, self.options.samples_cfg)
         self._scenes[name] = scene
         return scene

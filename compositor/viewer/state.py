@@ -19,8 +19,8 @@ from typing import Any, Sequence
 
 from compositor.errors import UsageError
 from compositor.gl.timing import MODES as TIMING_MODES
-from compositor.ssao.sample import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SampleChoices,
-                                      chain_name)
+from compositor.ssao.choices import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SampleChoices,
+                                     chain_name)
 
 
 def _cycle(items: Sequence[Any], current: Any, step: int) -> Any:

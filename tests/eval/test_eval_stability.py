@@ -21,7 +21,7 @@ from compositor.eval.stability import (ERROR_MARGIN, StabilityRecord, SweepSetti
                                        _allowance, count_bad, format_table, markdown_summary,
                                        masked_rmse, max_viewport, run_sweep)
 from compositor.eval.stability_cases import NOMINAL, Case, cases, scene_builders, select
-from compositor.ssao.sample import FILTERS, TECHNIQUES
+from compositor.ssao.choices import FILTERS, TECHNIQUES
 
 
 @pytest.fixture(scope="module")
@@ -316,7 +316,7 @@ def test_failed_record_fails_the_command(monkeypatch, capsys):
     """A failing case makes the exit status 1 and names the case."""
     import compositor.eval.stability as stab
 
-    real = stab._run_one
+    real = stab._judge_one
 
     def broken(*a, **kw):
         rec = real(*a, **kw)
@@ -324,7 +324,7 @@ def test_failed_record_fails_the_command(monkeypatch, capsys):
             rec.nan, rec.passed = 7, False
         return rec
 
-    monkeypatch.setattr(stab, "_run_one", broken)
+    monkeypatch.setattr(stab, "_judge_one", broken)
     rc = main(["stability", "--quick", "--no-progress", "--no-cache", "--techniques",
                "Volumetric", "--filters", "NoFilter", "--case", "viewport 1x1"])
     assert rc == 1
