@@ -7,7 +7,7 @@ import pytest
 
 from compositor.errors import UsageError
 from compositor.ssao.chains import grid
-from compositor.ssao.sample import SampleChoices
+from compositor.ssao.choices import SampleChoices
 from ssao_run import GBUFFER, TECHNIQUES, render
 
 HALF = ["HalfRes/Crytek", "HalfRes/HemisphereMC", "HalfRes/HorizonBased",
