@@ -29,7 +29,7 @@ sys.path.insert(0, str(ROOT))
 
 def main(argv: list[str] | None = None) -> int:
     from compositor.api import Resources
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
     from compositor.ssao.chains import grid
 
     ap = argparse.ArgumentParser(description=__doc__,

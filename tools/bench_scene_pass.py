@@ -186,7 +186,7 @@ def draw(ctx: moderngl.Context, spec) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     from compositor.gl.context import shared_context
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -43,7 +43,7 @@ def export_scene(sample: str, folder: Path) -> dict:
     sys.path.insert(0, str(ROOT))
     import numpy as np
 
-    from compositor.scene.samples import load_sample
+    from compositor.scene.presets import load_sample
 
     scene = load_sample(sample)
     meshes = []

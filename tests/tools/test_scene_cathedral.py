@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from compositor.scene.samples import load_sample
+from compositor.scene.presets import load_sample
 from tools import scene_cathedral
 
 
