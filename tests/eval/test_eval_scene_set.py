@@ -73,7 +73,10 @@ def test_json_list_or_object_and_samples_cfg(tmp_path):
     assert [(c.name, c.radius.value) for c in load_scene_set(a, DEFAULT)] == [("cornell", 1.5)]
     assert [c.name for c in load_scene_set(b, DEFAULT)] == ["nave", "cornell"]
     every = load_scene_set(default_samples_cfg(), RadiusSpec.screen(0.06))
-    assert [c.name for c in every] == ["cornell", "nave"]
+    from compositor.scene.presets import sample_names
+
+    # every scene samples.cfg lists, in its order (the cathedral since issue 14)
+    assert [c.name for c in every] == sample_names() == ["cornell", "nave", "cathedral"]
     assert all(c.radius == RadiusSpec.screen(0.06) for c in every)
 
 
