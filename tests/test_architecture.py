@@ -50,8 +50,9 @@ ALLOWED: dict[str, set[str]] = {
     "eval": {"errors", "cachedir", "memory", "defs", "library", "graph", "scene", "ssao",
              "api", "resource_groups"},
     "ssao": {"errors", "resource_groups", "defs", "graph", "scene", "eval"},
-    "viewer": {"errors", "cachedir", "resource_groups", "graph", "gl", "scene", "api", "ssao",
-               "commands"},
+    # defs: the slider a parameter's ``//!`` declaration makes (defs/slider.py)
+    "viewer": {"errors", "cachedir", "resource_groups", "defs", "graph", "gl", "scene", "api",
+               "ssao", "commands"},
     "testing": {"cachedir", "api", "gl", "scene"},
     "commands": {"errors", "cachedir", "extras", "resource_groups", "library", "graph", "gl",
                  "scene", "api", "eval", "ssao", "viewer"},

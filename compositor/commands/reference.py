@@ -76,9 +76,11 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     if args.radius is None:
         from compositor.eval.radius import WORLD_LENGTH
-        from compositor.ssao.choices import SPECS
+        from compositor.api import Resources
+        from compositor.ssao.choices import sample_default
 
-        args.radius = float(SPECS[WORLD_LENGTH].default_uniform)
+        # The sample's sample length, as its materials set it.
+        args.radius = float(sample_default(Resources.from_cfg().catalog, WORLD_LENGTH))
     if scheduler_address(args.scheduler) is None and args.tile_rows is None:
         result = bake_reference(scene, args.size, args.radius, args.rays,
                                 falloff=args.falloff, seed=args.seed,

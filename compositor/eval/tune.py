@@ -10,8 +10,8 @@ technique has nothing else, e.g. Volumetric, and then said to be a
 calibration of the radius, not the same ``r``).
 
 Search: a bounded compass (coordinate pattern) search in parameter space
-normalised to [0, 1] by the OGRE sample's slider ranges
-(:data:`compositor.ssao.choices.PARAMS`): from the script's defaults, try
+normalised to [0, 1] by the OGRE sample's slider ranges as the materials
+declare them (:func:`compositor.ssao.choices.sample_specs`): from the script's defaults, try
 each coordinate a step up and down, move to any improvement, halve the step
 when no move improves, stop at ``min_step`` or after ``budget`` renders.
 Deterministic (the renders are: fixed noise textures), derivative free, and
@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import statistics
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -62,21 +62,26 @@ class Axis:
 
 
 def tuning_axes(technique: str, defaults: dict[str, Any],
-                names: Sequence[str] | None = None) -> tuple[list[Axis], list[str]]:
+                names: Sequence[str] | None = None,
+                specs: "dict[str, Any] | None" = None) -> tuple[list[Axis], list[str]]:
     """(axes, notes) for ``technique`` with the chain's parameter ``defaults``.
 
     ``names`` None: the OGRE sample's sliders of ``technique`` less
     :data:`NOT_TUNED` (the sample length when that leaves nothing). Otherwise
-    the uniforms named, each with the sample's range if it has one, else a
-    range guessed from its default (:func:`compositor.ssao.choices.spec_for`).
+    the uniforms named, each with the range its script declares if it has one
+    (``specs``: :func:`compositor.ssao.choices.sample_specs`), else a range
+    guessed from its default (:func:`compositor.defs.slider.spec_for`).
     """
-    from compositor.ssao.choices import PARAMS, spec_for
+    from compositor.defs.slider import spec_for
+    from compositor.ssao.choices import PARAMS
 
+    specs = specs or {}
     notes: list[str] = []
     if names is None:
         chosen = [p.uniform for p in PARAMS
-                  if technique in p.used_by and p.kind == "float" and p.uniform not in NOT_TUNED
-                  and p.uniform in defaults]
+                  if technique in p.used_by and p.uniform not in NOT_TUNED
+                  and p.uniform in defaults
+                  and (p.uniform not in specs or specs[p.uniform].kind == "float")]
         if not chosen and WORLD_LENGTH in defaults:
             chosen = [WORLD_LENGTH]
             notes.append(f"{technique} has no parameter but its sample length: tuning "
@@ -99,7 +104,11 @@ def tuning_axes(technique: str, defaults: dict[str, Any],
         if isinstance(value, tuple):
             raise UsageError(f"parameter '{n}' has {len(value)} components; only scalars "
                              f"are tuned")
-        spec = spec_for(n, value)
+        declared = specs.get(n)
+        spec = spec_for(n, value) if declared is None else declared
+        if declared is not None and not declared.lo <= declared.from_uniform(value) <= declared.hi:
+            spec = replace(declared, lo=min(declared.lo, declared.from_uniform(value)),
+                           hi=max(declared.hi, declared.from_uniform(value)))
         if spec.kind == "bool":
             raise UsageError(f"parameter '{n}' is a switch, not tuned")
         axes.append(Axis(n, float(spec.lo), float(spec.hi), float(spec.scale), spec.label))
@@ -285,7 +294,8 @@ def tune_technique(res: Any, scene: Any, reference: np.ndarray, technique: str,
             if name in known:
                 graph.set_param(name, value)
                 defaults[name.rpartition(":")[2]] = value
-        axes, notes = tuning_axes(technique, defaults, names)
+        from compositor.ssao.choices import sample_specs
+        axes, notes = tuning_axes(technique, defaults, names, sample_specs(res.catalog))
         for a in axes:
             if a.uniform not in known:
                 raise UsageError(f"parameter '{a.uniform}' is not used by the compiled "

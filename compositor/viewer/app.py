@@ -1,4 +1,9 @@
-"""The sample browser: one window, one render graph, the loop around them.
+"""The browser: one window, one render graph, the loop around them.
+
+It shows any chain or compositor of the resource groups (a user's own
+scripts through ``--resources`` or ``--location``), with a slider for each
+parameter of the materials its passes use; the SSAO sample's pickers appear
+when the scripts hold the sample.
 
 :class:`ViewerApp` owns the window, the resources (scripts, GL caches) on the
 window's context, the running :class:`~compositor.api.Graph`, the scenes, the
@@ -37,12 +42,13 @@ from compositor.errors import CompositorError, ScriptError, ShaderError, UsageEr
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 from compositor.viewer.camera import FlyCamera, camera_argument, default_speed
+from compositor.viewer.chains import browsable_chains
 from compositor.viewer.deps import graph_dependencies
 from compositor.viewer.input import InputHandler
 from compositor.viewer.overlay import FrameHistory, overlay_lines
 from compositor.viewer.params import ParamInfo, graph_params
 from compositor.viewer.reload import HotReload
-from compositor.ssao.choices import SampleChoices, sample_chain
+from compositor.viewer.preset import Preset, default_preset
 from compositor.viewer.screenshot import save_png, screenshot_name, unique_path, view_metadata
 from compositor.viewer.state import ViewerState
 from compositor.viewer.window import Window
@@ -55,7 +61,7 @@ MESH_PREFIX = "file:"
 class ViewerOptions:
     resources: Path | None = None           # resources.cfg (default: the project's)
     locations: list[Path] = field(default_factory=list)
-    chain: str | None = None                # --chain (None: the SSAO sample)
+    chain: str | None = None                # --chain (None: the SSAO sample, else the first chain)
     technique: str | None = None
     filter: str | None = None
     modulate: bool = False
@@ -75,6 +81,8 @@ class ViewerOptions:
     screenshot_dir: Path = Path(".")
     context_api: str = "auto"               # auto | egl | native
     console: TextIO | None = None           # where messages go (default: stderr)
+    #: Pickers on top of the chain list (default: the SSAO sample's).
+    preset: "Preset | None" = None
 
 
 @dataclass
@@ -154,11 +162,12 @@ class ViewerApp:
         self.resources = Resources.from_cfg(cfg, context=self.glctx)
         for loc in o.locations:
             self.resources.add_location(loc)
-        choices = SampleChoices.from_catalog(self.resources.catalog)
+        self.preset: Preset = o.preset if o.preset is not None else default_preset()
+        choices = self.preset.choices(self.resources.catalog)
         self.state = ViewerState.initial(
             choices, scenes, first, technique=o.technique, filter=o.filter, modulate=o.modulate,
             debug_view=o.debug_view, custom_chain=o.chain or None,
-            size=self.window.framebuffer_size, vsync=o.vsync, show_ui=o.ui, timing=o.timing)
+            chains=browsable_chains(self.resources.catalog), size=self.window.framebuffer_size, vsync=o.vsync, show_ui=o.ui, timing=o.timing)
         for name, value in o.sets:
             self.state.set_param(name, value)
         self.camera = FlyCamera(self.scene.camera, default_speed(self.scene.extent))
@@ -166,7 +175,7 @@ class ViewerApp:
             from compositor.viewer.gui import Gui
             from compositor.viewer.panel import Panel
             self.gui = Gui()
-            self.panel = Panel(self.gui.imgui, self.reset_params)
+            self.panel = Panel(self.gui.imgui, self.reset_params, self.preset)
         self.input = InputHandler(self.state, self.camera, self.gui)
         self.window.install(self.input)
         self.reload = HotReload(self.resources, o.watch_interval) if o.watch else None
@@ -234,8 +243,7 @@ class ViewerApp:
         s = self.state
         if s.custom_chain is not None:
             return s.custom_chain
-        return sample_chain(self.resources.catalog, s.technique, s.filter, s.modulate,
-                            s.debug_view)
+        return self.preset.chain(self.resources.catalog, s)
 
     def _wanted(self) -> tuple:
         return (self.state.chain_key(), self.state.timing)
@@ -322,6 +330,17 @@ class ViewerApp:
     def _new_rows(self) -> None:
         self.rows = graph_params(self.graph.plan, self.resources.catalog, self.graph.params,
                                  self.scene)
+        for row in self.rows:
+            row.spec = self.preset.annotate(row.uniform.rpartition(":")[2], row.spec)
+
+    def _rows_stale(self) -> bool:
+        """Whether the scripts now declare other sliders or values than the rows show."""
+        fresh = graph_params(self.graph.plan, self.resources.catalog, self.graph.params,
+                             self.scene)
+        def key(rows: list[ParamInfo]) -> list[tuple]:
+            return [(r.uniform, r.spec.label, r.spec.lo, r.spec.hi, r.spec.scale, r.spec.kind,
+                     r.spec.log, r.spec.description, r.default) for r in rows]
+        return key(fresh) != key(self.rows)
 
     def reset_params(self) -> None:
         """Every parameter back to the scripts' values."""
@@ -382,7 +401,11 @@ class ViewerApp:
         for e in decision.blocking:
             self._say(e.format())
         if decision.scripts_reloaded and not decision.blocking:
-            self.state.update_choices(SampleChoices.from_catalog(self.resources.catalog))
+            catalog = self.resources.catalog
+            self.state.update_choices(self.preset.choices(catalog),
+                                      browsable_chains(catalog))
+            # Declared ranges and labels may have changed with the scripts.
+            self._rows_dirty = True
         if decision.scene_changed:
             name = self._scene_name()
             self._scenes.pop(name, None)
@@ -461,7 +484,7 @@ class ViewerApp:
                 self.history.push(now, frame.stats)
                 if self._rows_dirty:
                     self._rows_dirty = False
-                    if set(self.graph.params) != self._accepted:
+                    if set(self.graph.params) != self._accepted or self._rows_stale():
                         self._new_rows()
                         self._apply_params()
                 if capture or self.state.screenshot_requests:

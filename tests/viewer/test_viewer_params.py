@@ -8,7 +8,7 @@ from compositor.api import Resources
 from compositor.gl.context import shared_context
 from compositor.viewer.app import ShutdownReport
 from compositor.viewer.params import defaults, graph_params
-from compositor.ssao.choices import SPECS, sample_chain
+from compositor.ssao.choices import sample_chain, sample_specs
 
 
 @pytest.fixture(scope="module")
@@ -27,12 +27,16 @@ def rows_of(res, technique, filter, scene=None):
 
 def test_crytek_rows_are_its_uniforms_with_the_samples_sliders(res):
     rows, accepted = rows_of(res, "Crytek", "NoFilter")
+    SPECS = sample_specs(res.catalog)
     by = {r.uniform: r for r in rows}
     assert set(by) == {n for n in accepted if ":" not in n}     # samplers are not rows
     assert "sNormalDepth" not in by
     for name in ("cSampleInScreenspace", "cSampleLengthScreenSpace", "cSampleLengthWorldSpace",
                  "cOffsetScale", "cDefaultAccessibility", "cEdgeHighlight"):
-        assert by[name].spec is SPECS[name]
+        got, want = by[name].spec, SPECS[name]
+        # The slider the materials declare (the sample adds only its metadata).
+        assert (got.label, got.lo, got.hi, got.scale, got.kind, got.default, got.declared) == \
+            (want.label, want.lo, want.hi, want.scale, want.kind, want.default, True)
         assert by[name].default == pytest.approx(SPECS[name].default_uniform)
         assert by[name].materials == ["SSAO/Crytek"] and by[name].compositors == ["SSAO/Crytek"]
     assert by["cSampleCount"].spec.kind == "int"
@@ -111,3 +115,27 @@ def test_shutdown_report_allowance():
     assert not ShutdownReport(dict(zero, texture=1), zero, "GL_NO_ERROR", 5).clean
     assert not ShutdownReport(zero, zero, "GL_INVALID_OPERATION").clean
     assert ShutdownReport(dict(zero, query=3), zero, "GL_NO_ERROR").clean   # see tracker docs
+
+
+def test_the_ssao_preset_names_the_ogre_sliders_and_the_tooltip_says_declared_or_guessed(res):
+    from compositor.viewer.ssao_preset import SsaoPreset
+    from compositor.viewer.panel import tooltip
+
+    preset = SsaoPreset()
+    rows, _ = rows_of(res, "HorizonBased", "CrossBilateralFilter")
+    for r in rows:
+        r.spec = preset.annotate(r.uniform.rpartition(":")[2], r.spec)
+    by = {r.uniform: r for r in rows}
+    angle = by["cAngleBias"]
+    assert angle.spec.reference == "angle bias (radians)" and angle.spec.declared
+    text = tooltip(angle, 0.3)
+    assert "OGRE sample: angle bias (radians)" in text and "declared range 0 to 1.5708" in text
+    direction = next(r for r in rows if r.uniform.endswith(":cDirection"))
+    assert direction.spec.reference == "" and "range guessed" in tooltip(direction, (1.0, 0.0))
+    # The preset's chain is the sample's.
+    from compositor.viewer.state import ViewerState
+
+    state = ViewerState.initial(preset.choices(res.catalog), ["cornell"], "cornell",
+                                technique="Crytek", filter="BoxFilter")
+    assert [e.compositor for e in preset.chain(res.catalog, state).entries if e.enabled] == \
+        ["SSAO/GBuffer", "SSAO/Crytek", "SSAO/Post/BoxFilter"]
