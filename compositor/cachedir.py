@@ -115,7 +115,7 @@ def atomic_write(path: Path, write: Callable[[BinaryIO], object], *,
                 f.flush()
                 os.fsync(f.fileno())
         if output:
-            os.chmod(tmp, _output_mode(path))
+            os.chmod(tmp, output_mode(path))
         os.replace(tmp, path)
     except BaseException as exc:
         if tmp is not None:
@@ -131,13 +131,15 @@ def atomic_write(path: Path, write: Callable[[BinaryIO], object], *,
     return path
 
 
-def _output_mode(path: Path) -> int:
+def output_mode(path: Path, new: int = 0o666) -> int:
+    """The permissions an output at ``path`` gets: those of the one it
+    replaces, else ``new`` less the umask (not mkstemp's 0600)."""
     try:
         return path.stat().st_mode & 0o7777
     except OSError:
         mask = os.umask(0)
         os.umask(mask)
-        return 0o666 & ~mask
+        return new & ~mask
 
 
 # --------------------------------------------------------------------------

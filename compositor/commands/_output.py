@@ -22,7 +22,7 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Iterator, Sequence
 
-from compositor.cachedir import atomic_write
+from compositor.cachedir import atomic_write, output_mode
 from compositor.errors import OutputError, UsageError
 
 if TYPE_CHECKING:
@@ -88,7 +88,7 @@ def replaced_folder(path: str | Path) -> Iterator[Path]:
         raise OutputError(f"cannot write '{path}': {exc.strerror or exc}") from None
     try:
         yield tmp
-        os.chmod(tmp, _folder_mode(path))
+        os.chmod(tmp, output_mode(path, 0o777))
         if path.exists():
             old = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.",
                                         suffix=".old"))
@@ -110,15 +110,6 @@ def replaced_folder(path: str | Path) -> Iterator[Path]:
             kept = "; the folder there is left as it was" if path.exists() else ""
             raise OutputError(f"cannot write '{path}': {reason}{kept}") from None
         raise
-
-
-def _folder_mode(path: Path) -> int:
-    try:
-        return path.stat().st_mode & 0o7777
-    except OSError:
-        mask = os.umask(0)
-        os.umask(mask)
-        return 0o777 & ~mask
 
 
 def refuse_inputs(out: str | Path | None, inputs: Iterable[str | Path | None],

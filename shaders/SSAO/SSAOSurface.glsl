@@ -29,3 +29,17 @@ SurfacePoint surfacePoint()
     s.face = cross(dFdx(s.p), dFdy(s.p));
     return s;
 }
+
+// The point's sample radius, its direction to the eye and its normal facing
+// the eye (include SSAOCommon.glsl first); false where nothing can be
+// occluded (background, far plane, a radius that is zero, negative or NaN),
+// where a technique writes full accessibility.
+bool shadingPoint(SurfacePoint sp, out float r, out vec3 v, out vec3 n)
+{
+    r = sampleRadius(sp.z);
+    if (!validDepth(sp.z) || !(r > 0.0))
+        return false;
+    v = -sp.p / length(sp.p);
+    n = facingNormal(sp.stored, v, sp.face);
+    return true;
+}

@@ -76,14 +76,13 @@ bool behindSurface(vec3 q, float thick)
 void main()
 {
     SurfacePoint sp = surfacePoint();
-    float z = sp.z;
-    float r = sampleRadius(z);
-    if (!validDepth(z) || !(r > 0.0)) {
+    float r;
+    vec3 v, n;
+    if (!shadingPoint(sp, r, v, n)) {
         fragColour = vec4(1.0);
         return;
     }
-    vec3 v = -sp.p / length(sp.p);
-    vec3 n = facingNormal(sp.stored, v, sp.face);
+    float z = sp.z;
     vec3 t, b;
     tangentFrame(n, t, b);
     int rays = cRayCount > 0.5 ? clamp(int(cRayCount + 0.5), 1, 4096) : 128;

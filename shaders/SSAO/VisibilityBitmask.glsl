@@ -195,14 +195,13 @@ vec2 sliceOf(float phi, int steps)
 void main()
 {
     SurfacePoint sp = surfacePoint();    // before any branch: it takes derivatives
-    float z = sp.z;
-    float r = sampleRadius(z);
-    if (!validDepth(z) || !(r > 0.0)) {
+    float r;
+    vec3 v, n;
+    if (!shadingPoint(sp, r, v, n)) {
         fragColour = vec4(1.0);
         return;
     }
-    vec3 v = -sp.p / length(sp.p);
-    vec3 n = facingNormal(sp.stored, v, sp.face);
+    float z = sp.z;
     float radiusPx = min(r / (z * gFootprint), length(gViewport));
     setupSlices(sp.p, n, radiusPx);
     gR = r;
