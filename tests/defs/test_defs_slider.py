@@ -120,3 +120,39 @@ material B : A
     assert gains[-1].values == (1.5,)
     declared = [p.slider for p in gains if p.slider is not None]
     assert len(declared) == 1 and declared[0].label == "gain" and declared[0].hi == 2.0
+
+
+def test_a_declaration_travels_with_an_imported_abstract_base(make_group):
+    """An abstract material in another file, imported: the derived material's
+    parameter keeps the base's ``//!`` declaration, located in the base's
+    file, and a value given through a variable the derived one sets."""
+    from compositor.library.load import load_group
+
+    lib = load_group(make_group({
+        "p.program": "fragment_program P glsl\n{\n    source p.glsl\n}\n",
+        "base.material": """\
+abstract material Base
+{
+    set $gain 0.5
+    technique { pass { fragment_program_ref P
+    {
+        //! help "how much light"
+        param_named cGain float $gain  //! range 0 2 label "gain"
+    } } }
+}
+""",
+        "b.material": """\
+import Base from base.material
+material B : Base
+{
+    set $gain 1.5
+}
+"""}))
+    assert lib.errors == [], [d.format() for d in lib.errors]
+    (gain,) = [p for p in lib.materials["B"].techniques[0].passes[0].programs["fragment"].params
+               if p.name == "cGain"]
+    assert gain.values == (1.5,)
+    assert gain.slider is not None and gain.slider.label == "gain" and gain.slider.hi == 2.0
+    assert gain.slider.help == "how much light"
+    assert gain.slider.loc.file.endswith("base.material") and gain.slider.loc.line == 6
+    assert "Base" not in lib.materials

@@ -28,11 +28,20 @@ def _library():
 
 @functools.lru_cache(maxsize=None)
 def material_params(material: str) -> dict[str, float]:
-    """The ``param_named`` values a material's fragment program reference
-    sets, in its order (what the executor binds over the program defaults)."""
+    """The scalar ``param_named`` values (the settings) a material's fragment
+    program reference sets, in its order (what the executor binds over the
+    program defaults)."""
     ps = _library().materials[material].techniques[0].passes[0]
     return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params
-            if p.kind == "named"}
+            if p.kind == "named" and p.type == "float"}
+
+
+def material_vector(material: str, uniform: str) -> tuple[float, ...]:
+    """A vector constant a material's fragment program reference sets
+    (the cross bilateral passes' ``cDirection``)."""
+    ps = _library().materials[material].techniques[0].passes[0]
+    return next(tuple(float(v) for v in p.values) for p in ps.programs["fragment"].params
+                if p.kind == "named" and p.name == uniform)
 
 
 @dataclass(frozen=True)
@@ -144,6 +153,9 @@ def run_unsharp_mask(runner: ShaderRunner, gbuf: GBuffer, params: dict, cam: dic
 # Filters (SSAO/Post/*)
 # --------------------------------------------------------------------------
 
+_CROSS_X = "SSAO/HorizonBased/CrossBilateralFilter/X"
+_CROSS_Y = "SSAO/HorizonBased/CrossBilateralFilter/Y"
+
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 class _FilterDefaults(Mapping):
@@ -195,13 +207,15 @@ def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBu
     elif name == "CrossBilateralFilter":
         x = runner.run("CrossBilateralFilterFP.glsl", size,
                        {"sAccessibility": occ, **normals, "sDepth": depth},
-                       {**cam, **params, "cDirection": (1.0, 0.0)}, defines)
+                       {**cam, **params, "cDirection": material_vector(_CROSS_X, "cDirection")},
+                       defines)
         # the intermediate texture is PF_FLOAT32_R: only red survives
         out = runner.run("CrossBilateralFilterFP.glsl", size,
                          {"sAccessibility": Texture(np.ascontiguousarray(x[..., 0]),
                                                     address="clamp"),
                           **normals, "sDepth": depth},
-                         {**cam, **params, "cDirection": (0.0, 1.0)}, defines)
+                         {**cam, **params, "cDirection": material_vector(_CROSS_Y, "cDirection")},
+                         defines)
     else:
         raise KeyError(name)
     return out[..., 0]

@@ -19,7 +19,7 @@ import pytest
 from compositor.defs.model import MaterialDef
 from compositor.resource_groups import ResourceConfig, default_resources_cfg
 from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, expand_includes
-from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES
+from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES, material_vector
 
 SCRIPT_DIR = REPO / "materials" / "SSAO"
 SAMPLE_TECHNIQUES = list(TECHNIQUES)
@@ -96,6 +96,9 @@ def test_samplers_follow_texture_units(library):
                 assert sorted(bound.values()) == list(range(len(ps.texture_units))), mat.name
 
 
+_GLSL_TYPE = {"float": "float", "float2": "vec2", "float3": "vec3", "float4": "vec4"}
+
+
 def test_material_params_name_real_uniforms(library):
     for mat in _my_materials(library):
         for tech in mat.techniques:
@@ -107,8 +110,9 @@ def test_material_params_name_real_uniforms(library):
                     uniforms = _uniforms((SHADER_DIR / prog.source).read_text())
                     for p in ref.params:
                         assert p.name in uniforms, f"{mat.name}: {p.name} not in {prog.source}"
-                        assert uniforms[p.name] == "float", \
-                            f"{mat.name}: slider {p.name} should be a float uniform"
+                        # sliders are floats; a per-pass constant (cDirection) may be a vector
+                        assert uniforms[p.name] == _GLSL_TYPE[p.type], \
+                            f"{mat.name}: {p.name} is {p.type}, the shader's {uniforms[p.name]}"
 
 
 def test_texture_files_exist(library):
@@ -138,7 +142,8 @@ def test_kernel_textures_are_the_ones_the_tests_bind(library):
 
 def _material_params(library, material: str) -> dict[str, float]:
     ps = library.materials[material].techniques[0].passes[0]
-    return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params}
+    return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params
+            if p.type == "float"}
 
 
 #: The uniforms each shader test binds from the materials (names only: the
@@ -189,6 +194,10 @@ def test_filter_defaults_match(library):
             pytest.approx(FILTER_DEFAULTS["CrossBilateralFilter"])
     assert set(FILTER_DEFAULTS["CrossBilateralFilter"]) == {"cPhotometricExponent",
                                                             "cSpatialSigma"}
+    # one program for both passes: the materials set its direction
+    for axis, direction in (("X", (1.0, 0.0)), ("Y", (0.0, 1.0))):
+        assert material_vector(f"SSAO/HorizonBased/CrossBilateralFilter/{axis}",
+                               "cDirection") == direction
 
 
 def test_sample_reference_defaults(library):
@@ -288,3 +297,47 @@ def test_chain_runs_in_the_executor(executor_resources, chain):
     assert open_ >= 0.98
     r, c = pixel_of(CORNELL_CAMERA, 96, 72, (-4.8, 0.2, -4.8))     # floor / back / left corner
     assert ao[r - 1:r + 2, c - 2:c + 2].mean() < open_ - 0.005
+
+
+def _fragment_params(library, material: str) -> dict:
+    ps = library.materials[material].techniques[0].passes[0]
+    return {p.name: p for p in ps.programs["fragment"].params if p.kind == "named"}
+
+
+def test_the_scripts_are_written_with_the_language(library):
+    """Every technique derives from the abstract SSAO/Technique (imported
+    from SSAO.material): its G-buffer units come first, from there."""
+    text = {p.name: p.read_text() for p in SCRIPT_DIR.glob("*.material")}
+    for name in SAMPLE_TECHNIQUES:
+        if name == "UnsharpMask":
+            continue
+        mat = library.materials[f"SSAO/{name}"]
+        units = mat.techniques[0].passes[0].texture_units
+        assert [u.name for u in units[:2]] == ["normal_depth", "view_depth"], name
+        assert [(u.compositor_ref.texture, u.compositor_ref.mrt) for u in units[:2]] == \
+            [("mrt", 0), ("mrt", 2)], name
+    # no script but the bases spells out a G-buffer unit
+    spelled = [n for n, t in text.items() if "content_type compositor SSAO/GBuffer mrt" in t]
+    assert spelled == ["SSAO.material"]
+    assert "SSAO/Technique" not in library.materials     # abstract: never a material
+
+
+def test_sliders_survive_inheritance(library):
+    """The cross bilateral passes inherit their parameters (and their //!
+    declarations) from the abstract SSAO/Post/CrossBilateralFilter; the
+    techniques' radius lines get their values from SSAO/Technique's variables."""
+    base_line = next(i for i, ln in enumerate(
+        (SCRIPT_DIR / "SSAOPost.material").read_text().splitlines(), 1)
+        if "abstract material SSAO/Post/CrossBilateralFilter" in ln)
+    for axis in "XY":
+        params = _fragment_params(library, f"SSAO/HorizonBased/CrossBilateralFilter/{axis}")
+        for name, label in (("cPhotometricExponent", "photometric exponent"),
+                            ("cSpatialSigma", "spatial sigma (px)")):
+            slider = params[name].slider
+            assert slider is not None and slider.label == label, (axis, name)
+            assert slider.loc.file.endswith("SSAOPost.material") and slider.loc.line > base_line
+    sigma = _fragment_params(library, "SSAO/HorizonBased/CrossBilateralFilter/Y")["cSpatialSigma"]
+    assert sigma.slider.lo == 0.25 and sigma.slider.hi == 16.0 and sigma.values == (3.0,)
+    for name in ("Crytek", "HemisphereMC", "GTAO"):
+        radius = _fragment_params(library, f"SSAO/{name}")["cSampleLengthWorldSpace"]
+        assert radius.values == (2.0,) and radius.slider.label == "world-space length"
