@@ -35,7 +35,8 @@ class Kind:
     table: str
     #: The script classes translated into it (the program kind has several).
     classes: tuple[str, ...]
-    #: Script object -> definition (None when the object was too broken).
+    #: Script object -> definition, or a list of them (a chain template
+    #: makes several); None when the object was too broken.
     translate: Callable[["Obj", "Ctx"], Any]
     #: (definition, group name) -> plain data for ``compositor dump --json``.
     dump: Callable[[Any, str], dict]

@@ -67,6 +67,8 @@ def translate(nodes: list[Node], ctx: Ctx) -> Definitions:
                 ctx.unknown_object(node, "a script", top_level_classes())
             continue
         made = kind.translate(node, ctx)
-        if made is not None:
+        if isinstance(made, list):      # one object, several definitions (a chain template)
+            out.tables[kind.table].extend(made)
+        elif made is not None:
             out.tables[kind.table].append(made)
     return out
