@@ -1,6 +1,7 @@
 """Benchmark of the SSAO shaders alone: each pass against its fetch floor.
 
     .venv/bin/python tests/shaders/bench_ssao_shaders.py [--size 800x600] [--repeat 7] [--json]
+        [--define SSAO_UNROLLED=0]
 
 Every technique and filter pass runs on an analytic Cornell-room G-buffer
 (float32, as the sample's) next to its *fetch floor*: the pass's declared
@@ -9,7 +10,8 @@ from the same textures, over a similar footprint, summed with no other
 arithmetic (compositor.ssao.floor). The ratio pass / floor is how much the
 shader's arithmetic and control flow cost on top of its memory traffic.
 `compositor bench` measures the same through the real executor, whole
-frames included; this script needs no scripts and isolates the shaders.
+frames included; this script isolates the shaders (loaded as the executor
+loads them, with their programs' defines).
 
 Times are wall clock around finished passes (``ctx.finish()``), the median
 of ``--repeat`` runs after two warm-ups: llvmpipe's GL timer queries do not
@@ -32,9 +34,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ssao_harness import (KERNEL_FILES, QUAD_VS, SHADER_DIR, ShaderRunner,  # noqa: E402
-                          Texture, camera_uniforms, depth_texture, expand_includes,
-                          kernel_texture)
+from ssao_harness import (KERNEL_FILES, QUAD_VS, ShaderRunner,  # noqa: E402
+                          Texture, camera_uniforms, depth_texture, kernel_texture,
+                          shader_source)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import FILTER_DEFAULTS, TECHNIQUES  # noqa: E402
 
@@ -78,7 +80,7 @@ class Pass:
 
     def __init__(self, ctx: moderngl.Context, vs: str, fs: str, size, textures, uniforms):
         self.ctx = ctx
-        self.prog = ctx.program(vertex_shader=vs, fragment_shader=expand_includes(fs))
+        self.prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
         self.textures = []
         self.runner = ShaderRunner(ctx)
         for unit, (name, data) in enumerate(textures.items()):
@@ -104,7 +106,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--size", default="800x600")
     ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--define", action="append", default=[], metavar="NAME=VALUE",
+                    help="over the programs' own defines (SSAO_UNROLLED=0: the plain loops)")
     args = ap.parse_args(argv)
+    defines = dict(d.split("=", 1) for d in args.define)
     w, h = (int(v) for v in args.size.split("x"))
 
     from compositor.gl.context import shared_context
@@ -120,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     occ = Texture(np.random.default_rng(0).random((h, w)).astype(np.float32), address="clamp")
 
     def technique_pass(name: str, fragment: str, textures: dict, params: dict) -> Pass:
-        fs = (SHADER_DIR / fragment).read_text()
+        fs = shader_source(fragment, defines)
         return Pass(ctx, QUAD_VS, fs, (w, h), textures, {**cam, **params})
 
     passes: dict[str, Pass] = {}

@@ -18,16 +18,19 @@ Conventions match the executor's (see DEVELOPERS.md and docs/ssao.md):
 - camera auto parameters use the OGRE names the materials bind
   (``cViewportSize``, ``cProjection``, ``cFov``, ``farClipDistance``,
   ``nearClipDistance``);
-- ``#include "FILE"`` lines are expanded from ``shaders/SSAO`` (as the
-  program loader does through the resource group);
+- sources go through the project's program loader
+  (:func:`compositor.gl.programs.load_source`): ``#include`` lines resolved
+  by flat name in the resource group, the program's ``preprocessor_defines``
+  and the test's defines inserted after ``#version``, exactly as the
+  executor compiles them (one include rule for tests and product);
 - a texture's addressing is given per :class:`Texture` (``wrap`` as the
   kernel units, ``border``: reads 0 off the texture, as the materials bind
   the G-buffer's depth surface).
 """
 from __future__ import annotations
 
+import functools
 import math
-import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -57,25 +60,39 @@ class ShaderCompileError(AssertionError):
     """A shader of the sample does not compile or link on this GL."""
 
 
-_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$', re.M)
+@functools.lru_cache(maxsize=None)
+def _catalog():
+    from compositor.api import Resources
+
+    return Resources.from_cfg().catalog
 
 
-def expand_includes(source: str, depth: int = 0) -> str:
-    """``#include "FILE"`` lines replaced by ``shaders/SSAO/FILE`` (recursively)."""
-    if depth > 8:
-        raise ShaderCompileError("includes nest too deep")
-    return _INCLUDE.sub(lambda m: expand_includes((SHADER_DIR / m.group(1)).read_text(),
-                                                  depth + 1), source)
+@functools.lru_cache(maxsize=None)
+def _program_of(file: str) -> tuple[str, str]:
+    """(program name, stage) of the script program whose source is ``file``:
+    its ``preprocessor_defines`` come with it (the first by name when several
+    programs share a source)."""
+    catalog = _catalog()
+    found = sorted((name, d.stage) for name, d in catalog.programs.items()
+                   if getattr(d, "source", None) == file)
+    if not found:
+        raise ShaderCompileError(f"no program of the resource group has source {file}")
+    return found[0]
 
 
-def insert_defines(source: str, defines: Mapping[str, object] | None) -> str:
-    """Insert ``#define`` lines right after ``#version``, as the executor does."""
-    if not defines:
-        return source
-    lines = source.splitlines(keepends=True)
-    at = next((i + 1 for i, ln in enumerate(lines) if ln.lstrip().startswith("#version")), 0)
-    block = "".join(f"#define {k} {v}\n" for k, v in defines.items())
-    return "".join(lines[:at]) + block + "".join(lines[at:])
+def shader_source(file: str, defines: Mapping[str, object] | None = None) -> str:
+    """The text the executor compiles for ``shaders/SSAO/<file>``: includes
+    expanded and defines inserted by :func:`compositor.gl.programs.load_source`
+    (the program's ``preprocessor_defines``, then ``defines``, which win)."""
+    from compositor.gl.programs import load_source
+    from compositor.graph.model import ResolvedProgram
+
+    catalog = _catalog()
+    name, stage = _program_of(file)
+    defn = catalog.programs[name]
+    rp = ResolvedProgram(stage=stage, defn=defn, ref_name=name, source=defn.source,
+                         group=catalog.group_of_program(name))
+    return load_source(catalog, rp, {k: str(v) for k, v in (defines or {}).items()}).text
 
 
 def camera_uniforms(camera: Camera, width: int, height: int) -> dict[str, object]:
@@ -145,9 +162,8 @@ class ShaderRunner:
         key = (fragment, tuple(sorted((defines or {}).items())), vertex)
         prog = self._programs.get(key)
         if prog is None:
-            fs = insert_defines(expand_includes((SHADER_DIR / fragment).read_text()), defines)
-            vs = QUAD_VS if vertex is None else insert_defines(
-                expand_includes((SHADER_DIR / vertex).read_text()), defines)
+            fs = shader_source(fragment, defines)
+            vs = QUAD_VS if vertex is None else shader_source(vertex, defines)
             try:
                 prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
             except moderngl.Error as exc:

@@ -18,7 +18,7 @@ import pytest
 
 from compositor.defs.model import MaterialDef
 from compositor.resource_groups import ResourceConfig, default_resources_cfg
-from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, expand_includes
+from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, shader_source
 from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES, material_vector
 
 SCRIPT_DIR = REPO / "materials" / "SSAO"
@@ -38,9 +38,9 @@ def _mine(path: str) -> bool:
     return Path(path).resolve().is_relative_to(SCRIPT_DIR)
 
 
-def _uniforms(source: str) -> dict[str, str]:
-    """uniform name -> GLSL type, from a shader's text (includes expanded)."""
-    source = expand_includes(source)
+def _uniforms(file: str) -> dict[str, str]:
+    """uniform name -> GLSL type, from a shader's text as the executor loads it."""
+    source = shader_source(file)
     return {m.group(2): m.group(1)
             for m in re.finditer(r"^\s*uniform\s+(\w+)\s+(\w+)\s*;", source, re.M)}
 
@@ -72,7 +72,7 @@ def test_every_program_source_exists_and_names_real_uniforms(library):
     for prog in programs:
         src = SHADER_DIR / prog.source
         assert src.is_file(), f"{prog.name}: source {prog.source} not in shaders/SSAO"
-        uniforms = _uniforms(src.read_text())
+        uniforms = _uniforms(prog.source)
         for p in prog.default_params:
             assert p.name in uniforms, f"{prog.name}: {p.name} is not a uniform of {src.name}"
             if p.kind == "named" and p.type == "int":
@@ -88,7 +88,7 @@ def test_samplers_follow_texture_units(library):
                 ref = ps.programs.get("fragment")
                 assert ref is not None, mat.name
                 prog = library.programs[ref.name]
-                samplers = {n for n, t in _uniforms((SHADER_DIR / prog.source).read_text()).items()
+                samplers = {n for n, t in _uniforms(prog.source).items()
                             if t.startswith("sampler")}
                 bound = {p.name: p.values[0] for p in prog.default_params
                          if p.kind == "named" and p.name in samplers}
@@ -107,7 +107,7 @@ def test_material_params_name_real_uniforms(library):
                     if ref.name.startswith("Ogre/"):
                         continue
                     prog = library.programs[ref.name]
-                    uniforms = _uniforms((SHADER_DIR / prog.source).read_text())
+                    uniforms = _uniforms(prog.source)
                     for p in ref.params:
                         assert p.name in uniforms, f"{mat.name}: {p.name} not in {prog.source}"
                         # sliders are floats; a per-pass constant (cDirection) may be a vector

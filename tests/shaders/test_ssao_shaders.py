@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from ssao_harness import SHADER_DIR, expand_includes
+from ssao_harness import SHADER_DIR, shader_source
 from ssao_scenes import CORNELL_CAMERA, facing_plane, render, room
 
 FRAGMENTS = sorted(p.name for p in SHADER_DIR.glob("*FP.glsl") if p.name != "GBufferFP.glsl")
@@ -90,7 +90,7 @@ def test_fragment_shader_compiles(runner, name):
 
 @pytest.mark.parametrize("name", FRAGMENTS)
 def test_fragment_shader_compiles_with_every_define(runner, name):
-    src = expand_includes((SHADER_DIR / name).read_text())
+    src = shader_source(name)
     used = [d for d in VARIANTS if re.search(rf"\b{d}\b", src)]
     for d in used:
         for value in VARIANTS[d]:
