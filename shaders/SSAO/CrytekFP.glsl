@@ -39,13 +39,17 @@
 // with h = cEdgeHighlight: h = 0 gives min(2a, 1) (open plane = unoccluded),
 // h = 1 gives a itself (planes half grey, convex edges highlighted).
 //
-// Sample lengths of the default 32 samples are evaluated exactly by binary
-// powers of q = s0^(-1/32) (q from five square roots; at most six products
-// per sample, no exp2); other counts and the iterative form loop.
-//
-// Speed (llvmpipe): the 32-sample path is unrolled over the constant shell
-// directions; each sample is one R32F fetch and about 35 operations (one of
-// them the ramp's reciprocal), no branch.
+// Two forms of one estimator. Compiled as it is, the shader is the plain
+// loop: sample i in direction kernelDirection(i) at length l_i by exp2.
+// With SSAO_UNROLLED 1 (the program's preprocessor_defines, what the sample
+// runs) it is the llvmpipe-fast specialisation: the default 32 samples are
+// written out (SAMPLE/SHELL macros) over the constant shell directions, their
+// lengths by binary powers of q = s0^(-1/32) (q from five square roots; at
+// most six products per sample, no exp2), each sample one R32F fetch and
+// about 35 operations (one of them the ramp's reciprocal) with no branch;
+// other counts and the iterative form add the loop, whose trip count is 0 by
+// default (llvmpipe runs every side of every branch). Both give the same
+// occlusion (tests/shaders/test_ssao_unrolled.py).
 //
 // Guards: background or non-finite centre depth -> 1; samples off screen
 // (the border reads 0) or on background -> visible (nothing there known), so
@@ -54,6 +58,10 @@
 // 1..MAX_SAMPLES (0 = unset -> 32); s0 clamped to [1e-6, 1]; radius <= 0 or
 // non-finite -> 1; zero random vector -> fixed axis; output NaN -> 1, else
 // clamped to [0, 1].
+
+#ifndef SSAO_UNROLLED
+#define SSAO_UNROLLED 0
+#endif
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -137,6 +145,7 @@ float sampleA(vec3 dir, float l)
     return (zq > 0.0 && h.z > 0.0) ? a : 1.0;
 }
 
+#if SSAO_UNROLLED
 // q^k for 1 <= k < 64 from the powers q^(2^b): at most six products (a
 // constant k folds the selection away; scalars, not an array, so that the
 // compiler sees through it).
@@ -155,6 +164,7 @@ float powBinary(int k)
 #define SAMPLE(i) sum += sampleA(kernelDirection(i), base * powBinary((i) + 1));
 #define SHELL(g) SAMPLE(8 * g) SAMPLE(8 * g + 1) SAMPLE(8 * g + 2) SAMPLE(8 * g + 3) \
                  SAMPLE(8 * g + 4) SAMPLE(8 * g + 5) SAMPLE(8 * g + 6) SAMPLE(8 * g + 7)
+#endif
 
 void main()
 {
@@ -189,6 +199,20 @@ void main()
     int count = cSampleCount > 0.5 ? clamp(int(cSampleCount + 0.5), 1, MAX_SAMPLES) : KERNEL_SIZE;
     float s0 = clamp(isnan(cOffsetScale) ? 0.01 : cOffsetScale, 1.0e-6, 1.0);
     bool iterative = cIterativeScaling > 0.5;
+#if !SSAO_UNROLLED
+    // a = (1/n) sum_i A(p + l_i R u_i): closed-form lengths l_i = r s0^(1 - (i+1)/n),
+    // or Kajalin's iterative l_(i+1) = l_i q, q = s0^(-1/n)
+    float logS0 = log2(s0);
+    float q = exp2(-logS0 / float(count));
+    float len = r * s0;
+    float sum = 0.0;
+    for (int i = 0; i < count; ++i) {
+        len *= q;
+        float l = iterative ? len : r * exp2(logS0 * (1.0 - float(i + 1) / float(count)));
+        sum += sampleA(kernelDirection(i), l);
+    }
+    float a = sum / float(count);
+#else
     // llvmpipe runs every side of every branch: the default (32 samples,
     // closed-form lengths) is computed at the top level, unrolled over the
     // constant directions, always; other settings add a loop whose trip
@@ -221,6 +245,7 @@ void main()
         other += sampleA(kernelDirection(i), l);
     }
     float a = (fast ? sum : other) / float(count);
+#endif
 
     float hl = clamp(isnan(cEdgeHighlight) ? 0.0 : cEdgeHighlight, 0.0, 1.0);
     float mid = 1.0 - 0.5 * hl;

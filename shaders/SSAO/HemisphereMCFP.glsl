@@ -26,9 +26,16 @@
 // Positions are rebuilt from the depth of surface 2 (no read of surface 1);
 // the normal is surface 0's.
 //
-// Speed (llvmpipe): the 32-sample path is a loop of constant length over
-// constant directions, unrolled and constant-folded; each sample is one
-// R32F fetch and about 30 operations, with no branch (selects only).
+// Two forms of one estimator. Compiled as it is, the shader is the plain
+// loop above: n directions read from the kernel texture, d_i by pow. With
+// SSAO_UNROLLED 1 (the program's preprocessor_defines, what the sample
+// runs) it is the llvmpipe-fast specialisation: the default 32 samples are a
+// loop of constant length over the constant directions of row 0
+// (SSAOKernels.glsl), unrolled and constant-folded, each one R32F fetch and
+// about 30 operations with no branch (selects only); other settings add the
+// general loop, whose trip count is 0 by default (llvmpipe runs every side
+// of every branch, so an if cannot choose the fast path). Both give the same
+// occlusion (tests/shaders/test_ssao_unrolled.py).
 //
 // Guards: background / NaN / Inf centre depth -> 1; zero or non-finite
 // normal -> the normal of the pixel quad's surface (else the direction to
@@ -47,9 +54,15 @@
 // occlusion within d_i only). It runs the general loop (M fetches per
 // direction); the default M = 0 is the paper's form, unchanged.
 
+#ifndef SSAO_UNROLLED
+#define SSAO_UNROLLED 0
+#endif
+
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
+#if SSAO_UNROLLED
 #include "SSAOKernels.glsl"
+#endif
 
 uniform sampler2D sKernel;           // 32x16 hemisphere directions, 0.5 + 0.5 v
 
@@ -124,10 +137,24 @@ void main()
 
     int count = cSampleCount > 0.5 ? clamp(int(cSampleCount + 0.5), 1, MAX_SAMPLES) : KERNEL_SIZE;
     float e = clamp(isnan(cSampleLengthExponent) ? 1.0 : cSampleLengthExponent, 0.0, 16.0);
+    int march = cMarchSteps > 0.5 ? clamp(int(cMarchSteps + 0.5), 1, 16) : 0;
+#if !SSAO_UNROLLED
+    // A = 1 - (1/n) sum_i O_i, direction i of the kernel texture at d_i
+    float occlusion = 0.0;
+    for (int i = 0; i < count; ++i) {
+        vec3 k = texelFetch(sKernel, ivec2(i & 31, (i >> 5) & 15), 0).xyz * 2.0 - 1.0;
+        float o = march == 0 ? occlusionAt(k, pow(float(i + 1) / float(count), e)) : 0.0;
+        // marching (cMarchSteps): the direction is blocked if any of its
+        // points at r (j+1)/M is, the reference's visibility within r
+        // instead of one point's at d_i
+        for (int j = 0; j < march; ++j)
+            o = max(o, occlusionAt(k, float(j + 1) / float(march)));
+        occlusion += o;
+    }
+#else
     // llvmpipe runs every side of every branch, so the default (32 samples,
     // e = 1) is computed at the top level, unrolled over constants, always;
     // other settings add a loop whose trip count is 0 by default.
-    int march = cMarchSteps > 0.5 ? clamp(int(cMarchSteps + 0.5), 1, 16) : 0;
     bool fast = count == KERNEL_SIZE && e == 1.0 && march == 0;
     float occlusion = 0.0;
     for (int i = 0; i < KERNEL_SIZE; ++i)
@@ -148,6 +175,7 @@ void main()
         other += o;
     }
     occlusion = fast ? occlusion : other;
+#endif
     float ao = saneAO(1.0 - occlusion / float(count));
     fragColour = vec4(ao, ao, ao, 1.0);
 }

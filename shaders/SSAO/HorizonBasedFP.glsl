@@ -26,11 +26,14 @@
 // fragment, interleaved over the 4x4 tile.
 // Default 4 directions x 7 steps = 28 samples (seed Table 1).
 //
-// Speed (llvmpipe): the default 4 x 7 is written out (macros) and runs with
-// no branch: each step is one R32F fetch of surface 2 and about 35
-// operations; other counts add nested loops whose trip counts are 0 by
-// default (llvmpipe runs every side of every branch, so a fast path cannot
-// be chosen by an if).
+// Two forms of one estimator. Compiled as it is, the shader is the plain
+// nested loops: N_d directions turned by the pixel's angle, N_s steps each.
+// With SSAO_UNROLLED 1 (the program's preprocessor_defines, what the sample
+// runs) the default 4 x 7 is written out and runs with no branch, each step
+// one R32F fetch of surface 2 and about 35 operations; other counts add the
+// nested loops, whose trip counts are 0 by default (llvmpipe runs every side
+// of every branch, so a fast path cannot be chosen by an if). Both give the
+// same occlusion (tests/shaders/test_ssao_unrolled.py).
 //
 // Guards: background / invalid centre -> 1; bad normal -> toward the eye,
 // normals facing away mirrored; the step length is at least one pixel and the
@@ -42,6 +45,10 @@
 // that distance (SSAO_DEPTH_EPSILON); degenerate slice (n perpendicular to
 // it) -> tangent angle 0; counts clamped (directions 1..32, steps 1..64,
 // 0 = unset -> 4 and 7); output NaN -> 1, else clamped to [0, 1].
+
+#ifndef SSAO_UNROLLED
+#define SSAO_UNROLLED 0
+#endif
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -135,6 +142,7 @@ void marchStep(float j, Slice s, inout float sinPrev, inout float ao)
     sinPrev = rises ? sinH : sinPrev;
 }
 
+#if SSAO_UNROLLED
 // The default direction: 7 steps written out.
 float fastDirection(vec2 dir)
 {
@@ -150,6 +158,7 @@ float fastDirection(vec2 dir)
     marchStep(6.0, s, sinPrev, ao);
     return ao * s.weight;
 }
+#endif
 
 void main()
 {
@@ -179,7 +188,6 @@ void main()
     int nDirs = cNumDirections > 0.5 ? clamp(int(cNumDirections + 0.5), 1, MAX_DIRECTIONS)
                                      : FAST_DIRECTIONS;
     int nSteps = cNumSteps > 0.5 ? clamp(int(cNumSteps + 0.5), 1, MAX_STEPS) : FAST_STEPS;
-    bool fast = nDirs == FAST_DIRECTIONS && nSteps == FAST_STEPS;
 
     // The texture's rotation a lies in [0, pi/2), one period of 4 directions:
     // the default 4 directions are (cos a, sin a) and its quarter turns, read
@@ -192,6 +200,24 @@ void main()
     vec2 d0 = cl2 > 1.0e-6 ? cs * inversesqrt(cl2) : vec2(1.0, 0.0);
     gJitter = clamp(rnd.z, 0.0, 1.0);
 
+#if !SSAO_UNROLLED
+    // AO = (1/N_d) sum over directions of the horizon's rises, N_s steps each
+    gStepPx = max(radiusPx / float(nSteps), 1.0);
+    // (atan(0, 0) is undefined: a texel with no rotation turns by 0)
+    float a = (cl2 > 1.0e-6 ? atan(cs.y, cs.x) : 0.0) * 4.0 / float(nDirs);
+    float occlusion = 0.0;
+    for (int k = 0; k < nDirs; ++k) {
+        float angle = a + float(k) * (TWO_PI / float(nDirs));
+        Slice s = slice(vec2(cos(angle), sin(angle)));
+        float sinPrev = s.sinPrev;
+        float ao = 0.0;
+        for (int j = 0; j < nSteps; ++j)
+            marchStep(float(j), s, sinPrev, ao);
+        occlusion += ao * s.weight;
+    }
+    occlusion /= float(nDirs);
+#else
+    bool fast = nDirs == FAST_DIRECTIONS && nSteps == FAST_STEPS;
     // default: 4 directions a quarter turn apart, 7 steps each
     gStepPx = max(radiusPx / float(FAST_STEPS), 1.0);
     float occlusion = fastDirection(d0) + fastDirection(vec2(-d0.y, d0.x))
@@ -214,6 +240,7 @@ void main()
         other += ao * s.weight;
     }
     occlusion = fast ? occlusion : other / float(nDirs);
+#endif
     float result = saneAO(1.0 - occlusion);
     fragColour = vec4(result, result, result, 1.0);
 }

@@ -25,8 +25,14 @@
 // perspective; occluders more than r in front of p (in depth) fade out by 2r
 // (a distant occluder in front of the sphere says nothing about its inside).
 //
-// Speed (llvmpipe): the 32-sample path is unrolled over constants; each
-// sample is one R32F fetch and about 25 operations, no branch.
+// Two forms of one estimator. Compiled as it is, the shader is the plain
+// loop: n disk points and weights read from the kernel texture. With
+// SSAO_UNROLLED 1 (the program's preprocessor_defines, what the sample
+// runs) the default 32 samples are unrolled over the constants of row 0
+// (SSAOKernels.glsl), each one R32F fetch and about 25 operations with no
+// branch, and other counts add the general loop, whose trip count is 0 by
+// default (llvmpipe runs every side of every branch). Both give the same
+// accessibility (tests/shaders/test_ssao_unrolled.py).
 //
 // Guards: background / invalid centre -> 1; bad normal -> the pixel quad's
 // surface normal (else toward the eye), normals facing away mirrored; samples
@@ -36,9 +42,15 @@
 // count clamped to 1..256 (0 = unset -> 32); output NaN -> 1, else clamped
 // to [0, 1].
 
+#ifndef SSAO_UNROLLED
+#define SSAO_UNROLLED 0
+#endif
+
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
+#if SSAO_UNROLLED
 #include "SSAOKernels.glsl"
+#endif
 
 uniform sampler2D sKernel;           // 32x16: xy in the unit disk (0.5 + 0.5 v), a = weight / 2
 
@@ -114,6 +126,18 @@ void main()
     gInvR = 1.0 / r;
 
     int count = cSampleCount > 0.5 ? clamp(int(cSampleCount + 0.5), 1, MAX_SAMPLES) : KERNEL_SIZE;
+#if !SSAO_UNROLLED
+    // A = sum_i w_i free_i / sum_i w_i 2 h_i, point i of the kernel texture
+    float free_ = 0.0;
+    float total = 0.0;
+    for (int i = 0; i < count; ++i) {
+        vec4 k = texelFetch(sKernel, ivec2(i & 31, (i >> 5) & 15), 0);
+        vec2 xy = k.xy * 2.0 - 1.0;
+        float h = sqrt(max(1.0 - dot(xy, xy), 0.0));
+        free_ += k.w * freeChord(xy, h);
+        total += k.w * 2.0 * h;
+    }
+#else
     // llvmpipe runs every side of every branch: the default count is
     // computed at the top level, unrolled over constants, always; other
     // counts add a loop whose trip count is 0 by default
@@ -138,6 +162,7 @@ void main()
     }
     free_ = fast ? free_ : otherFree;
     total = fast ? total : otherTotal;
+#endif
     float ao = saneAO(total > 0.0 ? free_ / total : 1.0);
     fragColour = vec4(ao, ao, ao, 1.0);
 }
