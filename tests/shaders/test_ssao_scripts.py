@@ -341,3 +341,22 @@ def test_sliders_survive_inheritance(library):
     for name in ("Crytek", "HemisphereMC", "GTAO"):
         radius = _fragment_params(library, f"SSAO/{name}")["cSampleLengthWorldSpace"]
         assert radius.values == (2.0,) and radius.slider.label == "world-space length"
+
+
+def test_the_compositors_derive_from_abstract_bases(library):
+    """Every technique compositor is SSAO/Technique's target with its own
+    material (set $material), every one-pass filter and debug view
+    SSAO/OutputQuad's: the same compiled compositor as one written out."""
+    text = (SCRIPT_DIR / "SSAO.compositor").read_text() + \
+        (SCRIPT_DIR / "SSAOPost.compositor").read_text()
+    assert text.count("material SSAO/BackgroundMask") == 2    # the base's, the bilateral's
+    for name in SAMPLE_TECHNIQUES:
+        if name == "UnsharpMask":
+            continue
+        comp = library.compositors[f"SSAO/{name}"]
+        (target,) = [t for t in comp.techniques[0].targets if t.output == "occlusion"]
+        assert [p.material for p in target.passes] == ["SSAO/BackgroundMask", f"SSAO/{name}"]
+    for name in ("Post/NoFilter", "Post/BoxFilter", "ShowDepth"):
+        out = library.compositors[f"SSAO/{name}"].techniques[0].output_target
+        assert [p.material for p in out.passes] == [f"SSAO/{name}"]
+    assert "SSAO/Technique" not in library.compositors
