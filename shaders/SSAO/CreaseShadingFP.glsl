@@ -18,9 +18,13 @@
 // stipple; ring m has 8m pixels, so the default 2 rings give 8 + 16 = 24
 // samples (seed Table 1), spaced cKernelSize pixels apart.
 //
-// Speed (llvmpipe): the default 2 rings are written out (a loop that stays a
-// loop costs 2x), with no branch; each sample is one R32F fetch of surface 2
-// and about 30 operations. Other CREASE_RINGS (a compile-time define) loop.
+// Two forms of one estimator. Compiled as it is, the shader is the plain
+// loop over the rings (CREASE_RINGS, a compile-time define, default 2). With
+// SSAO_UNROLLED 1 (the program's preprocessor_defines, what the sample runs)
+// the default 2 rings are written out (a loop that stays a loop costs 2x on
+// llvmpipe), with no branch; each sample is one R32F fetch of surface 2 and
+// about 30 operations. Both sum the same samples in the same order
+// (tests/shaders/test_ssao_unrolled.py).
 //
 // Guards: background / invalid centre -> 1; bad normal -> toward the eye,
 // normals facing away mirrored; neighbours off screen (the border reads 0),
@@ -28,6 +32,10 @@
 // precision) are skipped instead of normalising a zero vector; cAverager <=
 // 0 falls back to the sample count; kernel size clamped to [0, 64] pixels;
 // output NaN -> 1, else clamped to [0, 1].
+
+#ifndef SSAO_UNROLLED
+#define SSAO_UNROLLED 0
+#endif
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -100,12 +108,13 @@ void main()
     float strength = isnan(cBias) ? 1.0 : cBias;
 
     float occlusion = 0.0;
-#if CREASE_RINGS == 2
+#if SSAO_UNROLLED && CREASE_RINGS == 2
     // ring 1 (k = 2): (2, 0), (1, 1); ring 2 (k = 4): (4, 0), (3, 1), (2, 2), (1, 3)
     occlusion += QUAD(vec2(2.0, 0.0)) + QUAD(vec2(1.0, 1.0));
     occlusion += QUAD(vec2(4.0, 0.0)) + QUAD(vec2(3.0, 1.0)) + QUAD(vec2(2.0, 2.0))
                + QUAD(vec2(1.0, 3.0));
 #else
+    // ring m: k = 2m steps along one side, its three quarter turns by QUAD
     for (int m = 1; m <= CREASE_RINGS; ++m) {
         int k = 2 * m;
         for (int j = 0; j < k; ++j) {

@@ -29,7 +29,7 @@ from ssao_harness import (KERNEL_FILES, QUAD_VS, REPO, SHADER_DIR, camera_unifor
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import TECHNIQUES  # noqa: E402
 
-SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "HorizonBased")
+SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "HorizonBased", "CreaseShading")
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$', re.M)
 
 

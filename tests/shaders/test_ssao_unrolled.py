@@ -1,6 +1,6 @@
 """The seed techniques' two forms of one estimator agree.
 
-HemisphereMC, Volumetric, Crytek and HorizonBased read as the papers when
+HemisphereMC, Volumetric, Crytek, HorizonBased and CreaseShading read as the papers when
 compiled as they are (the plain loop over the samples); their programs set
 ``SSAO_UNROLLED 1`` (materials/SSAO/*.material), the llvmpipe-fast
 specialisation: the default sample set unrolled over constants, plus the
@@ -30,7 +30,7 @@ from ssao_harness import shader_source
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room
 from ssao_techniques import TECHNIQUES, run_technique
 
-SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "HorizonBased")
+SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "HorizonBased", "CreaseShading")
 SIZE = (160, 120)
 
 #: Settings off each technique's fast path: the unrolled form runs its
@@ -40,6 +40,8 @@ OFF_FAST_PATH = {
     "Volumetric": {"cSampleCount": 48.0},
     "Crytek": {"cSampleCount": 20.0, "cIterativeScaling": 1.0},
     "HorizonBased": {"cNumDirections": 6.0, "cNumSteps": 5.0},
+    # its ring count is compile-time: another spacing, still the written-out rings
+    "CreaseShading": {"cKernelSize": 5.0},
 }
 
 
@@ -71,6 +73,8 @@ def _samples(name: str, settings: dict) -> int:
     params = {**TECHNIQUES[name].params, **settings}
     if name == "HorizonBased":
         return int(params["cNumDirections"] * params["cNumSteps"])
+    if name == "CreaseShading":
+        return 24
     return int(params["cSampleCount"])
 
 
