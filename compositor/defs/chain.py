@@ -61,7 +61,7 @@ from lark import Token
 
 from compositor.defs.keywords import BadValue, Ctx, Keyword, KeywordTable, choice
 from compositor.defs.model import ChainDef, ChainEntryDef
-from compositor.script.nodes import Obj, Prop
+from compositor.script.nodes import Obj, Prop, Source
 from compositor.script.report import did_you_mean
 
 #: Chains one template may make (a product of long lists grows fast; the
@@ -115,41 +115,40 @@ CHAIN = KeywordTable("chain", {
 })
 
 
-def _placeholders(tok: Token, obj: Obj, ctx: Ctx, what: str) -> list[str] | None:
-    """The placeholder names in ``tok``, or None (reported) when it has a
-    stray '<' or '>'."""
+def _placeholders(tok: Token, src: Source, ctx: Ctx, what: str) -> list[str] | None:
+    """The placeholder names in ``tok`` (a word of ``src``), or None
+    (reported) when it has a stray '<' or '>' or a bad name."""
     text = tok.value
     names = [m.group(1) for m in _PLACEHOLDER.finditer(text)]
     rest = _PLACEHOLDER.sub("", text)
     if "<" in rest or ">" in rest:
         at = text.index("<" if "<" in rest else ">")
-        ctx.rep.error(obj.src.loc(tok.line, tok.column + at),
+        ctx.rep.error(src.loc(tok.line, tok.column + at),
                       f"unbalanced '<' or '>' in {what} '{text}'; a placeholder is written "
                       f"<NAME>")
         return None
     for n in names:
         if not re.fullmatch(r"\w+", n):
-            at = text.index(f"<{n}>")
-            ctx.rep.error(obj.src.loc(tok.line, tok.column + at),
+            ctx.rep.error(src.loc(tok.line, tok.column + text.index(f"<{n}>")),
                           f"'<{n}>' in {what} '{text}' is not a placeholder name (letters, "
                           f"digits, _)")
             return None
     return names
 
 
-def _undeclared(tok: Token, names: list[str], lines: _Lines, obj: Obj, ctx: Ctx,
-                what: str) -> bool:
-    bad = [n for n in names if n not in lines.each]
-    if bad and not set(bad) <= lines.failed:
-        bad = [n for n in bad if n not in lines.failed]
-        at = tok.value.index(f"<{bad[0]}>")
-        ctx.rep.error(obj.src.loc(tok.line, tok.column + at),
-                      f"placeholder '<{bad[0]}>' in {what} '{tok.value}' has no 'each' line"
-                      + did_you_mean(bad[0], list(lines.each)),
-                      (f"give its values with 'each {bad[0]} VALUE...' in chain "
-                       f"'{obj.name}'",))
-        return True
-    return bool(bad)
+def _undeclared(tok: Token, names: list[str], lines: _Lines, chain: str, src: Source,
+                ctx: Ctx, what: str) -> bool:
+    """Whether a placeholder of ``tok`` has no (valid) 'each' line; the first
+    one is reported unless its 'each' line was (a wrong one)."""
+    missing = [n for n in names if n not in lines.each]
+    unreported = [n for n in missing if n not in lines.failed]
+    if unreported:
+        n = unreported[0]
+        ctx.rep.error(src.loc(tok.line, tok.column + tok.value.index(f"<{n}>")),
+                      f"placeholder '<{n}>' in {what} '{tok.value}' has no 'each' line"
+                      + did_you_mean(n, list(lines.each)),
+                      (f"give its values with 'each {n} VALUE...' in chain '{chain}'",))
+    return bool(missing)
 
 
 def translate_chain(obj: Obj, ctx: Ctx) -> ChainDef | list[ChainDef] | None:
@@ -168,11 +167,11 @@ def translate_chain(obj: Obj, ctx: Ctx) -> ChainDef | list[ChainDef] | None:
         else:
             ctx.error(c, f"unexpected object '{c.cls}' in chain '{obj.name}'; a chain lists "
                          f"'compositor NAME [on|off]' lines")
-    in_name = _placeholders(obj.name_tok, obj, ctx, "chain name")
+    in_name = _placeholders(obj.name_tok, obj.src, ctx, "chain name")
     if in_name is None:
         return None
     # a template with a wrong 'each' line makes no chain rather than some
-    broken = _undeclared(obj.name_tok, in_name, lines, obj, ctx, "chain name") \
+    broken = _undeclared(obj.name_tok, in_name, lines, obj.name, obj.src, ctx, "chain name") \
         or bool(lines.failed)
     for name, (p, _) in lines.each.items():
         if name not in in_name:
@@ -182,8 +181,10 @@ def translate_chain(obj: Obj, ctx: Ctx) -> ChainDef | list[ChainDef] | None:
             broken = True
     entries: list[tuple[Prop, bool]] = []
     for p, enabled in lines.entries:
-        names = _placeholders(p.values[0], obj, ctx, "compositor")
-        if names is None or _undeclared(p.values[0], names, lines, obj, ctx, "compositor"):
+        # an entry may come from a base in another file: located in its own
+        names = _placeholders(p.values[0], p.src, ctx, "compositor")
+        if names is None or _undeclared(p.values[0], names, lines, obj.name, p.src, ctx,
+                                        "compositor"):
             broken = True
             continue
         entries.append((p, enabled))

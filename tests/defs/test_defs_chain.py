@@ -164,3 +164,15 @@ def test_the_ssao_chains_come_from_templates():
                                                      f"SSAO/Post/{f}"]
             assert ssao[f"SSAO/{t}/{f}"].entries[-1].compositor == "SSAO/Post/Modulate"
     assert len(ssao) == 45 + 3 + 1
+
+
+def test_a_template_error_in_an_imported_base_is_located_in_its_file(make_group):
+    group = make_group({"z.compositor": COMPOSITORS,
+                        "base.chain": "abstract chain Base\n{\n    compositor <ao>\n}\n",
+                        "t.chain": "import Base from base.chain\n"
+                                   "chain T/<post> : Base { compositor <post>\n each post G }\n"})
+    lib = load_group(group)
+    (err,) = lib.errors
+    assert err.message.startswith("placeholder '<ao>' in compositor '<ao>' has no 'each' line")
+    assert err.loc.file.endswith("base.chain") and (err.loc.line, err.loc.column) == (3, 16)
+    assert lib.chains == {}
