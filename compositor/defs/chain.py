@@ -61,6 +61,7 @@ from lark import Token
 
 from compositor.defs.keywords import BadValue, Ctx, Keyword, KeywordTable, choice
 from compositor.defs.model import ChainDef, ChainEntryDef
+from compositor.errors import SourceLoc
 from compositor.script.nodes import Obj, Prop, Source
 from compositor.script.report import did_you_mean
 
@@ -115,6 +116,13 @@ CHAIN = KeywordTable("chain", {
 })
 
 
+def _at(src: Source, tok: Token, offset: int) -> SourceLoc:
+    """Where character ``offset`` of word ``tok`` is."""
+    if tok.line is None or tok.column is None:
+        return src.loc_of(tok)
+    return src.loc(tok.line, tok.column + offset)
+
+
 def _placeholders(tok: Token, src: Source, ctx: Ctx, what: str) -> list[str] | None:
     """The placeholder names in ``tok`` (a word of ``src``), or None
     (reported) when it has a stray '<' or '>' or a bad name."""
@@ -123,13 +131,13 @@ def _placeholders(tok: Token, src: Source, ctx: Ctx, what: str) -> list[str] | N
     rest = _PLACEHOLDER.sub("", text)
     if "<" in rest or ">" in rest:
         at = text.index("<" if "<" in rest else ">")
-        ctx.rep.error(src.loc(tok.line, tok.column + at),
+        ctx.rep.error(_at(src, tok, at),
                       f"unbalanced '<' or '>' in {what} '{text}'; a placeholder is written "
                       f"<NAME>")
         return None
     for n in names:
         if not re.fullmatch(r"\w+", n):
-            ctx.rep.error(src.loc(tok.line, tok.column + text.index(f"<{n}>")),
+            ctx.rep.error(_at(src, tok, text.index(f"<{n}>")),
                           f"'<{n}>' in {what} '{text}' is not a placeholder name (letters, "
                           f"digits, _)")
             return None
@@ -144,7 +152,7 @@ def _undeclared(tok: Token, names: list[str], lines: _Lines, chain: str, src: So
     unreported = [n for n in missing if n not in lines.failed]
     if unreported:
         n = unreported[0]
-        ctx.rep.error(src.loc(tok.line, tok.column + tok.value.index(f"<{n}>")),
+        ctx.rep.error(_at(src, tok, tok.value.index(f"<{n}>")),
                       f"placeholder '<{n}>' in {what} '{tok.value}' has no 'each' line"
                       + did_you_mean(n, list(lines.each)),
                       (f"give its values with 'each {n} VALUE...' in chain '{chain}'",))
@@ -153,7 +161,8 @@ def _undeclared(tok: Token, names: list[str], lines: _Lines, chain: str, src: So
 
 def translate_chain(obj: Obj, ctx: Ctx) -> ChainDef | list[ChainDef] | None:
     """One chain, or the chains of a template (a list); None when broken."""
-    if not obj.name:
+    name_tok = obj.name_tok
+    if not obj.name or name_tok is None:
         ctx.error(obj, "chain needs a name: 'chain NAME { compositor A  compositor B }'")
         return None
     if obj.values:
@@ -167,11 +176,11 @@ def translate_chain(obj: Obj, ctx: Ctx) -> ChainDef | list[ChainDef] | None:
         else:
             ctx.error(c, f"unexpected object '{c.cls}' in chain '{obj.name}'; a chain lists "
                          f"'compositor NAME [on|off]' lines")
-    in_name = _placeholders(obj.name_tok, obj.src, ctx, "chain name")
+    in_name = _placeholders(name_tok, obj.src, ctx, "chain name")
     if in_name is None:
         return None
     # a template with a wrong 'each' line makes no chain rather than some
-    broken = _undeclared(obj.name_tok, in_name, lines, obj.name, obj.src, ctx, "chain name") \
+    broken = _undeclared(name_tok, in_name, lines, obj.name, obj.src, ctx, "chain name") \
         or bool(lines.failed)
     for name, (p, _) in lines.each.items():
         if name not in in_name:
