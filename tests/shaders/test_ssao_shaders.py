@@ -27,6 +27,8 @@ VARIANTS = {
     "SSAO_DEPTH_EPSILON": ["2.0e-3"],
     "CREASE_RINGS": [1, 7],
     "SSAO_FILTER_DEPTH_DIFFERENCE": [1],
+    # the plain estimator and the fast form (test_ssao_unrolled compares them)
+    "SSAO_UNROLLED": [0, 1],
 }
 
 #: The paper each technique's header must cite (by first author).
