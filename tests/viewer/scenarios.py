@@ -234,7 +234,7 @@ def reload(out: Path, args: dict) -> dict:
                       "errors": list(app.errors), "running": list(app.graph.chain)})
 
     # 1. a good edit of a parameter's default
-    edit("good", lambda: _edit(material, "param_named cSampleLengthWorldSpace float 2",
+    edit("good", lambda: _edit(material, "param_named cSampleLengthWorldSpace float $sampleLengthWorldSpace",
                                "param_named cSampleLengthWorldSpace float 5"))
     # 2. an edit of a script the graph does not use
     edit("unrelated", lambda: unrelated.write_text(unrelated.read_text() + "\n// a comment\n"))
