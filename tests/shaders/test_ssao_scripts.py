@@ -360,3 +360,25 @@ def test_the_compositors_derive_from_abstract_bases(library):
         out = library.compositors[f"SSAO/{name}"].techniques[0].output_target
         assert [p.material for p in out.passes] == [f"SSAO/{name}"]
     assert "SSAO/Technique" not in library.compositors
+
+
+#: Top-level classes of OGRE 1.x's material and compositor scripts that the
+#: sample uses (abstract texture units and materials are OGRE's too).
+_OGRE_TOP = {"material", "compositor", "vertex_program", "fragment_program", "texture_unit"}
+
+
+def test_the_ogre_scripts_stay_in_ogres_language():
+    """The .material and .compositor files use OGRE's language only (import,
+    set, abstract, inheritance, its object classes): chains and their
+    templates are our own class and live in SSAO.chain."""
+    for path in sorted(SCRIPT_DIR.glob("*.material")) + sorted(SCRIPT_DIR.glob("*.compositor")):
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            code = line.split("//", 1)[0]
+            assert "<" not in code and " each " not in f" {code.strip()} ", f"{path.name}:{n}"
+            m = re.match(r"(abstract\s+)?(\w+)\s", code)
+            if m and m.group(2) not in ("import", "set"):
+                assert m.group(2) in _OGRE_TOP, f"{path.name}:{n}: {m.group(2)}"
+            if code.startswith("import "):
+                # OGRE's form: import NAME from FILE, a file of the same group
+                assert re.fullmatch(r"import \S+ from [\w.]+\s*", code), f"{path.name}:{n}"
+                assert (SCRIPT_DIR / code.split()[-1]).is_file(), f"{path.name}:{n}"
