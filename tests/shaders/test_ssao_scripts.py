@@ -363,8 +363,9 @@ def test_the_compositors_derive_from_abstract_bases(library):
 
 
 #: Top-level classes of OGRE 1.x's material and compositor scripts that the
-#: sample uses (abstract texture units and materials are OGRE's too).
-_OGRE_TOP = {"material", "compositor", "vertex_program", "fragment_program", "texture_unit"}
+#: sample uses (abstract passes, texture units and materials are OGRE's too).
+_OGRE_TOP = {"material", "compositor", "vertex_program", "fragment_program", "pass",
+             "texture_unit"}
 
 
 def test_the_ogre_scripts_stay_in_ogres_language():
