@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.commands._common import parse_sets, parse_size, resources_from_args
     from compositor.scene.args import scene_from_args
     from compositor.ssao.chains import grid, parameter_values
-    from compositor.ssao.sheet import make_sheet
+    from compositor.ssao.sheet import REFERENCE, make_sheet
 
     check(args.output, (".png",))
     if args.reference:
@@ -89,10 +89,19 @@ def run(args: argparse.Namespace) -> int:
     progress = sys.stderr.isatty() if args.progress is None else args.progress
     with res:
         cells = grid(res.catalog, args.techniques, args.filters, args.modulate)
-        sheet = make_sheet(res, scene, cells, size, sets=sets, reference=args.reference,
-                           radius=radius, rays=args.rays, title=title,
-                           progress=(lambda label: print(f"  {label} ...", file=sys.stderr,
-                                                         flush=True)) if progress else None)
+        say = ((lambda label: print(f"  {label} ...", file=sys.stderr, flush=True))
+               if progress else None)
+        reference = None
+        if args.reference:
+            from compositor.eval.reference import bake_reference
+
+            if not (radius > 0.0):
+                raise UsageError(f"--radius must be positive, got {radius}")
+            if say:
+                say(REFERENCE)
+            reference = bake_reference(scene, size, radius, args.rays, progress=None).ao
+        sheet = make_sheet(res, scene, cells, size, sets=sets, reference=reference,
+                           title=title, progress=say)
     from compositor.cachedir import atomic_write
     img = Image.fromarray(sheet.image)
     atomic_write(args.output, lambda f: img.save(f, format="PNG"), output=True)

@@ -2,9 +2,13 @@
 
 As the seed's Figures 3 and 4: one row per technique, one column per
 filter, each cell the chain's output at the same size, labelled; optionally
-the ray-traced reference (:func:`compositor.eval.reference.bake_reference`)
-as an extra column, shown as the techniques show accessibility (background
-white, as they write 1 there).
+the ray-traced reference as an extra column, shown as the techniques show
+accessibility (background white, as they write 1 there).
+
+The sheet takes the reference as an image its caller baked
+(``compositor sheet --reference`` bakes it with
+:func:`compositor.eval.reference.bake_reference`): ``eval`` scores the SSAO
+sample, so ``ssao`` imports nothing of ``eval``.
 
 :func:`render_cells` renders the cells (float32 images); :func:`compose`
 lays them out with labels (Pillow); :func:`make_sheet` does both.
@@ -78,15 +82,11 @@ def render_cells(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int]
     return out
 
 
-def reference_cell(scene: Scene, size: tuple[int, int], radius: float, rays: int,
-                   progress: bool | None = None) -> np.ndarray:
-    """The ray-traced reference as a cell: AO grey, background white (1)."""
-    from compositor.eval.reference import bake_reference
-
-    if not (radius > 0.0):
-        raise UsageError(f"--radius must be positive, got {radius}")
-    result = bake_reference(scene, size, radius, rays, progress=progress)
-    return _to_rgb(np.where(np.isfinite(result.ao), result.ao, 1.0))
+def reference_cell(ao: np.ndarray) -> np.ndarray:
+    """A baked reference (H, W), NaN = background, as a cell: AO grey,
+    background white (1)."""
+    a = np.asarray(ao, dtype=np.float32)
+    return _to_rgb(np.where(np.isfinite(a), a, 1.0))
 
 
 def _font():
@@ -130,17 +130,18 @@ def compose(cells: dict[tuple[str, str], np.ndarray], techniques: Sequence[str],
     return layout
 
 
-def make_sheet(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *,
-               sets: Sequence[tuple[str, Any]] = (), reference: bool = False,
-               radius: float = 2.0, rays: int = 256, title: str = "",
-               progress: Callable[[str], None] | None = None) -> SheetImage:
-    """Render every cell (and the reference column) and compose the sheet."""
+def make_sheet(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int],
+               *, sets: Sequence[tuple[str, Any]] = (), reference: np.ndarray | None = None,
+               title: str = "", progress: Callable[[str], None] | None = None) -> SheetImage:
+    """Render every cell and compose the sheet; ``reference`` (a baked (H, W)
+    AO at ``size``, NaN = background) adds the reference column."""
     images = render_cells(res, scene, cells, size, sets=sets, progress=progress)
     techniques = list(dict.fromkeys(c.technique for c in cells))
     columns = list(dict.fromkeys(c.filter for c in cells))
-    if reference:
-        if progress:
-            progress(REFERENCE)
-        images[("", REFERENCE)] = reference_cell(scene, size, radius, rays)
+    if reference is not None:
+        if tuple(reference.shape[:2]) != (size[1], size[0]):
+            raise UsageError(f"the reference is {reference.shape[1]}x{reference.shape[0]}, "
+                             f"the cells {size[0]}x{size[1]}")
+        images[("", REFERENCE)] = reference_cell(reference)
         columns.append(REFERENCE)
     return compose(images, techniques, columns, size, title)

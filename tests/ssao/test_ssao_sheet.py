@@ -6,6 +6,8 @@ import pytest
 from PIL import Image
 
 from compositor.cli import main
+from compositor.errors import UsageError
+from compositor.eval.reference import bake_reference
 from compositor.ssao.chains import grid
 from compositor.ssao.sheet import REFERENCE, make_sheet
 from ssao_run import chain_of, render
@@ -47,12 +49,15 @@ def test_labels_are_drawn(sheet):
 def test_reference_column(res, cornell, tmp_path, monkeypatch):
     monkeypatch.setenv("COMPOSITOR_CACHE_DIR", str(tmp_path))
     cells = grid(res.catalog, "HemisphereMC", "NoFilter")
-    s = make_sheet(res, cornell, cells, (32, 24), reference=True, radius=2.0, rays=16)
+    ao = bake_reference(cornell, (32, 24), 2.0, 16).ao
+    s = make_sheet(res, cornell, cells, (32, 24), reference=ao)
     assert s.columns == ["NoFilter", REFERENCE]
     left, top, right, bottom = s.cell_box("HemisphereMC", REFERENCE)
     ref = s.image[top:bottom, left:right]
     # the reference is grey AO with white background: darker inside the room
     assert ref.min() < 230 and ref.max() == 255
+    with pytest.raises(UsageError, match="the reference is 16x12, the cells 32x24"):
+        make_sheet(res, cornell, cells, (32, 24), reference=ao[::2, ::2])
 
 
 def test_modulate_shows_colour(res, cornell):
