@@ -163,10 +163,11 @@ class ViewerApp:
         for loc in o.locations:
             self.resources.add_location(loc)
         self.preset: Preset = o.preset if o.preset is not None else default_preset()
-        choices = self.preset.choices(self.resources.catalog)
+        picks = self.preset.picks(self.resources.catalog, technique=o.technique,
+                                  filter=o.filter, modulate=o.modulate,
+                                  debug_view=o.debug_view)
         self.state = ViewerState.initial(
-            choices, scenes, first, technique=o.technique, filter=o.filter, modulate=o.modulate,
-            debug_view=o.debug_view, custom_chain=o.chain or None,
+            picks, scenes, first, custom_chain=o.chain or None,
             chains=browsable_chains(self.resources.catalog), size=self.window.framebuffer_size, vsync=o.vsync, show_ui=o.ui, timing=o.timing)
         for name, value in o.sets:
             self.state.set_param(name, value)
@@ -243,7 +244,7 @@ class ViewerApp:
         s = self.state
         if s.custom_chain is not None:
             return s.custom_chain
-        return self.preset.chain(self.resources.catalog, s)
+        return self.preset.chain(self.resources.catalog, s.picks)
 
     def _wanted(self) -> tuple:
         return (self.state.chain_key(), self.state.timing)
@@ -402,8 +403,9 @@ class ViewerApp:
             self._say(e.format())
         if decision.scripts_reloaded and not decision.blocking:
             catalog = self.resources.catalog
-            self.state.update_choices(self.preset.choices(catalog),
-                                      browsable_chains(catalog))
+            if self.state.picks is not None:
+                self.preset.refresh(self.state.picks, catalog)
+            self.state.update_chains(browsable_chains(catalog))
             # Declared ranges and labels may have changed with the scripts.
             self._rows_dirty = True
         if decision.scene_changed:

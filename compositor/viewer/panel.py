@@ -136,15 +136,15 @@ class Panel:
     def _chain_picker(self, s: ViewerState) -> None:
         """Every chain and compositor of the groups, after the preset's entry
         (picking it goes back to the preset's chain)."""
-        sample = self.preset is not None and s.choices.usable
+        sample = self.preset is not None and s.picks is not None and s.picks.usable
         items = ([self.preset.label] if sample else []) + list(s.chains)
         if s.custom_chain is not None and s.custom_chain not in s.chains:
             items.insert(len(items) - len(s.chains), s.custom_chain)      # a --chain list
-        current = self.preset.label if sample and s.is_sample else s.custom_chain
+        current = self.preset.label if sample and s.is_preset else s.custom_chain
 
         def pick(item: str) -> None:
             if sample and item == self.preset.label:
-                s.set_technique(s.technique)          # back to the sample, as it was
+                s.to_preset()                         # back to the preset, as it was
             else:
                 s.set_chain(item)
         self.combo("chain", "chain", items, current, pick)

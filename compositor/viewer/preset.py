@@ -5,8 +5,10 @@ The browser shows any chain or compositor of the resource groups
 that build a chain out of parts the scripts hold (the SSAO sample:
 technique x filter [x modulate], :class:`compositor.viewer.ssao_preset.SsaoPreset`).
 The application and the panel talk to a preset only through this interface,
-so neither knows the SSAO sample; the preset's choices and picks live in the
-:class:`~compositor.viewer.state.ViewerState` (the keys cycle them).
+so neither knows the SSAO sample; the preset's picks (its own type,
+:class:`Picks`) are held by the :class:`~compositor.viewer.state.ViewerState`,
+which knows nothing of what is in them (the keys reach them through
+:meth:`~compositor.viewer.state.ViewerState.pick`).
 """
 from __future__ import annotations
 
@@ -19,15 +21,41 @@ if TYPE_CHECKING:
     from compositor.viewer.state import ViewerState
 
 
+class Picks(Protocol):
+    """A preset's own picks, held by :attr:`ViewerState.picks`. Its keys and
+    pickers call its methods by name through :meth:`ViewerState.pick`."""
+
+    #: A pick was asked for at start (``--technique``): with no preset
+    #: chain in the scripts that is an error, not another chain.
+    requested: bool
+    #: What the scripts lack when the picks are not usable, for the error.
+    needs: str
+
+    @property
+    def usable(self) -> bool:
+        """The scripts hold what the preset composes."""
+
+    @property
+    def label(self) -> str:
+        """The chain's name as the browser shows it."""
+
+    def key(self) -> tuple:
+        """Equal keys: the same chain (the browser rebuilds when it changes)."""
+
+
 class Preset(Protocol):
     #: What the chain picker lists for it ("(SSAO sample)").
     label: str
 
-    def choices(self, catalog: "Catalog") -> Any:
-        """What the preset can pick from in these scripts (kept in the state)."""
+    def picks(self, catalog: "Catalog", **wanted: Any) -> Picks:
+        """The starting picks in these scripts; ``wanted`` are the command
+        line's (``technique=``, ...), checked against the scripts."""
 
-    def chain(self, catalog: "Catalog", state: "ViewerState") -> "ChainSpec":
-        """The chain the state's picks make."""
+    def refresh(self, picks: Any, catalog: "Catalog") -> None:
+        """New scripts were loaded: keep the picks that still exist."""
+
+    def chain(self, catalog: "Catalog", picks: Any) -> "ChainSpec":
+        """The chain the picks make."""
 
     def draw(self, panel: Any, state: "ViewerState") -> None:
         """Its pickers in the panel (``panel.combo``, ``panel.checkbox``)."""

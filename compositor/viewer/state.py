@@ -8,13 +8,14 @@ a loop: poll events, apply the state, render, draw the UI.
 
 The view is any chain of the resource groups (``--chain`` or the chain
 picker: :func:`compositor.viewer.chains.browsable_chains`), or, when the
-scripts hold it, the SSAO sample (technique x filter [x modulate], or a
-G-buffer debug view): its pickers are one preset on top of the generic
-browser, and cycling a technique, filter or debug view switches a chosen
-chain back to the sample. Without the sample and without ``--chain`` the
-browser starts on the first chain the scripts have. Parameters are kept by
-uniform name and shared by every chain that has the uniform, as the OGRE
-sample's sliders are.
+scripts hold it, the chain a preset's picks make (the SSAO sample:
+technique x filter [x modulate], or a G-buffer debug view). The state
+holds the picks opaquely (:attr:`ViewerState.picks`, the preset's own
+type); a preset's key or picker (:meth:`ViewerState.pick`) switches a chosen
+chain back to the preset's. Without the preset's chain and without
+``--chain`` the browser starts on the first chain the scripts have.
+Parameters are kept by uniform name and shared by every chain that has the
+uniform, as the OGRE sample's sliders are.
 """
 from __future__ import annotations
 
@@ -23,8 +24,7 @@ from typing import Any, Sequence
 
 from compositor.errors import UsageError
 from compositor.gl.timing import MODES as TIMING_MODES
-from compositor.ssao.choices import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SampleChoices,
-                                     chain_name)
+from compositor.viewer.preset import Picks
 
 
 def _cycle(items: Sequence[Any], current: Any, step: int) -> Any:
@@ -37,27 +37,14 @@ def _cycle(items: Sequence[Any], current: Any, step: int) -> Any:
     return items[(i + step) % len(items)]
 
 
-def _pick(items: Sequence[str], wanted: str | None, default: str, what: str) -> str:
-    if wanted is not None:
-        if wanted not in items:
-            known = ", ".join(items) or "(none)"
-            raise UsageError(f"unknown {what} '{wanted}'; the scripts have: {known}")
-        return wanted
-    if default in items:
-        return default
-    return items[0] if items else default
-
-
 @dataclass
 class ViewerState:
-    choices: SampleChoices
+    #: The preset's own picks (the SSAO sample's technique, filter, ...:
+    #: :class:`compositor.viewer.ssao_preset.SsaoPicks`); None: no preset.
+    picks: Picks | None
     scenes: list[str]
     scene: str
-    technique: str = DEFAULT_TECHNIQUE
-    filter: str = DEFAULT_FILTER
-    modulate: bool = False
-    debug_view: str | None = None
-    #: ``--chain`` text or the picked chain; None: the sample's chain.
+    #: ``--chain`` text or the picked chain; None: the preset's chain.
     custom_chain: str | None = None
     #: What the chain picker lists (every chain and compositor of the groups).
     chains: list[str] = field(default_factory=list)
@@ -79,98 +66,59 @@ class ViewerState:
     params_version: int = 0
 
     @classmethod
-    def initial(cls, choices: SampleChoices, scenes: list[str], scene: str, *,
-                technique: str | None = None, filter: str | None = None,
-                modulate: bool = False, debug_view: str | None = None,
+    def initial(cls, picks: Picks | None, scenes: list[str], scene: str, *,
                 custom_chain: str | None = None, chains: Sequence[str] = (),
                 **kw: Any) -> "ViewerState":
-        """The starting state; names are checked against what the scripts have."""
-        if custom_chain is None and not choices.usable and chains \
-                and technique is None and filter is None and debug_view is None:
+        """The starting state: the preset's chain where the scripts hold it,
+        else ``custom_chain``, else the first of ``chains``."""
+        usable = picks is not None and picks.usable
+        if custom_chain is None and not usable and chains \
+                and not (picks is not None and picks.requested):
             custom_chain = chains[0]
-        if custom_chain is None and choices.usable:
-            t = _pick(choices.techniques, technique, DEFAULT_TECHNIQUE, "technique")
-            f = _pick(choices.filters, filter, DEFAULT_FILTER, "filter")
-        else:
-            t = technique or (choices.techniques[0] if choices.techniques else DEFAULT_TECHNIQUE)
-            f = filter or (choices.filters[0] if choices.filters else DEFAULT_FILTER)
-        if debug_view is not None and debug_view not in choices.debug_views:
-            raise UsageError(f"unknown debug view '{debug_view}'; the scripts have: "
-                             f"{', '.join(choices.debug_views) or '(none)'}")
-        if custom_chain is None and not choices.usable:
-            raise UsageError("the resource group has no SSAO sample (SSAO/GBuffer, an SSAO "
-                             "technique and an SSAO/Post filter) and no chain or compositor; "
-                             "give a chain with --chain")
+        if custom_chain is None and not usable:
+            what = picks.needs if picks is not None else "preset"
+            raise UsageError(f"the resource group has no {what} and no chain or compositor; "
+                             f"give a chain with --chain")
         if scene not in scenes:
             raise UsageError(f"unknown scene '{scene}'; known: {', '.join(scenes)}")
-        return cls(choices=choices, scenes=list(scenes), scene=scene, technique=t, filter=f,
-                   modulate=modulate, debug_view=debug_view, custom_chain=custom_chain,
+        return cls(picks=picks, scenes=list(scenes), scene=scene, custom_chain=custom_chain,
                    chains=list(chains), **kw)
 
     # -- what is shown -----------------------------------------------------------
     @property
-    def is_sample(self) -> bool:
+    def is_preset(self) -> bool:
+        """The preset's chain is shown (not a picked or ``--chain`` one)."""
         return self.custom_chain is None
 
     def chain_key(self) -> tuple:
         """Equal keys: the same chain (the app rebuilds when it changes)."""
-        if self.custom_chain is not None:
+        if self.custom_chain is not None or self.picks is None:
             return ("custom", self.custom_chain)
-        if self.debug_view:
-            return ("debug", self.debug_view)
-        return ("sample", self.technique, self.filter, self.modulate)
+        return self.picks.key()
 
     @property
     def chain_label(self) -> str:
-        if self.custom_chain is not None:
-            return self.custom_chain
-        return chain_name(self.technique, self.filter, self.modulate, self.debug_view)
+        if self.custom_chain is not None or self.picks is None:
+            return self.custom_chain or ""
+        return self.picks.label
 
     # -- transitions -------------------------------------------------------------
-    def _to_sample(self) -> bool:
-        """Leave a custom chain for the sample; False if there is no sample."""
+    def to_preset(self) -> bool:
+        """Leave a custom chain for the preset's; False if the scripts hold no
+        preset chain."""
         if self.custom_chain is not None:
-            if not self.choices.usable:
+            if self.picks is None or not self.picks.usable:
                 return False
             self.custom_chain = None
         return True
 
-    def cycle_technique(self, step: int = 1) -> None:
-        if not self._to_sample():
-            return
-        self.debug_view = None
-        self.technique = _cycle(self.choices.techniques, self.technique, step)
-
-    def cycle_filter(self, step: int = 1) -> None:
-        if not self._to_sample():
-            return
-        self.debug_view = None
-        self.filter = _cycle(self.choices.filters, self.filter, step)
-
-    def set_technique(self, name: str) -> None:
-        if name in self.choices.techniques and self._to_sample():
-            self.debug_view, self.technique = None, name
-
-    def set_filter(self, name: str) -> None:
-        if name in self.choices.filters and self._to_sample():
-            self.debug_view, self.filter = None, name
-
-    def toggle_modulate(self) -> None:
-        if not self._to_sample() or not self.choices.has_modulate:
-            return
-        self.debug_view = None
-        self.modulate = not self.modulate
-
-    def cycle_debug_view(self, step: int = 1) -> None:
-        """Off -> each G-buffer view -> off."""
-        if not self._to_sample():
-            return
-        order: list[str | None] = [None, *self.choices.debug_views]
-        self.debug_view = _cycle(order, self.debug_view, step)
-
-    def set_debug_view(self, name: str | None) -> None:
-        if (name is None or name in self.choices.debug_views) and self._to_sample():
-            self.debug_view = name
+    def pick(self, action: str, *args: Any) -> None:
+        """A preset's key or picker (``pick("cycle_technique", 1)``): back to
+        the preset's chain, then the picks' method of that name. A preset
+        without that pick, or scripts without the preset's chain, ignore it."""
+        method = getattr(self.picks, action, None)
+        if method is not None and self.to_preset():
+            method(*args)
 
     def set_chain(self, name: str) -> None:
         """The chain picker: show ``name`` (a chain or compositor of the groups)."""
@@ -236,17 +184,7 @@ class ViewerState:
     def request_quit(self) -> None:
         self.quit_requested = True
 
-    def update_choices(self, choices: SampleChoices, chains: Sequence[str] | None = None) -> None:
-        """New scripts were loaded: keep the current names where they still exist."""
-        self.choices = choices
-        if chains is not None:
-            # A chain that is gone stays asked for: its build error says so.
-            self.chains = list(chains)
-        if choices.techniques and self.technique not in choices.techniques:
-            self.technique = choices.techniques[0]
-        if choices.filters and self.filter not in choices.filters:
-            self.filter = choices.filters[0]
-        if self.debug_view is not None and self.debug_view not in choices.debug_views:
-            self.debug_view = None
-        if not choices.has_modulate:
-            self.modulate = False
+    def update_chains(self, chains: Sequence[str]) -> None:
+        """New scripts were loaded (the preset refreshes its picks itself)."""
+        # A chain that is gone stays asked for: its build error says so.
+        self.chains = list(chains)

@@ -35,9 +35,9 @@ def view_info(app: ViewerApp) -> dict:
     return {"compositors": list(app.graph.chain), "label": app.state.chain_label,
             "parameters": json.loads(meta["parameters"]),
             "camera": camera_argument(app.camera.camera()), "scene": app.state.scene,
-            "size": list(app.graph_size), "technique": app.state.technique,
-            "filter": app.state.filter, "modulate": app.state.modulate,
-            "debug_view": app.state.debug_view}
+            "size": list(app.graph_size), "technique": app.state.picks.technique,
+            "filter": app.state.picks.filter, "modulate": app.state.picks.modulate,
+            "debug_view": app.state.picks.debug_view}
 
 
 class Recorder:
@@ -163,7 +163,7 @@ def slider_drag(out: Path, args: dict) -> dict:
     app.input.key(Key.LEFT_CONTROL, 0, RELEASE, 0)
     app.step()
     typing = app.gui.wants_keyboard()
-    technique = app.state.technique
+    technique = app.state.picks.technique
     press(app, Key.T)                          # a browser key, but the field has the keyboard
     for ch in "3.25":
         app.input.char(ord(ch))
@@ -172,7 +172,7 @@ def slider_drag(out: Path, args: dict) -> dict:
     app.step()
     app.step()
     typed = app.state.params.get("cSampleLengthWorldSpace")
-    technique_while_typing = app.state.technique
+    technique_while_typing = app.state.picks.technique
     app.step()
     keys_back = not app.gui.wants_keyboard()
     # A drag over the picture (left of the panel) turns the camera.

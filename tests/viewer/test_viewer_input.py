@@ -9,6 +9,7 @@ from compositor.viewer.input import (BINDINGS, MOD_ALT, MOD_SHIFT, MOUSE_LEFT, M
                                      MOVEMENT, PRESS, RELEASE, REPEAT, InputHandler, Key,
                                      help_lines)
 from compositor.ssao.choices import SampleChoices
+from compositor.viewer.ssao_preset import SsaoPicks
 from compositor.viewer.state import ViewerState
 
 
@@ -49,7 +50,7 @@ class FakeUI:
 def handler():
     choices = SampleChoices(["HemisphereMC", "Crytek"], ["NoFilter", "BoxFilter"],
                             ["ShowDepth"], True, True)
-    state = ViewerState.initial(choices, ["cornell", "nave"], "cornell")
+    state = ViewerState.initial(SsaoPicks.initial(choices), ["cornell", "nave"], "cornell")
     return InputHandler(state, FlyCamera(Camera(), speed=1.0), FakeUI())
 
 
@@ -74,13 +75,14 @@ def test_key_codes_are_glfws():
 def test_keys_drive_the_state(handler):
     s = handler.state
     tap(handler, Key.T)
-    assert s.technique == "Crytek"
+    assert s.picks.technique == "Crytek"
     tap(handler, Key.T, MOD_SHIFT)
-    assert s.technique == "HemisphereMC"
+    assert s.picks.technique == "HemisphereMC"
     tap(handler, Key.F)
     tap(handler, Key.M)
     tap(handler, Key.G)
-    assert (s.filter, s.modulate, s.debug_view) == ("BoxFilter", True, "ShowDepth")
+    p = s.picks
+    assert (p.filter, p.modulate, p.debug_view) == ("BoxFilter", True, "ShowDepth")
     tap(handler, Key.N)
     assert s.scene == "nave" and s.camera_reset_requested
     for key in (Key.P, Key.F12):
@@ -107,16 +109,16 @@ def test_only_cycling_keys_repeat(handler):
     s = handler.state
     handler.key(Key.T, 0, PRESS, 0)
     handler.key(Key.T, 0, REPEAT, 0)
-    assert s.technique == "HemisphereMC"           # two steps through two techniques
+    assert s.picks.technique == "HemisphereMC"     # two steps through two techniques
     handler.key(Key.M, 0, PRESS, 0)
     handler.key(Key.M, 0, REPEAT, 0)
     handler.key(Key.M, 0, REPEAT, 0)
-    assert s.modulate is True                       # a toggle does not repeat
+    assert s.picks.modulate is True                 # a toggle does not repeat
 
 
 def test_system_shortcuts_are_left_alone(handler):
     tap(handler, Key.T, MOD_ALT)
-    assert handler.state.technique == "HemisphereMC"
+    assert handler.state.picks.technique == "HemisphereMC"
 
 
 def test_movement_keys_hold_and_release(handler):
@@ -136,7 +138,7 @@ def test_the_ui_gets_every_event_and_keeps_what_it_captures(handler):
     handler.key(Key.W, 0, PRESS, 0)
     tap(handler, Key.T)
     handler.char(ord("t"))
-    assert s.technique == "HemisphereMC" and cam.held == set()
+    assert s.picks.technique == "HemisphereMC" and cam.held == set()
     assert ("key", Key.T, True) in ui.events and ("char", ord("t")) in ui.events
     # A movement key held before the UI took the keyboard is still released.
     ui.keyboard = False

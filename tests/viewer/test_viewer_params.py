@@ -135,7 +135,8 @@ def test_the_ssao_preset_names_the_ogre_sliders_and_the_tooltip_says_declared_or
     # The preset's chain is the sample's.
     from compositor.viewer.state import ViewerState
 
-    state = ViewerState.initial(preset.choices(res.catalog), ["cornell"], "cornell",
-                                technique="Crytek", filter="BoxFilter")
-    assert [e.compositor for e in preset.chain(res.catalog, state).entries if e.enabled] == \
+    state = ViewerState.initial(preset.picks(res.catalog, technique="Crytek",
+                                             filter="BoxFilter"), ["cornell"], "cornell")
+    assert [e.compositor for e in preset.chain(res.catalog, state.picks).entries
+            if e.enabled] == \
         ["SSAO/GBuffer", "SSAO/Crytek", "SSAO/Post/BoxFilter"]
