@@ -23,6 +23,8 @@ ALLOWED: dict[str, set[str]] = {
     "extras": {"errors"},
     "cachedir": {"errors"},
     "resource_groups": {"errors"},
+    # WxH sizes: the commands, the viewer's bench and the tools parse them alike
+    "argtypes": {"errors"},
     # script text -> syntax tree: nothing of what objects mean
     "script": {"errors", "compat", "cachedir"},
     # syntax tree -> definitions: the typed model and one translator per class
@@ -43,19 +45,20 @@ ALLOWED: dict[str, set[str]] = {
     "scene": {"errors", "compat", "resource_groups"},
     # the Python API over all of the above
     "api": {"errors", "memory", "resource_groups", "library", "builtin", "graph", "gl", "scene"},
-    # Applications of the API. Issue 11 still has to cut the eval <-> ssao
-    # cycle (ssao/sheet.py importing eval.reference), viewer -> commands
-    # (viewer/bench.py) and eval -> api taking Any where it means resources.
+    # Applications of the API. ``eval`` scores the SSAO sample, so it may
+    # import ``ssao`` and not the other way round (the sheet's reference
+    # column is baked by the command); the viewer imports nothing of
+    # ``commands`` (the sizes both parse are ``argtypes``).
     # eval/worker.py checks a Dask worker has the resources.cfg path before opening it
     "eval": {"errors", "cachedir", "memory", "defs", "library", "graph", "scene", "ssao",
              "api", "resource_groups"},
-    "ssao": {"errors", "resource_groups", "defs", "graph", "scene", "eval"},
+    "ssao": {"errors", "resource_groups", "defs", "graph", "scene"},
     # defs: the slider a parameter's ``//!`` declaration makes (defs/slider.py)
-    "viewer": {"errors", "cachedir", "resource_groups", "defs", "graph", "gl", "scene", "api",
-               "ssao", "commands"},
+    "viewer": {"errors", "argtypes", "cachedir", "resource_groups", "defs", "graph", "gl",
+               "scene", "api", "ssao"},
     "testing": {"cachedir", "api", "gl", "scene"},
-    "commands": {"errors", "cachedir", "extras", "resource_groups", "library", "graph", "gl",
-                 "scene", "api", "eval", "ssao", "viewer"},
+    "commands": {"errors", "argtypes", "cachedir", "extras", "resource_groups", "library",
+                 "graph", "gl", "scene", "api", "eval", "ssao", "viewer"},
     "cli": {"errors", "extras"},
     "__main__": {"cli"},
     "__init__": {"errors", "cli", "api", "gl", "graph", "scene"},
@@ -132,6 +135,15 @@ def test_script_is_text_to_tree_only():
     # the cycle issue 11 names: script -> defs/library -> script
     assert not ALLOWED["script"] & {"defs", "library", "graph", "gl", "resource_groups"}
     assert "library" not in ALLOWED["defs"]
+
+
+def test_the_applications_import_one_way():
+    # issue 11: ssao <-> eval was a cycle, and the viewer reached into commands
+    apps = ("ssao", "eval", "viewer", "testing", "commands", "cli")
+    for a in apps:
+        for b in ALLOWED[a] & set(apps):
+            assert a not in ALLOWED[b], f"{a} and {b} may import each other"
+    assert "eval" not in ALLOWED["ssao"] and "commands" not in ALLOWED["viewer"]
 
 
 def test_the_rules_see_an_import_that_breaks_them(tmp_path, monkeypatch):

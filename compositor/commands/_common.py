@@ -11,6 +11,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from compositor.argtypes import parse_size  # noqa: F401 (every command's --size)
 from compositor.errors import UsageError
 
 
@@ -33,17 +34,6 @@ def resources_from_args(args: argparse.Namespace):
     for loc in getattr(args, "location", []) or []:
         res.add_location(loc)
     return res
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """``WxH`` -> (W, H), both positive."""
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise UsageError(f"--size expects WIDTHxHEIGHT such as 800x600, got '{text}'") from None
-    if w <= 0 or h <= 0:
-        raise UsageError(f"--size must be positive, got '{text}'")
-    return w, h
 
 
 def size_type(text: str) -> tuple[int, int]:

@@ -27,7 +27,7 @@ def _median_ms(times: list[float]) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from compositor.commands._common import parse_size
+    from compositor.argtypes import parse_size
     from compositor.viewer.app import ViewerApp, ViewerOptions
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
