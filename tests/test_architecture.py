@@ -25,6 +25,8 @@ ALLOWED: dict[str, set[str]] = {
     "resource_groups": {"errors"},
     # WxH sizes: the commands, the viewer's bench and the tools parse them alike
     "argtypes": {"errors"},
+    # the benchmarks' machinery: clocks, interleaved runs, medians, baselines
+    "bench": {"errors"},
     # script text -> syntax tree: nothing of what objects mean
     "script": {"errors", "compat", "cachedir"},
     # syntax tree -> definitions: the typed model and one translator per class
@@ -52,12 +54,12 @@ ALLOWED: dict[str, set[str]] = {
     # eval/worker.py checks a Dask worker has the resources.cfg path before opening it
     "eval": {"errors", "cachedir", "memory", "defs", "library", "graph", "scene", "ssao",
              "api", "resource_groups"},
-    "ssao": {"errors", "resource_groups", "defs", "graph", "scene"},
+    "ssao": {"errors", "bench", "resource_groups", "defs", "graph", "scene"},
     # defs: the slider a parameter's ``//!`` declaration makes (defs/slider.py)
-    "viewer": {"errors", "argtypes", "cachedir", "resource_groups", "defs", "graph", "gl",
+    "viewer": {"errors", "argtypes", "bench", "cachedir", "resource_groups", "defs", "graph", "gl",
                "scene", "api", "ssao"},
     "testing": {"cachedir", "api", "gl", "scene"},
-    "commands": {"errors", "argtypes", "cachedir", "extras", "resource_groups", "library",
+    "commands": {"errors", "argtypes", "bench", "cachedir", "extras", "resource_groups", "library",
                  "graph", "gl", "scene", "api", "eval", "ssao", "viewer"},
     "cli": {"errors", "extras"},
     "__main__": {"cli"},

@@ -21,8 +21,6 @@ Targets (issue 3): frame ratio <= 1.10, overhead <= 30 us per pass.
 from __future__ import annotations
 
 import argparse
-import json
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -135,6 +133,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     from compositor.api import Resources
+    from compositor.bench.output import print_json
+    from compositor.bench.runs import median
     from compositor.gl.context import shared_context
     glctx = shared_context()
     ctx = glctx.ctx
@@ -172,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
         e_frame.append(t2 - t0)
         h_issue.append(t3 - t2)
         h_frame.append(t4 - t2)
-    med = statistics.median
+    med = median
     r = {
         "passes": args.passes, "size": args.size, "frames": args.frames,
         "renderer": glctx.renderer, "same_pixels": bool(same),
@@ -187,7 +187,7 @@ def main(argv: list[str] | None = None) -> int:
     graph.release()
     res.release()
     if args.json:
-        print(json.dumps(r, indent=2))
+        print_json(r, indent=2)
     else:
         print(f"{args.passes} passes at {args.size}x{args.size} on {r['renderer']}, "
               f"median of {args.frames} frames (same pixels: {r['same_pixels']})")

@@ -17,9 +17,6 @@ over the plain scene, and a ``HalfRes/<T>`` chain over its ``<T>`` (a
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import statistics
 import sys
 from pathlib import Path
 
@@ -29,6 +26,9 @@ sys.path.insert(0, str(ROOT))
 
 def main(argv: list[str] | None = None) -> int:
     from compositor.api import Resources
+    from compositor.argtypes import parse_size
+    from compositor.bench.output import load_average, print_json
+    from compositor.bench.runs import interleave, medians
     from compositor.scene.presets import load_sample
     from compositor.ssao.chains import grid
 
@@ -44,9 +44,9 @@ def main(argv: list[str] | None = None) -> int:
                          "all of them together), interleaved with the chains as they are")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    w, h = (int(x) for x in args.size.lower().split("x"))
+    w, h = parse_size(args.size)
     scene = load_sample(args.sample)
-    load_before = os.getloadavg()[0]
+    load_before = load_average()
     with Resources.from_cfg() as res:
         cells = grid(res.catalog, args.techniques, args.filters)
         labels = ["(plain scene)"] + [c.label for c in cells]
@@ -66,20 +66,15 @@ def main(argv: list[str] | None = None) -> int:
                 graphs.append(g)
                 labels.append(c.label + tag)
         try:
-            for g in graphs:                       # warm-up: compile variants, first draws
-                for _ in range(2):
-                    g.render(scene)
-            times: list[list[float]] = [[] for _ in graphs]
-            order = list(range(len(graphs)))
-            for r in range(args.frames):
-                for i in (order if r % 2 == 0 else order[::-1]):
-                    times[i].append(graphs[i].render(scene).frame_ms)
+            # two warm-up rounds: compile variants, first draws
+            times = interleave({i: (lambda g=g: g.render(scene).frame_ms)
+                                for i, g in enumerate(graphs)}, args.frames, warmup=2)
         finally:
             for g in graphs:
                 g.release()
-    med = {lab: statistics.median(t) for lab, t in zip(labels, times)}
+    med = dict(zip(labels, medians(times).values()))
     plain = med["(plain scene)"]
-    load_after = os.getloadavg()[0]
+    load_after = load_average()
     rows = []
     for lab in labels:
         base_label, _, _ = lab.partition(" [")
@@ -99,10 +94,8 @@ def main(argv: list[str] | None = None) -> int:
                      "over_full_resolution": (round(med[lab] / med[full], 3)
                                               if full in med else None)})
     if args.json:
-        json.dump({"scene": scene.name, "size": [w, h], "frames": args.frames,
-                   "load_average": [load_before, load_after], "rows": rows}, sys.stdout,
-                  indent=1)
-        print()
+        print_json({"scene": scene.name, "size": [w, h], "frames": args.frames,
+                    "load_average": [load_before, load_after], "rows": rows})
         return 0
     print(f"{scene.name} {w}x{h}: medians of {args.frames} interleaved rounds, whole frames "
           f"(finished, wall clock); load average {load_before:.1f} -> {load_after:.1f}")

@@ -17,10 +17,7 @@ queries are wrong. Printed: median ms per frame of each and the ratio.
 from __future__ import annotations
 
 import argparse
-import json
-import statistics
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,6 +26,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 
 from bench_executor import bench_library  # noqa: E402
 
+from compositor.argtypes import parse_size  # noqa: E402
 from compositor.defs.model import GpuProgramDef, ParamDef  # noqa: E402
 
 
@@ -39,9 +37,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--frames", type=int, default=60)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    w, h = (int(v) for v in args.size.lower().split("x"))
+    w, h = parse_size(args.size)
 
     from compositor.api import Resources
+    from compositor.bench.clock import finished_ms
+    from compositor.bench.output import print_json
+    from compositor.bench.runs import interleave, medians
     from compositor.gl.context import shared_context
     glctx = shared_context()
     ctx = glctx.ctx
@@ -58,18 +59,13 @@ def main(argv: list[str] | None = None) -> int:
         g = res.compile(["Bench"], (w, h), timing="off")
         assert g.executor.ogre_v == (kind == "quad")
         graphs[kind] = (res, g)
-    times: dict[str, list[float]] = {k: [] for k in graphs}
     for _ in range(3):                           # warm-up: compile, first-touch
         for _, g in graphs.values():
             g.render()
-    for _ in range(args.frames):
-        for kind, (_, g) in graphs.items():
-            ctx.finish()
-            t0 = time.perf_counter()
-            g.render(finish=False)
-            ctx.finish()
-            times[kind].append((time.perf_counter() - t0) * 1e3)
-    med = {k: statistics.median(v) for k, v in times.items()}
+    # frames alternate between the two, always in the same order
+    times = interleave({kind: (lambda g=g: finished_ms(ctx, lambda: g.render(finish=False)))
+                        for kind, (_, g) in graphs.items()}, args.frames, alternate=False)
+    med = medians(times)
     out = {"passes": args.passes, "size": [w, h], "frames": args.frames,
            "renderer": ctx.info.get("GL_RENDERER", "?"),
            "triangle_ms": round(med["triangle"], 3), "quad_ms": round(med["quad"], 3),
@@ -78,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
         g.release()
         res.release()
     if args.json:
-        print(json.dumps(out, indent=2))
+        print_json(out, indent=2)
     else:
         print(f"{args.passes} full-screen passes at {w}x{h}, median of {args.frames} frames "
               f"on {out['renderer']}:")

@@ -30,9 +30,7 @@ printed: medians and the ratio to ``base`` of the same run.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -185,6 +183,9 @@ def draw(ctx: moderngl.Context, spec) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from compositor.argtypes import parse_size
+    from compositor.bench.output import print_json
+    from compositor.bench.runs import interleave, medians, ratios
     from compositor.gl.context import shared_context
     from compositor.scene.presets import load_sample
 
@@ -196,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variants", default=None, help="comma-separated (default: all)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    w, h = (int(x) for x in args.size.lower().split("x"))
+    w, h = parse_size(args.size)
     ctx = shared_context().ctx
     scene = load_sample(args.sample)
     ex = Experiment(ctx, scene, (w, h))
@@ -206,19 +207,14 @@ def main(argv: list[str] | None = None) -> int:
     unknown = [n for n in names if n not in specs]
     if unknown:
         ap.error(f"unknown variants {', '.join(unknown)}; known: {', '.join(specs)}")
-    for n in names:                               # warm-up: compile, first draws
-        draw(ctx, specs[n])
-        draw(ctx, specs[n])
-    times: dict[str, list[float]] = {n: [] for n in names}
-    for r in range(args.rounds):
-        for n in (names if r % 2 == 0 else names[::-1]):
-            times[n].append(draw(ctx, specs[n]))
-    med = {n: statistics.median(v) for n, v in times.items()}
+    # two warm-up rounds (compile, first draws), then alternating rounds
+    times = interleave({n: (lambda n=n: draw(ctx, specs[n])) for n in names}, args.rounds,
+                       warmup=2)
+    med = medians(times)
     if args.json:
-        json.dump({"scene": scene.name, "triangles": scene.triangle_count, "size": [w, h],
-                   "rounds": args.rounds, "median_ms": med,
-                   "ratio": {n: med[n] / med["base"] for n in names}}, sys.stdout, indent=1)
-        print()
+        print_json({"scene": scene.name, "triangles": scene.triangle_count, "size": [w, h],
+                    "rounds": args.rounds, "median_ms": med,
+                    "ratio": ratios(med, med["base"])})
         return 0
     print(f"{scene.name}: {scene.triangle_count} triangles, {w}x{h}, medians of "
           f"{args.rounds} alternating rounds, wall clock, finished")

@@ -17,7 +17,7 @@ filter (``technique``, ``filter``, ``chain_ms``, ``frame_ms``, ``passes``,
 
 ``--baseline FILE`` compares with frame times measured elsewhere (an earlier
 ``--json``, another machine's, or another renderer's figures written in that
-shape, see :func:`compositor.ssao.bench.load_baseline`): each record gains
+shape, see :func:`compositor.bench.baseline.load_baseline`): each record gains
 ``baseline_frame_ms`` and ``vs_baseline`` (ours / theirs). The file must be
 of the same scene and size. Without it nothing is compared.
 
@@ -29,7 +29,6 @@ it on a quiet machine, and compare figures of one run.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -69,8 +68,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from compositor.commands._common import parse_sets, parse_size, resources_from_args
     from compositor.scene.args import scene_from_args
-    from compositor.ssao.bench import (check_baseline, compare, format_report, load_baseline,
-                                       run_bench)
+    from compositor.bench.baseline import check_baseline, load_baseline
+    from compositor.bench.output import print_json
+    from compositor.ssao.bench import compare, format_report, run_bench
     from compositor.ssao.chains import grid
 
     if args.frames < 1:
@@ -94,8 +94,7 @@ def run(args: argparse.Namespace) -> int:
     if baseline is not None:
         compare(report, baseline)
     if args.json:
-        json.dump(report.as_json(), sys.stdout, indent=1)
-        print()
+        print_json(report.as_json())
     else:
         print(format_report(report))
     return 0

@@ -12,9 +12,10 @@ same way: the figure a plain renderer quotes.
 
 A comparison with other figures (OGRE's, another machine's, an earlier run's)
 reads them from a baseline file in the shape ``--json`` prints
-(:func:`load_baseline`): each record then carries the baseline's frame time
-and the ratio, matched by technique and filter. Without one, nothing is
-compared: no figure measured elsewhere is printed as this run's.
+(:func:`compositor.bench.baseline.load_baseline`): each record then carries
+the baseline's frame time and the ratio, matched by technique and filter.
+Without one, nothing is compared: no figure measured elsewhere is printed as
+this run's.
 
 The floor of a pass (:mod:`compositor.ssao.floor`) makes the pass's declared
 fetches (:mod:`compositor.ssao.fetches`) from this frame's own G-buffer and
@@ -26,18 +27,23 @@ wall clock and is marked so (``ratio_timing``).
 """
 from __future__ import annotations
 
-import json
-import statistics
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from compositor.bench.baseline import Baseline, check_baseline
+from compositor.bench.output import round_all, round_ms
+from compositor.bench.runs import median, ratio
 from compositor.scene.model import Scene
-from compositor.errors import UsageError
-from compositor.ssao.chains import FLOOR_RATIO_TARGET, Cell
+from compositor.ssao.chains import Cell
 from compositor.ssao.fetches import View, filter_fetches, technique_fetches
+
+#: A technique pass should be within this factor of its fetch floor (our own
+#: target, not a measurement). Comparisons with another renderer's figures
+#: come from a baseline file (``compositor bench --baseline FILE``), never
+#: from constants here: a figure measured elsewhere is not this run's.
+FLOOR_RATIO_TARGET = 1.3
 
 GBUFFER_TEXTURE = "SSAO/GBuffer:mrt"
 OCCLUSION_TEXTURE = "SSAO/GBuffer:occlusion"
@@ -65,19 +71,19 @@ class BenchRecord:
 
     def as_json(self) -> dict[str, Any]:
         d = {"technique": self.technique, "filter": self.filter, "chain": self.chain,
-             "chain_ms": round(self.chain_ms, 3), "frame_ms": round(self.frame_ms, 3),
-             "passes": {k: round(v, 3) for k, v in self.passes.items()},
-             "technique_ms": round(self.technique_ms, 3),
-             "fetch_floor_ms": round(self.fetch_floor_ms, 3),
-             "ratio": None if self.ratio is None else round(self.ratio, 3),
-             "filter_ms": round(self.filter_ms, 3),
-             "filter_floor_ms": round(self.filter_floor_ms, 3),
-             "filter_ratio": None if self.filter_ratio is None else round(self.filter_ratio, 3),
-             "floors": {k: round(v, 3) for k, v in self.floors.items()},
+             "chain_ms": round_ms(self.chain_ms), "frame_ms": round_ms(self.frame_ms),
+             "passes": round_all(self.passes),
+             "technique_ms": round_ms(self.technique_ms),
+             "fetch_floor_ms": round_ms(self.fetch_floor_ms),
+             "ratio": round_ms(self.ratio),
+             "filter_ms": round_ms(self.filter_ms),
+             "filter_floor_ms": round_ms(self.filter_floor_ms),
+             "filter_ratio": round_ms(self.filter_ratio),
+             "floors": round_all(self.floors),
              "fetches": dict(self.fetches)}
         if self.baseline_frame_ms is not None:
             d["baseline_frame_ms"] = self.baseline_frame_ms
-            d["vs_baseline"] = round(self.frame_ms / self.baseline_frame_ms, 3)
+            d["vs_baseline"] = round_ms(ratio(self.frame_ms, self.baseline_frame_ms))
         return d
 
 
@@ -95,7 +101,7 @@ class BenchReport:
     compared: "Baseline | None" = None  # set by compare()
 
     def as_json(self) -> dict[str, Any]:
-        base: dict[str, Any] = {"frame_ms": round(self.baseline_frame_ms, 3)}
+        base: dict[str, Any] = {"frame_ms": round_ms(self.baseline_frame_ms)}
         if self.compared is not None:
             base["file"] = str(self.compared.path)
             base["label"] = self.compared.label
@@ -111,72 +117,6 @@ class BenchReport:
                 "median_view_depth": round(self.view_depth, 4),
                 "floor_ratio_target": FLOOR_RATIO_TARGET,
                 "records": [r.as_json() for r in self.records]}
-
-
-def _median(values: Sequence[float]) -> float:
-    return float(statistics.median(values)) if values else float("nan")
-
-
-@dataclass
-class Baseline:
-    """Frame times to compare with, read from a file (:func:`load_baseline`)."""
-
-    path: Path
-    label: str                                  # who measured what, as the file says
-    scene: str | None
-    size: tuple[int, int] | None
-    scene_only_ms: float | None                 # the plain scene, if the file has it
-    frames: dict[tuple[str, str], float]        # (technique, filter) -> frame ms
-
-
-def _number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0
-
-
-def load_baseline(path: str | Path) -> Baseline:
-    """A ``bench --json`` report (ours from another run or machine, or a peer's
-    figures written in that shape: ``scene``, ``size``, optional ``label`` and
-    ``baseline.frame_ms``, and ``records`` of ``technique``, ``filter``,
-    ``frame_ms``). Errors are one line naming the file (and the JSON position)."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise UsageError(f"--baseline '{path}': {exc.strerror or exc}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise UsageError(f"{path}:{exc.lineno}:{exc.colno}: error: not JSON: {exc.msg}") \
-            from None
-    if not isinstance(data, dict) or not isinstance(data.get("records"), list):
-        raise UsageError(f"{path}: error: expected a 'compositor bench --json' report "
-                         f"(an object with 'records')")
-    frames: dict[tuple[str, str], float] = {}
-    for i, rec in enumerate(data["records"]):
-        if not (isinstance(rec, dict) and isinstance(rec.get("technique"), str)
-                and isinstance(rec.get("filter"), str) and _number(rec.get("frame_ms"))):
-            raise UsageError(f"{path}: error: record {i} needs 'technique', 'filter' and a "
-                             f"positive 'frame_ms'")
-        frames[(rec["technique"], rec["filter"])] = float(rec["frame_ms"])
-    size = data.get("size")
-    size_t = (int(size[0]), int(size[1])) if (isinstance(size, list) and len(size) == 2
-                                            and all(_number(v) for v in size)) else None
-    plain = data["baseline"].get("frame_ms") if isinstance(data.get("baseline"), dict) else None
-    label = data.get("label") or data.get("renderer") or path.name
-    scene = data.get("scene")
-    return Baseline(path, str(label), scene if isinstance(scene, str) else None, size_t,
-                    float(plain) if _number(plain) else None, frames)
-
-
-def check_baseline(baseline: Baseline, scene: str, size: tuple[int, int]) -> None:
-    """Refuse a baseline of another scene or size: its ratios would mean nothing."""
-    if baseline.scene is not None and baseline.scene != scene:
-        raise UsageError(f"--baseline '{baseline.path}' was measured on scene "
-                         f"'{baseline.scene}'; this run renders '{scene}'")
-    if baseline.size is not None and tuple(baseline.size) != tuple(size):
-        raise UsageError(f"--baseline '{baseline.path}' was measured at "
-                         f"{baseline.size[0]}x{baseline.size[1]}; this run is "
-                         f"{size[0]}x{size[1]}")
 
 
 def compare(report: BenchReport, baseline: Baseline) -> BenchReport:
@@ -204,7 +144,7 @@ def _frame_ms(res, scene: Scene, chain, size, frames: int, output_format: str) -
     with res.compile(chain, size, timing="off", output_format=output_format) as g:
         for _ in range(2):
             g.render(scene)
-        return _median([g.render(scene).frame_ms for _ in range(frames)])
+        return median([g.render(scene).frame_ms for _ in range(frames)])
 
 
 def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *,
@@ -267,7 +207,7 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
                 frame_ms.append(plain.render(scene).frame_ms)
                 for m, fp in floor_passes.items():
                     floor_ms[m].append(fp.time_ms())
-            passes = {n: _median(v) for n, v in pass_ms.items()}
+            passes = {n: median(v) for n, v in pass_ms.items()}
             floor_by_pass: dict[str, float] = {}
             fetch_by_pass: dict[str, int] = {}
             sums = {"own": [0.0, 0.0], "post": [0.0, 0.0]}     # [pass ms, floor ms]
@@ -280,18 +220,18 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
                         sums["own"][0] += ms
                     continue
                 fetch_by_pass[name] = declared[key].total
-                floor_by_pass[name] = _median(floor_ms[key])
+                floor_by_pass[name] = median(floor_ms[key])
                 part = sums["own" if key in own else "post"]
                 part[0] += ms
                 part[1] += floor_by_pass[name]
             technique_ms, floor_total = sums["own"]
             filter_ms, filter_floor = sums["post"]
-            frame = _median(frame_ms)
+            frame = median(frame_ms)
             records.append(BenchRecord(
                 cell.technique, cell.filter, cell.chain.name, sum(passes.values()), frame,
                 passes, technique_ms, floor_total,
-                technique_ms / floor_total if floor_total > 0 else None,
-                filter_ms, filter_floor, filter_ms / filter_floor if filter_floor > 0 else None,
+                ratio(technique_ms, floor_total),
+                filter_ms, filter_floor, ratio(filter_ms, filter_floor),
                 floor_by_pass, fetch_by_pass))
         finally:
             if floors is not None:

@@ -14,12 +14,6 @@ from compositor.errors import UsageError
 from compositor.graph.catalog import Catalog
 from compositor.graph.chain import ChainSpec
 
-#: A technique pass should be within this factor of its fetch floor (our own
-#: target, not a measurement). Comparisons with another renderer's figures
-#: come from a baseline file (``compositor bench --baseline FILE``), never
-#: from constants here: a figure measured elsewhere is not this run's.
-FLOOR_RATIO_TARGET = 1.3
-
 
 @dataclass(frozen=True)
 class Cell:

@@ -14,7 +14,6 @@ as the executor expects it (samplers cleared, the home framebuffer bound).
 """
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -22,6 +21,7 @@ from typing import Mapping
 import moderngl
 import numpy as np
 
+from compositor.bench.clock import finished_ms
 from compositor.errors import GraphError
 from compositor.resource_groups import data_root
 from compositor.ssao.fetches import Fetch, PassFetches
@@ -138,12 +138,7 @@ class FloorPass:
 
     def time_ms(self) -> float:
         """One fenced run: wall clock from a finished GL to the pass finished."""
-        ctx = self.bench.ctx
-        ctx.finish()
-        t0 = time.perf_counter()
-        self.run()
-        ctx.finish()
-        ms = (time.perf_counter() - t0) * 1e3
+        ms = finished_ms(self.bench.ctx, self.run)
         self.bench.ctx_home()
         return ms
 

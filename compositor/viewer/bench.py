@@ -18,16 +18,13 @@ noisy, so compare the ratios, not the absolute numbers. Needs a display
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
-
-def _median_ms(times: list[float]) -> float:
-    return statistics.median(times) * 1e3
+from compositor.argtypes import parse_size
+from compositor.bench.clock import elapsed_ms
+from compositor.bench.runs import median
 
 
 def main(argv: list[str] | None = None) -> int:
-    from compositor.argtypes import parse_size
     from compositor.viewer.app import ViewerApp, ViewerOptions
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -47,13 +44,11 @@ def main(argv: list[str] | None = None) -> int:
         for label, ui in (("window+ui", True), ("window", False)):
             app.state.show_ui = ui
             app.step()
-            times = []
-            for _ in range(a.frames):
-                t0 = time.perf_counter()
-                app.step()
-                app.glctx.ctx.finish()
-                times.append(time.perf_counter() - t0)
-            results[label] = _median_ms(times)
+            # from the previous step's end, as a window's frame runs: no
+            # finish before, the step's own work finished after
+            times = [elapsed_ms(lambda: (app.step(), app.glctx.ctx.finish()))
+                     for _ in range(a.frames)]
+            results[label] = median(times)
         chain = list(app.graph.chain)
         scene = app.scene
         real_size = app.graph_size
@@ -65,12 +60,8 @@ def main(argv: list[str] | None = None) -> int:
         with res.compile(chain, real_size, output_format="PF_BYTE_RGBA", timing="off") as g:
             for _ in range(3):
                 g.render(scene)
-            times = []
-            for _ in range(a.frames):
-                t0 = time.perf_counter()
-                g.render(scene, finish=True)
-                times.append(time.perf_counter() - t0)
-            results["headless"] = _median_ms(times)
+            times = [elapsed_ms(lambda: g.render(scene, finish=True)) for _ in range(a.frames)]
+            results["headless"] = median(times)
     print(f"{','.join(chain)} on {a.sample}, {real_size[0]}x{real_size[1]}, "
           f"median of {a.frames} frames:")
     for label, ms in results.items():

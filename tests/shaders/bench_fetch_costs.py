@@ -29,12 +29,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import sys
-import time
 
 import moderngl
 import numpy as np
+
+from compositor.bench.clock import finished_ms
+from compositor.bench.runs import interleave, medians
 
 _VS = """#version 330 core
 void main() {
@@ -177,11 +178,7 @@ class _Case:
         for unit, smp in enumerate(self.samplers):
             smp.use(unit)
         self.fbo.use()
-        ctx.finish()
-        t = time.perf_counter()
-        self.vao.render(moderngl.TRIANGLES, vertices=3)
-        ctx.finish()
-        return (time.perf_counter() - t) * 1e3
+        return finished_ms(ctx, lambda: self.vao.render(moderngl.TRIANGLES, vertices=3))
 
     def release(self) -> None:
         for unit, smp in enumerate(self.samplers):
@@ -196,13 +193,10 @@ def measure(glctx, size, question: str, repeat: int) -> dict[str, float]:
     rng = np.random.default_rng(7)
     cases = {name: _Case(ctx, size, *spec, rng) for name, spec in QUESTIONS[question]().items()}
     try:
-        times: dict[str, list[float]] = {name: [] for name in cases}
-        for rep in range(repeat + 2):
-            for name, case in cases.items():
-                ms = case.ms()
-                if rep >= 2:                  # two warm-ups: first draws compile variants
-                    times[name].append(ms)
-        return {name: statistics.median(v) for name, v in times.items()}
+        # two warm-up rounds: first draws compile variants
+        times = interleave({name: case.ms for name, case in cases.items()}, repeat, warmup=2,
+                           alternate=False)
+        return medians(times)
     finally:
         for case in cases.values():
             case.release()

@@ -22,15 +22,16 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import moderngl
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from compositor.bench.clock import finished_ms  # noqa: E402
+from compositor.bench.runs import interleave, median  # noqa: E402
 
 from ssao_harness import (KERNEL_FILES, QUAD_VS, SHADER_DIR, ShaderRunner,  # noqa: E402
                           Texture, camera_uniforms, depth_texture, expand_includes,
@@ -51,26 +52,13 @@ MATERIALS = {
 }
 
 
-def _once(ctx: moderngl.Context, fn) -> float:
-    ctx.finish()
-    t = time.perf_counter()
-    fn()
-    ctx.finish()
-    return (time.perf_counter() - t) * 1000.0
-
-
 def time_side_by_side(ctx: moderngl.Context, a, b, repeat: int) -> tuple[float, float]:
     """Median ms of ``a`` and of ``b``, run alternately (after two warm-ups
     each: llvmpipe compiles a shader variant on its first draw), so that a
     change in machine load hits both alike."""
-    for _ in range(2):
-        _once(ctx, a)
-        _once(ctx, b)
-    ta, tb = [], []
-    for _ in range(repeat):
-        ta.append(_once(ctx, a))
-        tb.append(_once(ctx, b))
-    return statistics.median(ta), statistics.median(tb)
+    times = interleave({"a": lambda: finished_ms(ctx, a), "b": lambda: finished_ms(ctx, b)},
+                       repeat, warmup=2, alternate=False)
+    return median(times["a"]), median(times["b"])
 
 
 class Pass:

@@ -9,7 +9,8 @@ import pytest
 from compositor.cli import main
 from compositor.gl.context import shared_context
 from compositor.errors import UsageError
-from compositor.ssao.bench import compare, load_baseline, run_bench
+from compositor.bench.baseline import load_baseline
+from compositor.ssao.bench import compare, run_bench
 from compositor.ssao.chains import grid
 
 
