@@ -52,8 +52,8 @@ ALLOWED: dict[str, set[str]] = {
     # column is baked by the command); the viewer imports nothing of
     # ``commands`` (the sizes both parse are ``argtypes``).
     # eval/worker.py checks a Dask worker has the resources.cfg path before opening it
-    "eval": {"errors", "cachedir", "memory", "defs", "library", "graph", "scene", "ssao",
-             "api", "resource_groups"},
+    "eval": {"errors", "bench", "cachedir", "memory", "defs", "library", "graph", "scene",
+             "ssao", "api", "resource_groups"},
     "ssao": {"errors", "bench", "resource_groups", "defs", "graph", "scene"},
     # defs: the slider a parameter's ``//!`` declaration makes (defs/slider.py)
     "viewer": {"errors", "argtypes", "bench", "cachedir", "resource_groups", "defs", "graph", "gl",

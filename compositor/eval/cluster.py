@@ -186,6 +186,10 @@ class DaskRunner:
         return results
 
 
+#: What runs an evaluation's tasks: this process, or a Dask cluster.
+Runner = InProcess | DaskRunner
+
+
 def task_threads(share: dict[str, int]) -> int | None:
     """Threads for a task on this worker: the machine's cores over the task
     threads of every worker on it (``share``, :meth:`DaskRunner.host_threads`),

@@ -31,15 +31,29 @@ wall clock on llvmpipe, GL timer queries on real GPUs).
 """
 from __future__ import annotations
 
-import statistics
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence, cast
 
 import numpy as np
 
+from compositor.bench.clock import TimedFrame, frame_time
+from compositor.bench.runs import median
 from compositor.errors import UsageError
 from compositor.eval.metrics import compare, prepare, rmse
 from compositor.eval.records import EvalRecord
+
+if TYPE_CHECKING:
+    from compositor.api import Graph, Resources
+    from compositor.eval.radius import RadiusSpec
+    from compositor.graph.catalog import Catalog
+    from compositor.graph.chain import ChainLike
+    from compositor.graph.model import RenderGraph
+    from compositor.scene.model import Scene
+
+#: A ``--set`` or tuned value: a number, a vector, a flag (what ``set_param`` takes).
+ParamValue = Any
+#: ``--set`` overrides: (``uniform`` or ``material:uniform``, value) pairs.
+Sets = Sequence[tuple[str, ParamValue]]
 
 
 @dataclass
@@ -51,7 +65,7 @@ class Rendered:
     image: np.ndarray      # (H, W) AO, row 0 = top
     gpu_ms: float          # median milliseconds per frame
     timing: str = ""       # how gpu_ms was measured ("gl-timer", "wall-clock")
-    params: dict[str, Any] = field(default_factory=dict)
+    params: dict[str, ParamValue] = field(default_factory=dict)
     chain: str = ""
 
 
@@ -98,10 +112,10 @@ class Target:
 
     technique: str
     filter: str
-    chain: Any
+    chain: "ChainLike"
     #: Parameters of this target alone, set after the evaluation's own
     #: (a tuned technique's best settings).
-    settings: tuple[tuple[str, Any], ...] = ()
+    settings: tuple[tuple[str, ParamValue], ...] = ()
 
     @property
     def label(self) -> str:
@@ -114,10 +128,10 @@ class Target:
             return str(name)
         if isinstance(self.chain, str):
             return self.chain
-        return ",".join(str(c) for c in self.chain)
+        return ",".join(str(c) for c in cast("Sequence[str]", self.chain))
 
 
-def sample_targets(catalog: Any, techniques: Sequence[str], filters: Sequence[str]
+def sample_targets(catalog: "Catalog", techniques: Sequence[str], filters: Sequence[str]
                    ) -> list[Target]:
     """Every technique x filter of the SSAO sample (the declared chains where the
     scripts have them), checking the names against the compiled scripts."""
@@ -152,17 +166,14 @@ def ao_channel(image: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float32)
 
 
-def frame_ms(frame: Any) -> tuple[float, str]:
+def frame_ms(frame: TimedFrame) -> tuple[float, str]:
     """(GPU ms of one frame, timing mode): the graph's per-pass sum, or the
-    frame's wall clock when timing is off."""
-    stats = frame.stats
-    if stats.get("gpu_ms") is not None:
-        return float(stats["gpu_ms"]), str(stats.get("timing", ""))
-    return float(stats.get("frame_ms", frame.frame_ms)), "frame wall clock"
+    frame's wall clock when timing is off (:func:`compositor.bench.clock.frame_time`)."""
+    return frame_time(frame)
 
 
-def render_ao(graph: Any, scene: Any, frames: int = DEFAULT_FRAMES, warmup: int = 1
-              ) -> tuple[np.ndarray, float, str]:
+def render_ao(graph: "Graph", scene: "Scene | None", frames: int = DEFAULT_FRAMES,
+              warmup: int = 1) -> tuple[np.ndarray, float, str]:
     """(AO image, median ms per frame, timing mode) of ``frames`` frames of ``graph``."""
     if frames < 1:
         raise UsageError(f"frames must be at least 1, got {frames}")
@@ -175,10 +186,10 @@ def render_ao(graph: Any, scene: Any, frames: int = DEFAULT_FRAMES, warmup: int 
             ms, timing = frame_ms(frame)
             times.append(ms)
     assert frame is not None
-    return ao_channel(frame.image), float(statistics.median(times)), timing
+    return ao_channel(frame.image), median(times), timing
 
 
-def settable_names(plan: Any) -> set[str]:
+def settable_names(plan: "RenderGraph") -> set[str]:
     """The names ``set_param`` takes for a planned chain: ``uniform`` and ``material:uniform``."""
     from compositor.eval.params import material_params
 
@@ -190,7 +201,7 @@ def settable_names(plan: Any) -> set[str]:
     return names
 
 
-def check_sets(sets: Sequence[tuple[str, Any]], known: Sequence[set[str]]) -> None:
+def check_sets(sets: Sets, known: Sequence[set[str]]) -> None:
     """A ``--set`` name no chain has is a typo: say so (a name some chains lack,
     e.g. ``cSampleCount`` for UnsharpMask, is set only where it exists)."""
     for name, _ in sets:
@@ -201,9 +212,9 @@ def check_sets(sets: Sequence[tuple[str, Any]], known: Sequence[set[str]]) -> No
                              f"{suggest(name, every)}")
 
 
-def prepare_graph(res: Any, target: Target, size: tuple[int, int], *, radius: Any = None,
-                  sets: Sequence[tuple[str, Any]] = (), timing: str = "auto"
-                  ) -> tuple[Any, dict[str, Any]]:
+def prepare_graph(res: "Resources", target: Target, size: tuple[int, int], *,
+                  radius: "RadiusSpec | None" = None, sets: Sets = (), timing: str = "auto"
+                  ) -> tuple["Graph", dict[str, ParamValue]]:
     """(compiled graph, the settings it renders with): ``target`` given
     ``radius`` (a :class:`~compositor.eval.radius.RadiusSpec`) and the
     ``sets`` it has. The caller releases the graph."""
@@ -228,9 +239,10 @@ def prepare_graph(res: Any, target: Target, size: tuple[int, int], *, radius: An
     return graph, {k: params[k] for k in sorted(params)}
 
 
-def render_target(res: Any, target: Target, scene: Any, size: tuple[int, int], *,
-                  radius: Any = None, sets: Sequence[tuple[str, Any]] = (),
-                  frames: int = DEFAULT_FRAMES, timing: str = "auto") -> Rendered:
+def render_target(res: "Resources", target: Target, scene: "Scene | None",
+                  size: tuple[int, int], *, radius: "RadiusSpec | None" = None,
+                  sets: Sets = (), frames: int = DEFAULT_FRAMES, timing: str = "auto"
+                  ) -> Rendered:
     """Compile ``target``, give it ``radius`` and the ``sets`` it has, and measure it."""
     graph, params = prepare_graph(res, target, size, radius=radius, sets=sets, timing=timing)
     with graph:
@@ -244,9 +256,9 @@ def render_target(res: Any, target: Target, scene: Any, size: tuple[int, int], *
 INTERLEAVE_BYTES = 1 << 30
 
 
-def render_targets(res: Any, targets: Sequence[Target], scene: Any, size: tuple[int, int],
-                   *, radius: Any = None, sets: Sequence[tuple[str, Any]] = (),
-                   frames: int = DEFAULT_FRAMES, timing: str = "auto",
+def render_targets(res: "Resources", targets: Sequence[Target], scene: "Scene | None",
+                   size: tuple[int, int], *, radius: "RadiusSpec | None" = None,
+                   sets: Sets = (), frames: int = DEFAULT_FRAMES, timing: str = "auto",
                    interleave_bytes: int = INTERLEAVE_BYTES) -> list[Rendered]:
     """:func:`render_target` for every target, timed round-robin.
 
@@ -266,7 +278,7 @@ def render_targets(res: Any, targets: Sequence[Target], scene: Any, size: tuple[
                               timing=timing) for t in targets]
     if frames < 1:
         raise UsageError(f"frames must be at least 1, got {frames}")
-    graphs: list[tuple[Any, dict[str, Any]]] = []
+    graphs: list[tuple["Graph", dict[str, ParamValue]]] = []
     try:
         for t in targets:
             graphs.append(prepare_graph(res, t, size, radius=radius, sets=sets, timing=timing))
@@ -285,7 +297,7 @@ def render_targets(res: Any, targets: Sequence[Target], scene: Any, size: tuple[
     finally:
         for graph, _ in graphs:
             graph.release()
-    return [Rendered(t.technique, t.filter, images[i], float(statistics.median(times[i])),
+    return [Rendered(t.technique, t.filter, cast(np.ndarray, images[i]), median(times[i]),
                      timing=modes[i], params=graphs[i][1], chain=t.chain_name)
             for i, t in enumerate(targets)]
 
@@ -303,31 +315,52 @@ class Evaluation:
         return [(r.label, x.image) for r, x in zip(self.records, self.rendered)]
 
 
-def evaluate_targets(res: Any, scene: Any, targets: Sequence[Target], reference: Any, *,
-                     size: tuple[int, int], radius: Any, rays: int, scene_name: str = "",
-                     sets: Sequence[tuple[str, Any]] = (), frames: int = DEFAULT_FRAMES,
-                     timing: str = "auto", space: str = "linear",
+@dataclass(frozen=True)
+class Measurement:
+    """How an evaluation renders and times every target: the same for all of
+    them, so that their times and errors compare."""
+
+    size: tuple[int, int]
+    #: The reference's radius of influence, given to every chain.
+    radius: "RadiusSpec | None" = None
+    sets: tuple[tuple[str, ParamValue], ...] = ()
+    frames: int = DEFAULT_FRAMES
+    timing: str = "auto"
+
+
+@dataclass(frozen=True)
+class Scoring:
+    """How rendered images are scored against the reference."""
+
+    rays: int
+    scene_name: str = ""
+    space: str = "linear"
+
+
+def evaluate_targets(res: "Resources", scene: "Scene", targets: Sequence[Target],
+                     reference: np.ndarray, measure: Measurement, scoring: Scoring, *,
                      on_result: Callable[[Rendered, EvalRecord], None] | None = None
                      ) -> Evaluation:
     """Render and score every target against ``reference`` (an (H, W) array, NaN =
-    background) baked for the same camera, ``size`` and ``radius``.
+    background) baked for the same camera, ``measure.size`` and ``measure.radius``.
 
     The records' ``radius`` is the radius value (scene units, or the
     fraction of the screen height for a screen-space ``radius``).
     """
+    size = measure.size
     ref = np.asarray(reference)
     if (ref.shape[1], ref.shape[0]) != tuple(size):
         raise UsageError(f"the reference is {ref.shape[1]}x{ref.shape[0]}, the evaluation "
                          f"{size[0]}x{size[1]}")
-    if sets:
-        check_sets(sets, [settable_names(res.plan(t.chain, size)) for t in targets])
-    rendered = render_targets(res, targets, scene, size, radius=radius, sets=sets,
-                              frames=frames, timing=timing)
+    if measure.sets:
+        check_sets(measure.sets, [settable_names(res.plan(t.chain, size)) for t in targets])
+    rendered = render_targets(res, targets, scene, size, radius=measure.radius,
+                              sets=measure.sets, frames=measure.frames, timing=measure.timing)
     records: list[EvalRecord] = []
     for r in rendered:
-        rec = evaluate_images(ref, [r], scene=scene_name or getattr(scene, "name", ""),
-                              radius=getattr(radius, "value", 0.0), rays=rays,
-                              space=space)[0]
+        rec = evaluate_images(ref, [r], scene=scoring.scene_name or getattr(scene, "name", ""),
+                              radius=getattr(measure.radius, "value", 0.0), rays=scoring.rays,
+                              space=scoring.space)[0]
         records.append(rec)
         if on_result is not None:
             on_result(r, rec)

@@ -20,10 +20,16 @@ pixel), not of a technique, and is reported as such.
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Sequence
 
 from compositor.errors import UsageError
 from compositor.eval.records import EvalRecord
+
+if TYPE_CHECKING:
+    from compositor.api import Resources
+    from compositor.eval.evaluate import Rendered
+    from compositor.eval.radius import RadiusSpec
+    from compositor.scene.model import Scene
 
 LIMIT_CHAIN = "SSAO/Limit/DepthMarch/NoFilter"
 LIMIT_TECHNIQUE = "Screen-space limit"
@@ -64,10 +70,11 @@ def parse_thicknesses(text: str | None) -> tuple[float, ...]:
     return tuple(out)
 
 
-def render_limits(res: Any, scene: Any, size: tuple[int, int], *, radius: Any,
-                  rays: int = DEFAULT_LIMIT_RAYS, steps: int = DEFAULT_LIMIT_STEPS,
+def render_limits(res: "Resources", scene: "Scene", size: tuple[int, int], *,
+                  radius: "RadiusSpec", rays: int = DEFAULT_LIMIT_RAYS,
+                  steps: int = DEFAULT_LIMIT_STEPS,
                   thicknesses: Sequence[float] = DEFAULT_THICKNESSES,
-                  timing: str = "auto") -> list[Any]:
+                  timing: str = "auto") -> list["Rendered"]:
     """One :class:`~compositor.eval.evaluate.Rendered` per thickness (one frame each)."""
     from compositor.eval.evaluate import Rendered, Target, render_target
 

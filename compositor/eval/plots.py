@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
@@ -15,6 +15,9 @@ from compositor.cachedir import atomic_write
 from compositor.eval.metrics import error_map
 from compositor.eval.pareto import error_axis, record_front
 from compositor.eval.records import EvalRecord
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: Colour of pixels with no geometry, distinct from any grey level.
 BACKGROUND_COLOUR = "#23395d"
@@ -38,7 +41,8 @@ def _axis_label(metric: str) -> str:
 
 
 def pareto_figure(records: Sequence[EvalRecord], metric: str = "rmse",
-                  title: str | None = None, no_occlusion: float | None = None):
+                  title: str | None = None, no_occlusion: float | None = None
+                  ) -> "Figure":
     """The figure of :func:`pareto_plot` (matplotlib ``Figure``, not saved).
 
     Colour = technique, marker = filter, both in legends outside the axes;

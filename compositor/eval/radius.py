@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -39,6 +39,9 @@ from compositor.eval.reference import (DEFAULT_BATCH_RAYS, DEFAULT_OFFSET, DEFAU
                                        bake_reference, check_bake_memory, reference_fields)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
+
+if TYPE_CHECKING:
+    from compositor.api import Graph
 
 #: The uniforms by which the SSAO sample's techniques take their radius.
 SCREEN_SWITCH = "cSampleInScreenspace"
@@ -106,7 +109,7 @@ class ScreenRadius:
         return self.spec.radius_at(depth, self.fovy)
 
 
-def apply_radius(graph: Any, spec: RadiusSpec) -> dict[str, float]:
+def apply_radius(graph: "Graph", spec: RadiusSpec) -> dict[str, float]:
     """Set the radius uniforms ``graph`` (a compiled :class:`~compositor.api.Graph`)
     has; returns those set (empty for a chain without a sample length)."""
     known = set(graph.params)

@@ -27,13 +27,21 @@ bake on the same machine, only beside other renders.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
 from compositor.eval.evaluate import DEFAULT_FRAMES, Evaluation, Target
 from compositor.eval.scene_set import SceneCase
+from compositor.eval.radius import RadiusSpec
+from compositor.eval.reference import BakeResult
 from compositor.eval.worker import ResourceSpec
+from compositor.scene.model import Scene
+
+if TYPE_CHECKING:
+    from compositor.api import Resources
+    from compositor.eval.cluster import Runner
+    from compositor.eval.tune import TuneResult
 
 
 @dataclass(frozen=True)
@@ -63,22 +71,23 @@ class EvalOptions:
 @dataclass
 class CaseResult:
     case: SceneCase
-    reference: Any                 # BakeResult
+    reference: BakeResult
     evaluation: Evaluation
-    tuned: Any = None              # TuneResult
+    tuned: "TuneResult | None" = None
     timed_on: str = "in-process"   # the worker that timed every chain of the case
     targets: list[Target] = field(default_factory=list)
 
 
-def _tuned_target(targets: Sequence[Target], tuned: Any, tune_target: Target) -> list[Target]:
+def _tuned_target(targets: Sequence[Target], tuned: "TuneResult", tune_target: Target
+                  ) -> list[Target]:
     # The best settings are one more chain of the evaluation, timed in the
     # same round-robin as the others, so its time compares.
     return list(targets) + [Target(f"{tuned.technique} (tuned)", tuned.filter, tune_target.chain,
                                    settings=tuple(tuned.search.best.items()))]
 
 
-def tune_case(res: Any, scene: Any, reference: np.ndarray, radius: Any, opts: EvalOptions,
-              log: Callable[[str], None] | None = None) -> Any:
+def tune_case(res: "Resources", scene: Scene, reference: np.ndarray, radius: RadiusSpec,
+              opts: EvalOptions, log: Callable[[str], None] | None = None) -> "TuneResult":
     from compositor.eval.tune import tune_technique
 
     t = opts.tune
@@ -88,25 +97,25 @@ def tune_case(res: Any, scene: Any, reference: np.ndarray, radius: Any, opts: Ev
                           frames=opts.frames, timing=opts.timing, log=log)
 
 
-def evaluate_case(res: Any, scene: Any, name: str, targets: Sequence[Target],
-                  reference: np.ndarray, radius: Any, opts: EvalOptions) -> Evaluation:
-    from compositor.eval.evaluate import evaluate_targets
+def evaluate_case(res: "Resources", scene: Scene, name: str, targets: Sequence[Target],
+                  reference: np.ndarray, radius: RadiusSpec, opts: EvalOptions) -> Evaluation:
+    from compositor.eval.evaluate import Measurement, Scoring, evaluate_targets
 
-    return evaluate_targets(res, scene, targets, reference, size=opts.size, radius=radius,
-                            rays=opts.rays, scene_name=name, sets=opts.sets,
-                            frames=opts.frames, timing=opts.timing, space=opts.space)
+    return evaluate_targets(res, scene, targets, reference,
+                            Measurement(opts.size, radius, opts.sets, opts.frames, opts.timing),
+                            Scoring(opts.rays, name, opts.space))
 
 
 # -- the tasks a worker runs (module functions: they travel by name) ----------------------
-def tune_task(spec: ResourceSpec, scene: Any, reference: np.ndarray, radius: Any,
-              opts: EvalOptions) -> Any:
+def tune_task(spec: ResourceSpec, scene: Scene, reference: np.ndarray, radius: RadiusSpec,
+              opts: EvalOptions) -> "TuneResult":
     from compositor.eval import worker
 
     return tune_case(worker.resources(spec), scene, reference, radius, opts)
 
 
-def evaluate_task(spec: ResourceSpec, scene: Any, name: str, targets: Sequence[Target],
-                  reference: np.ndarray, radius: Any, opts: EvalOptions
+def evaluate_task(spec: ResourceSpec, scene: Scene, name: str, targets: Sequence[Target],
+                  reference: np.ndarray, radius: RadiusSpec, opts: EvalOptions
                   ) -> tuple[Evaluation, str]:
     from compositor.eval import worker
 
@@ -114,7 +123,7 @@ def evaluate_task(spec: ResourceSpec, scene: Any, name: str, targets: Sequence[T
                          opts), worker.where()
 
 
-def evaluate_cases(runner: Any, spec: ResourceSpec, res: Any, cases: Sequence[SceneCase],
+def evaluate_cases(runner: "Runner", spec: ResourceSpec, res: "Resources", cases: Sequence[SceneCase],
                    targets: Sequence[Target], opts: EvalOptions, *,
                    tune_target: Target | None = None, progress: bool | None = False,
                    log: Callable[[str], None] | None = None) -> list[CaseResult]:
@@ -157,16 +166,18 @@ def evaluate_cases(runner: Any, spec: ResourceSpec, res: Any, cases: Sequence[Sc
     bakes = [TiledBake(c.scene, opts.size, c.radius, opts.rays, falloff=opts.falloff,
                        cache=opts.cache, rows=opts.tile_rows) for c in cases]
     refs = bake_many(runner, bakes, ship, progress=progress)
-    chains = [list(targets) for _ in cases]
-    tuned: list[Any] = [None] * len(cases)
+    case_chains = [list(targets) for _ in cases]
+    case_tuned: list["TuneResult | None"] = [None] * len(cases)
     if opts.tune is not None:
         assert tune_target is not None
-        tuned = runner.map(tune_task, [(spec, ship[i], refs[i].ao, c.radius, opts)
-                                       for i, c in enumerate(cases)],
-                           desc="tuning", progress=progress)
-        chains = [_tuned_target(chains[i], tuned[i], tune_target) for i in range(len(cases))]
-    done = runner.map(evaluate_task, [(spec, ship[i], c.name, chains[i], refs[i].ao, c.radius,
-                                       opts) for i, c in enumerate(cases)],
+        tunes: list[TuneResult] = runner.map(
+            tune_task, [(spec, ship[i], refs[i].ao, c.radius, opts)
+                        for i, c in enumerate(cases)], desc="tuning", progress=progress)
+        case_tuned = list(tunes)
+        case_chains = [_tuned_target(case_chains[i], tunes[i], tune_target)
+                       for i in range(len(cases))]
+    done = runner.map(evaluate_task, [(spec, ship[i], c.name, case_chains[i], refs[i].ao,
+                                       c.radius, opts) for i, c in enumerate(cases)],
                       desc="renders", progress=progress)
-    return [CaseResult(c, refs[i], done[i][0], tuned[i], done[i][1], chains[i])
+    return [CaseResult(c, refs[i], done[i][0], case_tuned[i], done[i][1], case_chains[i])
             for i, c in enumerate(cases)]

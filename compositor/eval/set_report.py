@@ -17,12 +17,15 @@ import math
 import re
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
 from compositor.errors import UsageError
 from compositor.eval.records import EvalRecord, _finite_or_none, report_json
+
+if TYPE_CHECKING:
+    from compositor.eval.scene_eval import CaseResult
 
 
 @dataclass
@@ -94,7 +97,7 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "-", text).strip("-") or "scene"
 
 
-def write_set_report(results: Sequence[Any], out_dir: str | Path, *, metric: str = "rmse",
+def write_set_report(results: Sequence["CaseResult"], out_dir: str | Path, *, metric: str = "rmse",
                      title: str, settings: dict[str, Any], how: str = "") -> dict[str, Path]:
     """Write the set's report files; ``results`` are
     :class:`~compositor.eval.scene_eval.CaseResult`; returns the paths by kind."""

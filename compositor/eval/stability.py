@@ -50,7 +50,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
@@ -58,6 +58,14 @@ from compositor.errors import CompositorError, UsageError
 from compositor.eval.radius import bake_matching_reference
 from compositor.eval.stability_cases import Case, scene_builders
 from compositor.eval.stability_scenes import wide_camera
+from compositor.scene.model import Scene
+
+if TYPE_CHECKING:
+    from compositor.api import Resources
+    from compositor.eval.cluster import Runner
+    from compositor.eval.evaluate import Target
+    from compositor.eval.worker import ResourceSpec
+    from compositor.graph.chain import ChainLike
 
 #: How far above "no occlusion at all" a case's RMSE may go (see the module docstring).
 ERROR_MARGIN = 0.1
@@ -143,7 +151,7 @@ def available_memory() -> int | None:
     return None
 
 
-def bytes_per_pixel(res: Any, chains: Sequence[Any]) -> float:
+def bytes_per_pixel(res: "Resources", chains: Sequence["ChainLike"]) -> float:
     """GPU texture bytes per viewport pixel of the heaviest of ``chains`` (the
     graph's allocation after culling and sharing, output included) plus
     :data:`HOST_BYTES_PER_PIXEL`."""
@@ -156,7 +164,8 @@ def bytes_per_pixel(res: Any, chains: Sequence[Any]) -> float:
     return worst + HOST_BYTES_PER_PIXEL
 
 
-def max_viewport(res: Any, chains: Sequence[Any], budget_bytes: int) -> ViewportInfo:
+def max_viewport(res: "Resources", chains: Sequence["ChainLike"], budget_bytes: int
+                 ) -> ViewportInfo:
     """The GL-maximum viewports that fit ``budget_bytes`` (and half the free memory)."""
     limit = int(res.context.limits.max_texture_size)
     bpp = bytes_per_pixel(res, chains)
@@ -256,13 +265,13 @@ class CaseMeasure:
 
 #: This process's scenes (deterministic builds, kept across sweeps) and, on
 #: a worker, the references of the cases it ran (several cases share one).
-_SCENES: dict[str, Any] = {}
+_SCENES: dict[str, Scene] = {}
 _WORKER_REFERENCES: dict[tuple, np.ndarray] = {}
 #: References above this size are not kept on a worker (the GL-maximum viewports').
 _KEEP_REFERENCE_BYTES = 16 << 20
 
 
-def case_scene(case: Case, size: tuple[int, int]) -> Any:
+def case_scene(case: Case, size: tuple[int, int]) -> Scene:
     """The case's scene (built once per process) with the case's camera."""
     scene = _SCENES.get(case.scene)
     if scene is None:
@@ -276,7 +285,7 @@ def case_scene(case: Case, size: tuple[int, int]) -> Any:
     return scene
 
 
-def case_reference(case: Case, scene: Any, size: tuple[int, int], settings: SweepSettings,
+def case_reference(case: Case, scene: Scene, size: tuple[int, int], settings: SweepSettings,
                    memo: dict[tuple, np.ndarray]) -> np.ndarray | None:
     """The case's reference, baked once per ``memo`` (cases share them)."""
     if not case.reference:
@@ -294,7 +303,7 @@ def case_reference(case: Case, scene: Any, size: tuple[int, int], settings: Swee
     return ref
 
 
-def measure_case(res: Any, case: Case, targets: Sequence[Any], size: tuple[int, int],
+def measure_case(res: "Resources", case: Case, targets: Sequence["Target"], size: tuple[int, int],
                  settings: SweepSettings, keep_images: bool,
                  references: dict[tuple, np.ndarray]) -> CaseMeasure:
     """Render every chain ``case`` applies to on ``res`` (the case's variant of
@@ -311,7 +320,7 @@ def measure_case(res: Any, case: Case, targets: Sequence[Any], size: tuple[int, 
     return CaseMeasure(case.name, size, trivial, chains)
 
 
-def measure_task(spec: Any, case: Case, targets: Sequence[Any], size: tuple[int, int],
+def measure_task(spec: "ResourceSpec", case: Case, targets: Sequence["Target"], size: tuple[int, int],
                  settings: SweepSettings, keep_images: bool) -> CaseMeasure:
     """:func:`measure_case` on a worker (its scripts and variants opened once)."""
     from compositor.eval import worker
@@ -322,10 +331,11 @@ def measure_task(spec: Any, case: Case, targets: Sequence[Any], size: tuple[int,
     return measure_case(res, case, targets, size, settings, keep_images, _WORKER_REFERENCES)
 
 
-def run_sweep(res: Any, cases: Sequence[Case], techniques: Sequence[str],
+def run_sweep(res: "Resources", cases: Sequence[Case], techniques: Sequence[str],
               filters: Sequence[str], settings: SweepSettings | None = None,
-              log: Callable[[str], None] | None = None, runner: Any = None,
-              spec: Any = None, progress: bool | None = False) -> SweepResult:
+              log: Callable[[str], None] | None = None, runner: "Runner | None" = None,
+              spec: "ResourceSpec | None" = None, progress: bool | None = False
+              ) -> SweepResult:
     """Render every applicable (case, technique, filter) once and check it.
 
     ``runner`` (:mod:`compositor.eval.cluster`, default in-process) runs one
@@ -356,7 +366,7 @@ def run_sweep(res: Any, cases: Sequence[Case], techniques: Sequence[str],
     sizes = [_size_of(case, settings, viewport) for case in cases]
     judge = _Judge(cases, settings, compared, log)
     if runner is None or not runner.distributed:
-        variants: dict[str, Any] = {"": res}
+        variants: dict[str, "Resources"] = {"": res}
         references: dict[tuple, np.ndarray] = {}
         try:
             for case, size in zip(cases, sizes):
@@ -442,7 +452,7 @@ def _size_of(case: Case, settings: SweepSettings, viewport: ViewportInfo | None
     return case.size
 
 
-def _measure_one(res: Any, case: Case, target: Any, scene: Any, size: tuple[int, int],
+def _measure_one(res: "Resources", case: Case, target: "Target", scene: Scene, size: tuple[int, int],
                  ref: np.ndarray | None, keep_image: bool) -> Measured | None:
     import moderngl
 

@@ -23,7 +23,7 @@ import math
 import tempfile
 from dataclasses import replace
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -43,7 +43,7 @@ def with_clip(scene: Scene, near: float, far: float) -> Scene:
     return replace(scene, camera=scene.camera.with_(near=near, far=far))
 
 
-def with_camera(scene: Scene, **changes) -> Scene:
+def with_camera(scene: Scene, **changes: Any) -> Scene:
     """The scene with its camera changed (``fovy=``, ``near=``, ...)."""
     return replace(scene, camera=scene.camera.with_(**changes))
 

@@ -28,10 +28,14 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 from compositor.errors import UsageError
 from compositor.eval.records import EvalRecord
+
+if TYPE_CHECKING:
+    from compositor.eval.evaluate import Target
+    from compositor.graph.catalog import Catalog
 
 #: Cost settings per technique: (label, ((uniform, value), ...)), cheapest first.
 _SLICES = tuple((f"{s}x{t}", (("cSliceCount", float(s)), ("cStepsPerSide", float(t))))
@@ -65,7 +69,8 @@ DISTRIBUTIONS = {
 }
 
 
-def sweep_targets(catalog: Any, techniques: Sequence[str], filter: str) -> list[Any]:
+def sweep_targets(catalog: "Catalog", techniques: Sequence[str], filter: str
+                  ) -> list["Target"]:
     """One :class:`~compositor.eval.evaluate.Target` per technique x cost setting."""
     from compositor.eval.evaluate import Target, sample_targets
 

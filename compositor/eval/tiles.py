@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -31,6 +31,9 @@ from compositor.eval.reference import (DEFAULT_OFFSET, DEFAULT_RAYS, AOSettings,
                                        reference_fields, world_result)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
+
+if TYPE_CHECKING:
+    from compositor.eval.cluster import Runner
 
 #: Rays per tile by default: about a third of a second of this machine's
 #: baker (24 Mrays/s), long enough that a task's overhead (a few ms) is
@@ -177,7 +180,7 @@ class TiledBake:
         return result
 
 
-def bake_many(runner: Any, bakes: Sequence[TiledBake], shipped: Sequence[Any] | None = None,
+def bake_many(runner: "Runner", bakes: Sequence[TiledBake], shipped: Sequence[Any] | None = None,
               progress: bool | None = False) -> list[BakeResult]:
     """Bake the missing tiles of every one of ``bakes`` in one batch of tasks
     (``shipped[i]``: bake i's scene as sent to the cluster, if it was)."""
@@ -202,7 +205,7 @@ def bake_many(runner: Any, bakes: Sequence[TiledBake], shipped: Sequence[Any] | 
     return [b.result() for b in bakes]
 
 
-def bake_tiled(runner: Any, scene: Scene, size: tuple[int, int], spec: RadiusSpec | float,
+def bake_tiled(runner: "Runner", scene: Scene, size: tuple[int, int], spec: RadiusSpec | float,
                rays: int = DEFAULT_RAYS, *, progress: bool | None = False,
                scene_ref: Any = None, **kw: Any) -> BakeResult:
     """:func:`~compositor.eval.radius.bake_matching_reference`, as tiles run by

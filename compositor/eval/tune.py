@@ -24,12 +24,17 @@ from __future__ import annotations
 import math
 import statistics
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
 from compositor.errors import UsageError
 from compositor.eval.radius import RADIUS_PARAMS, WORLD_LENGTH
+
+if TYPE_CHECKING:
+    from compositor.api import Resources
+    from compositor.eval.radius import RadiusSpec
+    from compositor.scene.model import Scene
 
 DEFAULT_BUDGET = 60
 DEFAULT_STEP = 0.25
@@ -265,8 +270,8 @@ class TuneResult:
         return "\n".join(out)
 
 
-def tune_technique(res: Any, scene: Any, reference: np.ndarray, technique: str,
-                   filter: str, size: tuple[int, int], *, radius: Any,
+def tune_technique(res: "Resources", scene: "Scene", reference: np.ndarray, technique: str,
+                   filter: str, size: tuple[int, int], *, radius: "RadiusSpec | None",
                    sets: Sequence[tuple[str, Any]] = (), names: Sequence[str] | None = None,
                    budget: int = DEFAULT_BUDGET, frames: int = 5, timing: str = "auto",
                    log: Callable[[str], None] | None = None) -> TuneResult:

@@ -13,11 +13,14 @@ groups and draws on the same GL context.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any, Callable, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Mapping
 
 from compositor.defs.model import CompositorDef, GpuProgramDef
 from compositor.errors import UsageError
 from compositor.library import Library
+
+if TYPE_CHECKING:
+    from compositor.api import Resources
 
 #: The float16 G-buffer's depth precision (docs/ssao.md, "Depth precision"):
 #: four half-float ulps of an 11-bit significand.
@@ -103,7 +106,7 @@ def crease_rings(rings: int) -> LibraryTransform:
     return transform
 
 
-def variant_resources(res: Any, transform: LibraryTransform) -> Any:
+def variant_resources(res: "Resources", transform: LibraryTransform) -> "Resources":
     """A :class:`~compositor.api.Resources` of ``res``'s groups with every
     library transformed, on ``res``'s GL context (release it when done)."""
     from compositor.api import Resources

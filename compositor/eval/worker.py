@@ -19,11 +19,18 @@ import os
 import threading
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Callable
+
+if TYPE_CHECKING:
+    import argparse
+
+    from compositor.api import Resources
+    from compositor.eval.raycast import RayScene
+    from compositor.scene.model import Scene
 
 _lock = threading.Lock()
 _local = threading.local()
-_ray_scenes: dict[str, Any] = {}
+_ray_scenes: dict[str, "RayScene"] = {}
 _made = {"resources": 0, "ray_scenes": 0, "variants": 0}
 #: Embree scenes kept per process (a set of many large scenes would otherwise
 #: hold every one of them).
@@ -40,13 +47,13 @@ class ResourceSpec:
     locations: tuple[str, ...] = ()
 
     @classmethod
-    def from_args(cls, args: Any) -> "ResourceSpec":
+    def from_args(cls, args: argparse.Namespace) -> "ResourceSpec":
         cfg = getattr(args, "resources", None)
         locs = getattr(args, "location", None) or []
         return cls(str(Path(cfg).resolve()) if cfg else "",
                    tuple(str(Path(p).resolve()) for p in locs))
 
-    def open(self) -> Any:
+    def open(self) -> "Resources":
         """A new :class:`~compositor.api.Resources` (the caller releases it)."""
         from compositor.api import Resources
         from compositor.errors import UsageError
@@ -63,7 +70,7 @@ class ResourceSpec:
         return res
 
 
-def resources(spec: ResourceSpec) -> Any:
+def resources(spec: ResourceSpec) -> "Resources":
     """This thread's :class:`~compositor.api.Resources` for ``spec``, made once."""
     cache = getattr(_local, "resources", None)
     if cache is None:
@@ -76,7 +83,8 @@ def resources(spec: ResourceSpec) -> Any:
     return res
 
 
-def variant(spec: ResourceSpec, key: str, make: Callable[[Any], Any]) -> Any:
+def variant(spec: ResourceSpec, key: str, make: Callable[["Resources"], "Resources"]
+            ) -> "Resources":
     """This thread's variant of ``spec``'s resources (a transformed copy of the
     scripts, :mod:`compositor.eval.variants`), made once by ``make(res)``."""
     if not key:
@@ -92,7 +100,7 @@ def variant(spec: ResourceSpec, key: str, make: Callable[[Any], Any]) -> Any:
     return v
 
 
-def ray_scene(scene: Any, key: str, robust: bool = True) -> Any:
+def ray_scene(scene: "Scene", key: str, robust: bool = True) -> "RayScene":
     """The process's Embree scene of ``scene`` (``key``: its geometry digest)."""
     from compositor.eval.raycast import RayScene
 

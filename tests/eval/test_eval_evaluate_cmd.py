@@ -15,8 +15,8 @@ from PIL import Image
 
 from compositor.api import Resources
 from compositor.cli import main
-from compositor.eval.evaluate import (Target, ao_channel, evaluate_targets, render_target,
-                                      sample_targets)
+from compositor.eval.evaluate import (Measurement, Scoring, Target, ao_channel,
+                                      evaluate_targets, render_target, sample_targets)
 from compositor.eval.metrics import rmse, prepare
 from compositor.eval.radius import (RadiusSpec, apply_radius, bake_matching_reference,
                                     bake_screen_reference)
@@ -231,7 +231,7 @@ def test_evaluate_targets_checks_sizes(res):
 
     with pytest.raises(UsageError, match="reference is 4x3"):
         evaluate_targets(res, scene, [Target("x", "", "SSAO/Crytek/NoFilter")],
-                         np.ones((3, 4)), size=(8, 6), radius=RadiusSpec.world(2), rays=1)
+                         np.ones((3, 4)), Measurement((8, 6), RadiusSpec.world(2)), Scoring(1))
 
 
 def test_ao_channel():
