@@ -123,8 +123,8 @@ def evaluate_task(spec: ResourceSpec, scene: Scene, name: str, targets: Sequence
                          opts), worker.where()
 
 
-def evaluate_cases(runner: "Runner", spec: ResourceSpec, res: "Resources", cases: Sequence[SceneCase],
-                   targets: Sequence[Target], opts: EvalOptions, *,
+def evaluate_cases(runner: "Runner", spec: ResourceSpec, res: "Resources",
+                   cases: Sequence[SceneCase], targets: Sequence[Target], opts: EvalOptions, *,
                    tune_target: Target | None = None, progress: bool | None = False,
                    log: Callable[[str], None] | None = None) -> list[CaseResult]:
     """Every case of the set: references, tuning, renders and records.

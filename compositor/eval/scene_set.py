@@ -28,11 +28,14 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from compositor.errors import CompositorError, ScriptError, SourceLoc, UsageError
 from compositor.eval.radius import RadiusSpec
 from compositor.scene.model import Scene
+
+if TYPE_CHECKING:
+    from compositor.scene.camera import Camera
 
 KEYS = ("name", "sample", "mesh", "camera", "radius", "radii", "screen_radius", "screen_radii")
 RADIUS_KEYS = ("radius", "radii", "screen_radius", "screen_radii")
@@ -159,7 +162,7 @@ def _numbers(value: Any, what: str, loc: SourceLoc, many: bool) -> list[float]:
     return out
 
 
-def _camera(value: Any, loc: SourceLoc) -> Any:
+def _camera(value: Any, loc: SourceLoc) -> "Camera":
     from compositor.scene.camera import Camera
 
     if isinstance(value, list):

@@ -320,8 +320,9 @@ def measure_case(res: "Resources", case: Case, targets: Sequence["Target"], size
     return CaseMeasure(case.name, size, trivial, chains)
 
 
-def measure_task(spec: "ResourceSpec", case: Case, targets: Sequence["Target"], size: tuple[int, int],
-                 settings: SweepSettings, keep_images: bool) -> CaseMeasure:
+def measure_task(spec: "ResourceSpec", case: Case, targets: Sequence["Target"],
+                 size: tuple[int, int], settings: SweepSettings, keep_images: bool
+                 ) -> CaseMeasure:
     """:func:`measure_case` on a worker (its scripts and variants opened once)."""
     from compositor.eval import worker
     from compositor.eval.variants import variant_resources
@@ -452,8 +453,9 @@ def _size_of(case: Case, settings: SweepSettings, viewport: ViewportInfo | None
     return case.size
 
 
-def _measure_one(res: "Resources", case: Case, target: "Target", scene: Scene, size: tuple[int, int],
-                 ref: np.ndarray | None, keep_image: bool) -> Measured | None:
+def _measure_one(res: "Resources", case: Case, target: "Target", scene: Scene,
+                 size: tuple[int, int], ref: np.ndarray | None, keep_image: bool
+                 ) -> Measured | None:
     import moderngl
 
     if case.only and target.technique not in case.only:
