@@ -10,13 +10,14 @@ the medians and their ratio.
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
+from compositor.argtypes import parse_size
+from compositor.bench.clock import elapsed_ms
+from compositor.bench.runs import interleave, median
 from compositor.cachedir import atomic_write
 
 
@@ -27,23 +28,20 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--dir", type=Path, default=None,
                    help="folder to write in (default: a temporary one)")
     args = p.parse_args(argv)
-    w, h = (int(v) for v in args.size.lower().split("x"))
+    w, h = parse_size(args.size)
     img = np.random.default_rng(0).random((h, w, 4)).astype(np.float32)
     with tempfile.TemporaryDirectory() as tmp:
         folder = args.dir or Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
-        plain, atomic = [], []
-        for _ in range(args.runs):
-            t = time.perf_counter()
-            np.save(folder / "in_place.npy", img)
-            plain.append(time.perf_counter() - t)
-            t = time.perf_counter()
-            atomic_write(folder / "atomic.npy", lambda f: np.save(f, img), output=True)
-            atomic.append(time.perf_counter() - t)
-    a, b = statistics.median(plain), statistics.median(atomic)
+        times = interleave({
+            "plain": lambda: elapsed_ms(lambda: np.save(folder / "in_place.npy", img)),
+            "atomic": lambda: elapsed_ms(lambda: atomic_write(
+                folder / "atomic.npy", lambda f: np.save(f, img), output=True))},
+            args.runs, alternate=False)
+    a, b = median(times["plain"]), median(times["atomic"])
     print(f"{w}x{h} RGBA float32 .npy ({img.nbytes / 1e6:.1f} MB), medians of {args.runs} "
-          f"runs, alternating: in place {a * 1e3:.1f} ms, atomic (fsync + rename) "
-          f"{b * 1e3:.1f} ms, ratio {b / a:.2f}")
+          f"runs, alternating: in place {a:.1f} ms, atomic (fsync + rename) "
+          f"{b:.1f} ms, ratio {b / a:.2f}")
 
 
 if __name__ == "__main__":

@@ -16,10 +16,10 @@ cluster each worker brings its own machine.
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 
 from compositor.api import Resources
+from compositor.bench.runs import interleave, median
 from compositor.eval.cluster import DaskRunner, import_distributed
 from compositor.eval.evaluate import sample_targets
 from compositor.eval.radius import RadiusSpec
@@ -60,7 +60,6 @@ def main(argv: list[str] | None = None) -> int:
                                                 silence_logs=40) for n in (1, 2)}
         clients = {n: distributed.Client(c, set_as_default=False) for n, c in clusters.items()}
         try:
-            times: dict[int, list[float]] = {1: [], 2: []}
             records: dict[int, list] = {}
 
             def run(n: int) -> float:
@@ -70,17 +69,15 @@ def main(argv: list[str] | None = None) -> int:
                 records[n] = _untimed(out)
                 return time.perf_counter() - t0
 
-            for n in (1, 2):
-                run(n)                                        # warm-up, untimed
-            for _ in range(args.runs):
-                for n in (1, 2):
-                    times[n].append(run(n))
+            # one warm-up round, untimed; then 1 and 2 workers in turns
+            times = interleave({1: lambda: run(1), 2: lambda: run(2)}, args.runs, warmup=1,
+                               alternate=False)
         finally:
             for c in clients.values():
                 c.close()
             for c in clusters.values():
                 c.close()
-    m1, m2 = statistics.median(times[1]), statistics.median(times[2])
+    m1, m2 = median(times[1]), median(times[2])
     print(f"{len(cases)} cases of {args.scenes}, {len(targets)} chains each, {w}x{h}, "
           f"{args.rays} rays/px, references baked afresh in tiles of {args.tile_rows} rows")
     print(f"1 worker : median {m1:.2f} s  ({', '.join(f'{t:.2f}' for t in times[1])})")

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import sys
 import threading
 import time
@@ -89,7 +88,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args(argv)
 
-    from compositor.commands._common import parse_size
+    from compositor.argtypes import parse_size
+    from compositor.bench.runs import median, round_order
 
     width, height = parse_size(args.size)
     threads = args.threads or default_threads()
@@ -124,10 +124,10 @@ def main(argv: list[str] | None = None) -> int:
 
     for k in range(args.repeat):
         # Alternate which goes first, so a burst of load elsewhere hits both alike.
-        for step in ((bake_once, raw_once) if k % 2 == 0 else (raw_once, bake_once)):
+        for step in round_order([bake_once, raw_once], k):
             step()
-    bake_rate = n_rays / statistics.median(bake_s) / 1e6
-    raw_rate = n_rays / statistics.median(raw_s) / 1e6
+    bake_rate = n_rays / median(bake_s) / 1e6
+    raw_rate = n_rays / median(raw_s) / 1e6
     ratios = [r / b for b, r in zip(bake_s, raw_s)]
     print(f"\nefficiency ({job.count} pixels x {args.rays} rays = {n_rays / 1e6:.2f} Mrays):")
     print(f"  baker        {bake_rate:6.2f} Mrays/s   (runs: "
@@ -135,19 +135,19 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  embreex raw  {raw_rate:6.2f} Mrays/s   (runs: "
           + ", ".join(f"{n_rays / s / 1e6:.2f}" for s in raw_s) + ")")
     cpu_ratios = [r / b for b, r in zip(bake_cpu, raw_cpu)]
-    print(f"  baker / raw  {statistics.median(ratios):6.3f}   (target >= 0.8; "
+    print(f"  baker / raw  {median(ratios):6.3f}   (target >= 0.8; "
           f"per-run: {', '.join(f'{r:.3f}' for r in ratios)})")
     print(f"  same, by CPU time (immune to other processes' load): "
-          f"{statistics.median(cpu_ratios):.3f} (per-run: "
+          f"{median(cpu_ratios):.3f} (per-run: "
           f"{', '.join(f'{r:.3f}' for r in cpu_ratios)}); baker "
-          f"{n_rays / statistics.median(bake_cpu) / 1e6:.2f}, raw "
-          f"{n_rays / statistics.median(raw_cpu) / 1e6:.2f} Mrays per CPU-second")
+          f"{n_rays / median(bake_cpu) / 1e6:.2f}, raw "
+          f"{n_rays / median(raw_cpu) / 1e6:.2f} Mrays per CPU-second")
     figures = {"scene": scene.name, "scene_source": where, "size": [width, height],
                "rays": args.rays, "radius": args.radius, "threads": threads,
                "batch_rays": args.batch_rays, "subset_rays": n_rays,
                "baker_mrays_s": bake_rate, "raw_mrays_s": raw_rate,
-               "ratio_median": statistics.median(ratios), "ratio_runs": ratios,
-               "cpu_ratio_median": statistics.median(cpu_ratios), "cpu_ratio_runs": cpu_ratios}
+               "ratio_median": median(ratios), "ratio_runs": ratios,
+               "cpu_ratio_median": median(cpu_ratios), "cpu_ratio_runs": cpu_ratios}
 
     # -- 2. the full Cornell bake --------------------------------------------------
     if not args.skip_full:
@@ -157,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
                                  threads=threads, cache=False, progress=False,
                                  batch_rays=args.batch_rays)
             full_s.append(res.seconds)
-        med = statistics.median(full_s)
+        med = median(full_s)
         print(f"\nCornell bake {width}x{height}, {args.rays} rays/px: {med:.2f} s median "
               f"(target < 15 s; runs: {', '.join(f'{s:.2f}' for s in full_s)}), "
               f"{res.rays_cast / 1e6:.1f} Mrays, {res.rays_cast / med / 1e6:.2f} Mrays/s, "

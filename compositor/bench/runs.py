@@ -51,8 +51,9 @@ def round_order(keys: Sequence[K], round_index: int, alternate: bool = True) -> 
 
 def interleave(subjects: Mapping[K, Callable[[], float]], rounds: int, *, warmup: int = 0,
                alternate: bool = True) -> dict[K, list[float]]:
-    """Every subject's times (what its callable returns, in ms) over
-    ``rounds`` rounds, each subject once per round.
+    """Every subject's times (what its callable returns: milliseconds in
+    the project's benchmarks) over ``rounds`` rounds, each subject once per
+    round.
 
     ``warmup`` rounds go first and are dropped (first draws compile shader
     variants, first touches allocate); warm-up rounds run forward.
