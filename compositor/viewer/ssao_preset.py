@@ -17,20 +17,11 @@ from compositor.errors import UsageError
 from compositor.graph.chain import ChainSpec
 from compositor.ssao.choices import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SAMPLE_PARAMS,
                                      SampleChoices, chain_name, sample_chain)
+from compositor.viewer.state import cycle
 
 if TYPE_CHECKING:
     from compositor.graph.catalog import Catalog
     from compositor.viewer.state import ViewerState
-
-
-def _cycle(items: Sequence[Any], current: Any, step: int) -> Any:
-    if not items:
-        return current
-    try:
-        i = list(items).index(current)
-    except ValueError:
-        return items[0] if step >= 0 else items[-1]
-    return items[(i + step) % len(items)]
 
 
 def _pick(items: Sequence[str], wanted: str | None, default: str, what: str) -> str:
@@ -95,11 +86,11 @@ class SsaoPicks:
     # -- what the keys and pickers do (ViewerState.pick calls them by name) ----
     def cycle_technique(self, step: int = 1) -> None:
         self.debug_view = None
-        self.technique = _cycle(self.choices.techniques, self.technique, step)
+        self.technique = cycle(self.choices.techniques, self.technique, step)
 
     def cycle_filter(self, step: int = 1) -> None:
         self.debug_view = None
-        self.filter = _cycle(self.choices.filters, self.filter, step)
+        self.filter = cycle(self.choices.filters, self.filter, step)
 
     def set_technique(self, name: str) -> None:
         if name in self.choices.techniques:
@@ -117,7 +108,7 @@ class SsaoPicks:
     def cycle_debug_view(self, step: int = 1) -> None:
         """Off -> each G-buffer view -> off."""
         order: list[str | None] = [None, *self.choices.debug_views]
-        self.debug_view = _cycle(order, self.debug_view, step)
+        self.debug_view = cycle(order, self.debug_view, step)
 
     def set_debug_view(self, name: str | None) -> None:
         if name is None or name in self.choices.debug_views:

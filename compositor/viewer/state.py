@@ -27,7 +27,9 @@ from compositor.gl.timing import MODES as TIMING_MODES
 from compositor.viewer.preset import Picks
 
 
-def _cycle(items: Sequence[Any], current: Any, step: int) -> Any:
+def cycle(items: Sequence[Any], current: Any, step: int) -> Any:
+    """The item ``step`` places after ``current`` in ``items``, wrapping; from
+    an item not in the list, the first (or, backwards, the last)."""
     if not items:
         return current
     try:
@@ -128,10 +130,10 @@ class ViewerState:
     def cycle_chain(self, step: int = 1) -> None:
         """The next chain of the picker's list (from the sample: the first)."""
         if self.chains:
-            self.custom_chain = _cycle(self.chains, self.custom_chain, step)
+            self.custom_chain = cycle(self.chains, self.custom_chain, step)
 
     def cycle_scene(self, step: int = 1) -> None:
-        self.scene = _cycle(self.scenes, self.scene, step)
+        self.scene = cycle(self.scenes, self.scene, step)
         self.camera_reset_requested = True
 
     def set_scene(self, name: str) -> None:
