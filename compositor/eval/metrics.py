@@ -75,7 +75,7 @@ class Metrics:
         return asdict(self)
 
 
-def srgb_encode(x: np.ndarray) -> np.ndarray:
+def srgb_encode(x: np.ndarray | float) -> np.ndarray:
     """IEC 61966-2-1 transfer curve, for values in [0, 1]."""
     x = np.asarray(x, dtype=np.float64)
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(np.maximum(x, 0.0), 1 / 2.4)

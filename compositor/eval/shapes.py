@@ -70,7 +70,9 @@ def box(name: str, lo: Vec, hi: Vec, inward: bool = False, open_faces: Sequence[
     """
     lo_, hi_ = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
     c, h = (lo_ + hi_) / 2.0, (hi_ - lo_) / 2.0
-    verts, faces, norms = [], [], []
+    verts: list[np.ndarray] = []
+    faces: list[np.ndarray] = []
+    norms: list[np.ndarray] = []
     for axis in range(3):
         for sign, label in ((-1.0, "-"), (1.0, "+")):
             if f"{label}{'xyz'[axis]}" in open_faces:

@@ -327,15 +327,15 @@ def tune_technique(res: "Resources", scene: "Scene", reference: np.ndarray, tech
         settings = {"default": search.start, "best": search.best}
         times: dict[str, list[float]] = {k: [] for k in settings}
         last: dict[str, Any] = {}
-        for k in range(frames + 1):                      # frame 0: warm-up
+        for i in range(frames + 1):                      # frame 0: warm-up
             for label, values in settings.items():
                 for name, v in values.items():
                     graph.set_param(name, v)
                 frame = graph.render(scene)
-                if k:
+                if i:
                     ms, mode = frame_ms(frame)
                     times[label].append(ms)
-                if k == frames:
+                if i == frames:
                     last[label] = ao_channel(frame.image)
     rmse = {label: math.sqrt(tune_objective(last[label], ref)) for label in settings}
     return TuneResult(technique, filter, axes, search,
