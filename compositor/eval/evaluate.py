@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence, cast
 import numpy as np
 
 from compositor.bench.clock import TimedFrame, frame_time
-from compositor.bench.runs import median
+from compositor.bench.runs import interleave, median
 from compositor.errors import UsageError
 from compositor.eval.metrics import compare, prepare, rmse
 from compositor.eval.records import EvalRecord
@@ -284,16 +284,23 @@ def render_targets(res: "Resources", targets: Sequence[Target], scene: "Scene | 
             graphs.append(prepare_graph(res, t, size, radius=radius, sets=sets, timing=timing))
         for graph, _ in graphs:
             graph.render(scene)                      # warm-up
-        times: list[list[float]] = [[] for _ in graphs]
         modes = [""] * len(graphs)
         images: list[np.ndarray | None] = [None] * len(graphs)
-        for k in range(frames):
-            for i, (graph, _) in enumerate(graphs):
+        done = [0] * len(graphs)
+
+        def timed(i: int, graph: "Graph") -> Callable[[], float]:
+            def one_frame() -> float:
                 frame = graph.render(scene)
                 ms, modes[i] = frame_ms(frame)
-                times[i].append(ms)
-                if k == frames - 1:
+                done[i] += 1
+                if done[i] == frames:                # the last frame's image is the result
                     images[i] = ao_channel(frame.image)
+                return ms
+            return one_frame
+
+        # frame k of every chain before frame k + 1 of any, in the targets' order
+        times = interleave({i: timed(i, g) for i, (g, _) in enumerate(graphs)}, frames,
+                           alternate=False)
     finally:
         for graph, _ in graphs:
             graph.release()
