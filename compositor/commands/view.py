@@ -79,8 +79,8 @@ def options_from_args(args: argparse.Namespace):
                                         *resource_files(res.groups.values())], "--screenshot")
     return ViewerOptions(
         resources=args.resources, locations=list(args.location), chain=args.chain or None,
-        technique=args.technique, filter=args.filter, modulate=args.modulate,
-        debug_view=args.debug_view, sample=args.sample, mesh=args.mesh, camera=args.camera,
+        picks={"technique": args.technique, "filter": args.filter, "modulate": args.modulate,
+               "debug_view": args.debug_view}, sample=args.sample, mesh=args.mesh, camera=args.camera,
         samples_cfg=args.samples_cfg, size=size_from_args(args), sets=parse_sets(args.sets),
         timing=args.timing, vsync=args.vsync, ui=args.ui, visible=not args.hidden,
         watch=args.watch, screenshot_dir=args.screenshot_dir, context_api=args.gl_api)

@@ -8,6 +8,6 @@ The behaviour is a state machine (:mod:`.state`, :mod:`.input`,
 around it. ``docs/viewer.md`` describes keys, panel, overlay and hot reload.
 
     from compositor.viewer.app import ViewerApp, ViewerOptions
-    with ViewerApp(ViewerOptions(technique="Crytek", size=(800, 600))) as app:
+    with ViewerApp(ViewerOptions(picks={"technique": "Crytek"}, size=(800, 600))) as app:
         app.run()
 """

@@ -61,11 +61,10 @@ MESH_PREFIX = "file:"
 class ViewerOptions:
     resources: Path | None = None           # resources.cfg (default: the project's)
     locations: list[Path] = field(default_factory=list)
-    chain: str | None = None                # --chain (None: the SSAO sample, else the first chain)
-    technique: str | None = None
-    filter: str | None = None
-    modulate: bool = False
-    debug_view: str | None = None
+    chain: str | None = None                # --chain (None: the preset's, else the first chain)
+    #: The preset's start picks, checked against the scripts (the SSAO
+    #: preset's: ``technique``, ``filter``, ``modulate``, ``debug_view``).
+    picks: dict[str, Any] = field(default_factory=dict)
     sample: str | None = None               # --sample (default: the first of samples.cfg)
     mesh: Path | None = None                # --mesh instead of a sample
     camera: Camera | None = None            # --camera for the first scene
@@ -163,9 +162,7 @@ class ViewerApp:
         for loc in o.locations:
             self.resources.add_location(loc)
         self.preset: Preset = o.preset if o.preset is not None else default_preset()
-        picks = self.preset.picks(self.resources.catalog, technique=o.technique,
-                                  filter=o.filter, modulate=o.modulate,
-                                  debug_view=o.debug_view)
+        picks = self.preset.picks(self.resources.catalog, **o.picks)
         self.state = ViewerState.initial(
             picks, scenes, first, custom_chain=o.chain or None,
             chains=browsable_chains(self.resources.catalog), size=self.window.framebuffer_size, vsync=o.vsync, show_ui=o.ui, timing=o.timing)

@@ -35,7 +35,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sample", default="cornell")
     a = p.parse_args(argv)
     size = parse_size(a.size)
-    app = ViewerApp(ViewerOptions(size=size, technique=a.technique, filter=a.filter,
+    app = ViewerApp(ViewerOptions(size=size, picks={"technique": a.technique,
+                                                    "filter": a.filter},
                                   sample=a.sample, timing="off", vsync=False))
     try:
         for _ in range(3):

@@ -59,10 +59,14 @@ def press(app: ViewerApp, key: int, mods: int = 0) -> None:
     app.input.key(key, 0, RELEASE, mods)
 
 
-def open_app(out: Path, **kw) -> tuple[ViewerApp, Tee]:
+def open_app(out: Path, technique: str | None = None, filter: str | None = None,
+             **kw) -> tuple[ViewerApp, Tee]:
+    """A browser on the SSAO preset's ``technique`` and ``filter`` (the
+    scripts' defaults when None)."""
     console = Tee()
     kw.setdefault("size", (160, 120))
-    app = ViewerApp(ViewerOptions(console=console, **kw))
+    picks = {k: v for k, v in (("technique", technique), ("filter", filter)) if v is not None}
+    app = ViewerApp(ViewerOptions(console=console, picks=picks, **kw))
     return app, console
 
 

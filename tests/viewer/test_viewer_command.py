@@ -20,7 +20,8 @@ def test_options_map_to_the_viewer():
                  "--timing", "off", "--camera", "0,1,5,0,1,0,50", "--hidden",
                  "--screenshot-dir", "shots", "--gl-api", "native")
     o = options_from_args(args)
-    assert (o.technique, o.filter, o.modulate, o.sample) == ("Crytek", "BoxFilter", True, "nave")
+    assert o.picks == {"technique": "Crytek", "filter": "BoxFilter", "modulate": True,
+                       "debug_view": None} and o.sample == "nave"
     assert o.size == (320, 200) and o.sets == [("cLambda", 2.0)]
     assert (o.vsync, o.ui, o.visible, o.timing, o.context_api) == (False, False, False, "off",
                                                                    "native")
@@ -30,7 +31,7 @@ def test_options_map_to_the_viewer():
 
 def test_defaults():
     o = options_from_args(parse())
-    assert (o.chain, o.technique, o.sample, o.mesh, o.size, o.vsync, o.ui) == \
+    assert (o.chain, o.picks["technique"], o.sample, o.mesh, o.size, o.vsync, o.ui) == \
         (None, None, None, None, (800, 600), True, True)
 
 
