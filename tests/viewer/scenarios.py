@@ -35,9 +35,9 @@ def view_info(app: ViewerApp) -> dict:
     return {"compositors": list(app.graph.chain), "label": app.state.chain_label,
             "parameters": json.loads(meta["parameters"]),
             "camera": camera_argument(app.camera.camera()), "scene": app.state.scene,
-            "size": list(app.graph_size), "technique": app.state.technique,
-            "filter": app.state.filter, "modulate": app.state.modulate,
-            "debug_view": app.state.debug_view}
+            "size": list(app.graph_size), "technique": app.state.picks.technique,
+            "filter": app.state.picks.filter, "modulate": app.state.picks.modulate,
+            "debug_view": app.state.picks.debug_view}
 
 
 class Recorder:
@@ -59,10 +59,14 @@ def press(app: ViewerApp, key: int, mods: int = 0) -> None:
     app.input.key(key, 0, RELEASE, mods)
 
 
-def open_app(out: Path, **kw) -> tuple[ViewerApp, Tee]:
+def open_app(out: Path, technique: str | None = None, filter: str | None = None,
+             **kw) -> tuple[ViewerApp, Tee]:
+    """A browser on the SSAO preset's ``technique`` and ``filter`` (the
+    scripts' defaults when None)."""
     console = Tee()
     kw.setdefault("size", (160, 120))
-    app = ViewerApp(ViewerOptions(console=console, **kw))
+    picks = {k: v for k, v in (("technique", technique), ("filter", filter)) if v is not None}
+    app = ViewerApp(ViewerOptions(console=console, picks=picks, **kw))
     return app, console
 
 
@@ -163,7 +167,7 @@ def slider_drag(out: Path, args: dict) -> dict:
     app.input.key(Key.LEFT_CONTROL, 0, RELEASE, 0)
     app.step()
     typing = app.gui.wants_keyboard()
-    technique = app.state.technique
+    technique = app.state.picks.technique
     press(app, Key.T)                          # a browser key, but the field has the keyboard
     for ch in "3.25":
         app.input.char(ord(ch))
@@ -172,7 +176,7 @@ def slider_drag(out: Path, args: dict) -> dict:
     app.step()
     app.step()
     typed = app.state.params.get("cSampleLengthWorldSpace")
-    technique_while_typing = app.state.technique
+    technique_while_typing = app.state.picks.technique
     app.step()
     keys_back = not app.gui.wants_keyboard()
     # A drag over the picture (left of the panel) turns the camera.
