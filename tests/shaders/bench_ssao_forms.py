@@ -7,8 +7,8 @@ scripts compile (``SSAO_UNROLLED 1``) against the plain loop, side by side.
 Each technique's fragment pass runs on the analytic room with a sphere, as
 ``bench_ssao_shaders.py`` does; ``--before REV`` adds the shader as it was at
 git revision REV (its includes as they are now), to compare a change with
-what it replaced. Every round runs the variants in turn, so a busy machine
-slows them alike; the figures are medians of wall clock around finished
+what it replaced. Every round runs the variants in turn (the order alternating
+round by round), so a busy machine slows them alike; the figures are medians of wall clock around finished
 passes (llvmpipe's timer queries do not measure its work). Not a test:
 nothing here asserts a speed.
 """
@@ -16,14 +16,16 @@ from __future__ import annotations
 
 import argparse
 import re
-import statistics
 import subprocess
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_ssao_shaders import Pass, _once  # noqa: E402
+from compositor.bench.clock import finished_ms  # noqa: E402
+from compositor.bench.runs import interleave, medians  # noqa: E402
+
+from bench_ssao_shaders import Pass  # noqa: E402
 from ssao_harness import (KERNEL_FILES, QUAD_VS, REPO, SHADER_DIR, camera_uniforms,  # noqa: E402
                           depth_texture, kernel_texture, shader_source)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
@@ -69,14 +71,10 @@ def main(argv: list[str] | None = None) -> int:
         sources = ([source_at(args.before, tech.fragment)] if args.before else []) + [
             shader_source(tech.fragment), shader_source(tech.fragment, {"SSAO_UNROLLED": 0})]
         passes = [Pass(ctx, QUAD_VS, s, (w, h), tex, uniforms) for s in sources]
-        for p in passes:                 # llvmpipe compiles a variant on its first draws
-            _once(ctx, p)
-            _once(ctx, p)
-        times: list[list[float]] = [[] for _ in passes]
-        for _ in range(args.repeat):
-            for k, p in enumerate(passes):
-                times[k].append(_once(ctx, p))
-        ms = {n: statistics.median(t) for n, t in zip(names, times)}
+        # two warm-up rounds (llvmpipe compiles a variant on its first draws);
+        # the order alternates round by round, so no variant always runs first
+        ms = medians(interleave({n: (lambda p=p: finished_ms(ctx, p)) for n, p in zip(names, passes)},
+                                args.repeat, warmup=2))
         line = f"{name:13s}" + "".join(f"{ms[n]:10.2f}" for n in names)
         if args.before:
             line += f"{ms['fast'] / ms['before']:12.2f}"
