@@ -39,6 +39,7 @@ import numpy as np
 
 from compositor.errors import UsageError
 from compositor.eval.metrics import compare, prepare, rmse
+from compositor.eval.distributions import distribution_of
 from compositor.eval.records import EvalRecord
 
 
@@ -66,7 +67,8 @@ def evaluate_images(reference: np.ndarray, rendered: Sequence[Rendered], *, scen
         m = compare(r.image, ref, mask, space=space)
         records.append(EvalRecord.from_metrics(
             r.technique, r.filter, r.gpu_ms, m, scene=scene, size=size, radius=radius,
-            rays=rays, timing=r.timing, params=dict(r.params), chain=r.chain))
+            rays=rays, timing=r.timing, params=dict(r.params), chain=r.chain,
+            distribution=distribution_of(r.technique, r.params)))
     return records
 
 

@@ -46,6 +46,7 @@ class EvalRecord:
     nonfinite: int = 0     # NaN/Inf pixels of the result inside the mask
     chain: str = ""        # the compositor chain evaluated, if not technique + filter
     params: dict[str, Any] = field(default_factory=dict)  # technique settings used
+    distribution: str = ""  # where its sample directions came from (eval.distributions)
 
     @classmethod
     def from_metrics(cls, technique: str, filter: str, gpu_ms: float, metrics: Metrics, *,

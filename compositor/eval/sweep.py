@@ -22,7 +22,10 @@ Sample directions: each technique draws its own (HemisphereMC, Crytek and
 Volumetric their kernels' 4x4 interleaved rotations, HorizonBased a 4x4
 rotation texture, GTAO and the bitmask a 4x4 Hammersley set of slice
 rotations and jitters); :data:`DISTRIBUTIONS` says which, and the report
-prints it beside the curves.
+prints it beside the curves. The slice techniques are swept a second time
+at the same budgets with the shared sequence (``GTAO 2x8 R2``: ``cSequence``
+1, shaders/SSAO/SSAOSequence.glsl), so the report compares the two
+distributions at equal cost.
 """
 from __future__ import annotations
 
@@ -31,11 +34,17 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from compositor.errors import UsageError
+from compositor.eval.distributions import DISTRIBUTIONS, distribution_of
 from compositor.eval.records import EvalRecord
+
+__all__ = ["DISTRIBUTIONS", "SWEEPS", "base_technique", "sweep_markdown", "sweep_plot",
+           "sweep_targets"]
 
 #: Cost settings per technique: (label, ((uniform, value), ...)), cheapest first.
 _SLICES = tuple((f"{s}x{t}", (("cSliceCount", float(s)), ("cStepsPerSide", float(t))))
                 for s, t in ((1, 4), (2, 4), (2, 8), (4, 8), (4, 16), (8, 16)))
+#: The slice techniques' settings again with the shared sequence (equal budgets).
+_SHARED = tuple((f"{label} R2", values + (("cSequence", 1.0),)) for label, values in _SLICES)
 _COUNTS = tuple((f"{n}", (("cSampleCount", float(n)),)) for n in (8, 16, 32, 64, 128))
 SWEEPS: dict[str, tuple[tuple[str, tuple[tuple[str, float], ...]], ...]] = {
     # and its marching option: 32 directions, M points each
@@ -46,24 +55,10 @@ SWEEPS: dict[str, tuple[tuple[str, tuple[tuple[str, float], ...]], ...]] = {
     "Volumetric": _COUNTS,
     "HorizonBased": tuple((f"{d}x{s}", (("cNumDirections", float(d)), ("cNumSteps", float(s))))
                           for d, s in ((2, 4), (4, 4), (4, 7), (8, 8), (8, 16), (16, 16))),
-    "GTAO": _SLICES,
-    "VisibilityBitmask": _SLICES,
-    "VisibilityBitmaskBackFaces": _SLICES,
+    "GTAO": _SLICES + _SHARED,
+    "VisibilityBitmask": _SLICES + _SHARED,
+    "VisibilityBitmaskBackFaces": _SLICES + _SHARED,
 }
-
-#: Where each technique's sample directions come from.
-DISTRIBUTIONS = {
-    "HemisphereMC": "cosine-weighted hemisphere kernel, 16 rotations over the 4x4 tile",
-    "Crytek": "sphere kernel reflected per pixel of the 4x4 tile",
-    "Volumetric": "k-means disk samples, 16 rotations over the 4x4 tile",
-    "HorizonBased": "4x4 rotation and jitter texture",
-    "GTAO": "slice rotation and step jitter: a 4x4 Hammersley set",
-    "VisibilityBitmask": "slice rotation and step jitter: a 4x4 Hammersley set",
-    "VisibilityBitmaskBackFaces": "slice rotation and step jitter: a 4x4 Hammersley set",
-    "CreaseShading": "regular stippled diamond (no random directions)",
-    "UnsharpMask": "separable Gaussian (no random directions)",
-}
-
 
 def sweep_targets(catalog: Any, techniques: Sequence[str], filter: str) -> list[Any]:
     """One :class:`~compositor.eval.evaluate.Target` per technique x cost setting."""
@@ -143,6 +138,14 @@ def sweep_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "p
     return path
 
 
+def _setting_params(base: str, setting: str) -> dict[str, float]:
+    """The uniforms of a sweep setting (a set report's means keep no params)."""
+    for label, values in SWEEPS.get(base, ()):
+        if label == setting:
+            return dict(values)
+    return {}
+
+
 def sweep_markdown(records: Sequence[EvalRecord], limits: Sequence[EvalRecord] = ()) -> str:
     """The sweep's section of report.md: per technique its settings, time and PSNR."""
     lines = ["## Error against time: the sweep", "",
@@ -154,8 +157,8 @@ def sweep_markdown(records: Sequence[EvalRecord], limits: Sequence[EvalRecord] =
         base = base_technique(r)
         setting = r.technique[len(base):].strip() or "default"
         lines.append(f"| {base} | {setting} | {r.gpu_ms:.2f} | {r.psnr:.2f} | {r.rmse:.4f} | "
-                     f"{DISTRIBUTIONS.get(base, 'its own')} |")
+                     f"{r.distribution or distribution_of(base, _setting_params(base, setting))} |")
     for r in limits:
         lines.append(f"| screen-space limit | {r.filter} | - | {r.psnr:.2f} | {r.rmse:.4f} | "
-                     f"R2 sequence, per-pixel offset |")
+                     f"{distribution_of(r.technique, r.params)} |")
     return "\n".join(lines) + "\n"

@@ -45,6 +45,8 @@
 // Bayer index b gives rotation (b + 1/2) / 16 of the slice spacing and
 // jitter radicalInverse(b) + 1/32: a 4x4 box (BoxFilter, EdgeAwareFilter)
 // averages 16 stratified (rotation, jitter) pairs, 16 N_s slices.
+// cSequence = 1 draws slice k's pair from the shared sequence instead
+// (SSAOSequence.glsl: R2 with a per-pixel offset), as every technique can.
 // Default 2 slices x 2 sides x 8 steps = 32 samples (HemisphereMC's budget).
 // (The two defaults above were measured with pixel-centre samples, before
 // the next paragraph's.)
@@ -79,6 +81,7 @@ uniform float cStepsPerSide;     // default 8 (0 = unset)
 uniform float cFalloffRange;     // fraction of r over which samples fade, default 0.02
 uniform float cThinOccluder;     // XeGTAO's thin-occluder compensation, default 0
 uniform float cSampleDistribution;  // 0 linear .. 1 quadratic step spacing, default 0.5
+uniform float cSequence;         // 0: the paper's 4x4 tile (default), 1: the shared sequence
 
 out vec4 fragColour;
 
@@ -197,9 +200,7 @@ void main()
     gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
     gThin = 1.0 + clamp(isnan(cThinOccluder) ? 0.0 : cThinOccluder, 0.0, 10.0);
 
-    vec2 noise = sliceTileNoise();
-    float rotation = noise.x;
-    gJitter = noise.y;
+    setupSliceNoise(cSequence);
 
     int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
                                     : FAST_SLICES;
@@ -208,14 +209,19 @@ void main()
     bool fast = nSlices == FAST_SLICES && nSteps == FAST_STEPS;
 
     vec2 fastSum = vec2(0.0);
-    for (int k = 0; k < FAST_SLICES; ++k)
-        fastSum += fastSlice((float(k) + rotation) * (SLICE_PI / float(FAST_SLICES)));
+    for (int k = 0; k < FAST_SLICES; ++k) {
+        vec2 noise = sliceNoise(k);
+        gJitter = noise.y;
+        fastSum += fastSlice((float(k) + noise.x) * (SLICE_PI / float(FAST_SLICES)));
+    }
 
     // other counts: run-time loops, 0 trips by default
     vec2 other = vec2(0.0);
     int loops = fast ? 0 : nSlices;
     for (int k = 0; k < loops; ++k) {
-        SliceFrame f = sliceFrame(fastCosSin((float(k) + rotation)
+        vec2 noise = sliceNoise(k);
+        gJitter = noise.y;
+        SliceFrame f = sliceFrame(fastCosSin((float(k) + noise.x)
                                              * (SLICE_PI / float(nSlices))).xy);
         float low0 = f.sinN, low1 = -f.sinN;
         float c0 = sideHorizon(f, -1.0, low0, nSteps);

@@ -33,6 +33,8 @@
 #ifndef SSAO_SLICES_GLSL
 #define SSAO_SLICES_GLSL
 
+#include "SSAOSequence.glsl"
+
 const float SLICE_PI = 3.14159265;
 const float SLICE_HALF_PI = 1.57079633;
 
@@ -168,6 +170,31 @@ vec2 sliceTileNoise()
     int b = SLICE_BAYER[tileIndex(gl_FragCoord.xy)];
     int rb = ((b & 1) << 3) | ((b & 2) << 1) | ((b & 4) >> 1) | ((b & 8) >> 3);
     return vec2((float(b) + 0.5) * (1.0 / 16.0), float(rb) * (1.0 / 16.0) + (1.0 / 32.0));
+}
+
+// Where slices take their (rotation, jitter) from: the paper's 4x4 tile
+// above (one pair for all of the pixel's slices, which the slices' even
+// spacing stratifies), or, with cSequence >= 0.5, the shared sequence
+// (SSAOSequence.glsl): the pixel's offset as the rotation of all its
+// slices, and the y of point k as slice k's jitter. The rotation stays one
+// for all slices: point k's own x would move each slice by up to a slice
+// spacing and let two of them nearly coincide (measured 3 dB worse
+// unfiltered on the Cornell box). NaN reads as the paper's.
+bool gSliceShared;
+vec2 gSliceTile;     // the tile's pair
+vec2 gSliceOffset;   // the pixel's offset of the shared sequence
+
+void setupSliceNoise(float sequence)
+{
+    gSliceShared = sequence >= 0.5;
+    gSliceTile = sliceTileNoise();
+    gSliceOffset = seqPixelOffset(gl_FragCoord.xy);
+}
+
+// (rotation, jitter) of slice k, both in [0, 1).
+vec2 sliceNoise(int k)
+{
+    return gSliceShared ? vec2(gSliceOffset.x, seqPoint(k, gSliceOffset).y) : gSliceTile;
 }
 
 #endif

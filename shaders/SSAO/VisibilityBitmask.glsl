@@ -37,7 +37,8 @@
 // room's walls) the constant t.
 // Sampling as SSAO/GTAO: 2 slices x 2 sides x 8 steps, spacing between
 // linear and quadratic (cSampleDistribution), slice rotation and step
-// jitter over the 4x4 tile; sectors by rounding both ends (no bias either
+// jitter over the 4x4 tile (or, cSequence = 1, the shared sequence of
+// SSAOSequence.glsl, as SSAO/GTAO); sectors by rounding both ends (no bias either
 // way on average).
 //
 // Guards: background, NaN or saturated centre -> 1; radius NaN, Inf, 0 or
@@ -62,6 +63,7 @@ uniform float cSliceCount;           // default 2 (0 = unset)
 uniform float cStepsPerSide;         // default 8 (0 = unset)
 uniform float cThickness;            // fraction of r, default 1.5; <= 0: infinite
 uniform float cSampleDistribution;   // 0 linear .. 1 quadratic step spacing, default 0.5
+uniform float cSequence;             // 0: the paper's 4x4 tile (default), 1: the shared sequence
 
 out vec4 fragColour;
 
@@ -208,8 +210,7 @@ void main()
     float th = isnan(cThickness) ? 1.5 : cThickness;
     gThick = th > 0.0 ? min(th, 1.0e6) * r : 1.0e30;
     gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
-    vec2 noise = sliceTileNoise();
-    gJitter = noise.y;
+    setupSliceNoise(cSequence);
 
     int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
                                     : FAST_SLICES;
@@ -218,12 +219,18 @@ void main()
     bool fast = nSlices == FAST_SLICES && nSteps == FAST_STEPS;
 
     vec2 sum = vec2(0.0);
-    for (int k = 0; k < FAST_SLICES; ++k)
+    for (int k = 0; k < FAST_SLICES; ++k) {
+        vec2 noise = sliceNoise(k);
+        gJitter = noise.y;
         sum += sliceOf((float(k) + noise.x) * (SLICE_PI / float(FAST_SLICES)), FAST_STEPS);
+    }
     vec2 other = vec2(0.0);
     int loops = fast ? 0 : nSlices;
-    for (int k = 0; k < loops; ++k)
+    for (int k = 0; k < loops; ++k) {
+        vec2 noise = sliceNoise(k);
+        gJitter = noise.y;
         other += sliceOf((float(k) + noise.x) * (SLICE_PI / float(nSlices)), nSteps);
+    }
     sum = fast ? sum : other;
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
     fragColour = vec4(result, result, result, 1.0);

@@ -8,6 +8,7 @@ import pytest
 
 from compositor import Resources
 from compositor.cli import main
+from compositor.eval.distributions import DISTRIBUTIONS, SHARED_DISTRIBUTION, distribution_of
 from compositor.eval.records import EvalRecord
 from compositor.eval.sweep import SWEEPS, base_technique, sweep_markdown, sweep_plot, sweep_targets
 
@@ -57,3 +58,32 @@ def test_sweep_command_writes_the_curves(tmp_path, monkeypatch):
     md = (out / "report.md").read_text()
     assert "## Error against time: the sweep" in md and "## The screen-space limit" in md
     assert np.isfinite([r["psnr"] for r in data["records"] if r["psnr"] is not None]).all()
+    # every record says where its directions came from; the shared settings say so
+    by_name = {r["technique"]: r for r in data["records"]}
+    assert by_name["GTAO 2x8"]["distribution"] == DISTRIBUTIONS["GTAO"]
+    assert by_name["GTAO 2x8 R2"]["distribution"] == SHARED_DISTRIBUTION
+    assert by_name["GTAO 2x8 R2"]["params"]["cSequence"] == 1.0
+    assert by_name["UnsharpMask"]["distribution"] == DISTRIBUTIONS["UnsharpMask"]
+    assert f"| GTAO | 2x8 R2 |" in md and SHARED_DISTRIBUTION in md
+
+
+def test_the_slice_techniques_are_swept_with_both_distributions_at_equal_budgets():
+    for t in ("GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces"):
+        own = {label: dict(v) for label, v in SWEEPS[t] if not label.endswith(" R2")}
+        shared = {label[:-3]: dict(v) for label, v in SWEEPS[t] if label.endswith(" R2")}
+        assert own and own.keys() == shared.keys()
+        for label, values in own.items():
+            assert shared[label] == {**values, "cSequence": 1.0}
+
+
+def test_distribution_of_reads_the_parameters_and_variants():
+    assert distribution_of("GTAO", {}) == DISTRIBUTIONS["GTAO"]
+    assert distribution_of("GTAO", {"cSequence": 0.0}) == DISTRIBUTIONS["GTAO"]
+    assert distribution_of("GTAO 4x8", {"cSequence": 1.0}) == SHARED_DISTRIBUTION
+    assert distribution_of("HalfRes/VisibilityBitmask", {}) == DISTRIBUTIONS["VisibilityBitmask"]
+    assert distribution_of("HemisphereMC 32 march 4", {}) == DISTRIBUTIONS["HemisphereMC"]
+    assert distribution_of("MyOwn", {"cSequence": "x"}) == "its own"
+    # a set report's means keep no params: the setting's label still tells
+    text = sweep_markdown([_rec("GTAO 2x8 R2", 4.0, 24.0), _rec("GTAO 2x8", 4.0, 23.0)])
+    assert f"| GTAO | 2x8 R2 | 4.00 | 24.00 | 0.1000 | {SHARED_DISTRIBUTION} |" in text
+    assert f"| GTAO | 2x8 | 4.00 | 23.00 | 0.1000 | {DISTRIBUTIONS['GTAO']} |" in text
