@@ -17,6 +17,16 @@
 // tolerance keeps full weight, one beyond 1.25 k z_c none: GTAO's result is
 // averaged on each surface and never across an edge.
 //
+// cGradientCorrection (beyond XeGTAO; 0 = off, the default): the local
+// linear fit in place of the mean where an edge cuts the window (below).
+// cNormalTolerance t (beyond XeGTAO; 0 = off, the default): an edge where
+// the stored normal turns, w_n = clamp(1.25 - (1 - n_c . n_s) / t, 0, 1).
+// The plane distance alone lets a crease through: within 2 pixels of the
+// line where two planes meet, the other plane's taps lie close to the
+// centre's tangent plane, and the filter averages the floor's dark crease
+// pixels with the wall's (GTAO 16x32 on the Cornell box: +0.12 too light
+// on the crease pixel, -0.06 beside it, against +-0.02 unfiltered).
+//
 // Guards: background centre -> its own occlusion; background, NaN or Inf
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre
 // normal falls back to the depth difference; k NaN -> 0.02, clamped to
@@ -30,6 +40,8 @@ uniform sampler2D sOcclusion;
 uniform sampler2D sNormalDepth;      // G-buffer surface 0: the centre's normal
 uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
 uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
+uniform float cGradientCorrection;   // 0: the weighted mean (default), 1: the local linear fit
+uniform float cNormalTolerance;      // 1 - cos of the normal edge; 0: no normal test (default)
 
 out vec4 fragColour;
 
@@ -39,11 +51,25 @@ void main()
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
     float zc = textureLod(sDepth, uv0, 0.0).r;
     float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
-    setupBilateral(zc, textureLod(sNormalDepth, uv0, 0.0).xyz);
+    vec3 ncRaw = textureLod(sNormalDepth, uv0, 0.0).xyz;
+    setupBilateral(zc, ncRaw);
+    // the normal edge: a tap whose stored normal turns from the centre's by
+    // more than cos^-1(1 - 1.25 t) gets weight 0, by less than cos^-1(1 - t/4)
+    // full weight (the depth edge's shape); off by default, and where the
+    // centre's normal is broken
+    float nTol = clamp(isnan(cNormalTolerance) ? 0.0 : cNormalTolerance, 0.0, 2.0);
+    float nc2 = dot(ncRaw, ncRaw);
+    bool useNormals = nTol > 0.0 && nc2 > 0.25 && nc2 < 4.0;
+    vec3 nc = useNormals ? ncRaw * inversesqrt(nc2) : vec3(0.0);
+    float invNTol = useNormals ? 1.0 / nTol : 0.0;
     float k = clamp(isnan(cEdgeTolerance) ? 0.02 : cEdgeTolerance, 1.0e-4, 10.0);
     float invTol = 1.0 / (k * max(zc, 1.0e-30));
     float sum = 0.0;
     float wsum = 0.0;
+    // first and second moments of the taps' offsets, and of the occlusion
+    // times the offsets: the weighted least-squares plane a + b x + c y
+    float mx = 0.0, my = 0.0, mxx = 0.0, myy = 0.0, mxy = 0.0, ax = 0.0, ay = 0.0;
+    float lo = 1.0e30, hi = -1.0e30;
     // tap (dx, dy) with box weight wb: the plane distance of its point, the
     // edge weight, and the tap
 #define TAP(dx, dy, wb) { vec2 o = vec2(dx, dy); vec2 uv = uv0 + o * gInvViewport; \
@@ -52,13 +78,42 @@ void main()
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
         w = isnan(w) ? 0.0 : w; \
-        sum += w * textureLod(sOcclusion, uv, 0.0).r; wsum += w; }
+        if (useNormals) { vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz; \
+            float n2 = dot(ns, ns); \
+            float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
+                             0.0, 1.0); \
+            w *= (n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; } \
+        float a = textureLod(sOcclusion, uv, 0.0).r; \
+        sum += w * a; wsum += w; \
+        mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
+        mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \
+        lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
 #define ROW(dy, wy) TAP(-2.0, dy, 0.5 * wy) TAP(-1.0, dy, wy) TAP(0.0, dy, wy) \
         TAP(1.0, dy, wy) TAP(2.0, dy, 0.5 * wy)
     ROW(-2.0, 0.5) ROW(-1.0, 1.0) ROW(0.0, 1.0) ROW(1.0, 1.0) ROW(2.0, 0.5)
 #undef ROW
 #undef TAP
     float ao = validDepth(zc) && wsum > 0.0 ? sum / wsum : centreAO;
+    // Gradient correction: where an edge cuts the window, the taps left lie
+    // on one side of the centre, and their mean is the occlusion some way
+    // off it -- at a crease, where occlusion falls towards the edge, too
+    // light. The weighted least-squares plane through the taps, read at the
+    // centre, removes that first-order bias; on a whole window (symmetric
+    // moments) it is the mean exactly, so the 4x4 pattern still averages
+    // out. Solved by Cramer's rule; a window too thin for a plane (a
+    // determinant below 1e-3 of its scale) keeps the mean, and the fit is
+    // kept within the taps' own range (no extrapolated overshoot).
+    float gc = clamp(isnan(cGradientCorrection) ? 0.0 : cGradientCorrection, 0.0, 1.0);
+    if (gc > 0.0 && validDepth(zc) && wsum > 0.0) {
+        float c00 = mxx * myy - mxy * mxy;
+        float c01 = mxy * my - mx * myy;
+        float c02 = mx * mxy - mxx * my;
+        float det = wsum * c00 + mx * c01 + my * c02;
+        float scale = wsum * mxx * myy;
+        float fit = (sum * c00 + ax * c01 + ay * c02) / det;
+        bool ok = det > 1.0e-3 * scale && scale > 0.0 && !isnan(fit) && !isinf(fit);
+        ao = ok ? mix(ao, clamp(fit, lo, hi), gc) : ao;
+    }
     ao = saneAO(ao);
     fragColour = vec4(ao, ao, ao, 1.0);
 }
