@@ -245,10 +245,12 @@ def filter_fetches(filter: str, params: Mapping[str, float] | None = None) -> li
                              Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
                             None, comp)]
     if filter == "EdgeAwareFilter":
-        return [PassFetches("SSAO/Post/EdgeAwareFilter",
-                            [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
-                             Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
-                            None, comp)]
+        f = [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
+             Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)]
+        # the normal edge (on by default) reads every tap's normal too
+        if float((params or {}).get("cNormalTolerance", 0.1)) > 0.0:
+            f.append(Fetch("normal", 25, "box", 2.0))
+        return [PassFetches("SSAO/Post/EdgeAwareFilter", f, None, comp)]
     if filter == "CrossBilateralFilter":
         out = [_mask(comp)]
         for axis, pattern in (("X", "line_x"), ("Y", "line_y")):

@@ -17,15 +17,22 @@
 // tolerance keeps full weight, one beyond 1.25 k z_c none: GTAO's result is
 // averaged on each surface and never across an edge.
 //
-// cGradientCorrection (beyond XeGTAO; 0 = off, the default): the local
-// linear fit in place of the mean where an edge cuts the window (below).
-// cNormalTolerance t (beyond XeGTAO; 0 = off, the default): an edge where
-// the stored normal turns, w_n = clamp(1.25 - (1 - n_c . n_s) / t, 0, 1).
+// cGradientCorrection (beyond XeGTAO; 0 = off, the material's 1): the
+// local linear fit in place of the mean where an edge cuts the window
+// (below). cNormalTolerance t (beyond XeGTAO; 0 = off, the material's
+// 0.1): an edge where the stored normal turns,
+//   w_n = clamp(1.25 - (1 - n_c . n_s) / t, 0, 1).
 // The plane distance alone lets a crease through: within 2 pixels of the
 // line where two planes meet, the other plane's taps lie close to the
 // centre's tangent plane, and the filter averages the floor's dark crease
 // pixels with the wall's (GTAO 16x32 on the Cornell box: +0.12 too light
-// on the crease pixel, -0.06 beside it, against +-0.02 unfiltered).
+// on the crease pixel, -0.06 beside it, against +-0.02 unfiltered). The
+// normal edge alone is worse (the cut window's one-sided mean is too light
+// at a crease: GTAO 2x8, Cornell box, r = 1, 400x300: 31.03 dB against
+// 31.58); with the correction it is better everywhere measured: GTAO 2x8
+// against the reference (400x300, 256 rays) on the Cornell box +0.81,
+// +0.65, +0.16 dB at r = 0.5, 1, 2 and on the nave +0.59, +0.65, +0.40;
+// t from 0.05 to 0.2 within 0.02 dB. 25 more fetches (the taps' normals).
 //
 // Guards: background centre -> its own occlusion; background, NaN or Inf
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre
@@ -40,8 +47,8 @@ uniform sampler2D sOcclusion;
 uniform sampler2D sNormalDepth;      // G-buffer surface 0: the centre's normal
 uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
 uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
-uniform float cGradientCorrection;   // 0: the weighted mean (default), 1: the local linear fit
-uniform float cNormalTolerance;      // 1 - cos of the normal edge; 0: no normal test (default)
+uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit (the material's)
+uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
 
 out vec4 fragColour;
 

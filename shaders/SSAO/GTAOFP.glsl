@@ -74,6 +74,7 @@
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
+#include "SSAOSequence.glsl"
 #include "SSAOSlices.glsl"
 
 uniform float cSliceCount;       // default 2 (0 = unset)

@@ -1,5 +1,7 @@
 """SSAO/Post/EdgeAwareFilter's options beyond XeGTAO: the normal edge
-(cNormalTolerance) and the gradient correction (cGradientCorrection).
+(cNormalTolerance) and the gradient correction (cGradientCorrection), on by
+default since they measured better against the reference everywhere
+(shaders/SSAO/EdgeAwareFilterFP.glsl).
 
 Measured here: on the corner of tests/shaders/test_ssao_gtao.py, converged
 GTAO filtered with the depth edge alone moves the pixels within 2 of a
@@ -20,6 +22,14 @@ from ssao_scenes import Plane, Quad, render
 from ssao_techniques import run_filter, run_technique
 
 OPTIONS = dict(cNormalTolerance=0.1, cGradientCorrection=1.0)
+#: XeGTAO's filter: the depth edge alone
+XEGTAO = dict(cNormalTolerance=0.0, cGradientCorrection=0.0)
+
+
+def test_the_options_are_the_materials_defaults():
+    from ssao_techniques import FILTER_DEFAULTS
+
+    assert {k: FILTER_DEFAULTS["EdgeAwareFilter"][k] for k in OPTIONS} == OPTIONS
 
 
 def _crease_pixels(gbuf) -> np.ndarray:
@@ -44,7 +54,7 @@ def test_normal_edge_and_correction_keep_a_crease(runner):
                        cSliceCount=16.0, cStepsPerSide=32.0)
     crease = _crease_pixels(gbuf)
     assert crease.sum() > 200
-    plain = run_filter(runner, "EdgeAwareFilter", ao, gbuf)
+    plain = run_filter(runner, "EdgeAwareFilter", ao, gbuf, **XEGTAO)
     kept = run_filter(runner, "EdgeAwareFilter", ao, gbuf, **OPTIONS)
     e_plain = float(np.abs(plain - ao)[crease].mean())
     e_kept = float(np.abs(kept - ao)[crease].mean())
@@ -78,8 +88,9 @@ def test_gradient_correction_keeps_a_ramp_that_an_edge_cuts(runner):
     inner[4:-4, 4:-4] = True
     cut &= inner
     assert cut.sum() > 20
-    plain = run_filter(runner, "EdgeAwareFilter", occ, gbuf)
-    fixed = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cGradientCorrection=1.0)
+    plain = run_filter(runner, "EdgeAwareFilter", occ, gbuf, **XEGTAO)
+    fixed = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cNormalTolerance=0.0,
+                       cGradientCorrection=1.0)
     assert np.abs(plain - occ)[cut].max() > 0.005
     assert np.abs(fixed - occ)[cut].max() < 1e-4
 

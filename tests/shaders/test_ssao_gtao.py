@@ -113,10 +113,12 @@ def test_edge_aware_filter_removes_the_tile_pattern_on_a_slanted_plane(runner):
     wall_px = gbuf.hit & ~board_px
     inner = np.zeros_like(wall_px)
     inner[4:-4, 4:-4] = True
-    # away from the board's edge, the wall reads the pattern's mean
-    far = inner & wall_px & ~np.roll(np.roll(board_px, 3, 0) | np.roll(board_px, -3, 0)
-                                      | board_px, 0, 1)
-    far &= ~(np.roll(board_px, 3, 1) | np.roll(board_px, -3, 1))
+    # where the whole 5x5 window is wall (a window an edge cuts is fitted by
+    # the gradient correction, not averaged), the wall reads the pattern's mean
+    far = inner & wall_px
+    for dy in range(-2, 3):
+        for dx in range(-2, 3):
+            far &= ~np.roll(np.roll(board_px, dy, 0), dx, 1)
     edge = ~gbuf.hit          # and away from the wall's own edge against the background
     for d in (-2, -1, 1, 2):
         edge = edge | np.roll(~gbuf.hit, d, 0) | np.roll(~gbuf.hit, d, 1)

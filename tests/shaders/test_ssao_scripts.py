@@ -158,13 +158,13 @@ _HARNESS_PARAMS = {
     "UnsharpMask": {"cKernelWidthBias", "cLambda"},
     "GTAO": {"cSampleInScreenspace", "cSampleLengthScreenSpace", "cSampleLengthWorldSpace",
              "cSliceCount", "cStepsPerSide", "cFalloffRange", "cThinOccluder",
-             "cSampleDistribution"},
+             "cSampleDistribution", "cSequence"},
     "VisibilityBitmask": {"cSampleInScreenspace", "cSampleLengthScreenSpace",
                           "cSampleLengthWorldSpace", "cSliceCount", "cStepsPerSide",
-                          "cThickness", "cSampleDistribution"},
+                          "cThickness", "cSampleDistribution", "cSequence"},
     "VisibilityBitmaskBackFaces": {"cSampleInScreenspace", "cSampleLengthScreenSpace",
                                    "cSampleLengthWorldSpace", "cSliceCount", "cStepsPerSide",
-                                   "cThickness", "cSampleDistribution"},
+                                   "cThickness", "cSampleDistribution", "cSequence"},
 }
 
 
