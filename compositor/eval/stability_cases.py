@@ -26,7 +26,9 @@ Groups (issue 5, "Numerical stability"):
 - ``field-of-view``: vertical fields of view of 0.05 .. 170 degrees.
 - ``samples``: ``cSampleCount`` 1 .. 256 (Crytek, HemisphereMC,
   Volumetric), directions x steps 1 .. 256 and 2048 (HorizonBased),
-  ``CREASE_RINGS`` 1 .. 7 (CreaseShading: 8 .. 224 samples).
+  ``CREASE_RINGS`` 1 .. 7 (CreaseShading: 8 .. 224 samples), slices x steps
+  (GTAO, the bitmasks) on their own tile and on the shared sequence
+  (``cSequence`` 1), EdgeAwareFilter's normal edge and linear fit at their ends.
 - ``viewport``: 1x1, 3x2, 2x3 and the GL maximum width (and height), the
   other side as large as the memory budget allows (:func:`compositor.eval.stability.max_viewport`).
 - ``screen-radius``: screen-space radius 1e-4 (below a pixel) .. 10 screen
@@ -238,6 +240,20 @@ def cases() -> list[Case]:
                         requires=("cSliceCount", "cStepsPerSide"), samples=2 * sl * st,
                         quick=(sl, st) in ((1, 1), (16, 32)),
                         what=f"GTAO and the bitmasks: {2 * sl * st} samples"))
+    for sl, st in ((1, 1), (2, 8), (16, 32)):
+        out.append(Case(f"shared sequence, slices {sl} x steps {st}", "samples", "cornell",
+                        params=(("cSequence", 1.0), ("cSliceCount", sl), ("cStepsPerSide", st)),
+                        requires=("cSequence", "cSliceCount", "cStepsPerSide"),
+                        samples=2 * sl * st, quick=(sl, st) in ((1, 1), (2, 8)),
+                        what=f"GTAO and the bitmasks on the shared R2 sequence: "
+                             f"{2 * sl * st} samples"))
+    for t, g in ((0.0, 0.0), (0.0, 1.0), (1e-6, 1.0), (2.0, 1.0), (0.1, 0.5)):
+        out.append(Case(f"edge filter: normal tolerance {t:g}, gradient correction {g:g}",
+                        "samples", "cornell",
+                        params=(("cNormalTolerance", t), ("cGradientCorrection", g)),
+                        requires=("cNormalTolerance", "cGradientCorrection"),
+                        quick=(t, g) in ((0.0, 0.0), (1e-6, 1.0)),
+                        what="EdgeAwareFilter's normal edge and linear fit at their ends"))
     for m in (1, 4, 16):
         out.append(Case(f"march steps {m}", "samples", "cornell",
                         params=(("cMarchSteps", m),), requires=("cMarchSteps",),

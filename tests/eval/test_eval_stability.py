@@ -64,12 +64,14 @@ def test_every_chain_ran_every_case_that_applies(quick, res):
     got: dict[str, set] = {}
     for r in result.records:
         got.setdefault(r.case, set()).add((r.technique, r.filter))
-    params = {t: set(chain_params(res.plan(f"SSAO/{t}/NoFilter", (64, 48))))
-              for t in TECHNIQUES}
-    assert "cSampleCount" in params["HemisphereMC"] and "cNumSteps" in params["HorizonBased"]
+    # a case applies where the whole chain has its uniforms (a filter's too)
+    params = {(t, f): set(chain_params(res.plan(f"SSAO/{t}/{f}", (64, 48))))
+              for t in TECHNIQUES for f in FILTERS}
+    assert "cSampleCount" in params["HemisphereMC", "NoFilter"]
+    assert "cNumSteps" in params["HorizonBased", "NoFilter"]
     for c in chosen:
         expected = {(t, f) for t in TECHNIQUES for f in FILTERS
-                    if (not c.only or t in c.only) and set(c.requires) <= params[t]}
+                    if (not c.only or t in c.only) and set(c.requires) <= params[t, f]}
         assert expected and got.get(c.name) == expected, c.name
     # the groups the issue names are all in the quick sweep
     groups = {c.group for c in chosen}
@@ -383,3 +385,21 @@ def test_crease_rings_variant_sets_the_define(res):
     lib = crease_rings(5)(res.libraries["General"])
     assert lib.programs["SSAO/CreaseShading_fp"].defines["CREASE_RINGS"] == "5"
     assert "CREASE_RINGS" not in lib.programs["SSAO/Crytek_fp"].defines
+
+
+def test_the_new_options_are_in_the_sweep(quick):
+    """Issue 13's options (the shared sequence, the edge filter's normal edge
+    and linear fit) ran, on the chains that have them, and passed."""
+    _, result = quick
+    names = {r.case for r in result.records}
+    shared = [n for n in names if n.startswith("shared sequence")]
+    edge = [n for n in names if n.startswith("edge filter:")]
+    assert shared and edge
+    for r in result.records:
+        if r.case in shared:
+            assert r.technique in ("GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
+        if r.case in edge:
+            assert r.filter == "EdgeAwareFilter", r
+    mine = [r for r in result.records if r.case in shared + edge]
+    assert len(mine) >= 2 * 3 * 5 + 2 * 9
+    assert all(r.passed and not (r.nan or r.inf or r.out_of_range) for r in mine), _show(mine)
