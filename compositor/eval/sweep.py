@@ -42,7 +42,7 @@ __all__ = ["DISTRIBUTIONS", "SWEEPS", "base_technique", "sweep_markdown", "sweep
 
 #: Cost settings per technique: (label, ((uniform, value), ...)), cheapest first.
 _SLICES = tuple((f"{s}x{t}", (("cSliceCount", float(s)), ("cStepsPerSide", float(t))))
-                for s, t in ((1, 4), (2, 4), (2, 8), (4, 8), (4, 16), (8, 16)))
+                for s, t in ((1, 4), (2, 4), (2, 8), (2, 16), (4, 8), (4, 16), (8, 16)))
 #: The slice techniques' settings again with the shared sequence (equal budgets).
 _SHARED = tuple((f"{label} R2", values + (("cSequence", 1.0),)) for label, values in _SLICES)
 _COUNTS = tuple((f"{n}", (("cSampleCount", float(n)),)) for n in (8, 16, 32, 64, 128))

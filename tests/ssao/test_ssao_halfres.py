@@ -24,7 +24,10 @@ AGREE = {"Crytek": 0.5, "HemisphereMC": 0.9, "HorizonBased": 0.9, "Volumetric": 
 def test_variants_are_named_not_defaults(res):
     c = SampleChoices.from_catalog(res.catalog)
     assert c.techniques == list(TECHNIQUES)
-    assert c.variants == sorted(HALF + FILTERED)
+    # and the slice techniques' (tests/ssao/test_ssao_halfres_slices.py)
+    slices = [f"{v}/{t}" for v in ("HalfRes", "HalfResFiltered")
+              for t in ("GTAO", "VisibilityBitmask")]
+    assert c.variants == sorted(HALF + FILTERED + slices)
     cells = grid(res.catalog, ",".join(HALF), "NoFilter,CrossBilateralFilter")
     assert [cell.label for cell in cells][:2] == ["HalfRes/Crytek/NoFilter",
                                                    "HalfRes/Crytek/CrossBilateralFilter"]
