@@ -50,7 +50,10 @@ SWEEPS: dict[str, tuple[tuple[str, tuple[tuple[str, float], ...]], ...]] = {
     # and its marching option: 32 directions, M points each
     "HemisphereMC": _COUNTS + tuple((f"32 march {m}", (("cSampleCount", 32.0),
                                                         ("cMarchSteps", float(m))))
-                                    for m in (2, 4, 8)),
+                                    for m in (2, 4, 8))
+                    # the default's 32 points as 8 or 16 directions marched 4 deep
+                    + tuple((f"{n} march 4", (("cSampleCount", float(n)), ("cMarchSteps", 4.0)))
+                            for n in (8, 16)),
     "Crytek": _COUNTS,
     "Volumetric": _COUNTS,
     "HorizonBased": tuple((f"{d}x{s}", (("cNumDirections", float(d)), ("cNumSteps", float(s))))
