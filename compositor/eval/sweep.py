@@ -37,8 +37,8 @@ from compositor.errors import UsageError
 from compositor.eval.distributions import DISTRIBUTIONS, distribution_of
 from compositor.eval.records import EvalRecord
 
-__all__ = ["DISTRIBUTIONS", "SWEEPS", "base_technique", "sweep_markdown", "sweep_plot",
-           "sweep_targets"]
+__all__ = ["DISTRIBUTIONS", "SWEEPS", "base_technique", "curve_of", "sweep_markdown",
+           "sweep_plot", "sweep_targets"]
 
 #: Cost settings per technique: (label, ((uniform, value), ...)), cheapest first.
 _SLICES = tuple((f"{s}x{t}", (("cSliceCount", float(s)), ("cStepsPerSide", float(t))))
@@ -91,6 +91,19 @@ def base_technique(record: EvalRecord) -> str:
     return name
 
 
+def curve_of(record: EvalRecord) -> str:
+    """The curve a record's point is drawn on: its technique's, or for the
+    shared sequence (``GTAO 2x8 R2``) and HemisphereMC's marching settings a
+    curve of their own, so that each line is one family of settings."""
+    base = base_technique(record)
+    setting = record.technique[len(base):].strip()
+    if setting.endswith(" R2"):
+        return f"{base} (shared R2)"
+    if "march" in setting:
+        return f"{base} (march)"
+    return base
+
+
 def sweep_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "psnr",
                limits: Sequence[EvalRecord] = (), title: str | None = None) -> Path:
     """Each technique's error against time, its settings joined in order of
@@ -102,19 +115,21 @@ def sweep_plot(records: Sequence[EvalRecord], path: str | Path, metric: str = "p
     fig, ax = plt.subplots(figsize=(8.5, 5.5), dpi=120)
     groups: dict[str, list[EvalRecord]] = {}
     for r in records:
-        groups.setdefault(base_technique(r), []).append(r)
-    cmap = plt.get_cmap("tab10")
+        groups.setdefault(curve_of(r), []).append(r)
+    # more curves than tab10 has colours would repeat one
+    cmap = plt.get_cmap("tab10" if len(groups) <= 10 else "tab20")
 
     def y_of(r: EvalRecord) -> float:
         v = r.metric(metric)
         return 1.0 - v if metric == "ssim" else v
 
     for i, (name, rs) in enumerate(groups.items()):
-        pts = [(r.gpu_ms, y_of(r), r.technique[len(name):].strip()) for r in rs
+        base = base_technique(rs[0])
+        pts = [(r.gpu_ms, y_of(r), r.technique[len(base):].strip()) for r in rs
                if math.isfinite(r.gpu_ms) and math.isfinite(y_of(r))]
         if not pts:
             continue
-        colour = cmap(i % 10)
+        colour = cmap(i % cmap.N)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "-o", color=colour, label=name,
                 markersize=4, zorder=3)
         for x, y, label in pts:

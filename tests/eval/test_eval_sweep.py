@@ -10,7 +10,8 @@ from compositor import Resources
 from compositor.cli import main
 from compositor.eval.distributions import DISTRIBUTIONS, SHARED_DISTRIBUTION, distribution_of
 from compositor.eval.records import EvalRecord
-from compositor.eval.sweep import SWEEPS, base_technique, sweep_markdown, sweep_plot, sweep_targets
+from compositor.eval.sweep import (SWEEPS, base_technique, curve_of, sweep_markdown, sweep_plot,
+                                   sweep_targets)
 
 
 @pytest.fixture(scope="module")
@@ -35,6 +36,10 @@ def _rec(technique: str, ms: float, psnr: float) -> EvalRecord:
 def test_records_group_by_their_technique(tmp_path):
     recs = [_rec("GTAO 1x4", 2.0, 20.0), _rec("GTAO 2x8", 4.0, 24.0), _rec("UnsharpMask", 1.0, 12.0)]
     assert [base_technique(r) for r in recs] == ["GTAO", "GTAO", "UnsharpMask"]
+    # the shared sequence and HemisphereMC's marching are curves of their own
+    assert [curve_of(_rec(t, 1.0, 1.0)) for t in ("GTAO 2x8", "GTAO 2x8 R2",
+                                                 "HemisphereMC 32 march 4", "HemisphereMC 32")
+            ] == ["GTAO", "GTAO (shared R2)", "HemisphereMC (march)", "HemisphereMC"]
     path = sweep_plot(recs, tmp_path / "sweep.png", limits=[_rec("limit", 1.0, 30.0)])
     assert path.stat().st_size > 1000
     text = sweep_markdown(recs)
