@@ -32,13 +32,16 @@ SHARED_DISTRIBUTION = "shared: R2 sequence, per-pixel IGN / R2-dither offset"
 SEQUENCE_PARAM = "cSequence"
 
 
-def _base(technique: str) -> str:
-    """``GTAO`` of ``GTAO 4x16`` or ``HalfRes/GTAO``; ``Screen-space limit`` as is."""
-    name = technique.split("/")[-1] if "/" in technique else technique
-    if name in DISTRIBUTIONS:
-        return name
-    head = name.split(" ")[0]
-    return head if head in DISTRIBUTIONS else name
+def technique_base(technique: str) -> str:
+    """``GTAO`` of ``GTAO 4x16``, ``HalfRes/GTAO`` or a chain
+    ``SSAO/GBuffer,SSAO/HalfResFiltered/GTAO,SSAO/Post/NoFilter``; else the name."""
+    for part in reversed(technique.replace(",", "/").split("/")):
+        head = part.split(" ")[0]
+        if part in DISTRIBUTIONS:
+            return part
+        if head in DISTRIBUTIONS:
+            return head
+    return technique
 
 
 def distribution_of(technique: str, params: Mapping[str, Any] | None = None) -> str:
@@ -49,4 +52,4 @@ def distribution_of(technique: str, params: Mapping[str, Any] | None = None) -> 
         shared = False
     if shared:
         return SHARED_DISTRIBUTION
-    return DISTRIBUTIONS.get(_base(technique), "its own")
+    return DISTRIBUTIONS.get(technique_base(technique), "its own")

@@ -93,7 +93,25 @@ def markdown_table(records: Sequence[EvalRecord], metric: str = "rmse") -> str:
             out.append(f"| {r.technique}{note} | {r.filter} | " + " | ".join(cells)
                        + f" | {'yes' if k in front else ''} |")
         out.append("")
+        out += _distribution_lines(rs)
     return "\n".join(out)
+
+
+def _distribution_lines(records: Sequence[EvalRecord]) -> list[str]:
+    """Where each technique's sample directions came from (records that say)."""
+    from compositor.eval.distributions import technique_base
+
+    by: dict[str, list[str]] = {}
+    for r in records:
+        if r.distribution:
+            names = by.setdefault(r.distribution, [])
+            base = technique_base(r.technique)
+            if base not in names:
+                names.append(base)
+    if not by:
+        return []
+    return (["Sample directions:", ""]
+            + [f"- {', '.join(names)}: {dist}" for dist, names in by.items()] + [""])
 
 
 def markdown_report(records: Sequence[EvalRecord], metric: str = "rmse",

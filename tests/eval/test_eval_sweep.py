@@ -92,3 +92,18 @@ def test_distribution_of_reads_the_parameters_and_variants():
     text = sweep_markdown([_rec("GTAO 2x8 R2", 4.0, 24.0), _rec("GTAO 2x8", 4.0, 23.0)])
     assert f"| GTAO | 2x8 R2 | 4.00 | 24.00 | 0.1000 | {SHARED_DISTRIBUTION} |" in text
     assert f"| GTAO | 2x8 | 4.00 | 23.00 | 0.1000 | {DISTRIBUTIONS['GTAO']} |" in text
+
+
+def test_the_report_table_says_where_directions_came_from():
+    from compositor.eval.report import markdown_table
+
+    recs = [_rec("GTAO 2x8", 4.0, 23.0), _rec("GTAO 2x8 R2", 4.0, 24.0),
+            _rec("SSAO/GBuffer,SSAO/HalfResFiltered/GTAO,SSAO/Post/NoFilter", 2.0, 20.0)]
+    for r in recs:
+        r.distribution = distribution_of(r.technique, {"cSequence": 1.0} if "R2" in r.technique
+                                         else {})
+    text = markdown_table(recs)
+    assert f"- GTAO: {DISTRIBUTIONS['GTAO']}" in text
+    assert f"- GTAO: {SHARED_DISTRIBUTION}" in text
+    # records without the field (older reports) print no such lines
+    assert "Sample directions" not in markdown_table([_rec("GTAO 2x8", 4.0, 23.0)])
