@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Accuracy and whole-frame speed of a few SSAO configurations, side by side.
+
+Each configuration is a chain with parameters, ``CHAIN[:NAME=VALUE...]``
+(``GTAO/EdgeAwareFilter:cSequence=1:cStepsPerSide=16``; a name with one or
+two parts is a technique/filter of the sample, ``HalfResFiltered/GTAO/NoFilter``
+a variant, anything with a comma a full chain). For each it prints its PSNR
+against the ray-traced reference and its gap to the screen-space limit
+(constant thickness, default t = r) at the given radius, and the median of
+its whole frame (scene included, finished, wall clock) over interleaved
+rounds: every configuration renders one frame per round, forward then
+backward, so the machine's load hits them alike and the ratios to the first
+configuration hold where absolute times do not. ``evaluate --sweep`` times
+passes in its own round-robin, but over dozens of chains a loaded machine
+drifts between the first and the last; this compares the few that matter.
+
+    .venv/bin/python tools/ao_gap_bench.py --sample cornell --radius 1 \\
+        HemisphereMC/NoFilter GTAO/EdgeAwareFilter GTAO/EdgeAwareFilter:cSequence=1 \\
+        [--frames 15] [--size 400x300] [--rays 256] [--thickness 1]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def chain_of(name: str) -> str:
+    """``GTAO/EdgeAwareFilter`` -> ``SSAO/GTAO/EdgeAwareFilter``; a variant
+    ``HalfResFiltered/GTAO/NoFilter`` -> its three-compositor chain."""
+    if "," in name or name.startswith("SSAO/"):
+        return name
+    parts = name.split("/")
+    if len(parts) == 3:
+        return f"SSAO/GBuffer,SSAO/{parts[0]}/{parts[1]},SSAO/Post/{parts[2]}"
+    return "SSAO/" + name
+
+
+def parse_config(text: str) -> tuple[str, dict[str, float]]:
+    """``CHAIN:NAME=VALUE:...`` -> (chain, {name: value})."""
+    from compositor.errors import UsageError
+
+    chain, *rest = text.split(":")
+    params: dict[str, float] = {}
+    for item in rest:
+        name, eq, value = item.partition("=")
+        try:
+            params[name] = float(value)
+        except ValueError:
+            raise UsageError(f"'{text}': '{item}' is not NAME=VALUE with a number") from None
+        if not eq or not name:
+            raise UsageError(f"'{text}': '{item}' is not NAME=VALUE")
+    return chain_of(chain), params
+
+
+def main(argv: list[str] | None = None) -> int:
+    from compositor import Resources
+    from compositor.commands._common import parse_size
+    from compositor.errors import CompositorError
+    from compositor.eval.limit import LIMIT_CHAIN
+    from compositor.eval.reference import bake_reference
+    from compositor.scene.presets import load_sample
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("configs", nargs="+", metavar="CHAIN[:NAME=VALUE...]")
+    ap.add_argument("--sample", default="cornell")
+    ap.add_argument("--radius", type=float, default=1.0)
+    ap.add_argument("--size", default="400x300")
+    ap.add_argument("--rays", type=int, default=256)
+    ap.add_argument("--thickness", type=float, default=1.0, help="the limit's, of r")
+    ap.add_argument("--frames", type=int, default=15)
+    args = ap.parse_args(argv)
+    try:
+        size = parse_size(args.size)
+        configs = [parse_config(c) for c in args.configs]
+        scene = load_sample(args.sample)
+        ref = bake_reference(scene, size, args.radius, args.rays).ao
+        mask = np.isfinite(ref)
+
+        def psnr(img: np.ndarray) -> float:
+            return float(-20.0 * np.log10(np.sqrt(np.mean((img[mask] - ref[mask]) ** 2))))
+
+        load0 = os.getloadavg()[0]
+        with Resources.from_cfg() as res:
+            def compile_(chain: str, params: dict[str, float], output: str | None) -> object:
+                kw = {"output_format": output} if output else {}
+                g = res.compile(chain, size, timing="off", **kw)
+                g.set_param("cSampleInScreenspace", 0.0)
+                g.set_param("cSampleLengthWorldSpace", args.radius)
+                for k, v in params.items():
+                    g.set_param(k, v)
+                return g
+
+            limit_graph = compile_(LIMIT_CHAIN, {"cMarchThickness": args.thickness}, None)
+            limit = psnr(limit_graph.render(scene).image[..., 0])
+            limit_graph.release()
+            scores = []
+            for chain, params in configs:
+                g = compile_(chain, params, None)
+                scores.append(psnr(g.render(scene).image[..., 0]))
+                g.release()
+            # timed as a window's frame: 8-bit output
+            graphs = [compile_(chain, params, "PF_BYTE_RGBA") for chain, params in configs]
+            try:
+                for g in graphs:
+                    for _ in range(2):
+                        g.render(scene)
+                times: list[list[float]] = [[] for _ in graphs]
+                order = list(range(len(graphs)))
+                for r in range(args.frames):
+                    for i in (order if r % 2 == 0 else order[::-1]):
+                        times[i].append(graphs[i].render(scene).frame_ms)
+            finally:
+                for g in graphs:
+                    g.release()
+    except CompositorError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    med = [statistics.median(t) for t in times]
+    print(f"{args.sample}, r = {args.radius:g}, {size[0]}x{size[1]}, {args.rays} rays; "
+          f"limit (t = {args.thickness:g}r) {limit:.2f} dB; frames: medians of {args.frames} "
+          f"interleaved rounds; load average {load0:.1f} -> {os.getloadavg()[0]:.1f}")
+    print(f"{'configuration':72s} {'PSNR':>6s} {'gap':>6s} {'frame ms':>9s} {'/ first':>8s}")
+    for text, s, m in zip(args.configs, scores, med):
+        print(f"{text:72s} {s:6.2f} {s - limit:+6.2f} {m:9.2f} {m / med[0]:8.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
