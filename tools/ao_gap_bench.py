@@ -8,8 +8,8 @@ a variant, anything with a comma a full chain). For each it prints its PSNR
 against the ray-traced reference and its gap to the screen-space limit
 (constant thickness, default t = r) at the given radius, and the median of
 its whole frame (scene included, finished, wall clock) over interleaved
-rounds: every configuration renders one frame per round, forward then
-backward, so the machine's load hits them alike and the ratios to the first
+rounds (compositor.bench.runs): every configuration renders one frame per
+round, forward then backward, so the machine's load hits them alike and the ratios to the first
 configuration hold where absolute times do not. ``evaluate --sweep`` times
 passes in its own round-robin, but over dozens of chains a loaded machine
 drifts between the first and the last; this compares the few that matter.
@@ -21,8 +21,6 @@ drifts between the first and the last; this compares the few that matter.
 from __future__ import annotations
 
 import argparse
-import os
-import statistics
 import sys
 from pathlib import Path
 
@@ -62,7 +60,9 @@ def parse_config(text: str) -> tuple[str, dict[str, float]]:
 
 def main(argv: list[str] | None = None) -> int:
     from compositor import Resources
-    from compositor.commands._common import parse_size
+    from compositor.argtypes import parse_size
+    from compositor.bench.output import load_average
+    from compositor.bench.runs import interleave, medians
     from compositor.errors import CompositorError
     from compositor.eval.limit import LIMIT_CHAIN
     from compositor.eval.reference import bake_reference
@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
         def psnr(img: np.ndarray) -> float:
             return float(-20.0 * np.log10(np.sqrt(np.mean((img[mask] - ref[mask]) ** 2))))
 
-        load0 = os.getloadavg()[0]
+        load0 = load_average()
         with Resources.from_cfg() as res:
             def compile_(chain: str, params: dict[str, float], output: str | None) -> object:
                 kw = {"output_format": output} if output else {}
@@ -109,24 +109,19 @@ def main(argv: list[str] | None = None) -> int:
             # timed as a window's frame: 8-bit output
             graphs = [compile_(chain, params, "PF_BYTE_RGBA") for chain, params in configs]
             try:
-                for g in graphs:
-                    for _ in range(2):
-                        g.render(scene)
-                times: list[list[float]] = [[] for _ in graphs]
-                order = list(range(len(graphs)))
-                for r in range(args.frames):
-                    for i in (order if r % 2 == 0 else order[::-1]):
-                        times[i].append(graphs[i].render(scene).frame_ms)
+                # two warm-up rounds: compile variants, first draws
+                times = interleave({i: (lambda g=g: g.render(scene).frame_ms)
+                                    for i, g in enumerate(graphs)}, args.frames, warmup=2)
             finally:
                 for g in graphs:
                     g.release()
     except CompositorError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    med = [statistics.median(t) for t in times]
+    med = list(medians(times).values())
     print(f"{args.sample}, r = {args.radius:g}, {size[0]}x{size[1]}, {args.rays} rays; "
           f"limit (t = {args.thickness:g}r) {limit:.2f} dB; frames: medians of {args.frames} "
-          f"interleaved rounds; load average {load0:.1f} -> {os.getloadavg()[0]:.1f}")
+          f"interleaved rounds; load average {load0:.1f} -> {load_average():.1f}")
     print(f"{'configuration':72s} {'PSNR':>6s} {'gap':>6s} {'frame ms':>9s} {'/ first':>8s}")
     for text, s, m in zip(args.configs, scores, med):
         print(f"{text:72s} {s:6.2f} {s - limit:+6.2f} {m:9.2f} {m / med[0]:8.2f}")

@@ -31,11 +31,15 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 from compositor.errors import UsageError
 from compositor.eval.distributions import DISTRIBUTIONS, distribution_of
 from compositor.eval.records import EvalRecord
+
+if TYPE_CHECKING:
+    from compositor.eval.evaluate import Target
+    from compositor.graph.catalog import Catalog
 
 __all__ = ["DISTRIBUTIONS", "SWEEPS", "base_technique", "curve_of", "sweep_markdown",
            "sweep_plot", "sweep_targets"]
@@ -63,7 +67,8 @@ SWEEPS: dict[str, tuple[tuple[str, tuple[tuple[str, float], ...]], ...]] = {
     "VisibilityBitmaskBackFaces": _SLICES + _SHARED,
 }
 
-def sweep_targets(catalog: Any, techniques: Sequence[str], filter: str) -> list[Any]:
+def sweep_targets(catalog: "Catalog", techniques: Sequence[str], filter: str
+                  ) -> list["Target"]:
     """One :class:`~compositor.eval.evaluate.Target` per technique x cost setting."""
     from compositor.eval.evaluate import Target, sample_targets
 
