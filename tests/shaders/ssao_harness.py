@@ -95,6 +95,23 @@ def shader_source(file: str, defines: Mapping[str, object] | None = None) -> str
     return load_source(catalog, rp, {k: str(v) for k, v in (defines or {}).items()}).text
 
 
+def expand_includes(text: str, name: str = "<test shader>") -> str:
+    """A test's own shader text (a tiny probe written in the test) with its
+    ``#include`` lines expanded by the program loader's expander, from the
+    resource group, as :func:`shader_source` does for the sample's files
+    (one include rule)."""
+    from compositor.defs.model import GpuProgramDef
+    from compositor.gl.programs import _Includes
+    from compositor.graph.model import ResolvedProgram
+
+    catalog = _catalog()
+    group = catalog.default_group
+    defn = GpuProgramDef(name, "fragment", ("glsl",), source=name)
+    rp = ResolvedProgram(stage="fragment", defn=defn, ref_name=name, source=name, group=group)
+    lines, _ = _Includes(catalog, rp).expand(name, text, 0, (name,))
+    return "\n".join(line for line, _, _ in lines) + "\n"
+
+
 def camera_uniforms(camera: Camera, width: int, height: int) -> dict[str, object]:
     """The auto parameters the sample's materials bind, for one camera and viewport."""
     proj = camera.projection_matrix(width / height)
