@@ -28,7 +28,7 @@ _EXPORTS = {
     "Scene": "compositor.scene.model",
     "Mesh": "compositor.scene.model",
     "Light": "compositor.scene.model",
-    "ChainSpec": "compositor.graph.chain",
+    "ChainSpec": "compositor.frontend.chain",
     "RenderGraph": "compositor.graph.model",
     "CompositorError": "compositor.errors",
     "GraphError": "compositor.errors",
@@ -64,7 +64,7 @@ if TYPE_CHECKING:   # for type checkers and IDEs
                                    ShaderError)
     from compositor.gl.context import GLContext, shared_context
     from compositor.gl.frame import Frame
-    from compositor.graph.chain import ChainSpec
+    from compositor.frontend.chain import ChainSpec
     from compositor.graph.model import RenderGraph
     from compositor.scene.camera import Camera
     from compositor.scene.model import Light, Mesh, Scene

@@ -33,9 +33,9 @@ from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext, shared_context
 from compositor.gl.executor import Executor
 from compositor.gl.frame import Frame
-from compositor.graph.build import BuildOptions, build_graph
-from compositor.graph.catalog import Catalog
-from compositor.graph.chain import ChainLike, ChainSpec, chain_spec
+from compositor.frontend.build import BuildOptions, build_graph
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.chain import ChainLike, ChainSpec, chain_spec
 from compositor.graph.describe import describe, to_dot
 from compositor.graph.model import RenderGraph
 from compositor.graph.textures import Limits
@@ -176,7 +176,7 @@ class Resources:
             raise self._with_script_errors(exc, chain) from None
         # What the graph uses must have compiled cleanly: a dropped line of a
         # material renders wrong or black, which must not pass in silence.
-        from compositor.graph.used import errors_of_used
+        from compositor.frontend.used import errors_of_used
         errors = errors_of_used(plan, self.catalog, self.libraries)
         if errors:
             raise ScriptErrors(errors)
@@ -215,7 +215,7 @@ class Resources:
             # An error inside a compositor of the chain (a texture with a bad
             # size or format, a negative MRT index) is the cause: say it first,
             # not "target 'rt' is not a texture" with the cause in a note.
-            from compositor.graph.used import errors_of_chain
+            from compositor.frontend.used import errors_of_chain
             try:
                 names = self.chain(chain).enabled
             except CompositorError:

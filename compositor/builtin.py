@@ -6,7 +6,7 @@ name them with no script of their own. Here they are scripts of the project
 (``materials/Builtin``, shaders in ``shaders/Base``), loaded as one more
 resource group, :data:`BUILTIN_GROUP`, after the user's groups: a user's own
 definition of a name wins, as the first group to define a name always does
-(:class:`compositor.graph.catalog.Catalog`).
+(:class:`compositor.frontend.catalog.Catalog`).
 """
 from __future__ import annotations
 

@@ -30,35 +30,37 @@ ALLOWED: dict[str, set[str]] = {
     # OGRE's ScriptCompilerManager: kinds, load, translate, link, cache
     "library": {"errors", "cachedir", "resource_groups", "script", "defs"},
     "builtin": {"resource_groups", "library"},
-    # The render graph. Issue 11 still has to cut: graph/catalog.py and
-    # graph/used.py importing library and resource_groups (the frame-graph core is
-    # to import nothing of defs, GL or text, fed by an OGRE front end),
-    # graph/materials.py resolving programs and files, and the lazy imports of
-    # gl.textures in graph/materials.py and graph/files.py.
-    "graph": {"errors", "defs", "library", "resource_groups", "gl"},
-    # GL. Issue 11 still has to cut: the executor resolving scene materials
-    # through graph.catalog/graph.materials at draw time, and gl/textures.py
-    # reading resource_groups itself.
-    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resource_groups", "graph", "scene"},
+    # The frame graph: passes with kinds and opaque payloads, versions, cull,
+    # lifetimes, pool. Nothing of definitions, scripts, files or GL.
+    "graph": {"errors"},
+    # OGRE's front end of the frame graph: compositor definitions -> graph passes
+    # (chains, materials and programs resolved, files found, payloads).
+    "frontend": {"errors", "resource_groups", "defs", "library", "graph"},
+    # GL. frontend: the payload types its pass recorders read, the catalog's
+    # file lookup (shader sources and images of resolved passes). Issue 11
+    # still has to cut gl/textures.py reading resource_groups itself.
+    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resource_groups", "graph",
+           "frontend", "scene"},
     "scene": {"errors", "compat", "resource_groups"},
     # the Python API over all of the above
-    "api": {"errors", "memory", "resource_groups", "library", "builtin", "graph", "gl", "scene"},
+    "api": {"errors", "memory", "resource_groups", "library", "builtin", "graph", "frontend",
+            "gl", "scene"},
     # Applications of the API. Issue 11 still has to cut the eval <-> ssao
     # cycle (ssao/sheet.py importing eval.reference), viewer -> commands
     # (viewer/bench.py) and eval -> api taking Any where it means resources.
     # eval/worker.py checks a Dask worker has the resources.cfg path before opening it
     "eval": {"errors", "cachedir", "memory", "defs", "library", "graph", "scene", "ssao",
              "api", "resource_groups"},
-    "ssao": {"errors", "resource_groups", "defs", "graph", "scene", "eval"},
+    "ssao": {"errors", "resource_groups", "defs", "graph", "frontend", "scene", "eval"},
     # defs: the slider a parameter's ``//!`` declaration makes (defs/slider.py)
-    "viewer": {"errors", "cachedir", "resource_groups", "defs", "graph", "gl", "scene", "api",
-               "ssao", "commands"},
+    "viewer": {"errors", "cachedir", "resource_groups", "defs", "graph", "frontend", "gl",
+               "scene", "api", "ssao", "commands"},
     "testing": {"cachedir", "api", "gl", "scene"},
-    "commands": {"errors", "cachedir", "extras", "resource_groups", "library", "graph", "gl",
-                 "scene", "api", "eval", "ssao", "viewer"},
+    "commands": {"errors", "cachedir", "extras", "resource_groups", "library", "graph",
+                 "frontend", "gl", "scene", "api", "eval", "ssao", "viewer"},
     "cli": {"errors", "extras"},
     "__main__": {"cli"},
-    "__init__": {"errors", "cli", "api", "gl", "graph", "scene"},
+    "__init__": {"errors", "cli", "api", "gl", "graph", "frontend", "scene"},
 }
 
 

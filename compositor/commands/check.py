@@ -17,7 +17,7 @@ import sys
 from compositor.commands import _scripts
 from compositor.errors import MAX_PER_FILE, MAX_TOTAL, ScriptError, format_capped
 from compositor.library import link
-from compositor.graph.files import missing_files
+from compositor.frontend.files import missing_files
 from compositor.library.load import load_config
 
 

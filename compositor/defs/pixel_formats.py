@@ -7,7 +7,7 @@ OGRE reports for it on a little-endian machine (what its own model dump
 prints), which is how our dump is compared with OGRE's.
 
 What a format means to the renderer (channels, storage, renderability) is
-the render graph's business (:mod:`compositor.graph.pixelformat`); here we
+the render graph's business (:mod:`compositor.frontend.pixelformat`); here we
 only know which names exist, which are compressed (OGRE does not accept
 those for render targets or as a texture's desired format: its lookup only
 sees "accessible" formats) and which are depth formats.

@@ -47,9 +47,9 @@ def material_params(plan: RenderGraph) -> dict[str, dict[str, Any]]:
     """``{material: {uniform: value}}``: :func:`chain_params` per material."""
     out: dict[str, dict[str, Any]] = {}
     for p in plan.live_passes:
-        if p.type != "render_quad":
+        if p.kind != "render_quad":
             continue
-        for rp in p.material_passes:
+        for rp in p.payload.passes:
             d = out.setdefault(rp.material.name, {})
             for prog in rp.programs.values():
                 for q in prog.params:

@@ -17,7 +17,7 @@ Passes:
   when it lies in the pass's ``first/last_render_queue``) with its
   material's technique for the target's ``material_scheme``; a material
   without a technique of that scheme is replaced by the scheme's fallback
-  material (see :meth:`compositor.graph.catalog.Catalog.scheme_fallback`),
+  material (see :meth:`compositor.frontend.catalog.Catalog.scheme_fallback`),
   else drawn with its first technique, as OGRE does.
 - ``render_quad``: one full-screen triangle per pass of the material (see
   :mod:`compositor.gl.geometry` for its attributes), with the material
@@ -57,17 +57,14 @@ from compositor.gl.prepare import AutoTable, PreparedPass, Preparer, UnitTexture
 from compositor.gl.renderstate import RenderState
 from compositor.gl.textures import cube_face_files
 from compositor.gl.timing import choose_mode
-from compositor.graph.catalog import Catalog
-from compositor.graph.materials import resolve_material
-from compositor.graph.model import (DEPTH, GraphWarning, PassNode, RenderGraph, TextureDesc,
-                                     Version)
+from compositor.frontend.catalog import Catalog
+from compositor.graph.model import (DEPTH, GraphWarning, PassNode, Persistence, RenderGraph,
+                                    TextureDesc, Version)
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
 #: OGRE's main render queue, where every mesh of a scene is.
 RENDER_QUEUE_MAIN = 50
-#: The material of a mesh whose material no script defines (OGRE's choice).
-FALLBACK_MATERIAL = "BaseWhite"
 _NO_COLOUR = (False, False, False, False)
 
 
@@ -178,7 +175,7 @@ class Executor:
         g = self.graph
         global_slot: dict[int, tuple[str, int]] = {}
         for s in g.surfaces:
-            if s.persistent_reason.startswith("global") and s.segments:
+            if s.persistence is Persistence.GLOBAL_SCOPE and s.segments:
                 global_slot[s.segments[0].slot] = (s.texture.key, s.index)
         pooled = [i for i in range(len(g.slots)) if i not in global_slot]
         leased = self.caches.pool.acquire(self, [g.slots[i] for i in pooled],
@@ -282,9 +279,9 @@ class Executor:
                 f"pass '{p.name}': GL cannot render into {t.width}x{t.height} {formats} ({exc}); "
                 f"the graph's textures, the output's included, take {format_bytes(total)}: "
                 f"probably more than this GL could allocate", p.loc) from None
-        if p.type == "clear":
+        if p.kind == "clear":
             return _Record(p, self._clear_run(p, fbo, colour, depth))
-        if p.type == "render_quad":
+        if p.kind == "render_quad":
             rec = _Record(p, lambda: None)
             rec.draws = self._quad_draws(p, depth is not None)
             rec.run = self._draw_run(fbo, rec)
@@ -294,14 +291,15 @@ class Executor:
         return rec
 
     def _clear_run(self, p: PassNode, f: _Fbo, colour, depth) -> Callable[[], None]:
-        has_colour = "colour" in p.clear_buffers and (any(v is not None for v in colour)
-                                                     or p.target_texture.is_output)
-        has_depth = "depth" in p.clear_buffers and (depth is not None
-                                                    or (p.target_texture.is_output
-                                                        and self._screen is not None))
+        c = p.payload
+        has_colour = "colour" in c.buffers and (any(v is not None for v in colour)
+                                                or p.target_texture.is_output)
+        has_depth = "depth" in c.buffers and (depth is not None
+                                              or (p.target_texture.is_output
+                                                  and self._screen is not None))
         masks = ((True,) * 4 if has_colour else _NO_COLOUR, has_depth)
-        fixed = p.clear_colour
-        d = 1.0 if p.clear_depth is None else float(p.clear_depth)
+        fixed = c.colour
+        d = 1.0 if c.depth is None else float(c.depth)
         fbo = f.fbo
         ex = self
 
@@ -372,7 +370,8 @@ class Executor:
         draws = []
         integer = [s.format.name for s in p.target_texture.surfaces
                    if _is_integer(s.desc.storage)]
-        for rp in p.material_passes:
+        q = p.payload
+        for rp in q.passes:
             pp = self.preparer.prepare(rp, self._geometry("quad", p), target, has_depth,
                                        self._unit_textures(rp))
             self._prepared.append(pp)
@@ -383,10 +382,10 @@ class Executor:
                     f"'{frag.program}' writes no integer output (out ivec4/uvec4): GL leaves "
                     f"the values undefined", p.loc))
             self._apply_overrides(pp)
-            key = (id(pp.cp), p.quad_normals, aspect)
+            key = (id(pp.cp), q.quad_normals, aspect)
             vao = self._quad_vaos.get(key)
             if vao is None:
-                vao = self.tri.vertex_array(pp.cp.program, pp.cp.attributes, p.quad_normals,
+                vao = self.tri.vertex_array(pp.cp.program, pp.cp.attributes, q.quad_normals,
                                             aspect)
                 self._quad_vaos[key] = vao
             draws.append(_Draw(pp, vao, pp.state, (pp.state.colour_mask, pp.state.depth_mask),
@@ -417,11 +416,12 @@ class Executor:
         vaos: dict[tuple, moderngl.VertexArray] = {}
         for rec in self.records:
             p = rec.node
-            if p.type != "render_scene":
+            if p.kind != "render_scene":
                 continue
             rec.draws = []
-            if not p.visibility_mask or not (p.first_render_queue <= RENDER_QUEUE_MAIN
-                                             <= p.last_render_queue):
+            sp = p.payload
+            if not sp.visibility_mask or not (sp.first_render_queue <= RENDER_QUEUE_MAIN
+                                              <= sp.last_render_queue):
                 continue
             target = (p.target_texture.width, p.target_texture.height)
             has_depth = any(v.surface.is_depth for v in p.reads)
@@ -432,12 +432,12 @@ class Executor:
             for mi, mesh in enumerate(scene.meshes):
                 material = self._scene_material(scene, mesh.name, mesh.material, p)
                 geometry = self._geometry("scene", p)
-                key = (material, p.scheme, p.mrt_mask if defines else -1, target, has_depth,
+                key = (material, sp.scheme, p.mrt_mask if defines else -1, target, has_depth,
                        geometry)
                 passes = cache.get(key)
                 if passes is None:
                     passes = []
-                    for rp in resolve_material(self.catalog, material, p.scheme, p.loc):
+                    for rp in sp.materials.passes(material):
                         pp = self.preparer.prepare(rp, geometry, target,
                                                    has_depth,
                                                    self._unit_textures(rp), defines)
@@ -463,26 +463,11 @@ class Executor:
         return f"{kind}/flip" if self.ogre_v and not p.target_texture.is_output else kind
 
     def _scene_material(self, scene: Scene, mesh: str, name: str, p: PassNode) -> str:
-        mat = self.catalog.materials.get(name)
-        if mat is None and name != FALLBACK_MATERIAL:
-            # A scene's material names map to script materials by name; one
-            # no script defines is drawn as OGRE draws it, with BaseWhite.
-            from compositor.graph.lookup import suggest
-            warning = (f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', which "
-                       f"is not defined{suggest(name, self.catalog.materials)}; drawn with "
-                       f"{FALLBACK_MATERIAL}")
-            if warning not in self.scene_warnings:
-                self.scene_warnings.append(warning)
-            name = FALLBACK_MATERIAL
-            mat = self.catalog.materials.get(name)
-        if mat is None:
-            from compositor.graph.lookup import suggest
-            raise GraphError(f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', "
-                             f"which is not defined{suggest(name, self.catalog.materials)}")
-        scheme = p.scheme or "Default"
-        if p.scheme_fallback and not any(t.scheme == scheme for t in mat.techniques):
-            return p.scheme_fallback
-        return name
+        # The front end's resolver knows the materials (frontend/scene.py).
+        material, warning = p.payload.materials.for_mesh(scene.name, mesh, name)
+        if warning is not None and warning not in self.scene_warnings:
+            self.scene_warnings.append(warning)
+        return material
 
     def _release_scene_objects(self, meshes, prepared, vaos) -> None:
         for vao in vaos:
@@ -496,7 +481,7 @@ class Executor:
         self._release_scene_objects(self._meshes, self._scene_prepared, self._scene_vaos)
         self._meshes, self._scene_prepared, self._scene_vaos = [], [], []
         for rec in self.records if hasattr(self, "records") else []:
-            if rec.node.type == "render_scene":
+            if rec.node.kind == "render_scene":
                 rec.draws = []
         self._scene_ref = None
         self._scene_key = None
@@ -663,9 +648,9 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
     from compositor.resource_groups import data_root
     own = (data_root() / "shaders").resolve()
     for p in graph.live_passes:
-        if p.type != "render_quad":
+        if p.kind != "render_quad":
             continue
-        for rp in p.material_passes:
+        for rp in p.payload.passes:
             prog = rp.programs.get("vertex")
             if prog is None:
                 continue

@@ -1,7 +1,7 @@
 """OGRE pixel formats to GL textures (moderngl).
 
 The graph describes a texture by storage class (see
-:mod:`compositor.graph.pixelformat`); this module makes it: ``rgba32f`` is
+:mod:`compositor.frontend.pixelformat`); this module makes it: ``rgba32f`` is
 ``ctx.texture(size, 4, dtype="f4")`` (GL_RGBA32F), ``rgba8`` ``dtype="f1"``
 (GL_RGBA8), ``rgba16`` ``dtype="nu2"`` (GL_RGBA16), integer classes use the
 ``u``/``i`` dtypes, depth classes make depth textures. A swizzle suffix

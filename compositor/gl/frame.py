@@ -120,10 +120,10 @@ class Frame:
         passes: dict[str, Any] = {}
         fenced_or_query = self.timing in ("fenced", "query")
         for node, cpu, gpu in self._passes:
-            d = {"type": node.type, "compositor": node.compositor, "target": node.target,
+            d = {"type": node.kind, "compositor": node.compositor, "target": node.target,
                  "cpu_ms": cpu * 1e3, "gpu_ms": gpu * 1e3 if fenced_or_query else None}
-            if node.material:
-                d["material"] = node.material
+            if node.label:
+                d["material"] = node.label
             passes[node.name] = d
         culled = [{"name": p.name, "reason": p.reason} for p in g.culled_passes]
         culled += [{"name": c.name, "reason": c.reason} for c in g.never_emitted]

@@ -35,8 +35,9 @@ from compositor.gl.renderstate import RenderState, state_for
 from compositor.gl.textures import make_sampler
 from compositor.gl.tracker import ObjectTracker
 from compositor.gl.uniforms import PackError, is_sampler, pack, writer
-from compositor.graph.catalog import Catalog
-from compositor.graph.model import GraphWarning, ResolvedPass
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.payloads import ResolvedPass
+from compositor.graph.model import GraphWarning
 
 
 @dataclass

@@ -31,8 +31,8 @@ import moderngl
 
 from compositor.errors import ShaderError, SourceLoc
 from compositor.gl.tracker import ObjectTracker
-from compositor.graph.catalog import Catalog
-from compositor.graph.model import ResolvedProgram
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.payloads import ResolvedProgram
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+["<]([^">]+)[">]')
 _VERSION = re.compile(r"^\s*#\s*version\b")

@@ -11,11 +11,11 @@ frame to frame; this is iterated to a fixed point.
 Everything left is culled with a reason: passes are not run and surfaces
 never allocated. A pass may be needed for one surface it writes and not for
 another (a G-buffer whose normals nobody samples): then only the needed
-surfaces are allocated, and a scene render's ``mrt_mask`` says which.
+surfaces are allocated, and the pass's ``mrt_mask`` says which.
 """
 from __future__ import annotations
 
-from compositor.graph.model import DEPTH, PassNode, RenderGraph, Surface, Version
+from compositor.graph.model import Persistence, PassNode, RenderGraph, Surface, Version
 
 
 def cull(graph: RenderGraph) -> None:
@@ -30,7 +30,7 @@ def cull(graph: RenderGraph) -> None:
     for s in graph.output.surfaces:
         need(s.current())
     for s in graph.surfaces:
-        if s.persistent and s.persistent_reason.startswith(("kept", "global")):
+        if s.persistence is not None and s.persistence.is_sink:
             need(s.current())
 
     while True:
@@ -51,10 +51,8 @@ def cull(graph: RenderGraph) -> None:
             if v0.needed and len(s.versions) > 1 and not s.current().needed:
                 need(s.current())
                 changed = True
-            if v0.needed and not s.texture.is_output and not s.persistent:
-                s.persistent = True
-                s.persistent_reason = ("read before it is written in the frame: keeps the "
-                                       "previous frame's content")
+            if v0.needed and not s.texture.is_output:
+                s.persist(Persistence.READ_BEFORE_WRITE)
         if not changed:
             break
 
@@ -65,12 +63,8 @@ def cull(graph: RenderGraph) -> None:
             p.reason = _pass_reason(p)
         elif p.only_initial:
             for v in p.writes:
-                if v.needed and not v.surface.persistent:
-                    v.surface.persistent = True
-                    v.surface.persistent_reason = "written only on the first frame (only_initial)"
-        if not p.culled and p.type == "render_scene":
-            p.mrt_mask = sum(1 << v.surface.index for v in p.writes
-                             if v.needed and v.surface.index != DEPTH)
+                if v.needed:
+                    v.surface.persist(Persistence.ONLY_INITIAL)
 
     for s in graph.surfaces:
         if not s.needed:

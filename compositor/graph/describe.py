@@ -21,19 +21,15 @@ def describe(graph: RenderGraph) -> dict[str, Any]:
     passes: list[dict[str, Any]] = []
     for p in graph.passes:
         d: dict[str, Any] = {
-            "name": p.name, "type": p.type, "compositor": p.compositor, "target": p.target,
+            "name": p.name, "type": p.kind, "compositor": p.compositor, "target": p.target,
             "culled": p.culled, "reason": p.reason or None,
             "reads": [v.name for v in p.reads], "writes": [v.name for v in p.writes],
             "loc": _loc(p.loc),
         }
         if p.only_initial:
             d["only_initial"] = True
-        if p.type == "render_quad":
-            d["material"] = p.material
-        if p.type == "render_scene":
-            d["scheme"] = p.scheme or "Default"
-            d["scheme_fallback"] = p.scheme_fallback
-            d["mrt_mask"] = p.mrt_mask
+        if p.payload is not None:
+            d.update(p.payload.describe(p))
         passes.append(d)
     for c in graph.never_emitted:
         passes.append({"name": c.name, "type": c.type, "compositor": c.compositor,
@@ -93,7 +89,7 @@ def to_dot(graph: RenderGraph) -> str:
         lines.append(f"  s{s.id} [shape=ellipse, label={_q(label)}{style}];")
     for p in graph.passes:
         style = ', style=dashed, color=grey, fontcolor=grey' if p.culled else ""
-        label = p.name + (f"\\n{p.material}" if p.material else "")
+        label = p.name + (f"\\n{p.label}" if p.label else "")
         if p.culled:
             label += f"\\n(culled: {p.reason})"
         lines.append(f"  p{p.index} [shape=box, label={_q(label)}{style}];")

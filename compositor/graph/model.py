@@ -1,12 +1,19 @@
 """The render graph's data: passes, the images they read and write, versions.
 
-A frame graph in the manner of Filament's ``fg/``: the builder
-(:mod:`compositor.graph.build`) turns a chain of compositor definitions into
+A frame graph in the manner of Filament's ``fg/``: a front end (OGRE's
+compositor scripts are one: :mod:`compositor.frontend`) emits
 :class:`PassNode` s that declare which :class:`Version` of which
-:class:`Surface` they read and write; :mod:`~compositor.graph.cull` marks what
-the output needs; :mod:`~compositor.graph.lifetimes` groups versions into
-:class:`Segment` s (one physical texture each) and gives them first/last uses;
+:class:`Surface` they read and write (:mod:`~compositor.graph.access`);
+:mod:`~compositor.graph.cull` marks what the output needs;
+:mod:`~compositor.graph.lifetimes` groups versions into :class:`Segment` s
+(one physical texture each) and gives them first/last uses;
 :mod:`~compositor.graph.pool` hands out physical textures.
+
+A pass has a ``kind`` (``"clear"``, ``"render_scene"``, ``"render_quad"``, a
+string key a front end and the executor's pass recorders agree on) and a
+``payload`` the front end defines (what to draw and with what); the graph
+never looks inside the payload. It only asks it, for people, to describe
+itself (:class:`Payload`).
 
 Vocabulary:
 
@@ -29,21 +36,63 @@ Nothing here holds a GL object or parses text.
 """
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal, Protocol
 
-from compositor.defs.model import (CompositorDef, CompositorPassDef, CompositorTechniqueDef,
-                                   CompositorTextureDef, GpuProgramDef, MaterialDef, ParamDef,
-                                   PassDef, TargetDef, TechniqueDef, TextureUnitDef)
 from compositor.errors import SourceLoc
-from compositor.graph.pixelformat import PixelFormat
 
 #: The MRT index of a depth surface.
 DEPTH = -1
-#: Name of the implicit first compositor, whose output is the plain scene (OGRE's name).
-SCENE_COMPOSITOR = "Ogre/Scene"
 #: Logical-texture key of the chain's output (the viewport).
 OUTPUT = "<output>"
+
+
+@dataclass(frozen=True)
+class PixelFormat:
+    """What a surface's pixel format is to the graph and the executor; a front
+    end names formats (OGRE's ``PF_*``: :mod:`compositor.frontend.pixelformat`)."""
+
+    name: str            # the front end's canonical name
+    channels: int        # channels the format declares (1..4)
+    storage: str         # storage class (pool key): "rgba8", "r32f", "depth24", ...
+    components: int      # channels actually stored (3 -> 4)
+    dtype: str           # moderngl dtype of a stored channel: f1 f2 f4 nu2 u1 ...
+    bytes_per_texel: int
+    renderable: bool = True
+    depth: bool = False
+    stencil: bool = False
+    #: Swizzle applied when sampling, so luminance/alpha formats read as OGRE
+    #: reads them (L8 -> (L, L, L, 1)); "" when the identity.
+    swizzle: str = ""
+
+    @property
+    def is_float(self) -> bool:
+        return self.dtype in ("f2", "f4")
+
+
+class Persistence(enum.Enum):
+    """Why a surface's content must survive from one frame to the next (so it
+    is never shared); the value is the message for people."""
+
+    #: Named by the caller to be read back after the frame.
+    KEPT_FOR_READBACK = "kept for readback"
+    #: Shared by every graph that declares it (OGRE's ``global_scope``).
+    GLOBAL_SCOPE = "global_scope: shared by every chain"
+    #: Its content at frame start is read: the previous frame's.
+    READ_BEFORE_WRITE = "read before it is written in the frame: keeps the previous frame's content"
+    #: Written only on the first frame (OGRE's ``only_initial``).
+    ONLY_INITIAL = "written only on the first frame (only_initial)"
+
+    @property
+    def message(self) -> str:
+        return self.value
+
+    @property
+    def is_sink(self) -> bool:
+        """Whether the surface's final content is needed whatever reads it in
+        this frame: someone outside the graph reads it."""
+        return self in (Persistence.KEPT_FOR_READBACK, Persistence.GLOBAL_SCOPE)
 
 
 @dataclass(frozen=True)
@@ -79,10 +128,9 @@ class Surface:
     versions: list["Version"] = field(default_factory=list)
     # -- set by cull ------------------------------------------------------
     needed: bool = False
-    #: Content must survive from one frame to the next (global scope, written
-    #: only initially, read before written, kept for readback): never shared.
-    persistent: bool = False
-    persistent_reason: str = ""
+    #: Why the content must survive from one frame to the next (None: it
+    #: need not): a persistent surface is never shared.
+    persistence: Persistence | None = None
     reason: str = ""                    # why it is not allocated
     # -- set by lifetimes -------------------------------------------------
     segments: list["Segment"] = field(default_factory=list)
@@ -99,6 +147,20 @@ class Surface:
     def is_depth(self) -> bool:
         return self.index == DEPTH
 
+    @property
+    def persistent(self) -> bool:
+        return self.persistence is not None
+
+    @property
+    def persistent_reason(self) -> str:
+        """The message of :attr:`persistence` ("" when not persistent)."""
+        return self.persistence.message if self.persistence is not None else ""
+
+    def persist(self, why: Persistence) -> None:
+        """Make the content survive frames; the first reason given is kept."""
+        if self.persistence is None:
+            self.persistence = why
+
     def current(self) -> "Version":
         return self.versions[-1]
 
@@ -108,17 +170,19 @@ class Surface:
 
 @dataclass(eq=False)
 class LogicalTexture:
-    """A compositor texture in one chain, or the output."""
+    """A declared texture of the graph (a compositor texture in one chain), or
+    the output."""
 
     key: str                            # unique in the graph: "Compositor:name" or OUTPUT
-    name: str                           # the name in its compositor
-    compositor: str                     # owning compositor instance (display name)
+    name: str                           # the name its declaration gives
+    compositor: str                     # who declared it (a compositor instance's name)
     scope: Literal["local", "chain", "global", "output"]
     width: int
     height: int
     surfaces: list[Surface] = field(default_factory=list)
     depth: Surface | None = None
-    defn: CompositorTextureDef | None = None
+    #: The front end's declaration (opaque here).
+    defn: Any = None
     loc: SourceLoc | None = None
     #: A depth surface is added lazily, when a pass needs one; False when the
     #: declaration forbids it (``depth_pool 0``).
@@ -173,101 +237,89 @@ class Segment:
 
 
 # --------------------------------------------------------------------------
-# Materials resolved for a pass (no GL: definitions and file names)
-# --------------------------------------------------------------------------
-
-@dataclass
-class ResolvedProgram:
-    """A GLSL program chosen for one stage of a material pass."""
-
-    stage: str
-    defn: GpuProgramDef                 # the GLSL definition (after unified delegation)
-    ref_name: str                       # the name the material used (may be unified)
-    source: str                         # source file name (flat resource name)
-    group: str                          # resource group to look the source up in
-    #: default_params of the program followed by the ref's params (later wins).
-    params: list[ParamDef] = field(default_factory=list)
-    ref_loc: SourceLoc | None = None
-
-
-@dataclass
-class UnitBinding:
-    """What texture unit ``unit`` of a material pass samples."""
-
-    unit: int
-    defn: TextureUnitDef | None
-    kind: Literal["file", "surface", "none"]
-    file: str = ""                      # image file name (kind "file")
-    group: str = ""
-    surface: Surface | None = None      # compositor texture (kind "surface")
-    version: Version | None = None      # the version read, set when the graph is wired
-    loc: SourceLoc | None = None
-
-
-@dataclass
-class ResolvedPass:
-    """One pass of a material's chosen technique, ready for the executor."""
-
-    material: MaterialDef
-    technique: TechniqueDef
-    index: int
-    defn: PassDef
-    programs: dict[str, ResolvedProgram] = field(default_factory=dict)
-    units: list[UnitBinding] = field(default_factory=list)
-
-    @property
-    def label(self) -> str:
-        return f"{self.material.name}" + (f" pass {self.index}" if self.index else "")
-
-
-# --------------------------------------------------------------------------
 # Passes
 # --------------------------------------------------------------------------
 
-PassType = Literal["clear", "render_scene", "render_quad"]
+class Payload(Protocol):
+    """What a front end attaches to a pass for the executor's recorder of its
+    kind. The graph only asks it for the fields :func:`describe` lists."""
+
+    def describe(self, node: "PassNode") -> dict[str, Any]: ...
+
+
+@dataclass
+class Dependencies:
+    """What a pass (or a whole graph) was built from: files and definitions,
+    recorded by the front end as it resolves them (hot reload reads them)."""
+
+    #: file (display path) -> who uses it ("material SSAO/Crytek", ...)
+    files: dict[str, set[str]] = field(default_factory=dict)
+    #: (kind, name) -> the definition as it was when the graph was built
+    definitions: dict[tuple[str, str], Any] = field(default_factory=dict)
+
+    def add_file(self, path: str | None, user: str) -> None:
+        # "<string>"-like names are text made in memory: no file to watch
+        if path and not path.startswith("<"):
+            self.files.setdefault(path, set()).add(user)
+
+    def add_definition(self, kind: str, name: str, defn: Any, file: str | None = None) -> None:
+        """Record ``defn``; ``file``: the script it was read from."""
+        if defn is None:
+            return
+        self.definitions[(kind, name)] = defn
+        self.add_file(file, f"{kind} {name}")
+
+    def update(self, other: "Dependencies") -> None:
+        for path, users in other.files.items():
+            self.files.setdefault(path, set()).update(users)
+        self.definitions.update(other.definitions)
+
+    def uses(self, path: str) -> bool:
+        return path in self.files
+
+    def users(self, paths: set[str]) -> list[str]:
+        """Who uses any of ``paths``, for messages."""
+        return sorted({u for p in paths for u in self.files.get(p, ())})
 
 
 @dataclass(eq=False)
 class PassNode:
     index: int
     name: str
-    type: PassType
-    compositor: str                     # the compositor that declared the pass
+    kind: str                           # "clear", "render_scene", "render_quad", ...
+    compositor: str                     # who declared the pass (a compositor instance)
     target: str                         # logical texture key the pass renders into
-    defn: CompositorPassDef | None
-    target_def: TargetDef | None
     target_texture: LogicalTexture
+    #: The front end's description of the pass, read by the executor's
+    #: recorder of ``kind``; opaque to the graph.
+    payload: Any = None
     loc: SourceLoc | None = None
     reads: list[Version] = field(default_factory=list)
     writes: list[Version] = field(default_factory=list)
     only_initial: bool = False
-    # -- clear --
-    clear_colour: tuple[float, float, float, float] | None = None   # None: scene background
-    clear_depth: float | None = None
-    clear_stencil: int | None = None
-    clear_buffers: frozenset[str] = frozenset()
-    # -- render_scene --
-    scheme: str = ""
-    visibility_mask: int = 0xFFFFFFFF
-    first_render_queue: int = 0
-    last_render_queue: int = 95
-    #: Bit i set: MRT surface i is used by a later pass (COMPOSITOR_MRT_MASK).
-    mrt_mask: int = 0
-    #: Fallback material for objects whose material lacks ``scheme`` (or None).
-    scheme_fallback: str | None = None
-    # -- render_quad --
-    material: str = ""
-    material_passes: list[ResolvedPass] = field(default_factory=list)
-    quad_normals: str = ""
-    identifier: int = 0
+    #: What it draws with, for people (a quad's material); "" when nothing.
+    label: str = ""
     uses_depth: bool = False            # the target has a depth surface this pass tests/writes
+    deps: Dependencies = field(default_factory=Dependencies)
     # -- set by cull --
     culled: bool = False
     reason: str = ""
 
     @property
+    def type(self) -> str:
+        """The former name of :attr:`kind`."""
+        return self.kind
+
+    @property
     def colour_writes(self) -> list[Version]:
         return [v for v in self.writes if not v.surface.is_depth]
+
+    @property
+    def mrt_mask(self) -> int:
+        """Bit i set: the MRT surface i this pass writes is needed by a later
+        pass (valid once culled; 0 for a culled pass)."""
+        return sum(1 << v.surface.index for v in self.writes
+                   if v.needed and v.surface.index != DEPTH)
 
     def __repr__(self) -> str:
         return f"<PassNode {self.index} {self.name}{' culled' if self.culled else ''}>"
@@ -287,20 +339,6 @@ class CulledDeclaration:
 
 
 @dataclass
-class Instance:
-    """A compositor in the chain: its definition and chosen technique."""
-
-    position: int                       # 0.. in the enabled chain; -1 for the scene
-    name: str                           # display name (unique in the chain)
-    defn: CompositorDef | None
-    technique: CompositorTechniqueDef | None
-    #: name -> logical texture: local declarations and texture_ref aliases.
-    textures: dict[str, LogicalTexture] = field(default_factory=dict)
-    previous: "Instance | None" = None
-    loc: SourceLoc | None = None
-
-
-@dataclass
 class GraphWarning:
     message: str
     loc: SourceLoc | None = None
@@ -316,7 +354,9 @@ class RenderGraph:
     chain: list[str]
     chain_name: str
     size: tuple[int, int]
-    instances: list[Instance]
+    #: The front end's record of what the graph was made from (OGRE: the
+    #: compositor instances of the chain); opaque here.
+    instances: list[Any]
     textures: list[LogicalTexture]
     surfaces: list[Surface]
     passes: list[PassNode]
@@ -329,6 +369,9 @@ class RenderGraph:
     persistent_slots: set[int] = field(default_factory=set)
     #: Surfaces kept for readback (names as given to ``keep``).
     kept: set[str] = field(default_factory=set)
+    #: What the whole graph was built from beyond its passes (the chain, its
+    #: compositors); each pass has its own :attr:`PassNode.deps`.
+    deps: Dependencies = field(default_factory=Dependencies)
 
     @property
     def live_passes(self) -> list[PassNode]:

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 from compositor.errors import UsageError
-from compositor.graph.catalog import Catalog
-from compositor.graph.chain import ChainSpec
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.chain import ChainSpec
 
 #: A technique pass should be within this factor of its fetch floor (our own
 #: target, not a measurement). Comparisons with another renderer's figures

@@ -29,8 +29,8 @@ from typing import Iterator, Sequence
 from compositor.defs.model import ChainEntryDef, ParamDef
 from compositor.defs.slider import ParamSpec, guessed_spec, spec_for  # noqa: F401 (re-export)
 from compositor.errors import UsageError
-from compositor.graph.catalog import Catalog
-from compositor.graph.chain import ChainSpec
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.chain import ChainSpec
 
 GBUFFER = "SSAO/GBuffer"
 MODULATE = "SSAO/Post/Modulate"

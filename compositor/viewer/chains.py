@@ -8,7 +8,7 @@ the browser on top of this list, not the only one.
 """
 from __future__ import annotations
 
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 
 
 def browsable_chains(catalog: Catalog) -> list[str]:

@@ -25,9 +25,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from compositor.errors import CompositorError
-from compositor.graph.catalog import Catalog
-from compositor.graph.materials import resolve_material
-from compositor.graph.model import PassNode, RenderGraph, ResolvedPass
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.materials import resolve_material
+from compositor.frontend.payloads import ResolvedPass
+from compositor.graph.model import PassNode, RenderGraph
 
 if TYPE_CHECKING:
     from compositor.scene.model import Scene
@@ -81,12 +82,13 @@ def graph_dependencies(plan: RenderGraph, catalog: Catalog, scene: "Scene | None
         if inst.defn is not None:
             deps.add_definition("compositor", inst.defn.name, inst.defn)
     for p in plan.live_passes:
-        for rp in p.material_passes:
-            _add_pass(deps, catalog, rp)
-        if p.type == "render_scene" and scene is not None:
+        if p.kind == "render_quad":
+            for rp in p.payload.passes:
+                _add_pass(deps, catalog, rp)
+        if p.kind == "render_scene" and scene is not None:
             for material in scene_materials(catalog, scene, p):
                 try:
-                    passes = resolve_material(catalog, material, p.scheme, p.loc)
+                    passes = resolve_material(catalog, material, p.payload.scheme, p.loc)
                 except CompositorError:
                     continue        # the executor reports it when it draws the scene
                 for rp in passes:
@@ -99,17 +101,7 @@ def graph_dependencies(plan: RenderGraph, catalog: Catalog, scene: "Scene | None
 
 def scene_materials(catalog: Catalog, scene: "Scene", p: PassNode) -> set[str]:
     """The material each mesh is drawn with in pass ``p`` (as the executor picks it)."""
-    out = set()
-    scheme = p.scheme or "Default"
-    for mesh in scene.meshes:
-        mat = catalog.materials.get(mesh.material)
-        if mat is None:
-            continue
-        if p.scheme_fallback and not any(t.scheme == scheme for t in mat.techniques):
-            out.add(p.scheme_fallback)
-        else:
-            out.add(mesh.material)
-    return out
+    return p.payload.materials.of_meshes(m.material for m in scene.meshes)
 
 
 def _add_pass(deps: Dependencies, catalog: Catalog, rp: ResolvedPass) -> None:

@@ -18,9 +18,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Iterable
 
 from compositor.errors import CompositorError
-from compositor.graph.catalog import Catalog
-from compositor.graph.materials import resolve_material
-from compositor.graph.model import RenderGraph, ResolvedPass
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.materials import resolve_material
+from compositor.frontend.payloads import ResolvedPass
+from compositor.graph.model import RenderGraph
 from compositor.viewer.deps import scene_materials
 from compositor.defs.slider import ParamSpec, SliderDef, spec_for
 
@@ -63,12 +64,13 @@ def _value(values: tuple) -> Any:
 def _passes(plan: RenderGraph, catalog: Catalog, scene: "Scene | None"
             ) -> Iterable[tuple[str, ResolvedPass]]:
     for p in plan.live_passes:
-        for rp in p.material_passes:
-            yield p.compositor, rp
-        if p.type == "render_scene" and scene is not None:
+        if p.kind == "render_quad":
+            for rp in p.payload.passes:
+                yield p.compositor, rp
+        if p.kind == "render_scene" and scene is not None:
             for material in sorted(scene_materials(catalog, scene, p)):
                 try:
-                    for rp in resolve_material(catalog, material, p.scheme, p.loc):
+                    for rp in resolve_material(catalog, material, p.payload.scheme, p.loc):
                         yield p.compositor, rp
                 except CompositorError:
                     continue

@@ -14,8 +14,8 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 if TYPE_CHECKING:
     from compositor.defs.slider import ParamSpec
-    from compositor.graph.catalog import Catalog
-    from compositor.graph.chain import ChainSpec
+    from compositor.frontend.catalog import Catalog
+    from compositor.frontend.chain import ChainSpec
     from compositor.viewer.state import ViewerState
 
 

@@ -5,14 +5,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from compositor.graph.chain import ChainSpec
+from compositor.frontend.chain import ChainSpec
 from dataclasses import replace
 
 from compositor.defs.slider import ParamSpec
 from compositor.ssao.choices import SAMPLE_PARAMS, SampleChoices, sample_chain
 
 if TYPE_CHECKING:
-    from compositor.graph.catalog import Catalog
+    from compositor.frontend.catalog import Catalog
     from compositor.viewer.state import ViewerState
 
 

@@ -8,8 +8,10 @@ from graph_defs import (LOCATIONS, clear, compositor, library, output, quad, ref
 
 from compositor.defs.model import ChainDef, ChainEntryDef
 from compositor.errors import SourceLoc
-from compositor.graph import BuildOptions, Catalog, build_graph, describe, to_dot
-from compositor.graph.model import OUTPUT, SCENE_COMPOSITOR
+from compositor.frontend import BuildOptions, Catalog, build_graph
+from compositor.graph import describe, to_dot
+from compositor.frontend.payloads import SCENE_COMPOSITOR
+from compositor.graph.model import OUTPUT
 from compositor.resource_groups import ResourceConfig
 
 SIZE = (64, 32)
@@ -38,7 +40,7 @@ def test_empty_chain_is_the_plain_scene():
     g = build(catalog(), [])
     assert [p.type for p in g.passes] == ["clear", "render_scene"]
     assert all(p.target == OUTPUT and p.compositor == SCENE_COMPOSITOR for p in g.passes)
-    assert g.passes[0].clear_colour is None          # the scene's background
+    assert g.passes[0].payload.colour is None          # the scene's background
     assert not g.culled_passes
 
 
@@ -179,7 +181,7 @@ def test_content_type_compositor_units_read_chain_textures():
     post = compositor("P", output(quad("T/ReadOcc")))
     g = build(catalog(gb, tech, post, m), ["G", "T", "P"])
     last = g.live_passes[-1]
-    assert last.material_passes[0].units[0].version.surface.name == "G:occ"
+    assert last.payload.passes[0].units[0].version.surface.name == "G:occ"
     assert not g.culled_passes
 
 
@@ -383,7 +385,7 @@ def test_scene_pass_scheme_and_fallback():
     cat.scheme_materials["GBuffer"] = "T/GBuffer"
     g = build(cat, ["G"])
     scene = next(p for p in g.passes if p.type == "render_scene")
-    assert scene.scheme == "GBuffer" and scene.scheme_fallback == "T/GBuffer"
+    assert scene.payload.scheme == "GBuffer" and scene.payload.scheme_fallback == "T/GBuffer"
 
 
 def test_scheme_fallback_by_name_convention():

@@ -7,7 +7,8 @@ from graph_defs import (LOCATIONS, compositor, library, material, named, output,
 
 from compositor.defs.model import ComputePassDef, StencilPassDef
 from compositor.errors import GraphError, ResourceNotFound
-from compositor.graph import BuildOptions, Catalog, Limits, build_graph
+from compositor.frontend import BuildOptions, Catalog, build_graph
+from compositor.graph import Limits
 from compositor.resource_groups import ResourceConfig
 
 
@@ -124,7 +125,7 @@ def test_unified_program_picks_its_glsl_delegate():
     uni = GpuProgramDef("T/X", "fragment", ("unified",), delegates=("T/X_cg", "T/X_glsl"))
     m = material("T/Uni", "T/X")
     g = build(compositor("A", output(quad("T/Uni"))), cg, gl, uni, m)
-    rp = g.live_passes[0].material_passes[0]
+    rp = g.live_passes[0].payload.passes[0]
     assert rp.programs["fragment"].defn.name == "T/X_glsl"
 
 
@@ -191,5 +192,5 @@ def test_scheme_fallback_material_errors_at_build():
 def test_sampler_param_in_material_is_kept():
     m = material("T/P", "T/Fill_fp", params=[named("colour", "float4", 1, 2, 3, 4)])
     g = build(compositor("A", output(quad("T/P"))), m)
-    params = g.live_passes[0].material_passes[0].programs["fragment"].params
+    params = g.live_passes[0].payload.passes[0].programs["fragment"].params
     assert params[-1].values == (1, 2, 3, 4)

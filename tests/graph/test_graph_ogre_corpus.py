@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from compositor.errors import GraphError
-from compositor.graph import Catalog, build_graph
-from compositor.graph.build import BuildOptions
-from compositor.graph.model import SCENE_COMPOSITOR
+from compositor.frontend import Catalog, build_graph
+from compositor.frontend.build import BuildOptions
+from compositor.frontend.payloads import SCENE_COMPOSITOR
 from compositor.resource_groups import ResourceConfig
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
@@ -76,7 +76,7 @@ def test_hdr_logic_is_reported_and_luminance_chain_built(catalog):
 def test_mrt_scheme_of_ogre_testmrt(catalog):
     g = build_graph(catalog, ["TestMRT"], (800, 600))
     scene = next(p for p in g.live_passes if p.type == "render_scene")
-    assert scene.scheme == "MRT" and scene.mrt_mask == 0b1111
+    assert scene.payload.scheme == "MRT" and scene.mrt_mask == 0b1111
 
 
 @pytest.mark.parametrize("name, where, what", [

@@ -5,7 +5,7 @@ import pytest
 
 from compositor.errors import GraphError
 from compositor.graph.model import TextureDesc
-from compositor.graph.pixelformat import UnknownFormat, lookup
+from compositor.frontend.pixelformat import UnknownFormat, lookup
 from compositor.graph.pool import TexturePool
 
 A = TextureDesc(64, 64, "rgba8", 4)
@@ -102,7 +102,7 @@ def test_pixel_formats():
 def test_chain_spec_toggles():
     from graph_defs import compositor, library, output, quad
 
-    from compositor.graph import Catalog, chain_spec
+    from compositor.frontend import Catalog, chain_spec
     cat = Catalog(library(compositor("A", output(quad("T/Gradient"))),
                           compositor("B", output(quad("T/Fill")))))
     spec = chain_spec("A, B", cat)

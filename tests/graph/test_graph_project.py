@@ -27,7 +27,7 @@ def test_every_declared_chain_builds(res):
 
 
 def test_basewhite_is_the_default_material(res):
-    from compositor.graph.materials import resolve_material
+    from compositor.frontend.materials import resolve_material
     passes = resolve_material(res.catalog, "BaseWhite", "", None)
     autos = {p.auto for p in passes[0].programs["fragment"].params if p.kind == "named_auto"}
     assert {"ambient_light_colour", "light_diffuse_colour",

@@ -9,8 +9,8 @@ import time
 import pytest
 
 from compositor.errors import ShaderError
-from compositor.graph.catalog import Catalog
-from compositor.graph.model import ResolvedProgram
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.payloads import ResolvedProgram
 from compositor.library.load import load_group
 
 PROGRAM = "fragment_program FP glsl { source main.glsl }\n"

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from compositor.errors import ResourceNotFound
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 from compositor.resource_groups import ResourceConfig
 from compositor.library.load import load_config
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import pytest
 
 from compositor.errors import SourceLoc
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 from compositor.library import KINDS, Library
 from compositor.library.dump import dump_libraries
 from compositor.library.kinds import Kind, register, unregister

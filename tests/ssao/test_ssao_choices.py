@@ -9,7 +9,7 @@ import pytest
 
 from compositor.api import Resources
 from compositor.defs.model import CompositorDef
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 from compositor.library import Library
 from compositor.defs.slider import guessed_spec as generic_spec
 from compositor.ssao.choices import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, TECHNIQUES,

@@ -121,7 +121,7 @@ def test_upsample_is_depth_aware_at_silhouettes(res, cornell, pairs):
 def test_a_helper_compositor_is_no_variant():
     """SSAO/<Group>/<Name> is a variant only where <Name> is a technique."""
     from compositor.defs.model import CompositorDef
-    from compositor.graph.catalog import Catalog
+    from compositor.frontend.catalog import Catalog
     from compositor.library import Library
 
     lib = Library()

@@ -14,7 +14,7 @@ import bisect
 from typing import Iterable, Iterator, Mapping
 
 from compositor.errors import ScriptError, SourceLoc
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 from compositor.graph.model import RenderGraph
 from compositor.library import Library, all_definitions
 
@@ -26,10 +26,10 @@ def used_locations(plan: RenderGraph, catalog: Catalog) -> Iterator[tuple[str, S
         if inst.defn is not None:
             yield f"compositor '{inst.defn.name}'", inst.defn.loc
     for p in plan.live_passes:
-        names = [p.material] if p.material else []
-        if p.scheme_fallback:
-            names.append(p.scheme_fallback)
-        for rp in p.material_passes:
+        names = [p.payload.material] if p.kind == "render_quad" and p.payload.material else []
+        if p.kind == "render_scene" and p.payload.scheme_fallback:
+            names.append(p.payload.scheme_fallback)
+        for rp in (p.payload.passes if p.kind == "render_quad" else ()):
             yield f"material '{rp.material.name}'", rp.material.loc
             # Inherited techniques, passes and units keep the lines of the base
             # material they were copied from: its errors are this pass's too.

@@ -14,7 +14,7 @@ from typing import Sequence, Union
 
 from compositor.defs.model import ChainDef, ChainEntryDef
 from compositor.errors import GraphError, SourceLoc
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 from compositor.graph.lookup import suggest
 
 

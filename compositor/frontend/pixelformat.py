@@ -1,4 +1,4 @@
-"""OGRE pixel formats as plain data: channels, storage, bytes, renderability.
+"""OGRE pixel formats (``PF_*`` names) as plain data: channels, storage, bytes, renderability.
 
 The render graph needs to know, without a GL context, what a ``PF_*`` name
 means: how many channels a shader sees, how the texture is stored, how many
@@ -22,29 +22,9 @@ the same GL format, so they share one storage class and pool entries.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from compositor.defs import pixel_formats
-
-
-@dataclass(frozen=True)
-class PixelFormat:
-    name: str            # the canonical OGRE name
-    channels: int        # channels the format declares (1..4)
-    storage: str         # storage class (pool key), see module doc
-    components: int      # channels actually stored (3 -> 4)
-    dtype: str           # moderngl dtype of a stored channel: f1 f2 f4 nu2 u1 ...
-    bytes_per_texel: int
-    renderable: bool = True
-    depth: bool = False
-    stencil: bool = False
-    #: Swizzle applied when sampling, so luminance/alpha formats read as OGRE
-    #: reads them (L8 -> (L, L, L, 1)); "" when the identity.
-    swizzle: str = ""
-
-    @property
-    def is_float(self) -> bool:
-        return self.dtype in ("f2", "f4")
+# the graph's own description of a format; OGRE's names for them are here
+from compositor.graph.model import PixelFormat
 
 
 def _c(name: str, channels: int, dtype: str, size: int, *, swizzle: str = "",

@@ -1,6 +1,6 @@
 """Files that definitions name: a program's GLSL ``source`` and a texture
 unit's image, looked up as the graph will look them up (in the definition's
-own group, :meth:`compositor.graph.catalog.Catalog.find_file`), so that
+own group, :meth:`compositor.frontend.catalog.Catalog.find_file`), so that
 ``check`` reports a missing one at the script line naming it instead of the
 first render failing on it.
 """
@@ -10,10 +10,11 @@ from typing import Iterator, Mapping
 
 from compositor.defs.model import MaterialDef, TextureUnitDef
 from compositor.errors import ResourceNotFound, ScriptError, SourceLoc
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.cubemaps import cube_face_files
 # the languages the executor runs: OGRE never opens the source of a program
 # whose language its render system does not support (an HLSL one on GL)
-from compositor.graph.materials import GLSL_LANGUAGES
+from compositor.frontend.materials import GLSL_LANGUAGES
 from compositor.library import Library
 from compositor.resource_groups import ResourceGroup
 
@@ -40,7 +41,6 @@ def missing_files(libraries: Mapping[str, Library],
                 loc = unit.texture_loc or unit.loc
                 faces = None
                 if unit.texture_type == "cubic":       # as the graph looks them up
-                    from compositor.gl.textures import cube_face_files
                     faces = cube_face_files(unit)
                 for name in faces or [unit.texture]:
                     out.extend(_check(catalog, seen, name, group,

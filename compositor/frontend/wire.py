@@ -21,14 +21,17 @@ What a pass reads and writes, by type:
 """
 from __future__ import annotations
 
-from compositor.graph.model import GraphWarning, PassNode, RenderGraph, Surface, Version
+from compositor.frontend.textures import add_depth
+from compositor.graph.access import read as _read
+from compositor.graph.access import start_versions
+from compositor.graph.access import write as _write
+from compositor.graph.model import GraphWarning, PassNode, RenderGraph
 from compositor.graph.textures import SurfaceFactory
 
 
 def wire(graph: RenderGraph) -> None:
     _add_depth_surfaces(graph)
-    for s in graph.surfaces:
-        s.versions = [Version(s, 0)]
+    start_versions(graph)
     for p in graph.passes:
         _wire_pass(graph, p)
 
@@ -38,32 +41,15 @@ def _add_depth_surfaces(graph: RenderGraph) -> None:
     factory.surfaces = graph.surfaces      # keep numbering in one list
     for p in graph.passes:
         tex = p.target_texture
-        if p.type == "render_scene" and tex.depth is None and tex.depth_allowed:
-            factory.add_depth(tex)
-
-
-def _read(p: PassNode, s: Surface) -> Version:
-    v = s.current()
-    if p not in v.readers:
-        v.readers.append(p)
-    if v not in p.reads:
-        p.reads.append(v)
-    return v
-
-
-def _write(p: PassNode, s: Surface, partial: bool) -> Version:
-    prev = s.current()
-    v = Version(s, len(s.versions), writer=p, base=prev if partial else None)
-    s.versions.append(v)
-    p.writes.append(v)
-    return v
+        if p.kind == "render_scene" and tex.depth is None and tex.depth_allowed:
+            add_depth(factory, tex)
 
 
 def _quad_is_opaque(p: PassNode, depth_tested: bool) -> bool:
     """Whether the quad replaces every texel of its target."""
-    if not p.material_passes:
+    if not p.payload.passes:
         return True
-    first = p.material_passes[0].defn
+    first = p.payload.passes[0].defn
     return (not first.scene_blend.enabled and first.colour_write
             and first.alpha_rejection[0] == "always_pass"
             and (not depth_tested or first.depth_func == "always_pass"))
@@ -73,14 +59,14 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
     tex = p.target_texture
     colour = tex.surfaces
     depth = tex.depth
-    if p.type == "clear":
-        if "colour" in p.clear_buffers:
+    if p.kind == "clear":
+        if "colour" in p.payload.buffers:
             for s in colour:
                 _write(p, s, partial=False)
-        if "depth" in p.clear_buffers and depth is not None:
+        if "depth" in p.payload.buffers and depth is not None:
             _write(p, depth, partial=False)
         return
-    if p.type == "render_scene":
+    if p.kind == "render_scene":
         if depth is not None:
             _read(p, depth)
         for s in colour:
@@ -91,12 +77,13 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
     # render_quad: sampled inputs first, so a pass reading its own target
     # reads the version before its write.
     sampled = []
-    for rp in p.material_passes:
+    passes = p.payload.passes
+    for rp in passes:
         for u in rp.units:
             if u.kind == "surface" and u.surface is not None:
                 u.version = _read(p, u.surface)
                 sampled.append(u.surface)
-    first = p.material_passes[0].defn if p.material_passes else None
+    first = passes[0].defn if passes else None
     checks = depth is not None and first is not None and first.depth_check
     writes_depth = depth is not None and first is not None and first.depth_write
     p.uses_depth = depth is not None and (checks or writes_depth)

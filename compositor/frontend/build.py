@@ -12,8 +12,14 @@ physical texture slots assigned. It runs in four steps, each its own module:
    compositor's ``target_output`` goes to the chain's output. Every name is
    resolved and checked here, so errors name the offending declaration.
 2. *wire* (:mod:`.wire`): give every read and write a surface version.
-3. *cull* (:mod:`.cull`): from the output backwards, keep what is needed.
-4. *lifetimes* (:mod:`.lifetimes`): segments, first/last use, slot sharing.
+3. *cull* (:mod:`compositor.graph.cull`): from the output backwards, keep
+   what is needed.
+4. *lifetimes* (:mod:`compositor.graph.lifetimes`): segments, first/last
+   use, slot sharing.
+
+Steps 1 and 2 are OGRE's semantics (this package, the front end); 3 and 4
+are the frame graph's own (:mod:`compositor.graph`), which knows nothing of
+compositor scripts.
 """
 from __future__ import annotations
 
@@ -25,15 +31,19 @@ from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechni
                                    CompositorTextureDef, RenderQuadPassDef, RenderScenePassDef,
                                    TargetDef, TextureUnitDef)
 from compositor.errors import GraphError, SourceLoc
-from compositor.graph.catalog import Catalog
-from compositor.graph.chain import ChainLike, chain_spec
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.chain import ChainLike, chain_spec
+from compositor.frontend.materials import resolve_material
+from compositor.frontend.payloads import (SCENE_COMPOSITOR, ClearPass, Instance, QuadPass,
+                                          ScenePass, UnitBinding)
+from compositor.frontend.pixelformat import UnknownFormat, lookup
+from compositor.frontend.scene import SceneMaterials
+from compositor.frontend.textures import declare
+from compositor.graph.compile import finish
 from compositor.graph.lookup import suggest
-from compositor.graph.materials import resolve_material
-from compositor.graph.model import (OUTPUT, SCENE_COMPOSITOR, CulledDeclaration, GraphWarning,
-                                    Instance, LogicalTexture, PassNode, RenderGraph, Surface,
-                                    UnitBinding)
-from compositor.graph.pixelformat import UnknownFormat, lookup
-from compositor.graph.textures import Limits, SurfaceFactory, declare
+from compositor.graph.model import (OUTPUT, CulledDeclaration, GraphWarning, LogicalTexture,
+                                    PassNode, Persistence, RenderGraph, Surface)
+from compositor.graph.textures import Limits, SurfaceFactory
 
 
 @dataclass
@@ -53,9 +63,7 @@ class BuildOptions:
 def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
                 options: BuildOptions | None = None) -> RenderGraph:
     """Compile ``chain`` for a viewport of ``size`` (width, height)."""
-    from compositor.graph.cull import cull
-    from compositor.graph.lifetimes import assign_lifetimes
-    from compositor.graph.wire import wire
+    from compositor.frontend.wire import wire
 
     options = options or BuildOptions()
     w, h = (int(size[0]), int(size[1]))
@@ -66,19 +74,7 @@ def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
         raise GraphError(f"viewport {w}x{h} is larger than this GL's maximum size {lim}")
     graph = _Emitter(catalog, chain, (w, h), options).run()
     wire(graph)
-    _apply_keep(graph, options.keep)
-    cull(graph)
-    assign_lifetimes(graph)
-    return graph
-
-
-def _apply_keep(graph: RenderGraph, keep: Sequence[str]) -> None:
-    for name in keep:
-        tex = graph.texture(name)
-        graph.kept.add(tex.key)
-        for s in tex.surfaces:
-            s.persistent = True
-            s.persistent_reason = "kept for readback"
+    return finish(graph, options.keep)
 
 
 class _Emitter:
@@ -204,8 +200,7 @@ class _Emitter:
             tex = declare(tdef, f"{compositor}:{tdef.name}", compositor, self.size, self.limits,
                           self.factory)
             for s in tex.all_surfaces():
-                s.persistent = True
-                s.persistent_reason = "global_scope: shared by every chain"
+                s.persist(Persistence.GLOBAL_SCOPE)
             self.globals[key] = tex
             self.textures.append(tex)
         return tex
@@ -310,15 +305,17 @@ class _Emitter:
                     ) -> None:
         suffix = "" if into.key == OUTPUT else f"->{into.key}"
         clear = PassNode(len(self.passes), self._unique(f"{SCENE_COMPOSITOR}:output#0:clear{suffix}"),
-                         "clear", SCENE_COMPOSITOR, into.key, None, None, into,
-                         only_initial=only_initial, clear_colour=None, clear_depth=1.0,
-                         clear_buffers=frozenset({"colour", "depth"}))
+                         "clear", SCENE_COMPOSITOR, into.key, into,
+                         ClearPass(None, None, buffers=frozenset({"colour", "depth"}),
+                                   colour=None, depth=1.0),
+                         only_initial=only_initial)
         self.passes.append(clear)
+        payload = ScenePass(None, None, scheme=scheme, visibility_mask=mask)
         scene = PassNode(len(self.passes),
                          self._unique(f"{SCENE_COMPOSITOR}:output#1:render_scene{suffix}"),
-                         "render_scene", SCENE_COMPOSITOR, into.key, None, None, into,
-                         only_initial=only_initial, scheme=scheme, visibility_mask=mask)
-        self._scene_fallback(scene, None)
+                         "render_scene", SCENE_COMPOSITOR, into.key, into, payload,
+                         only_initial=only_initial)
+        self._scene_materials(payload, None)
         self.passes.append(scene)
 
     def _unique(self, name: str) -> str:
@@ -329,46 +326,46 @@ class _Emitter:
     # -- passes ----------------------------------------------------------
     def _emit_pass(self, inst: Instance, t: TargetDef, p, into: LogicalTexture, scheme: str,
                    mask: int, only_initial: bool, name: str) -> None:
-        node = PassNode(len(self.passes), name, p.type, inst.name, into.key, p, t, into,
-                        loc=p.loc, only_initial=only_initial, identifier=p.identifier)
+        node = PassNode(len(self.passes), name, p.type, inst.name, into.key, into,
+                        loc=p.loc, only_initial=only_initial)
         if isinstance(p, ClearPassDef):
-            node.clear_buffers = frozenset(p.buffers)
             # ``colour_value auto``: the viewport's (scene's) background.
-            node.clear_colour = None if getattr(p, "automatic_colour", False) else tuple(p.colour)
-            node.clear_depth = p.depth
-            node.clear_stencil = p.stencil
+            colour = None if getattr(p, "automatic_colour", False) else tuple(p.colour)
+            node.payload = ClearPass(p, t, buffers=frozenset(p.buffers), colour=colour,
+                                     depth=p.depth, stencil=p.stencil)
         elif isinstance(p, RenderScenePassDef):
             if p.camera:
                 raise GraphError(f"render_scene camera '{p.camera}': named cameras are not "
                                  f"supported (a scene has one camera)", p.loc)
-            node.scheme = p.material_scheme or scheme
-            node.visibility_mask = mask
-            node.first_render_queue = p.first_render_queue
-            node.last_render_queue = p.last_render_queue
-            self._scene_fallback(node, p.loc)
+            payload = ScenePass(p, t, scheme=p.material_scheme or scheme, visibility_mask=mask,
+                                first_render_queue=p.first_render_queue,
+                                last_render_queue=p.last_render_queue)
+            node.payload = payload
+            self._scene_materials(payload, p.loc)
         elif isinstance(p, RenderQuadPassDef):
-            self._quad(inst, node, p, scheme)
+            node.payload = self._quad(inst, p, t, scheme)
+            node.label = p.material
         else:
             raise GraphError(f"pass {p.type} is not supported by this renderer (supported: "
                              f"clear, render_scene, render_quad)", p.loc)
         self.passes.append(node)
 
-    def _scene_fallback(self, node: PassNode, loc: SourceLoc | None) -> None:
-        fallback = self.catalog.scheme_fallback(node.scheme)
+    def _scene_materials(self, payload: ScenePass, loc: SourceLoc | None) -> None:
+        fallback = self.catalog.scheme_fallback(payload.scheme)
         if fallback is not None:
             # Validate now, so a broken G-buffer material is a build error.
-            resolve_material(self.catalog, fallback, node.scheme, loc,
-                             what=f"material for scheme '{node.scheme}'")
-            node.scheme_fallback = fallback
+            resolve_material(self.catalog, fallback, payload.scheme, loc,
+                             what=f"material for scheme '{payload.scheme}'")
+            payload.scheme_fallback = fallback
+        payload.materials = SceneMaterials(self.catalog, payload.scheme, fallback, loc)
 
-    def _quad(self, inst: Instance, node: PassNode, p: RenderQuadPassDef, scheme: str) -> None:
+    def _quad(self, inst: Instance, p: RenderQuadPassDef, t: TargetDef, scheme: str
+              ) -> QuadPass:
         if not p.material:
             raise GraphError("render_quad pass has no material", p.loc)
         if p.quad_normals not in ("", "camera_far_corners_view_space",
                                   "camera_far_corners_world_space"):
             raise GraphError(f"unknown quad_normals '{p.quad_normals}'", p.loc)
-        node.material = p.material
-        node.quad_normals = p.quad_normals
 
         def resolve_ref(tu: TextureUnitDef) -> Surface | None:
             ref = tu.compositor_ref
@@ -404,7 +401,8 @@ class _Emitter:
                 if u.kind == "none":
                     self._ignored(f"material '{p.material}': texture unit {u.unit} has no "
                                   f"texture (it samples black)", u.loc)
-        node.material_passes = passes
+        return QuadPass(p, t, material=p.material, passes=passes, quad_normals=p.quad_normals,
+                        identifier=p.identifier)
 
     def _ignored(self, message: str, loc: SourceLoc | None) -> None:
         """Something the script asks for that is left out: an error unless the

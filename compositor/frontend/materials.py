@@ -16,9 +16,11 @@ from typing import Callable
 from compositor.defs.model import (GpuProgramDef, MaterialDef, PassDef, ProgramRefDef,
                                    TechniqueDef, TextureUnitDef)
 from compositor.errors import GraphError, SourceLoc
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.cubemaps import cube_face_files
+from compositor.frontend.payloads import ResolvedPass, ResolvedProgram, UnitBinding
 from compositor.graph.lookup import suggest
-from compositor.graph.model import ResolvedPass, ResolvedProgram, Surface, UnitBinding
+from compositor.graph.model import Surface
 
 #: Program languages this executor runs, in order of preference.
 GLSL_LANGUAGES = ("glsl", "glsl330", "glsl400", "glsl150", "glsl140", "glsl130", "glsl120",
@@ -182,7 +184,6 @@ def _resolve_unit(catalog: Catalog, material: MaterialDef, unit: int, tu: Textur
             raise GraphError(f"material '{material.name}': {tu.texture_type} textures are not "
                              f"supported (1d, 2d, 3d and cubic images are)", tu.loc)
         if tu.texture_type == "cubic":
-            from compositor.gl.textures import cube_face_files
             faces = cube_face_files(tu)
             for name in faces or [tu.texture]:
                 catalog.find_file(name, group, tu.loc, what="cube map face" if faces else
