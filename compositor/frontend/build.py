@@ -33,6 +33,7 @@ from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechni
 from compositor.errors import GraphError, SourceLoc
 from compositor.frontend.catalog import Catalog
 from compositor.frontend.chain import ChainLike, chain_spec
+from compositor.frontend.deps import record_definition, record_material
 from compositor.frontend.materials import resolve_material
 from compositor.frontend.payloads import (SCENE_COMPOSITOR, ClearPass, Instance, QuadPass,
                                           ScenePass, UnitBinding)
@@ -131,6 +132,11 @@ class _Emitter:
                             surfaces=self.factory.surfaces, passes=self.passes,
                             output=self.output, warnings=self.warnings)
         graph.never_emitted = self._never_emitted()
+        chain = self.catalog.chains.get(self.spec.name)
+        if chain is not None:
+            record_definition(graph.deps, "chain", chain.name, chain)
+        for inst in self.instances:
+            record_definition(graph.deps, "compositor", inst.defn.name, inst.defn)
         return graph
 
     # ------------------------------------------------------------------
@@ -315,7 +321,7 @@ class _Emitter:
                          self._unique(f"{SCENE_COMPOSITOR}:output#1:render_scene{suffix}"),
                          "render_scene", SCENE_COMPOSITOR, into.key, into, payload,
                          only_initial=only_initial)
-        self._scene_materials(payload, None)
+        self._scene_materials(scene, payload, None)
         self.passes.append(scene)
 
     def _unique(self, name: str) -> str:
@@ -328,6 +334,7 @@ class _Emitter:
                    mask: int, only_initial: bool, name: str) -> None:
         node = PassNode(len(self.passes), name, p.type, inst.name, into.key, into,
                         loc=p.loc, only_initial=only_initial)
+        record_definition(node.deps, "compositor", inst.defn.name, inst.defn)
         if isinstance(p, ClearPassDef):
             # ``colour_value auto``: the viewport's (scene's) background.
             colour = None if getattr(p, "automatic_colour", False) else tuple(p.colour)
@@ -341,21 +348,25 @@ class _Emitter:
                                 first_render_queue=p.first_render_queue,
                                 last_render_queue=p.last_render_queue)
             node.payload = payload
-            self._scene_materials(payload, p.loc)
+            self._scene_materials(node, payload, p.loc)
         elif isinstance(p, RenderQuadPassDef):
             node.payload = self._quad(inst, p, t, scheme)
             node.label = p.material
+            for rp in node.payload.passes:
+                record_material(node.deps, self.catalog, rp)
         else:
             raise GraphError(f"pass {p.type} is not supported by this renderer (supported: "
                              f"clear, render_scene, render_quad)", p.loc)
         self.passes.append(node)
 
-    def _scene_materials(self, payload: ScenePass, loc: SourceLoc | None) -> None:
+    def _scene_materials(self, node: PassNode, payload: ScenePass, loc: SourceLoc | None
+                         ) -> None:
         fallback = self.catalog.scheme_fallback(payload.scheme)
         if fallback is not None:
             # Validate now, so a broken G-buffer material is a build error.
-            resolve_material(self.catalog, fallback, payload.scheme, loc,
-                             what=f"material for scheme '{payload.scheme}'")
+            for rp in resolve_material(self.catalog, fallback, payload.scheme, loc,
+                                       what=f"material for scheme '{payload.scheme}'"):
+                record_material(node.deps, self.catalog, rp)
             payload.scheme_fallback = fallback
         payload.materials = SceneMaterials(self.catalog, payload.scheme, fallback, loc)
 

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from compositor.errors import GraphError, SourceLoc
+from compositor.errors import CompositorError, GraphError, SourceLoc
 from compositor.frontend.catalog import Catalog
+from compositor.frontend.deps import record_material
 from compositor.frontend.materials import resolve_material
 from compositor.frontend.payloads import ResolvedPass
 from compositor.graph.lookup import suggest
+from compositor.graph.model import Dependencies
 
 #: The material of a mesh whose material no script defines (OGRE's choice).
 FALLBACK_MATERIAL = "BaseWhite"
@@ -63,3 +65,17 @@ class SceneMaterials:
     def passes(self, material: str) -> list[ResolvedPass]:
         """The passes ``material`` draws with in this pass's scheme."""
         return resolve_material(self.catalog, material, self.scheme, self.loc)
+
+    def dependencies(self, names: Iterable[str]) -> Dependencies:
+        """What drawing meshes whose materials are ``names`` depends on (see
+        :mod:`compositor.frontend.deps`), recorded as the materials resolve;
+        one that does not resolve is left out (the executor reports it)."""
+        deps = Dependencies()
+        for material in sorted(self.of_meshes(names)):
+            try:
+                passes = self.passes(material)
+            except CompositorError:
+                continue
+            for rp in passes:
+                record_material(deps, self.catalog, rp)
+        return deps

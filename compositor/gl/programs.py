@@ -25,16 +25,16 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from pathlib import PurePosixPath
 
 import moderngl
 
 from compositor.errors import ShaderError, SourceLoc
-from compositor.gl.tracker import ObjectTracker
 from compositor.frontend.catalog import Catalog
 from compositor.frontend.payloads import ResolvedProgram
+# the include rule is the front end's too (it records the files a program reads)
+from compositor.frontend.sources import MAX_EXPANDED_BYTES, expand  # noqa: F401
+from compositor.gl.tracker import ObjectTracker
 
-_INCLUDE = re.compile(r'^\s*#\s*include\s+["<]([^">]+)[">]')
 _VERSION = re.compile(r"^\s*#\s*version\b")
 _STAGE_ARG = {"vertex": "vertex_shader", "fragment": "fragment_shader",
               "geometry": "geometry_shader", "tessellation_hull": "tess_control_shader",
@@ -44,9 +44,6 @@ _SECTION = {v: k for k, v in _STAGE_ARG.items()}
 _ERROR_LINE = (re.compile(r"^\s*\d+:(\d+)\(\d+\):\s*(?:error|warning)?:?\s*(.*)$"),
                re.compile(r"^\s*ERROR:\s*\d+:(\d+):\s*(.*)$"),
                re.compile(r"^\s*\d+\((\d+)\)\s*:\s*(?:error|warning)?\s*\w*:?\s*(.*)$"))
-_MAX_INCLUDE_DEPTH = 16
-#: The largest a stage's source may be once its includes are expanded.
-MAX_EXPANDED_BYTES = 4 * 1024 * 1024
 
 
 @dataclass
@@ -84,8 +81,7 @@ def _declared_uniforms(text: str) -> frozenset[str]:
 def load_source(catalog: Catalog, rp: ResolvedProgram,
                 defines: dict[str, str] | None = None) -> StageSource:
     """The text of ``rp``'s source with includes expanded and defines inserted."""
-    rf = catalog.find_file(rp.source, rp.group, rp.defn.loc, what="program source")
-    lines, _ = _Includes(catalog, rp).expand(rf.display, rf.read_text(), 0, (rf.name,))
+    rf, lines, _ = expand(catalog, rp)
     all_defines = dict(rp.defn.defines)
     all_defines.update(defines or {})
     define_lines = [(f"#define {k} {v}".rstrip(), "<defines>", 0)
@@ -101,54 +97,6 @@ def load_source(catalog: Catalog, rp: ResolvedProgram,
     text = "\n".join(t for t, _, _ in lines) + "\n"
     return StageSource(rp.stage, text, [(f, n) for _, f, n in lines], rp.defn.name,
                        rf.display, _declared_uniforms(text))
-
-
-class _Includes:
-    """``#include`` expansion of one program stage.
-
-    Each file is read and expanded once per program (a memo by flat name), so
-    an include DAG costs its number of files, not its number of paths (8
-    files including each other 12 times are 12^7 paths); what the includes
-    add up to is capped at :data:`MAX_EXPANDED_BYTES`.
-    """
-
-    def __init__(self, catalog: Catalog, rp: ResolvedProgram) -> None:
-        self.catalog = catalog
-        self.rp = rp
-        self.memo: dict[str, tuple[list[tuple[str, str, int]], int]] = {}
-
-    def expand(self, display: str, text: str, depth: int,
-               stack: tuple[str, ...]) -> tuple[list[tuple[str, str, int]], int]:
-        lines: list[tuple[str, str, int]] = []
-        size = 0
-        for n, line in enumerate(text.splitlines(), 1):
-            m = _INCLUDE.match(line)
-            if m is None:
-                lines.append((line, display, n))
-                size += len(line) + 1
-                continue
-            name = m.group(1)
-            flat = PurePosixPath(name.replace("\\", "/")).name
-            loc = SourceLoc(display, n, line.find("#") + 1, line)
-            if depth >= _MAX_INCLUDE_DEPTH or flat in stack:
-                raise self._error(f"#include '{name}' nests too deep or includes itself",
-                                  display, n, loc)
-            got = self.memo.get(flat)
-            if got is None:
-                inc = self.catalog.find_file(name, self.rp.group, loc, what="GLSL include")
-                got = self.expand(inc.display, inc.read_text(), depth + 1, stack + (inc.name,))
-                self.memo[flat] = got
-            if size + got[1] > MAX_EXPANDED_BYTES:
-                raise self._error(f"#include '{name}' makes the source larger than "
-                                  f"{MAX_EXPANDED_BYTES // (1024 * 1024)} MiB once includes are "
-                                  f"expanded", display, n, loc)
-            lines.extend(got[0])
-            size += got[1]
-        return lines, size
-
-    def _error(self, message: str, display: str, line: int, loc: SourceLoc) -> ShaderError:
-        return ShaderError(message, program=self.rp.defn.name, source_file=display,
-                           source_line=line, loc=loc)
 
 
 @dataclass(eq=False)

@@ -240,6 +240,12 @@ class Segment:
 # Passes
 # --------------------------------------------------------------------------
 
+class DefinitionLookup(Protocol):
+    """Where a front end's definitions are found again by kind and name."""
+
+    def get(self, kind: str, name: str) -> Any: ...
+
+
 class Payload(Protocol):
     """What a front end attaches to a pass for the executor's recorder of its
     kind. The graph only asks it for the fields :func:`describe` lists."""
@@ -280,6 +286,12 @@ class Dependencies:
     def users(self, paths: set[str]) -> list[str]:
         """Who uses any of ``paths``, for messages."""
         return sorted({u for p in paths for u in self.files.get(p, ())})
+
+    def changed_definitions(self, lookup: "DefinitionLookup") -> list[str]:
+        """Definitions that differ in ``lookup`` (a front end's table of them:
+        the OGRE front end's Catalog) or are gone, as "kind name"."""
+        return [f"{kind} {name}" for (kind, name), old in self.definitions.items()
+                if lookup.get(kind, name) != old]
 
 
 @dataclass(eq=False)

@@ -207,3 +207,54 @@ def test_the_scenes_mesh_file_reloads_the_scene(copied):
     reload.poll()
     d = reload.decide(reload.poll())
     assert d.scene_changed and not d.rebuild
+
+
+def _repaint(path: Path) -> None:
+    """One texel of an image changed, saved in its own format (an image editor's save)."""
+    import numpy as np
+    from PIL import Image
+    with Image.open(path) as im:
+        pixels = np.array(im)
+        fmt = im.format
+    pixels.flat[0] ^= 1
+    Image.fromarray(pixels).save(path, format=fmt)
+    st = path.stat()
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000))
+
+
+def test_reload_reads_the_dependencies_the_build_recorded(copied):
+    s = Session(copied)
+    plan = plan_of(s.res)
+    crytek = next(p for p in plan.live_passes if p.label == "SSAO/Crytek")
+    images = sorted({u.file for rp in crytek.payload.passes for u in rp.units
+                     if u.kind == "file"})
+    assert images, "the Crytek pass samples an image (its rotation planes)"
+    recorded = {Path(f).name for f in crytek.deps.files}
+    # The pass's own record: its script, its program's source and what that
+    # includes, its images, and the definitions by name.
+    assert {"Crytek.material", "CrytekFP.glsl", "SSAOCommon.glsl", "SSAOSurface.glsl"} <= recorded
+    assert set(images) <= recorded
+    assert ("material", "SSAO/Crytek") in crytek.deps.definitions
+    assert ("program", "SSAO/Crytek_fp") in crytek.deps.definitions
+    assert ("compositor", crytek.compositor) in crytek.deps.definitions
+    # The graph's record: the chain.
+    assert ("chain", plan.chain_name) in plan.deps.definitions
+    # What hot reload watches is what was recorded (plus the scene's part):
+    # a file added to a pass's record is watched, with the user named.
+    plan.live_passes[0].deps.add_file("/elsewhere/marker.glsl", "test marker")
+    deps = graph_dependencies(plan, s.res.catalog, s.scene)
+    assert set(crytek.deps.files) <= set(deps.files)
+    assert deps.users({"/elsewhere/marker.glsl"}) == ["test marker"]
+    s.reload.deps = deps
+
+    # An edit of a file the program only #includes: rebuild, naming the program.
+    surface = copied / "shaders" / "SSAO" / "SSAOSurface.glsl"
+    _edit(surface, "\n", "\n// edited\n")
+    d = s.reload.decide(s.poll())
+    assert d.rebuild and not d.scripts_reloaded
+    assert "program SSAO/Crytek_fp" in d.reasons[0]
+    # An image of the pass repainted: rebuild, naming the texture and material.
+    image = next(p for p in (copied / "media" / "textures").rglob(images[0]))
+    _repaint(image)
+    d = s.reload.decide(s.poll())
+    assert d.rebuild and f"texture {images[0]} of material SSAO/Crytek" in d.reasons[0]
