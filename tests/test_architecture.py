@@ -136,6 +136,13 @@ def test_script_is_text_to_tree_only():
     assert "library" not in ALLOWED["defs"]
 
 
+def test_the_frame_graph_core_is_self_contained():
+    # issue 11: the graph knows nothing of definitions, scripts, files or GL;
+    # its OGRE front end knows nothing of GL or text
+    assert ALLOWED["graph"] == {"errors"}
+    assert not ALLOWED["frontend"] & {"gl", "script", "scene", "api"}
+
+
 def test_the_rules_see_an_import_that_breaks_them(tmp_path, monkeypatch):
     bad = tmp_path / "compositor" / "script" / "bad.py"
     bad.parent.mkdir(parents=True)
