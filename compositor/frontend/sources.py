@@ -36,19 +36,53 @@ def expand(catalog: Catalog, rp: ResolvedProgram) -> tuple[ResourceFile, list[Li
 
 
 def source_files(catalog: Catalog, rp: ResolvedProgram) -> list[str]:
-    """The files ``rp``'s source is made of (display paths), as far as they
-    can be read: a broken include is the executor's to report, with its line,
-    and the files before it are still the program's."""
-    inc = _Includes(catalog, rp)
+    """The files ``rp``'s source is made of (display paths, the main one
+    first), as far as they can be found: a broken include is the executor's
+    to report, with its line, and the files before it are still the
+    program's. Each file's include lines are read once per modification
+    (the build asks for them on every rebuild)."""
+    files: list[str] = []
     try:
         rf = catalog.find_file(rp.source, rp.group, rp.defn.loc, what="program source")
-        if rf is None:                  # not looked for (Catalog.check_files off)
-            return []
-        inc.files.append(rf.display)
-        inc.expand(rf.display, rf.read_text(), 0, (rf.name,))
+        if rf is not None:              # None: not looked for (Catalog.check_files off)
+            _walk(catalog, rp.group, rf, files, 0)
     except (CompositorError, OSError, UnicodeDecodeError):
         pass
-    return inc.files
+    return files
+
+
+def _walk(catalog: Catalog, group: str, rf: ResourceFile, files: list[str], depth: int) -> None:
+    if rf.display in files:
+        return
+    files.append(rf.display)
+    if depth >= _MAX_INCLUDE_DEPTH:
+        return
+    for name, loc in _include_lines(rf):
+        inc = catalog.find_file(name, group, loc, what="GLSL include")
+        if inc is not None:
+            _walk(catalog, group, inc, files, depth + 1)
+
+
+#: display path -> (modification time, its #include lines): what the build
+#: re-reads on every rebuild, bounded.
+_INCLUDE_LINES: dict[str, tuple[int, list[tuple[str, SourceLoc]]]] = {}
+_INCLUDE_LINES_MAX = 1024
+
+
+def _include_lines(rf: ResourceFile) -> list[tuple[str, SourceLoc]]:
+    mtime = rf.mtime_ns()
+    got = _INCLUDE_LINES.get(rf.display)
+    if got is not None and got[0] == mtime and mtime:
+        return got[1]
+    out = []
+    for n, line in enumerate(rf.read_text().splitlines(), 1):
+        m = _INCLUDE.match(line)
+        if m is not None:
+            out.append((m.group(1), SourceLoc(rf.display, n, line.find("#") + 1, line)))
+    if len(_INCLUDE_LINES) >= _INCLUDE_LINES_MAX:
+        _INCLUDE_LINES.pop(next(iter(_INCLUDE_LINES)))
+    _INCLUDE_LINES[rf.display] = (mtime, out)
+    return out
 
 
 class _Includes:

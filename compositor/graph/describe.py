@@ -68,6 +68,7 @@ def _surface(s: Surface) -> dict[str, Any]:
         "allocated": bool(s.needed) and not t.is_output,
         "reason": s.reason or None,
         "persistent": s.persistent, "persistent_reason": s.persistent_reason or None,
+        "persistence": s.persistence.name if s.persistence is not None else None,
         "segments": [{"first": g.first, "last": g.last, "slot": g.slot,
                       "versions": [v.number for v in g.versions]} for g in s.segments],
         "loc": _loc(t.loc),

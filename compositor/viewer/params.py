@@ -19,7 +19,6 @@ from typing import TYPE_CHECKING, Any, Iterable
 
 from compositor.errors import CompositorError
 from compositor.frontend.catalog import Catalog
-from compositor.frontend.materials import resolve_material
 from compositor.frontend.payloads import ResolvedPass
 from compositor.graph.model import RenderGraph
 from compositor.viewer.deps import scene_materials
@@ -70,7 +69,7 @@ def _passes(plan: RenderGraph, catalog: Catalog, scene: "Scene | None"
         if p.kind == "render_scene" and scene is not None:
             for material in sorted(scene_materials(catalog, scene, p)):
                 try:
-                    for rp in resolve_material(catalog, material, p.payload.scheme, p.loc):
+                    for rp in p.payload.materials.passes(material):
                         yield p.compositor, rp
                 except CompositorError:
                     continue

@@ -112,6 +112,7 @@ def test_persistence_is_decided_on_the_enum():
     rows = {t["name"]: t for t in describe(g)["textures"]}
     assert rows["kept"]["persistent_reason"] == "kept for readback"
     assert rows["shared"]["persistent_reason"] == Persistence.GLOBAL_SCOPE.message
+    assert rows["history"]["persistence"] == "READ_BEFORE_WRITE"
 
 
 def test_the_first_reason_to_persist_is_kept():
