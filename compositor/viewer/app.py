@@ -61,11 +61,10 @@ MESH_PREFIX = "file:"
 class ViewerOptions:
     resources: Path | None = None           # resources.cfg (default: the project's)
     locations: list[Path] = field(default_factory=list)
-    chain: str | None = None                # --chain (None: the SSAO sample, else the first chain)
-    technique: str | None = None
-    filter: str | None = None
-    modulate: bool = False
-    debug_view: str | None = None
+    chain: str | None = None                # --chain (None: the preset's, else the first chain)
+    #: The preset's start picks, checked against the scripts (the SSAO
+    #: preset's: ``technique``, ``filter``, ``modulate``, ``debug_view``).
+    picks: dict[str, Any] = field(default_factory=dict)
     sample: str | None = None               # --sample (default: the first of samples.cfg)
     mesh: Path | None = None                # --mesh instead of a sample
     camera: Camera | None = None            # --camera for the first scene
@@ -163,10 +162,9 @@ class ViewerApp:
         for loc in o.locations:
             self.resources.add_location(loc)
         self.preset: Preset = o.preset if o.preset is not None else default_preset()
-        choices = self.preset.choices(self.resources.catalog)
+        picks = self.preset.picks(self.resources.catalog, **o.picks)
         self.state = ViewerState.initial(
-            choices, scenes, first, technique=o.technique, filter=o.filter, modulate=o.modulate,
-            debug_view=o.debug_view, custom_chain=o.chain or None,
+            picks, scenes, first, custom_chain=o.chain or None,
             chains=browsable_chains(self.resources.catalog), size=self.window.framebuffer_size, vsync=o.vsync, show_ui=o.ui, timing=o.timing)
         for name, value in o.sets:
             self.state.set_param(name, value)
@@ -243,7 +241,7 @@ class ViewerApp:
         s = self.state
         if s.custom_chain is not None:
             return s.custom_chain
-        return self.preset.chain(self.resources.catalog, s)
+        return self.preset.chain(self.resources.catalog, s.picks)
 
     def _wanted(self) -> tuple:
         return (self.state.chain_key(), self.state.timing)
@@ -402,8 +400,9 @@ class ViewerApp:
             self._say(e.format())
         if decision.scripts_reloaded and not decision.blocking:
             catalog = self.resources.catalog
-            self.state.update_choices(self.preset.choices(catalog),
-                                      browsable_chains(catalog))
+            if self.state.picks is not None:
+                self.preset.refresh(self.state.picks, catalog)
+            self.state.update_chains(browsable_chains(catalog))
             # Declared ranges and labels may have changed with the scripts.
             self._rows_dirty = True
         if decision.scene_changed:

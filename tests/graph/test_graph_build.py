@@ -11,7 +11,7 @@ from compositor.errors import SourceLoc
 from compositor.frontend import BuildOptions, Catalog, build_graph
 from compositor.graph import describe, to_dot
 from compositor.frontend.payloads import SCENE_COMPOSITOR
-from compositor.graph.model import OUTPUT
+from compositor.graph.model import OUTPUT, Persistence
 from compositor.resource_groups import ResourceConfig
 
 SIZE = (64, 32)
@@ -170,7 +170,8 @@ def test_global_scope_texture_of_a_compositor_outside_the_chain():
     consumer = compositor("Cons", output(quad("T/Copy", (0, "g"))), refs=[ref("g", "Prod", "g")])
     g = build(catalog(producer, consumer), ["Cons"])
     s = surface(g, "Prod:g")
-    assert s.persistent and s.persistent_reason.startswith("global")
+    assert s.persistence is Persistence.GLOBAL_SCOPE
+    assert s.persistent_reason.startswith("global_scope")
     assert s.needed
 
 
