@@ -65,7 +65,7 @@ if TYPE_CHECKING:
     from compositor.eval.cluster import Runner
     from compositor.eval.evaluate import Target
     from compositor.eval.worker import ResourceSpec
-    from compositor.graph.chain import ChainLike
+    from compositor.frontend.chain import ChainLike
 
 #: How far above "no occlusion at all" a case's RMSE may go (see the module docstring).
 ERROR_MARGIN = 0.1

@@ -39,7 +39,7 @@ from compositor.eval.records import EvalRecord
 
 if TYPE_CHECKING:
     from compositor.eval.evaluate import Target
-    from compositor.graph.catalog import Catalog
+    from compositor.frontend.catalog import Catalog
 
 __all__ = ["DISTRIBUTIONS", "SWEEPS", "base_technique", "curve_of", "sweep_markdown",
            "sweep_plot", "sweep_targets"]
