@@ -46,8 +46,8 @@ from compositor.eval.records import EvalRecord
 if TYPE_CHECKING:
     from compositor.api import Graph, Resources
     from compositor.eval.radius import RadiusSpec
-    from compositor.graph.catalog import Catalog
-    from compositor.graph.chain import ChainLike
+    from compositor.frontend.catalog import Catalog
+    from compositor.frontend.chain import ChainLike
     from compositor.graph.model import RenderGraph
     from compositor.scene.model import Scene
 
