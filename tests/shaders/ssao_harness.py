@@ -85,7 +85,7 @@ def shader_source(file: str, defines: Mapping[str, object] | None = None) -> str
     expanded and defines inserted by :func:`compositor.gl.programs.load_source`
     (the program's ``preprocessor_defines``, then ``defines``, which win)."""
     from compositor.gl.programs import load_source
-    from compositor.graph.model import ResolvedProgram
+    from compositor.frontend.payloads import ResolvedProgram
 
     catalog = _catalog()
     name, stage = _program_of(file)
@@ -101,8 +101,8 @@ def expand_includes(text: str, name: str = "<test shader>") -> str:
     resource group, as :func:`shader_source` does for the sample's files
     (one include rule)."""
     from compositor.defs.model import GpuProgramDef
-    from compositor.gl.programs import _Includes
-    from compositor.graph.model import ResolvedProgram
+    from compositor.frontend.sources import _Includes
+    from compositor.frontend.payloads import ResolvedProgram
 
     catalog = _catalog()
     group = catalog.default_group
