@@ -12,8 +12,13 @@ Modules, one job each:
 - :mod:`.prepare`: a material pass made drawable (program, uniforms, samplers).
 - :mod:`.geometry`: the full-screen triangle and scene meshes.
 - :mod:`.renderstate`: a pass's render state, applied by difference.
-- :mod:`.timing`: query / fenced / off timing modes.
-- :mod:`.executor`: the frame as a flat list of prebuilt closures.
+- :mod:`.timing`: query / fenced / off timing modes (:class:`~.timing.PassTimer`).
+- :mod:`.framebuffers`: slot textures leased from the pool, the output, framebuffers.
+- :mod:`.passes`: pass types as plug-ins: a registry of recorders keyed by
+  the pass kind, one module per type (clear, render_scene, render_quad, ...).
+- :mod:`.scenedraws`: render_scene draws per scene, the MRT-mask specialisation.
+- :mod:`.overrides`: ``set_param`` values; :mod:`.convention`: GL's or OGRE's v.
+- :mod:`.executor`: orchestrates: the frame as a flat list of prebuilt closures.
 - :mod:`.frame`, :mod:`.readback`: images, textures and stats of a frame.
 - :mod:`.tracker`, :mod:`.rawgl`, :mod:`.caches`: object accounting, the few
   raw GL calls moderngl lacks, the caches graphs share.
@@ -30,7 +35,7 @@ Conventions shaders rely on (details in the module named):
   camera's view and projection are the camera's (autoparams).
 - G-buffer specialisation: ``#define COMPOSITOR_MRT_MASK <bits>`` after
   ``#version`` for scene programs rendering into an MRT of which some
-  surfaces are unused (executor).
+  surfaces are unused (scenedraws).
 - Textures are stored bottom row first as GL does; readback flips, so
   arrays have the top row first. Image files are uploaded in file order
   (texel row y is file row y), as OGRE does (textures).

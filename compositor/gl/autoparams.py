@@ -25,7 +25,7 @@ Conventions (documented because shaders depend on them):
   of view in radians; ``render_target_flipping`` is 1, or -1 for a target
   stored top row first.
 - OGRE's v convention (geometry ``scene/flip``, ``quad/flip``: a graph of
-  OGRE's quad programs, see :func:`compositor.gl.executor.uses_ogre_convention`):
+  OGRE's quad programs, see :func:`compositor.gl.convention.uses_ogre_convention`):
   a render target other than the output is stored top row first, as OGRE's
   GL render systems store it, so every matrix that ends in clip space
   (``projection``, ``viewproj``, ``worldviewproj``; the quad's

@@ -67,3 +67,12 @@ def numpy_dtype(storage: str) -> str:
     _, dtype, _ = texture_args(storage)
     return {"f1": "u1", "f2": "f2", "f4": "f4", "nu2": "u2", "u1": "u1", "u2": "u2",
             "u4": "u4", "i1": "i1", "i2": "i2", "i4": "i4"}[dtype]
+
+
+def is_integer_storage(storage: str) -> bool:
+    """Integer textures must be sampled with nearest filtering (and written
+    by an integer fragment output)."""
+    if storage.startswith("depth"):
+        return False
+    _, dtype, _ = texture_args(storage)
+    return dtype[0] in "ui"

@@ -12,16 +12,30 @@ intermediate texture may have been overwritten by the end of the frame;
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from compositor.errors import GraphError
-from compositor.gl.readback import read_framebuffer, read_texture, save_image
-from compositor.graph.model import DEPTH
+from compositor.gl.readback import read_texture, save_image
+from compositor.graph.model import DEPTH, PassNode, RenderGraph, Segment
 
-if TYPE_CHECKING:
-    from compositor.gl.executor import Executor
+
+class FrameSource(Protocol):
+    """What a frame reads of the executor that rendered it (its public side)."""
+
+    graph: RenderGraph
+    timing: str
+    ogre_v: bool
+
+    @property
+    def frame_number(self) -> int: ...
+    @property
+    def released(self) -> bool: ...
+    @property
+    def renderer(self) -> str: ...
+    def read_output(self) -> np.ndarray: ...
+    def segment_texture(self, seg: Segment) -> Any: ...
 
 
 class Frame:
@@ -37,21 +51,21 @@ class Frame:
     :attr:`image`, once read, stays).
     """
 
-    def __init__(self, executor: "Executor", number: int, records: list, frame_ms: float) -> None:
-        self._ex = executor
+    def __init__(self, source: FrameSource, number: int,
+                 passes: list[tuple[PassNode, float, float]], frame_ms: float) -> None:
+        """``passes``: (pass, cpu seconds, gpu seconds) of each pass run."""
+        self._ex = source
         self.number = number
         self.frame_ms = frame_ms
-        self.timing = executor.timing
-        index = {id(r): i for i, r in enumerate(executor.records)}
-        self._passes = [(r.node, executor._cpu[index[id(r)]], executor._gpu[index[id(r)]])
-                        for r in records]
+        self.timing = source.timing
+        self._passes = list(passes)
         self._image: np.ndarray | None = None
         # The api.Graph that rendered it (set there): the graph, whose textures
         # this frame reads, lives at least as long as the frame.
         self._graph: Any = None
 
     def _check(self) -> None:
-        if self._ex._released:
+        if self._ex.released:
             raise GraphError("the graph of this frame was released")
         if self._ex.frame_number != self.number + 1:
             raise GraphError(f"frame {self.number} is stale: frame {self._ex.frame_number - 1} "
@@ -62,13 +76,7 @@ class Frame:
         """The output, H x W x C float32 (C: channels of the output format)."""
         if self._image is None:
             self._check()
-            ex = self._ex
-            out = ex.graph.output.surfaces[0]
-            if ex.output_texture is None:
-                self._image = read_framebuffer(ex._screen, 4, ex.graph.size, ex.glctx.raw)
-            else:
-                self._image = read_texture(ex.output_texture, out.desc.storage,
-                                           out.format.channels)
+            self._image = self._ex.read_output()
         return self._image
 
     def texture(self, name: str, mrt: int | str = 0) -> np.ndarray:
@@ -98,10 +106,7 @@ class Frame:
         if not seg.intact_at_end:
             raise GraphError(f"'{s.name}' shares its memory with a texture written later in the "
                              f"frame; compile the chain with keep=['{tex.key}'] to read it back")
-        if tex.is_output:
-            phys = self._ex.output_depth
-        else:
-            phys = self._ex.slot_textures[seg.slot]
+        phys = self._ex.segment_texture(seg)
         if phys is None:
             raise GraphError(f"'{s.name}' has no texture to read (a window's depth buffer)")
         img = read_texture(phys, s.desc.storage, s.format.channels)
@@ -132,7 +137,7 @@ class Frame:
         return {
             "frame": self.number,
             "timing": self.timing,
-            "renderer": self._ex.glctx.renderer,
+            "renderer": self._ex.renderer,
             "chain": list(g.chain),
             "size": list(g.size),
             "frame_ms": self.frame_ms,

@@ -1,0 +1,10 @@
+"""Pass types as plug-ins: one module per pass type, each registering its
+recorder with :func:`~compositor.gl.passes.registry.register`.
+
+Importing this package registers the built-in ones.
+"""
+from compositor.gl.passes import clear, render_quad, render_scene  # noqa: F401  (register)
+from compositor.gl.passes.registry import (Draw, Record, Recorder, kinds, recorder_for,
+                                           register, unregister)
+
+__all__ = ["Draw", "Record", "Recorder", "kinds", "recorder_for", "register", "unregister"]

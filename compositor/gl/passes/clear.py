@@ -1,0 +1,33 @@
+"""``clear``: clears the surfaces it writes that are needed (colour, depth),
+to the pass's values, or to the scene's background (``colour_value auto``
+and the plain scene's clear)."""
+from __future__ import annotations
+
+from compositor.gl.passes.context import PassContext
+from compositor.gl.passes.registry import Record, register
+from compositor.graph.model import PassNode
+
+_NO_COLOUR = (False, False, False, False)
+
+
+def record_clear(p: PassNode, pc: PassContext) -> Record:
+    f, colour, depth = pc.framebuffers.for_pass(p)
+    has_colour = "colour" in p.clear_buffers and (any(v is not None for v in colour)
+                                                 or p.target_texture.is_output)
+    has_depth = "depth" in p.clear_buffers and (depth is not None
+                                                or (p.target_texture.is_output
+                                                    and pc.framebuffers.screen is not None))
+    masks = ((True,) * 4 if has_colour else _NO_COLOUR, has_depth)
+    fixed = p.clear_colour
+    d = 1.0 if p.clear_depth is None else float(p.clear_depth)
+    fbo = f.fbo
+    fs = pc.frame
+
+    def run() -> None:
+        f.set_masks(masks)
+        c = fixed if fixed is not None else fs.background
+        fbo.clear(c[0], c[1], c[2], c[3], depth=d)
+    return Record(p, run)
+
+
+register("clear", record_clear)

@@ -1,0 +1,55 @@
+"""``render_quad``: one full-screen draw per pass of the material (OGRE's
+quad or one triangle, see :mod:`compositor.gl.geometry`), with the
+material pass's render state."""
+from __future__ import annotations
+
+import re
+
+from compositor.gl.formats import is_integer_storage
+from compositor.gl.passes.context import PassContext
+from compositor.gl.passes.draw import draw_run
+from compositor.gl.passes.registry import Draw, Record, register
+from compositor.graph.model import GraphWarning, PassNode
+
+#: A fragment output of integer type, which an integer target needs.
+_INTEGER_OUTPUT = re.compile(r"\bout\s+(?:(?:highp|mediump|lowp|flat)\s+)*"
+                             r"(?:[iu]vec[234]|u?int)\b")
+
+
+def record_render_quad(p: PassNode, pc: PassContext) -> Record:
+    f, _, depth = pc.framebuffers.for_pass(p)
+    rec = Record(p, lambda: None)
+    rec.draws = _quad_draws(p, pc, depth is not None)
+    rec.run = draw_run(f, rec, pc)
+    return rec
+
+
+def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
+    target = (p.target_texture.width, p.target_texture.height)
+    aspect = target[0] / target[1]
+    draws = []
+    integer = [s.format.name for s in p.target_texture.surfaces
+               if is_integer_storage(s.desc.storage)]
+    vaos = pc.quad_vaos
+    for rp in p.material_passes:
+        pp = pc.preparer.prepare(rp, pc.geometry("quad", p), target, has_depth,
+                                 pc.unit_textures(rp))
+        pc.keep(pp)
+        frag = pp.cp.stages.get("fragment")
+        if integer and frag is not None and not _INTEGER_OUTPUT.search(frag.text):
+            pc.preparer.warnings.append(GraphWarning(
+                f"pass '{p.name}' renders into {', '.join(integer)} but program "
+                f"'{frag.program}' writes no integer output (out ivec4/uvec4): GL leaves "
+                f"the values undefined", p.loc))
+        key = (id(pp.cp), p.quad_normals, aspect)
+        vao = vaos.get(key)
+        if vao is None:
+            vao = pc.quad.vertex_array(pp.cp.program, pp.cp.attributes, p.quad_normals,
+                                       aspect)
+            vaos[key] = vao
+        draws.append(Draw(pp, vao, pp.state, (pp.state.colour_mask, pp.state.depth_mask),
+                          pc.quad.mode))
+    return draws
+
+
+register("render_quad", record_render_quad)

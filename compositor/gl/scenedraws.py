@@ -1,0 +1,171 @@
+"""Scene draws: the draws of the graph's ``render_scene`` passes for one scene.
+
+Made the first time a scene is rendered and again when it changes (meshes
+added, removed, replaced or re-materialed). Each mesh is drawn with its
+material's technique for the pass's ``material_scheme`` (render queue 50,
+OGRE's main queue, when it lies in the pass's ``first/last_render_queue``);
+a material without a technique of that scheme is replaced by the scheme's
+fallback material (see :meth:`compositor.graph.catalog.Catalog.scheme_fallback`),
+else drawn with its first technique, as OGRE does. A material no script
+defines is drawn with ``BaseWhite``, with a warning in :attr:`SceneDraws.warnings`.
+
+G-buffer specialisation: when a ``render_scene`` pass renders into an MRT
+some of whose surfaces no later live pass reads, those surfaces are not
+allocated (see :mod:`compositor.gl.framebuffers`) and the programs of the
+scene's materials are compiled with ``#define COMPOSITOR_MRT_MASK <bitmask>``
+after the ``#version`` line (bit i set: surface i is used). A shader may
+test it to skip work (``#if defined(COMPOSITOR_MRT_MASK) && (COMPOSITOR_MRT_MASK & 2) == 0``);
+one that does not know it works unchanged.
+
+Passes sharing a material, scheme, mask, target size and geometry share the
+prepared material passes; vertex arrays are shared per mesh and program.
+"""
+from __future__ import annotations
+
+import weakref
+
+import moderngl
+
+from compositor.errors import GraphError
+from compositor.gl.geometry import MeshBuffers
+from compositor.gl.passes.context import PassContext
+from compositor.gl.passes.registry import Draw, Record
+from compositor.gl.prepare import PreparedPass
+from compositor.graph.materials import resolve_material
+from compositor.graph.model import PassNode
+from compositor.scene.model import Scene
+
+#: OGRE's main render queue, where every mesh of a scene is.
+RENDER_QUEUE_MAIN = 50
+#: The material of a mesh whose material no script defines (OGRE's choice).
+FALLBACK_MATERIAL = "BaseWhite"
+
+
+class SceneDraws:
+    def __init__(self) -> None:
+        self._pc: PassContext | None = None
+        self._records: list[Record] = []
+        #: Warnings of the scenes drawn so far (a material no script defines).
+        self.warnings: list[str] = []
+        self._scene_ref: weakref.ref | None = None
+        self._scene_key: tuple | None = None
+        self._meshes: list[MeshBuffers] = []
+        self.prepared: list[PreparedPass] = []
+        self._vaos: list[moderngl.VertexArray] = []
+
+    def bind(self, pc: PassContext) -> None:
+        self._pc = pc
+
+    def add(self, rec: Record) -> None:
+        """A render_scene record whose draws this fills per scene."""
+        self._records.append(rec)
+
+    def current(self, scene: Scene) -> bool:
+        return (self._scene_ref is not None and self._scene_ref() is scene
+                and self._scene_key == scene_key(scene))
+
+    def prepare(self, scene: Scene) -> None:
+        """Make the draws of ``scene`` (the previous scene's are released after
+        the new ones are made, so programs both use stay compiled)."""
+        old = (self._meshes, self.prepared, self._vaos)
+        self._meshes, self.prepared, self._vaos = [], [], []
+        self._scene_ref = self._scene_key = None
+        try:
+            self._prepare(scene)
+        except BaseException:
+            # Nothing half-made may be drawn: the next render prepares again.
+            self.release()
+            raise
+        finally:
+            self._release_objects(*old)
+
+    def _prepare(self, scene: Scene) -> None:
+        pc = self._pc
+        assert pc is not None
+        self._meshes = [MeshBuffers(pc.ctx, pc.tracker, m) for m in scene.meshes]
+        cache: dict[tuple, list[PreparedPass]] = {}
+        vaos: dict[tuple, moderngl.VertexArray] = {}
+        for rec in self._records:
+            p = rec.node
+            rec.draws = []
+            if not p.visibility_mask or not (p.first_render_queue <= RENDER_QUEUE_MAIN
+                                             <= p.last_render_queue):
+                continue
+            target = (p.target_texture.width, p.target_texture.height)
+            has_depth = any(v.surface.is_depth for v in p.reads)
+            n = len(p.target_texture.surfaces)
+            full = (1 << n) - 1
+            defines = ({"COMPOSITOR_MRT_MASK": str(p.mrt_mask)}
+                       if n > 1 and p.mrt_mask != full else None)
+            for mi, mesh in enumerate(scene.meshes):
+                material = self._material(scene, mesh.name, mesh.material, p)
+                geometry = pc.geometry("scene", p)
+                key = (material, p.scheme, p.mrt_mask if defines else -1, target, has_depth,
+                       geometry)
+                passes = cache.get(key)
+                if passes is None:
+                    passes = []
+                    for rp in resolve_material(pc.catalog, material, p.scheme, p.loc):
+                        pp = pc.preparer.prepare(rp, geometry, target, has_depth,
+                                                 pc.unit_textures(rp), defines)
+                        self.prepared.append(pp)
+                        pc.overrides.apply(pp)
+                        passes.append(pp)
+                    cache[key] = passes
+                for pp in passes:
+                    vkey = (mi, id(pp.cp))
+                    vao = vaos.get(vkey)
+                    if vao is None:
+                        vao = self._meshes[mi].vertex_array(pp.cp.program, pp.cp.attributes)
+                        vaos[vkey] = vao
+                        self._vaos.append(vao)
+                    rec.draws.append(Draw(pp, vao, pp.state,
+                                          (pp.state.colour_mask, pp.state.depth_mask)))
+        self._scene_ref = weakref.ref(scene)
+        self._scene_key = scene_key(scene)
+
+    def _material(self, scene: Scene, mesh: str, name: str, p: PassNode) -> str:
+        catalog = self._pc.catalog
+        mat = catalog.materials.get(name)
+        if mat is None and name != FALLBACK_MATERIAL:
+            # A scene's material names map to script materials by name; one
+            # no script defines is drawn as OGRE draws it, with BaseWhite.
+            from compositor.graph.lookup import suggest
+            warning = (f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', which "
+                       f"is not defined{suggest(name, catalog.materials)}; drawn with "
+                       f"{FALLBACK_MATERIAL}")
+            if warning not in self.warnings:
+                self.warnings.append(warning)
+            name = FALLBACK_MATERIAL
+            mat = catalog.materials.get(name)
+        if mat is None:
+            from compositor.graph.lookup import suggest
+            raise GraphError(f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', "
+                             f"which is not defined{suggest(name, catalog.materials)}")
+        scheme = p.scheme or "Default"
+        if p.scheme_fallback and not any(t.scheme == scheme for t in mat.techniques):
+            return p.scheme_fallback
+        return name
+
+    def _release_objects(self, meshes, prepared, vaos) -> None:
+        pc = self._pc
+        for vao in vaos:
+            pc.tracker.release(vao)
+        for pp in prepared:
+            pc.preparer.release(pp)
+        for m in meshes:
+            m.release()
+
+    def release(self) -> None:
+        if self._pc is not None:
+            self._release_objects(self._meshes, self.prepared, self._vaos)
+        self._meshes, self.prepared, self._vaos = [], [], []
+        for rec in self._records:
+            rec.draws = []
+        self._scene_ref = None
+        self._scene_key = None
+
+
+def scene_key(scene: Scene) -> tuple:
+    """Changes when meshes are added, removed, replaced or re-materialed."""
+    return tuple((id(m), id(m.vertices), m.material) for m in scene.meshes)
