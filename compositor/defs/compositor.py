@@ -351,6 +351,7 @@ def _thread_groups(t: ComputePassDef, p: Prop, c: Ctx) -> None:
     if min(vals) == 0:
         raise BadValue(p.values[vals.index(0)], "thread group counts must be at least 1")
     t.thread_groups = vals
+    t.thread_groups_loc = p.loc(p.values[0])
 
 
 @_for("clear", "render_scene", "render_quad", "stencil", "compute")

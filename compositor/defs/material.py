@@ -134,6 +134,12 @@ def _tex_coord_set(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
     t.tex_coord_set = integer(p, 0, c, "a non-negative integer", unsigned=True)
 
 
+def _unordered_access_mip(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
+    # The unit is bound as an image (load/store) of this mip level, at the
+    # image unit of the same index, as OGRE's GL3+ binds it.
+    t.unordered_access_mip = integer(p, 0, c, "a mip level", unsigned=True)
+
+
 def _sampler_ref(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
     t.sampler_ref = p.values[0].value
 
@@ -196,7 +202,7 @@ TEXTURE_UNIT = KeywordTable("texture_unit", {
     "scale": keep(2, 2, "U V", check_numbers()),
     "wave_xform": keep(6, 6, "TYPE WAVE BASE FREQUENCY PHASE AMPLITUDE", _check_wave),
     "transform": keep(16, 16, "16 numbers", check_numbers()),
-    "unordered_access_mip": keep(1, 1, "MIP", check_numbers()),
+    "unordered_access_mip": Keyword(_unordered_access_mip, 1, 1, "MIP"),
 }, objects=("texture_source",))
 
 

@@ -93,6 +93,9 @@ class SamplerDef:
     mipmap_bias: float = 0.0
     compare: bool = False
     comp_func: str = "less_equal"
+    #: ``unordered_access_mip N``: bound as an image of mip N (compute programs
+    #: load and store it), not sampled; None: sampled.
+    unordered_access_mip: int | None = None
     origin: str = ""
     loc: SourceLoc = _NOWHERE
 
@@ -369,6 +372,8 @@ class ComputePassDef:
     inputs: list[QuadInputDef] = field(default_factory=list)
     identifier: int = 0
     loc: SourceLoc = _NOWHERE
+    #: Where ``thread_groups`` is written (for "out of GL's limits").
+    thread_groups_loc: SourceLoc | None = field(default=None, compare=False, repr=False)
 
 
 CompositorPassDef = Union[ClearPassDef, RenderScenePassDef, RenderQuadPassDef,

@@ -160,7 +160,7 @@ class Preparer:
                 target: tuple[int, int], units: list[UnitTexture | None]) -> None:
         params: dict[str, tuple[ParamDef, str]] = {}
         for stage in ("vertex", "geometry", "tessellation_hull", "tessellation_domain",
-                      "fragment"):
+                      "fragment", "compute"):
             prog = rp.programs.get(stage)
             if prog is None:
                 continue

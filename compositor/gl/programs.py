@@ -38,7 +38,7 @@ _INCLUDE = re.compile(r'^\s*#\s*include\s+["<]([^">]+)[">]')
 _VERSION = re.compile(r"^\s*#\s*version\b")
 _STAGE_ARG = {"vertex": "vertex_shader", "fragment": "fragment_shader",
               "geometry": "geometry_shader", "tessellation_hull": "tess_control_shader",
-              "tessellation_domain": "tess_evaluation_shader"}
+              "tessellation_domain": "tess_evaluation_shader", "compute": "compute_shader"}
 _SECTION = {v: k for k, v in _STAGE_ARG.items()}
 # Mesa "0:12(5): error: ...", AMD/Intel "ERROR: 0:12: ...", NVIDIA "0(12) : error ..."
 _ERROR_LINE = (re.compile(r"^\s*\d+:(\d+)\(\d+\):\s*(?:error|warning)?:?\s*(.*)$"),
@@ -154,7 +154,8 @@ class _Includes:
 @dataclass(eq=False)
 class CachedProgram:
     key: tuple
-    program: moderngl.Program
+    #: A moderngl Program, or a ComputeShader for a compute program.
+    program: moderngl.Program | moderngl.ComputeShader
     stages: dict[str, StageSource]
     refs: int = 0
     #: Active uniforms: name -> moderngl Uniform.
@@ -222,7 +223,15 @@ class ProgramCache:
                  loc: SourceLoc | None) -> CachedProgram:
         kwargs = {_STAGE_ARG[s]: src.text for s, src in stages.items()}
         try:
-            prog = self.ctx.program(**kwargs)
+            if "compute" in stages:
+                # A compute program is a program of its one stage (GL 4.3).
+                if len(stages) != 1:
+                    raise ShaderError("a compute program links with no other stage",
+                                      program=stages["compute"].program, material=material,
+                                      loc=loc)
+                prog = self.ctx.compute_shader(stages["compute"].text)
+            else:
+                prog = self.ctx.program(**kwargs)
         except moderngl.Error as exc:
             raise _shader_error(str(exc), stages, material, loc) from None
         self.tracker.add("program", prog)

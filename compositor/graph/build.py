@@ -22,16 +22,16 @@ from dataclasses import dataclass, field
 from typing import Sequence
 
 from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechniqueDef,
-                                   CompositorTextureDef, RenderQuadPassDef, RenderScenePassDef,
-                                   TargetDef, TextureUnitDef)
+                                   CompositorTextureDef, ComputePassDef, RenderQuadPassDef,
+                                   RenderScenePassDef, TargetDef, TextureUnitDef)
 from compositor.errors import GraphError, SourceLoc
 from compositor.graph.catalog import Catalog
 from compositor.graph.chain import ChainLike, chain_spec
 from compositor.graph.lookup import suggest
 from compositor.graph.materials import resolve_material
-from compositor.graph.model import (OUTPUT, SCENE_COMPOSITOR, CulledDeclaration, GraphWarning,
-                                    Instance, LogicalTexture, PassNode, RenderGraph, Surface,
-                                    UnitBinding)
+from compositor.graph.model import (OUTPUT, SCENE_COMPOSITOR, ComputePass, CulledDeclaration,
+                                    GraphWarning, Instance, LogicalTexture, PassNode, RenderGraph,
+                                    ResolvedPass, Surface, UnitBinding)
 from compositor.graph.pixelformat import UnknownFormat, lookup
 from compositor.graph.textures import Limits, SurfaceFactory, declare
 
@@ -348,9 +348,11 @@ class _Emitter:
             self._scene_fallback(node, p.loc)
         elif isinstance(p, RenderQuadPassDef):
             self._quad(inst, node, p, scheme)
+        elif isinstance(p, ComputePassDef):
+            self._compute(inst, node, p, scheme)
         else:
             raise GraphError(f"pass {p.type} is not supported by this renderer (supported: "
-                             f"clear, render_scene, render_quad)", p.loc)
+                             f"clear, render_scene, render_quad, compute)", p.loc)
         self.passes.append(node)
 
     def _scene_fallback(self, node: PassNode, loc: SourceLoc | None) -> None:
@@ -369,7 +371,43 @@ class _Emitter:
             raise GraphError(f"unknown quad_normals '{p.quad_normals}'", p.loc)
         node.material = p.material
         node.quad_normals = p.quad_normals
+        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
+                                  resolve_ref=self._ref_resolver(inst))
+        self._bind_inputs(inst, p, passes)
+        self._check_units(p.material, passes)
+        node.material_passes = passes
 
+    def _compute(self, inst: Instance, node: PassNode, p: ComputePassDef, scheme: str) -> None:
+        if not p.material:
+            raise GraphError("compute pass has no material", p.loc)
+        node.material = p.material
+        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
+                                  resolve_ref=self._ref_resolver(inst), compute=True)
+        self._bind_inputs(inst, p, passes)
+        self._check_units(p.material, passes)
+        for rp in passes:
+            for u in rp.units:
+                if ComputePass.is_image(u) and u.kind == "file":
+                    raise GraphError(f"material '{p.material}': texture unit {u.unit} is an "
+                                     f"image (unordered_access_mip) of the file '{u.file}'; a "
+                                     f"compute pass stores only into compositor textures "
+                                     f"(bind one with 'input {u.unit} TEXTURE')", u.loc)
+                if ComputePass.is_image(u) and u.defn.unordered_access_mip != 0:
+                    raise GraphError(f"material '{p.material}': unordered_access_mip "
+                                     f"{u.defn.unordered_access_mip}: compositor textures have "
+                                     f"one mip level here (0)", u.loc)
+        if not any(ComputePass.is_image(u) and u.kind == "surface"
+                   for rp in passes for u in rp.units):
+            # OGRE's Compute sample binds its image in C++: in the compositor
+            # alone, the dispatch stores into nothing.
+            self.warnings.append(GraphWarning(
+                f"compute pass of material '{p.material}' binds no image (a texture_unit with "
+                f"unordered_access_mip and an 'input' texture): it writes nothing, so it is "
+                f"culled", p.loc))
+        node.payload = ComputePass(p.material, passes, tuple(p.thread_groups),
+                                   p.thread_groups_loc or p.loc)
+
+    def _ref_resolver(self, inst: Instance):
         def resolve_ref(tu: TextureUnitDef) -> Surface | None:
             ref = tu.compositor_ref
             if ref is None:
@@ -379,9 +417,11 @@ class _Emitter:
                                    else tu.loc, what="content_type compositor",
                                    allow_local=True)
             return self._surface(tex, ref.mrt, ref.loc if ref.loc.line else tu.loc)
+        return resolve_ref
 
-        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
-                                  resolve_ref=resolve_ref)
+    def _bind_inputs(self, inst: Instance, p: RenderQuadPassDef | ComputePassDef,
+                     passes: list[ResolvedPass]) -> None:
+        """``input N TEXTURE [MRT]``: the surface texture unit N reads."""
         for inp in p.inputs:
             tex = self._texture(inst, inp.name, inp.loc, f"input {inp.index}")
             surface = self._surface(tex, inp.mrt, inp.loc)
@@ -396,15 +436,17 @@ class _Emitter:
                 raise GraphError(f"input {inp.index} '{inp.name}': material '{p.material}' has no "
                                  f"texture unit {inp.index} (its pass has {counts} texture "
                                  f"unit{'s' if counts != '1' else ''})", inp.loc)
+
+    def _check_units(self, material: str, passes: list[ResolvedPass]) -> None:
         for rp in passes:
             if len(rp.units) > self.limits.max_texture_units:
-                raise GraphError(f"material '{p.material}' uses {len(rp.units)} texture units; "
+                raise GraphError(f"material '{material}' uses {len(rp.units)} texture units; "
                                  f"this GL has {self.limits.max_texture_units}", rp.defn.loc)
             for u in rp.units:
                 if u.kind == "none":
-                    self._ignored(f"material '{p.material}': texture unit {u.unit} has no "
-                                  f"texture (it samples black)", u.loc)
-        node.material_passes = passes
+                    what = ("is an image with no texture (stores into it are lost)"
+                            if ComputePass.is_image(u) else "has no texture (it samples black)")
+                    self._ignored(f"material '{material}': texture unit {u.unit} {what}", u.loc)
 
     def _ignored(self, message: str, loc: SourceLoc | None) -> None:
         """Something the script asks for that is left out: an error unless the

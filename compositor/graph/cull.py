@@ -80,6 +80,8 @@ def cull(graph: RenderGraph) -> None:
 def _pass_reason(p: PassNode) -> str:
     readers = [r for v in p.writes for r in v.readers]
     targets = sorted({v.surface.texture.key for v in p.writes}) or [p.target]
+    if not p.writes and p.type == "compute":
+        return "stores into no image (no texture_unit with unordered_access_mip and an input)"
     if not p.writes:
         return f"writes nothing that exists ({', '.join(targets)} has no such buffers)"
     if not readers:

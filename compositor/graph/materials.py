@@ -90,7 +90,22 @@ def _glsl_variant(catalog: Catalog, defn: GpuProgramDef, ref: ProgramRefDef, mat
                       f"({'; '.join(reasons) or 'no delegates'})", defn.loc)
 
 
-def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef) -> dict[str, ResolvedProgram]:
+_DRAW_STAGES = ("vertex", "fragment", "geometry", "tessellation_hull", "tessellation_domain")
+
+
+def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef, compute: bool = False
+                ) -> dict[str, ResolvedProgram]:
+    if compute:
+        # A compute pass's material runs its compute program and nothing else.
+        ref = p.programs.get("compute")
+        if ref is None:
+            raise Unsupported(f"material '{material.name}' has a pass without a compute "
+                              f"program (compute_program_ref); a compute pass needs one", p.loc)
+        other = next((r for s, r in p.programs.items() if s != "compute"), None)
+        if other is not None:
+            raise Unsupported(f"{other.stage} program '{other.name}' in the material of a "
+                              f"compute pass: only its compute program runs", other.loc)
+        return {"compute": resolve_program(catalog, ref, material.name)}
     if "vertex" not in p.programs or "fragment" not in p.programs:
         missing = [s for s in ("vertex", "fragment") if s not in p.programs]
         raise Unsupported(f"material '{material.name}' has a pass without a "
@@ -98,14 +113,14 @@ def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef) -> dict[str
                           f"supported (give it GLSL programs)", p.loc)
     out = {}
     for stage, ref in p.programs.items():
-        if stage not in ("vertex", "fragment", "geometry", "tessellation_hull",
-                         "tessellation_domain"):
+        if stage not in _DRAW_STAGES:
             raise Unsupported(f"{stage} programs are not supported in a draw pass", ref.loc)
         out[stage] = resolve_program(catalog, ref, material.name)
     return out
 
 
-def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
+def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = "",
+                     compute: bool = False
                      ) -> tuple[TechniqueDef, list[dict[str, ResolvedProgram]]]:
     """The technique OGRE would draw ``material`` with in ``scheme``, with the
     programs of each of its passes. Raises GraphError naming why none fits."""
@@ -118,7 +133,7 @@ def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
     reasons: list[Unsupported] = []
     for tech in in_scheme:
         try:
-            return tech, [_check_pass(catalog, material, p) for p in tech.passes]
+            return tech, [_check_pass(catalog, material, p, compute) for p in tech.passes]
         except Unsupported as exc:
             reasons.append(exc)
     if not material.techniques:
@@ -130,18 +145,19 @@ def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
 
 def resolve_material(catalog: Catalog, name: str, scheme: str, loc: SourceLoc | None,
                      resolve_ref: CompositorRefResolver | None = None,
-                     what: str = "material") -> list[ResolvedPass]:
+                     what: str = "material", compute: bool = False) -> list[ResolvedPass]:
     """The passes ``name`` draws with in ``scheme``, texture units resolved.
 
     ``resolve_ref`` turns a ``content_type compositor`` unit into the surface
     it reads (the graph builder knows the chain); without one such a unit is
-    an error.
+    an error. ``compute``: the material of a compute pass (its passes run a
+    compute program only).
     """
     material = catalog.materials.get(name)
     if material is None:
         raise GraphError(f"{what} '{name}' is not defined{suggest(name, catalog.materials)}",
                          loc)
-    tech, programs = choose_technique(catalog, material, scheme)
+    tech, programs = choose_technique(catalog, material, scheme, compute)
     group = catalog.group_of_material(name)
     out = []
     for i, (p, progs) in enumerate(zip(tech.passes, programs)):

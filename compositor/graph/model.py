@@ -30,7 +30,7 @@ Nothing here holds a GL object or parses text.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 from compositor.defs.model import (CompositorDef, CompositorPassDef, CompositorTechniqueDef,
                                    CompositorTextureDef, GpuProgramDef, MaterialDef, ParamDef,
@@ -224,7 +224,25 @@ class ResolvedPass:
 # Passes
 # --------------------------------------------------------------------------
 
-PassType = Literal["clear", "render_scene", "render_quad"]
+PassType = Literal["clear", "render_scene", "render_quad", "compute", "stencil"]
+
+
+@dataclass
+class ComputePass:
+    """``pass compute``: dispatches of the material's compute programs.
+
+    Texture units with ``unordered_access_mip`` are images the programs load
+    and store (a read and a partial write of the surface bound to them);
+    the others are sampled (reads)."""
+
+    material: str
+    passes: list[ResolvedPass] = field(default_factory=list)
+    thread_groups: tuple[int, int, int] = (1, 1, 1)
+    thread_groups_loc: SourceLoc | None = None
+
+    @staticmethod
+    def is_image(u: UnitBinding) -> bool:
+        return u.defn is not None and getattr(u.defn, "unordered_access_mip", None) is not None
 
 
 @dataclass(eq=False)
@@ -241,6 +259,9 @@ class PassNode:
     reads: list[Version] = field(default_factory=list)
     writes: list[Version] = field(default_factory=list)
     only_initial: bool = False
+    #: What the recorder of a kind the fields below do not describe reads
+    #: (compute: a ComputePass); opaque to the graph.
+    payload: Any = None
     # -- clear --
     clear_colour: tuple[float, float, float, float] | None = None   # None: scene background
     clear_depth: float | None = None

@@ -12,6 +12,9 @@ What a pass reads and writes, by type:
 - ``render_scene``: a partial write of every colour surface and of depth
   (geometry covers only part of the target), and a read of the depth it
   tests against.
+- ``compute``: reads the surfaces its texture units sample, and reads and
+  partially writes those bound as images (``unordered_access_mip``: a
+  dispatch may store into some texels only); its target is not touched.
 - ``render_quad``: reads the surfaces its texture units sample; writes the
   colour surfaces, fully unless its first material pass blends, masks colour
   writes, rejects by alpha or tests against the target's depth (then texels
@@ -21,7 +24,8 @@ What a pass reads and writes, by type:
 """
 from __future__ import annotations
 
-from compositor.graph.model import GraphWarning, PassNode, RenderGraph, Surface, Version
+from compositor.graph.model import (ComputePass, GraphWarning, PassNode, RenderGraph, Surface,
+                                    Version)
 from compositor.graph.textures import SurfaceFactory
 
 
@@ -88,6 +92,9 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
         if depth is not None:
             _write(p, depth, partial=True)
         return
+    if p.type == "compute":
+        _wire_compute(p)
+        return
     # render_quad: sampled inputs first, so a pass reading its own target
     # reads the version before its write.
     sampled = []
@@ -111,3 +118,15 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
         _write(p, s, partial=not opaque)
     if writes_depth:
         _write(p, depth, partial=True)
+
+
+def _wire_compute(p: PassNode) -> None:
+    images = []
+    for rp in p.payload.passes:
+        for u in rp.units:
+            if u.kind == "surface" and u.surface is not None:
+                u.version = _read(p, u.surface)
+                if ComputePass.is_image(u) and u.surface not in images:
+                    images.append(u.surface)
+    for s in images:
+        _write(p, s, partial=True)

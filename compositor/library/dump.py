@@ -58,6 +58,8 @@ def _texture_unit(tu: TextureUnitDef) -> dict:
                              tu.compositor_ref.mrt]
     out.update(tex_coord_set=tu.tex_coord_set, address_mode=list(tu.address_mode),
                filtering=list(tu.filtering), sampler_ref=tu.sampler_ref)
+    if tu.unordered_access_mip is not None:
+        out["unordered_access_mip"] = tu.unordered_access_mip
     return out
 
 

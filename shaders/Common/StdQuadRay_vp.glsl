@@ -1,6 +1,6 @@
 #version 330 core
 // GL's convention (v = 0 at the bottom row of render targets; see
-// compositor.gl.executor.uses_ogre_convention): this project's own quads.
+// compositor.gl.convention.uses_ogre_convention): this project's own quads.
 #pragma compositor_convention(gl)
 // Compositor/StdQuadRay_vp: StdQuad_vp plus the far-corner ray.
 //

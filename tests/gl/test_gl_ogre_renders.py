@@ -40,9 +40,13 @@ BELOW = {
 #: the caller asks to go on (allow_ignored), and are compared when it does.
 IGNORED = {"HDR", "Gaussian Blur", "Halftone", "Dither"}
 
+#: Compositors with no full-screen quad (nothing in them runs OGRE's quad
+#: programs, so nothing decides the v convention): OGRE's Compute, whose one
+#: pass is a compute dispatch.
+NO_QUAD = {"Compute"}
+
 #: compositor -> (error text that blocks it, which item of issue 12 lifts it).
 FAILS = {
-    "Compute": ("pass compute is not supported", "compute passes, item 8"),
     "SSAO/GBuffer": ("fixed-function passes are not supported",
                      "the RTSS G-buffer, item 1"),
     "DeferredShading/GBuffer": ("unknown compositor 'DeferredShading/GBuffer'",
@@ -100,7 +104,7 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
             render(ogre_res, name)
     image, ogre_v = render(ogre_res, name, allow_ignored=name in IGNORED)
     got = psnr(image, reference(entry["file"]))
-    if name is not None:
+    if name is not None and name not in NO_QUAD:
         # OGRE's quad programs run in OGRE's v convention
         assert ogre_v
     floor, why = BELOW.get(name, (MATCH_DB, ""))
@@ -108,3 +112,20 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
     if name in BELOW:
         # still below the bar: the day it passes, move it out of BELOW
         assert got < MATCH_DB, f"{_id(entry)} now reaches {got:.2f} dB: take it out of BELOW"
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+def test_ogre_compute_compositor_builds_and_says_why_its_dispatch_is_culled(ogre_res):
+    """OGRE's Compute compositor, from OGRE's scripts unchanged: its material
+    binds no image (OGRE's Compute sample adds the texture unit in C++), so
+    the dispatch stores into nothing, the graph culls it and says so, and
+    the output is the plain scene, as in OGRE's render (Compute.png equals
+    none.png). OGRE's compute program itself runs in
+    tests/gl/test_gl_compute.py, with an image bound."""
+    with ogre_res.compile(["Compute"], SIZE) as g:
+        (compute,) = [p for p in g.plan.passes if p.type == "compute"]
+        assert compute.culled and "stores into no image" in compute.reason
+        assert any("binds no image" in str(w) for w in g.plan.warnings)
+        image = g.render(ogre_scene("Compat/White"), time=0.0).image
+    plain = next(e for e in ENTRIES if e["compositor"] is None)
+    assert psnr(image, reference(plain["file"])) > MATCH_DB

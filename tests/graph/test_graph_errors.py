@@ -148,10 +148,15 @@ def test_unknown_compositor_in_chain():
 
 
 def test_unsupported_pass_types_name_their_line():
-    for p in (StencilPassDef(loc=__import__("graph_defs").loc()),
-              ComputePassDef(loc=__import__("graph_defs").loc())):
-        e = error(compositor("A", output(p)))
-        assert e.loc == p.loc and "not supported" in e.message
+    p = StencilPassDef(loc=__import__("graph_defs").loc())
+    e = error(compositor("A", output(p)))
+    assert e.loc == p.loc and "not supported" in e.message
+
+
+def test_compute_pass_without_material():
+    p = ComputePassDef(loc=__import__("graph_defs").loc())
+    e = error(compositor("A", output(p)))
+    assert e.loc == p.loc and e.message == "compute pass has no material"
 
 
 def test_render_quad_without_material():

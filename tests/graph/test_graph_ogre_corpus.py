@@ -79,8 +79,16 @@ def test_mrt_scheme_of_ogre_testmrt(catalog):
     assert scene.scheme == "MRT" and scene.mrt_mask == 0b1111
 
 
+def test_ogre_compute_builds_and_culls_its_imageless_dispatch(catalog):
+    g = build_graph(catalog, ["Compute"], (800, 600))
+    (compute,) = [p for p in g.passes if p.type == "compute"]
+    assert compute.culled and compute.payload.thread_groups == (16, 16, 1)
+    assert compute.payload.passes[0].programs["compute"].source == "ComputeCS.glsl"
+    (w,) = [w for w in g.warnings if "binds no image" in w.message]
+    assert w.loc.file.endswith("Examples.compositor") and w.loc.line > 0
+
+
 @pytest.mark.parametrize("name, where, what", [
-    ("Compute", "Examples.compositor", "pass compute is not supported"),
     ("SSAO/Crytek", "SSAO.compositor", "not in the chain"),
 ])
 def test_what_is_not_supported_is_named_at_its_line(catalog, name, where, what):
