@@ -93,9 +93,6 @@ class SamplerDef:
     mipmap_bias: float = 0.0
     compare: bool = False
     comp_func: str = "less_equal"
-    #: ``unordered_access_mip N``: bound as an image of mip N (compute programs
-    #: load and store it), not sampled; None: sampled.
-    unordered_access_mip: int | None = None
     origin: str = ""
     loc: SourceLoc = _NOWHERE
 
@@ -161,6 +158,9 @@ class TextureUnitDef:
     #: ``compare_test on`` / ``comp_func F``: depth-compare sampling.
     compare: bool = False
     comp_func: str = "less_equal"
+    #: ``unordered_access_mip N``: bound as an image of mip N (compute programs
+    #: load and store it), not sampled; None: sampled.
+    unordered_access_mip: int | None = None
     #: Properties with no effect on a programmable pipeline (colour_op, env_map,
     #: scroll_anim, ...) are validated and kept here verbatim.
     attributes: dict[str, tuple[str, ...]] = field(default_factory=dict)

@@ -24,7 +24,8 @@ class GLCaches:
         self.programs = ProgramCache(ctx, tracker)
         self.images = ImageCache(ctx, tracker)
         self.pool: TexturePool[moderngl.Texture] = TexturePool(
-            create=lambda d: tracker.add("texture", create_texture(ctx, d), d.nbytes),
+            create=lambda d: tracker.add("texture", create_texture(ctx, d, glctx.raw),
+                                         d.nbytes),
             destroy=tracker.release)
         self._globals: dict[tuple, moderngl.Texture] = {}
         # moderngl 5.13 cannot delete a query object, so queries are recycled
@@ -44,7 +45,8 @@ class GLCaches:
         k = (key, index, desc)
         tex = self._globals.get(k)
         if tex is None:
-            tex = self.glctx.tracker.add("texture", create_texture(self.glctx.ctx, desc),
+            tex = self.glctx.tracker.add("texture",
+                                         create_texture(self.glctx.ctx, desc, self.glctx.raw),
                                          desc.nbytes)
             self._globals[k] = tex
         return tex

@@ -28,6 +28,7 @@ import moderngl
 import numpy as np
 
 from compositor.errors import GraphError
+from compositor.gl import renderstate
 from compositor.gl.autoparams import FrameValues
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext
@@ -174,6 +175,7 @@ class Executor:
                                                      if not r.node.only_initial]
         t_start = time.perf_counter()
         self._timer.run(records)
+        renderstate.leave(self.ctx, fs.state, self.glctx.raw)
         if finish or self.timing != "off":
             self.ctx.finish()
         frame_ms = (time.perf_counter() - t_start) * 1e3

@@ -23,6 +23,8 @@ from compositor.graph.model import TextureDesc
 _STORAGE = re.compile(r"^(?P<ch>r|rg|rgb|rgba)(?P<bits>8|16|32)(?P<kind>f|ui|i)?(?:/(?P<sw>\w{4}))?$")
 
 _DEPTH = {"depth16", "depth24", "depth32", "depth32f"}
+#: The storage of a depth surface with stencil (targets with stencil passes).
+DEPTH_STENCIL = "depth24s8"
 
 
 def texture_args(storage: str) -> tuple[int, str, str]:
@@ -43,9 +45,33 @@ def texture_args(storage: str) -> tuple[int, str, str]:
     return comps, dtype, m["sw"] or ""
 
 
-def create_texture(ctx: moderngl.Context, desc: TextureDesc) -> moderngl.Texture:
-    """An empty texture for a render-target surface."""
+class DepthStencilTexture:
+    """A GL_DEPTH24_STENCIL8 texture, which moderngl cannot make: the depth
+    and stencil attachment of a target with stencil passes. It is attached
+    by raw GL (:meth:`compositor.gl.rawgl.RawGL.attach_depth_stencil`) and
+    is not sampled or read back."""
+
+    def __init__(self, raw, width: int, height: int) -> None:
+        self._raw = raw
+        self.size = (width, height)
+        self.glo = raw.depth_stencil_texture(width, height)
+
+    def release(self) -> None:
+        if self.glo:
+            self._raw.delete_texture(self.glo)
+            self.glo = 0
+
+
+def create_texture(ctx: moderngl.Context, desc: TextureDesc, raw=None):
+    """An empty texture for a render-target surface (``raw``: the context's
+    RawGL, which a depth-stencil surface needs)."""
     size = (desc.width, desc.height)
+    if desc.storage == DEPTH_STENCIL:
+        if raw is None or not raw.stencil:
+            from compositor.errors import GraphError
+            raise GraphError("this GL context gives no raw GL entry points for a "
+                             "depth-stencil texture (stencil passes need one)")
+        return DepthStencilTexture(raw, desc.width, desc.height)
     if desc.storage in _DEPTH:
         # moderngl's depth textures are GL_DEPTH_COMPONENT24.
         tex = ctx.depth_texture(size)

@@ -102,6 +102,9 @@ class Frame:
         if not s.needed or not s.segments:
             raise GraphError(f"'{s.name}' was never allocated ({s.reason or 'unused'}); "
                              f"compile the chain with keep=['{tex.key}'] to render and keep it")
+        if s.desc.storage == "depth24s8":
+            raise GraphError(f"'{s.name}' is a depth-stencil buffer (its target has stencil "
+                             f"passes), which is not read back")
         seg = s.segments[-1]
         if not seg.intact_at_end:
             raise GraphError(f"'{s.name}' shares its memory with a texture written later in the "

@@ -22,7 +22,7 @@ import moderngl
 from compositor.errors import GraphError
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext
-from compositor.gl.formats import create_texture
+from compositor.gl.formats import DepthStencilTexture, create_texture
 from compositor.graph.model import DEPTH, PassNode, RenderGraph, Segment, TextureDesc, Version
 
 
@@ -37,6 +37,8 @@ class Fbo:
     masks: tuple | None = None
     owned: bool = True
     attachments: int = 1
+    #: It has a depth-stencil attachment (stencil passes, ``clear`` of stencil).
+    stencil: bool = False
 
     def set_masks(self, masks: tuple) -> None:
         if self.masks != masks:
@@ -105,7 +107,8 @@ class Framebuffers:
                                            out.desc.nbytes)
             if g.output.depth is not None and g.output.depth.needed:
                 d = g.output.depth.desc
-                self.output_depth = self.own("texture", create_texture(self.ctx, d), d.nbytes)
+                self.output_depth = self.own("texture", create_texture(self.ctx, d, self.glctx.raw),
+                                             d.nbytes)
 
     # ------------------------------------------------------------------
     def texture_of(self, v: Version) -> moderngl.Texture | None:
@@ -188,13 +191,17 @@ class Framebuffers:
                 texs[i] = self.own("texture", create_texture(self.ctx, desc), desc.nbytes)
                 scratch.append(i)
         attach = [t if t is not None else present for t in texs]
-        fbo = self.ctx.framebuffer(color_attachments=attach, depth_attachment=dtex)
+        stencil = isinstance(dtex, DepthStencilTexture)
+        fbo = self.ctx.framebuffer(color_attachments=attach,
+                                   depth_attachment=None if stencil else dtex)
         self.tracker.add("framebuffer", fbo)
+        if stencil and not self.glctx.raw.attach_depth_stencil(fbo.glo, dtex.glo):
+            raise RuntimeError("framebuffer incomplete with a depth-stencil attachment")
         if holes and not scratch:
             for i in holes:
                 if not self.glctx.raw.detach_colour(fbo.glo, i):
                     raise RuntimeError("framebuffer incomplete after leaving an MRT slot empty")
-        entry = Fbo(fbo, attachments=len(attach))
+        entry = Fbo(fbo, attachments=len(attach), stencil=stencil)
         self._fbos[key] = entry
         return entry
 

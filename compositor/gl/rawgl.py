@@ -28,6 +28,16 @@ GL_TEXTURE_WRAP_S = 0x2802
 GL_TEXTURE_WRAP_T = 0x2803
 GL_TEXTURE_WRAP_R = 0x8072
 GL_MIRRORED_REPEAT = 0x8370
+GL_DEPTH_STENCIL_ATTACHMENT = 0x821A
+GL_DEPTH24_STENCIL8 = 0x88F0
+GL_TEXTURE_BINDING_2D = 0x8069
+GL_TEXTURE_MIN_FILTER = 0x2801
+GL_TEXTURE_MAG_FILTER = 0x2800
+GL_STENCIL_TEST = 0x0B90
+GL_STENCIL_BUFFER_BIT = 0x0400
+GL_FRONT = 0x0404
+GL_BACK = 0x0405
+GL_FRONT_AND_BACK = 0x0408
 
 _u = ctypes.c_uint
 _i = ctypes.c_int
@@ -62,6 +72,7 @@ class RawGL:
     def __init__(self, ctx) -> None:
         load = _loader(ctx)
         self.available = False
+        self.stencil = False
         if load is None:
             return
 
@@ -94,6 +105,55 @@ class RawGL:
         except OSError:
             return
         self.available = True
+        # Stencil state and depth-stencil textures (moderngl has neither);
+        # optional: a GL without them only cannot run stencil passes.
+        try:
+            self._gen_textures = fn(ctypes.CFUNCTYPE(None, _i, ctypes.POINTER(_u)),
+                                    "glGenTextures")
+            self._delete_textures = fn(ctypes.CFUNCTYPE(None, _i, ctypes.POINTER(_u)),
+                                       "glDeleteTextures")
+            self._bind_texture = fn(ctypes.CFUNCTYPE(None, _u, _u), "glBindTexture")
+            self._tex_storage_2d = fn(ctypes.CFUNCTYPE(None, _u, _i, _u, _i, _i),
+                                      "glTexStorage2D")
+            self._tex_parameteri = fn(ctypes.CFUNCTYPE(None, _u, _u, _i), "glTexParameteri")
+            self.enable = fn(ctypes.CFUNCTYPE(None, _u), "glEnable")
+            self.disable = fn(ctypes.CFUNCTYPE(None, _u), "glDisable")
+            self.stencil_func_separate = fn(ctypes.CFUNCTYPE(None, _u, _u, _i, _u),
+                                            "glStencilFuncSeparate")
+            self.stencil_op_separate = fn(ctypes.CFUNCTYPE(None, _u, _u, _u, _u),
+                                          "glStencilOpSeparate")
+            self.stencil_mask = fn(ctypes.CFUNCTYPE(None, _u), "glStencilMask")
+            self.clear_stencil = fn(ctypes.CFUNCTYPE(None, _i), "glClearStencil")
+            self.clear = fn(ctypes.CFUNCTYPE(None, _u), "glClear")
+            self.stencil = True
+        except OSError:
+            self.stencil = False
+
+    def depth_stencil_texture(self, width: int, height: int) -> int:
+        """A new GL_DEPTH24_STENCIL8 texture (immutable storage, nearest); its name."""
+        name = _u(0)
+        self._gen_textures(1, ctypes.byref(name))
+        previous = self.get_integer(GL_TEXTURE_BINDING_2D)
+        self._bind_texture(GL_TEXTURE_2D, name.value)
+        self._tex_storage_2d(GL_TEXTURE_2D, 1, GL_DEPTH24_STENCIL8, width, height)
+        self._tex_parameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST)
+        self._tex_parameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST)
+        self._bind_texture(GL_TEXTURE_2D, previous)
+        return name.value
+
+    def delete_texture(self, name: int) -> None:
+        n = _u(name)
+        self._delete_textures(1, ctypes.byref(n))
+
+    def attach_depth_stencil(self, fbo_glo: int, texture: int) -> bool:
+        """Attach a depth-stencil texture to a framebuffer; whether it is complete."""
+        previous = self.get_integer(GL_FRAMEBUFFER_BINDING)
+        self._bind_framebuffer(GL_FRAMEBUFFER, fbo_glo)
+        self.framebuffer_texture_2d(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT,
+                                    GL_TEXTURE_2D, texture, 0)
+        ok = self.check_framebuffer_status(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE
+        self._bind_framebuffer(GL_FRAMEBUFFER, previous)
+        return ok
 
     def get_integer(self, pname: int) -> int:
         out = _i(0)

@@ -27,6 +27,7 @@ import weakref
 import moderngl
 
 from compositor.errors import GraphError
+from compositor.gl import renderstate
 from compositor.gl.geometry import MeshBuffers
 from compositor.gl.passes.context import PassContext
 from compositor.gl.passes.registry import Draw, Record
@@ -97,6 +98,7 @@ class SceneDraws:
             full = (1 << n) - 1
             defines = ({"COMPOSITOR_MRT_MASK": str(p.mrt_mask)}
                        if n > 1 and p.mrt_mask != full else None)
+            stencil = renderstate.stencil_state(p.stencil) if p.stencil is not None else None
             for mi, mesh in enumerate(scene.meshes):
                 material = self._material(scene, mesh.name, mesh.material, p)
                 geometry = pc.geometry("scene", p)
@@ -119,8 +121,9 @@ class SceneDraws:
                         vao = self._meshes[mi].vertex_array(pp.cp.program, pp.cp.attributes)
                         vaos[vkey] = vao
                         self._vaos.append(vao)
-                    rec.draws.append(Draw(pp, vao, pp.state,
-                                          (pp.state.colour_mask, pp.state.depth_mask)))
+                    state = renderstate.with_stencil(pp.state, stencil)
+                    rec.draws.append(Draw(pp, vao, state,
+                                          (state.colour_mask, state.depth_mask)))
         self._scene_ref = weakref.ref(scene)
         self._scene_key = scene_key(scene)
 

@@ -23,7 +23,8 @@ from typing import Sequence
 
 from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechniqueDef,
                                    CompositorTextureDef, ComputePassDef, RenderQuadPassDef,
-                                   RenderScenePassDef, TargetDef, TextureUnitDef)
+                                   RenderScenePassDef, StencilPassDef, TargetDef,
+                                   TextureUnitDef)
 from compositor.errors import GraphError, SourceLoc
 from compositor.graph.catalog import Catalog
 from compositor.graph.chain import ChainLike, chain_spec
@@ -97,6 +98,7 @@ class _Emitter:
         self.globals: dict[tuple[str, str], LogicalTexture] = {}
         self._names: Counter[str] = Counter()
         self._emitted_outputs: set[int] = set()
+        self._stencil: StencilPassDef | None = None
 
     # ------------------------------------------------------------------
     def run(self) -> RenderGraph:
@@ -283,6 +285,9 @@ class _Emitter:
             self._emit_output_of(inst.previous, into, scheme, mask, only_initial)
         label = t.output if t.output is not None else "output"
         natural = inst.textures[t.output].key if t.output is not None else OUTPUT
+        # A target's passes start with the stencil test off (OGRE's state is
+        # set by a stencil pass for the passes after it).
+        self._stencil = None
         for i, p in enumerate(t.passes):
             name = f"{inst.name}:{label}#{i}:{p.type}"
             if into.key != natural:
@@ -350,9 +355,17 @@ class _Emitter:
             self._quad(inst, node, p, scheme)
         elif isinstance(p, ComputePassDef):
             self._compute(inst, node, p, scheme)
+        elif isinstance(p, StencilPassDef):
+            if not into.depth_allowed:
+                raise GraphError(f"stencil pass: target '{into.name}' is declared with "
+                                 f"depth_pool 0, so it has no depth-stencil buffer", p.loc)
+            self._stencil = p if p.check else None
+            node.stencil = p
         else:
             raise GraphError(f"pass {p.type} is not supported by this renderer (supported: "
-                             f"clear, render_scene, render_quad, compute)", p.loc)
+                             f"clear, render_scene, render_quad, compute, stencil)", p.loc)
+        if isinstance(p, (RenderQuadPassDef, RenderScenePassDef)):
+            node.stencil = self._stencil
         self.passes.append(node)
 
     def _scene_fallback(self, node: PassNode, loc: SourceLoc | None) -> None:

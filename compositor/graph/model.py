@@ -34,7 +34,8 @@ from typing import Any, Literal
 
 from compositor.defs.model import (CompositorDef, CompositorPassDef, CompositorTechniqueDef,
                                    CompositorTextureDef, GpuProgramDef, MaterialDef, ParamDef,
-                                   PassDef, TargetDef, TechniqueDef, TextureUnitDef)
+                                   PassDef, StencilPassDef, TargetDef, TechniqueDef,
+                                   TextureUnitDef)
 from compositor.errors import SourceLoc
 from compositor.graph.pixelformat import PixelFormat
 
@@ -276,6 +277,9 @@ class PassNode:
     mrt_mask: int = 0
     #: Fallback material for objects whose material lacks ``scheme`` (or None).
     scheme_fallback: str | None = None
+    #: The ``pass stencil`` in force for this pass (render_quad, render_scene:
+    #: the last one before it in its target; a stencil pass: its own).
+    stencil: StencilPassDef | None = None
     # -- render_quad --
     material: str = ""
     material_passes: list[ResolvedPass] = field(default_factory=list)

@@ -96,6 +96,11 @@ _TABLE: list[PixelFormat] = [
     PixelFormat("PF_DEPTH32F", 1, "depth24", 1, "f4", 4, depth=True),
 ]
 
+#: The depth-stencil format of a target with stencil passes (GL_DEPTH24_STENCIL8:
+#: the one depth format here that keeps stencil; storage ``depth24s8``).
+DEPTH_STENCIL = PixelFormat("PF_DEPTH24_STENCIL8", 1, "depth24s8", 1, "f4", 4, depth=True,
+                            stencil=True)
+
 #: Native OGRE names that differ from a table entry only in byte order or
 #: padding: one GL storage for a render target. Every other spelling (aliases,
 #: case) is resolved to its native name by :mod:`compositor.defs.pixel_formats`,

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from compositor.defs.model import CompositorTextureDef
 from compositor.errors import GraphError
 from compositor.graph.model import DEPTH, LogicalTexture, Surface, TextureDesc
-from compositor.graph.pixelformat import PixelFormat, UnknownFormat, lookup
+from compositor.graph.pixelformat import DEPTH_STENCIL, PixelFormat, UnknownFormat, lookup
 
 #: Depth buffers the graph adds to targets that render the scene (OGRE's
 #: render textures get one from the depth pool).
@@ -33,6 +33,17 @@ class SurfaceFactory:
         s = Surface(len(self.surfaces), tex, index, fmt, desc)
         self.surfaces.append(s)
         return s
+
+    def add_stencil(self, tex: LogicalTexture) -> Surface:
+        """A depth surface that keeps stencil (added, or a depth-only one made
+        depth-stencil): the target has stencil passes."""
+        if tex.depth is None:
+            tex.depth = self.make(tex, DEPTH, DEPTH_STENCIL)
+        elif tex.depth.desc.storage != DEPTH_STENCIL.storage:
+            tex.depth.format = DEPTH_STENCIL
+            tex.depth.desc = TextureDesc(tex.width, tex.height, DEPTH_STENCIL.storage,
+                                         DEPTH_STENCIL.bytes_per_texel)
+        return tex.depth
 
     def add_depth(self, tex: LogicalTexture) -> Surface:
         if tex.depth is None:

@@ -15,6 +15,9 @@ What a pass reads and writes, by type:
 - ``compute``: reads the surfaces its texture units sample, and reads and
   partially writes those bound as images (``unordered_access_mip``: a
   dispatch may store into some texels only); its target is not touched.
+- ``stencil``: reads and partially writes the target's depth-stencil surface
+  (added for it); the passes after it in the target read that surface when
+  their stencil test is on, and write it when its operations change values.
 - ``render_quad``: reads the surfaces its texture units sample; writes the
   colour surfaces, fully unless its first material pass blends, masks colour
   writes, rejects by alpha or tests against the target's depth (then texels
@@ -26,6 +29,7 @@ from __future__ import annotations
 
 from compositor.graph.model import (ComputePass, GraphWarning, PassNode, RenderGraph, Surface,
                                     Version)
+from compositor.graph.pixelformat import DEPTH_STENCIL
 from compositor.graph.textures import SurfaceFactory
 
 
@@ -44,6 +48,8 @@ def _add_depth_surfaces(graph: RenderGraph) -> None:
         tex = p.target_texture
         if p.type == "render_scene" and tex.depth is None and tex.depth_allowed:
             factory.add_depth(tex)
+        elif p.type == "stencil":
+            factory.add_stencil(tex)
 
 
 def _read(p: PassNode, s: Surface) -> Version:
@@ -81,8 +87,19 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
         if "colour" in p.clear_buffers:
             for s in colour:
                 _write(p, s, partial=False)
-        if "depth" in p.clear_buffers and depth is not None:
+        if depth is not None and _has_stencil(depth):
+            # depth and stencil live in one surface: clearing one keeps the other
+            cleared = {"depth", "stencil"} & set(p.clear_buffers)
+            if cleared:
+                _write(p, depth, partial=len(cleared) < 2)
+        elif "depth" in p.clear_buffers and depth is not None:
             _write(p, depth, partial=False)
+        return
+    if p.type == "stencil":
+        # its state is the later passes'; reading and writing the stencil
+        # buffer orders it between the passes that mark and those it limits
+        _read(p, depth)
+        _write(p, depth, partial=True)
         return
     if p.type == "render_scene":
         if depth is not None:
@@ -106,10 +123,15 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
     first = p.material_passes[0].defn if p.material_passes else None
     checks = depth is not None and first is not None and first.depth_check
     writes_depth = depth is not None and first is not None and first.depth_write
-    p.uses_depth = depth is not None and (checks or writes_depth)
-    if checks:
+    st = p.stencil
+    stencil_tests = st is not None and st.check and depth is not None
+    if stencil_tests and any(op != "keep" for op in (st.fail_op, st.depth_fail_op,
+                                                      st.pass_op)):
+        writes_depth = True              # the stencil values it updates
+    p.uses_depth = depth is not None and (checks or writes_depth or stencil_tests)
+    if checks or stencil_tests:
         _read(p, depth)
-    opaque = _quad_is_opaque(p, checks)
+    opaque = _quad_is_opaque(p, checks) and not stencil_tests
     for s in colour:
         if s in sampled and not opaque:
             graph.warnings.append(GraphWarning(
@@ -130,3 +152,7 @@ def _wire_compute(p: PassNode) -> None:
                     images.append(u.surface)
     for s in images:
         _write(p, s, partial=True)
+
+
+def _has_stencil(s: Surface) -> bool:
+    return s.desc.storage == DEPTH_STENCIL.storage

@@ -14,7 +14,7 @@ from compositor.errors import CompositorError, GraphError, ShaderError
 from compositor.resource_groups import ResourceConfig
 
 DATA = Path(__file__).resolve().parents[1] / "data"
-CFG = DATA / "compute" / "resources.cfg"
+CFG = DATA / "passes" / "resources.cfg"
 SIZE = (64, 32)
 
 

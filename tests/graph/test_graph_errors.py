@@ -147,10 +147,12 @@ def test_unknown_compositor_in_chain():
     assert "unknown compositor 'B'" in info.value.message
 
 
-def test_unsupported_pass_types_name_their_line():
-    p = StencilPassDef(loc=__import__("graph_defs").loc())
-    e = error(compositor("A", output(p)))
-    assert e.loc == p.loc and "not supported" in e.message
+def test_a_stencil_pass_in_a_target_without_depth_is_an_error_at_its_line():
+    p = StencilPassDef(check=True, loc=__import__("graph_defs").loc())
+    rt = tex("rt")
+    rt.depth_pool = 0
+    e = error(compositor("A", target("rt", p), output(quad("T/Copy", (0, "rt"))), textures=[rt]))
+    assert e.loc == p.loc and "depth_pool 0" in e.message and "stencil" in e.message
 
 
 def test_compute_pass_without_material():

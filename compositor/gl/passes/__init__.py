@@ -3,7 +3,8 @@ recorder with :func:`~compositor.gl.passes.registry.register`.
 
 Importing this package registers the built-in ones.
 """
-from compositor.gl.passes import clear, compute, render_quad, render_scene  # noqa: F401
+from compositor.gl.passes import (clear, compute, render_quad, render_scene,  # noqa: F401
+                                  stencil)
 from compositor.gl.passes.registry import (Draw, Record, Recorder, kinds, recorder_for,
                                            register, unregister)
 

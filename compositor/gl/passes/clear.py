@@ -1,6 +1,8 @@
 """``clear``: clears the surfaces it writes that are needed (colour, depth),
 to the pass's values, or to the scene's background (``colour_value auto``
-and the plain scene's clear)."""
+and the plain scene's clear); ``buffers stencil`` clears the stencil of a
+target with a depth-stencil buffer (one with stencil passes) to
+``stencil_value``."""
 from __future__ import annotations
 
 from compositor.gl.passes.context import PassContext
@@ -22,11 +24,20 @@ def record_clear(p: PassNode, pc: PassContext) -> Record:
     d = 1.0 if p.clear_depth is None else float(p.clear_depth)
     fbo = f.fbo
     fs = pc.frame
+    raw = pc.glctx.raw
+    stencil = "stencil" in p.clear_buffers and f.stencil
+    value = int(p.clear_stencil or 0)
 
     def run() -> None:
         f.set_masks(masks)
         c = fixed if fixed is not None else fs.background
         fbo.clear(c[0], c[1], c[2], c[3], depth=d)
+        if stencil:
+            fbo.use()
+            raw.stencil_mask(0xFFFFFFFF)
+            raw.clear_stencil(value)
+            raw.clear(0x0400)            # GL_STENCIL_BUFFER_BIT
+            fs.state = None              # the stencil write mask is not what it was
     return Record(p, run)
 
 

@@ -17,7 +17,8 @@ import moderngl
 
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext
-from compositor.gl.formats import is_integer_storage
+from compositor.errors import GraphError
+from compositor.gl.formats import DEPTH_STENCIL, is_integer_storage
 from compositor.gl.framebuffers import Framebuffers
 from compositor.gl.geometry import FullScreenQuad, FullScreenTriangle
 from compositor.gl.overrides import ParamOverrides
@@ -100,6 +101,10 @@ class PassContext:
             if u.kind == "surface" and u.version is not None:
                 tex = self.framebuffers.texture_of(u.version)
                 s = u.version.surface
+                if s.desc.storage == DEPTH_STENCIL:
+                    raise GraphError(f"texture unit {u.unit} of material '{rp.material.name}' "
+                                     f"samples '{s.name}', a depth-stencil buffer (its target "
+                                     f"has stencil passes), which is not sampled here", u.loc)
                 integer = is_integer_storage(s.desc.storage)
                 units.append(UnitTexture(tex, (s.desc.width, s.desc.height), False, integer)
                              if tex is not None else None)

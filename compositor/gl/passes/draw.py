@@ -19,6 +19,7 @@ def draw_run(f: Fbo, rec: Record, pc: PassContext) -> Callable[[], None]:
     fs = pc.frame
     ctx = pc.ctx
     apply = renderstate.apply
+    raw = pc.glctx.raw
     fbo = f.fbo
 
     def run() -> None:
@@ -28,10 +29,13 @@ def draw_run(f: Fbo, rec: Record, pc: PassContext) -> Callable[[], None]:
         for d in rec.draws:
             state = d.state
             if fs.state is not state:
-                apply(ctx, state, fs.state)
+                apply(ctx, state, fs.state, raw)
                 fs.state = state
             if f.masks != d.masks:
                 f.set_masks(d.masks)
+                # moderngl (5.13) applies a colour mask set on the bound
+                # framebuffer only at its next use()
+                fbo.use()
             pp = d.pp
             cp = pp.cp
             if cp.owner is not pp.token:

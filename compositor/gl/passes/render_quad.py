@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 
+from compositor.gl import renderstate
 from compositor.gl.formats import is_integer_storage
 from compositor.gl.passes.context import PassContext
 from compositor.gl.passes.draw import draw_run
@@ -31,6 +32,7 @@ def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
     integer = [s.format.name for s in p.target_texture.surfaces
                if is_integer_storage(s.desc.storage)]
     vaos = pc.quad_vaos
+    stencil = renderstate.stencil_state(p.stencil) if p.stencil is not None else None
     for rp in p.material_passes:
         pp = pc.preparer.prepare(rp, pc.geometry("quad", p), target, has_depth,
                                  pc.unit_textures(rp))
@@ -47,8 +49,8 @@ def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
             vao = pc.quad.vertex_array(pp.cp.program, pp.cp.attributes, p.quad_normals,
                                        aspect)
             vaos[key] = vao
-        draws.append(Draw(pp, vao, pp.state, (pp.state.colour_mask, pp.state.depth_mask),
-                          pc.quad.mode))
+        state = renderstate.with_stencil(pp.state, stencil)
+        draws.append(Draw(pp, vao, state, (state.colour_mask, state.depth_mask), pc.quad.mode))
     return draws
 
 

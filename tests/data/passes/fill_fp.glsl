@@ -1,0 +1,8 @@
+#version 330
+uniform vec4 colour;
+out vec4 fragColour;
+
+void main()
+{
+    fragColour = colour;
+}
