@@ -4,7 +4,7 @@ from __future__ import annotations
 import re
 
 from compositor.errors import CompositorError
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 from compositor.graph.model import RenderGraph
 
 
@@ -27,9 +27,9 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
     from compositor.resource_groups import data_root
     own = (data_root() / "shaders").resolve()
     for p in graph.live_passes:
-        if p.type != "render_quad":
+        if p.kind != "render_quad":
             continue
-        for rp in p.material_passes:
+        for rp in p.payload.passes:
             prog = rp.programs.get("vertex")
             if prog is None:
                 continue

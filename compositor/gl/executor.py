@@ -43,7 +43,7 @@ from compositor.gl.prepare import AutoTable, Preparer
 from compositor.gl.readback import read_framebuffer, read_texture
 from compositor.gl.scenedraws import SceneDraws
 from compositor.gl.timing import PassTimer, choose_mode
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
 from compositor.graph.model import RenderGraph, Segment
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene

@@ -23,7 +23,8 @@ from compositor.errors import GraphError
 from compositor.gl.caches import GLCaches
 from compositor.gl.context import GLContext
 from compositor.gl.formats import DepthStencilTexture, create_texture
-from compositor.graph.model import DEPTH, PassNode, RenderGraph, Segment, TextureDesc, Version
+from compositor.graph.model import (DEPTH, PassNode, Persistence, RenderGraph, Segment,
+                                    TextureDesc, Version)
 
 
 @dataclass(eq=False)
@@ -92,7 +93,7 @@ class Framebuffers:
         g = self.graph
         global_slot: dict[int, tuple[str, int]] = {}
         for s in g.surfaces:
-            if s.persistent_reason.startswith("global") and s.segments:
+            if s.persistence is Persistence.GLOBAL_SCOPE and s.segments:
                 global_slot[s.segments[0].slot] = (s.texture.key, s.index)
         pooled = [i for i in range(len(g.slots)) if i not in global_slot]
         leased = self.caches.pool.acquire(self._owner, [g.slots[i] for i in pooled],

@@ -5,9 +5,10 @@ added, removed, replaced or re-materialed). Each mesh is drawn with its
 material's technique for the pass's ``material_scheme`` (render queue 50,
 OGRE's main queue, when it lies in the pass's ``first/last_render_queue``);
 a material without a technique of that scheme is replaced by the scheme's
-fallback material (see :meth:`compositor.graph.catalog.Catalog.scheme_fallback`),
+fallback material (see :meth:`compositor.frontend.catalog.Catalog.scheme_fallback`),
 else drawn with its first technique, as OGRE does. A material no script
-defines is drawn with ``BaseWhite``, with a warning in :attr:`SceneDraws.warnings`.
+defines is drawn with ``BaseWhite``, with a warning in :attr:`SceneDraws.warnings`
+(the front end's :class:`~compositor.frontend.scene.SceneMaterials` decides).
 
 G-buffer specialisation: when a ``render_scene`` pass renders into an MRT
 some of whose surfaces no later live pass reads, those surfaces are not
@@ -26,20 +27,16 @@ import weakref
 
 import moderngl
 
-from compositor.errors import GraphError
 from compositor.gl import renderstate
 from compositor.gl.geometry import MeshBuffers
 from compositor.gl.passes.context import PassContext
 from compositor.gl.passes.registry import Draw, Record
 from compositor.gl.prepare import PreparedPass
-from compositor.graph.materials import resolve_material
 from compositor.graph.model import PassNode
 from compositor.scene.model import Scene
 
 #: OGRE's main render queue, where every mesh of a scene is.
 RENDER_QUEUE_MAIN = 50
-#: The material of a mesh whose material no script defines (OGRE's choice).
-FALLBACK_MATERIAL = "BaseWhite"
 
 
 class SceneDraws:
@@ -89,8 +86,9 @@ class SceneDraws:
         for rec in self._records:
             p = rec.node
             rec.draws = []
-            if not p.visibility_mask or not (p.first_render_queue <= RENDER_QUEUE_MAIN
-                                             <= p.last_render_queue):
+            sp = p.payload
+            if not sp.visibility_mask or not (sp.first_render_queue <= RENDER_QUEUE_MAIN
+                                              <= sp.last_render_queue):
                 continue
             target = (p.target_texture.width, p.target_texture.height)
             has_depth = any(v.surface.is_depth for v in p.reads)
@@ -98,16 +96,16 @@ class SceneDraws:
             full = (1 << n) - 1
             defines = ({"COMPOSITOR_MRT_MASK": str(p.mrt_mask)}
                        if n > 1 and p.mrt_mask != full else None)
-            stencil = renderstate.stencil_state(p.stencil) if p.stencil is not None else None
+            stencil = renderstate.stencil_state(sp.stencil) if sp.stencil is not None else None
             for mi, mesh in enumerate(scene.meshes):
                 material = self._material(scene, mesh.name, mesh.material, p)
                 geometry = pc.geometry("scene", p)
-                key = (material, p.scheme, p.mrt_mask if defines else -1, target, has_depth,
+                key = (material, sp.scheme, p.mrt_mask if defines else -1, target, has_depth,
                        geometry)
                 passes = cache.get(key)
                 if passes is None:
                     passes = []
-                    for rp in resolve_material(pc.catalog, material, p.scheme, p.loc):
+                    for rp in sp.materials.passes(material):
                         pp = pc.preparer.prepare(rp, geometry, target, has_depth,
                                                  pc.unit_textures(rp), defines)
                         self.prepared.append(pp)
@@ -128,27 +126,11 @@ class SceneDraws:
         self._scene_key = scene_key(scene)
 
     def _material(self, scene: Scene, mesh: str, name: str, p: PassNode) -> str:
-        catalog = self._pc.catalog
-        mat = catalog.materials.get(name)
-        if mat is None and name != FALLBACK_MATERIAL:
-            # A scene's material names map to script materials by name; one
-            # no script defines is drawn as OGRE draws it, with BaseWhite.
-            from compositor.graph.lookup import suggest
-            warning = (f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', which "
-                       f"is not defined{suggest(name, catalog.materials)}; drawn with "
-                       f"{FALLBACK_MATERIAL}")
-            if warning not in self.warnings:
-                self.warnings.append(warning)
-            name = FALLBACK_MATERIAL
-            mat = catalog.materials.get(name)
-        if mat is None:
-            from compositor.graph.lookup import suggest
-            raise GraphError(f"mesh '{mesh}' of scene '{scene.name}' uses material '{name}', "
-                             f"which is not defined{suggest(name, catalog.materials)}")
-        scheme = p.scheme or "Default"
-        if p.scheme_fallback and not any(t.scheme == scheme for t in mat.techniques):
-            return p.scheme_fallback
-        return name
+        # The front end's resolver knows the materials (frontend/scene.py).
+        material, warning = p.payload.materials.for_mesh(scene.name, mesh, name)
+        if warning is not None and warning not in self.warnings:
+            self.warnings.append(warning)
+        return material
 
     def _release_objects(self, meshes, prepared, vaos) -> None:
         pc = self._pc

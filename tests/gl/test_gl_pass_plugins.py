@@ -12,18 +12,10 @@ from compositor.gl.executor import Executor
 from compositor.gl.passes.registry import Record, pass_kind
 
 
-def _set_kind(node, kind: str) -> None:
-    """Make ``node`` a pass of ``kind`` (whichever field the graph keys on)."""
-    if hasattr(node, "kind"):
-        node.kind = kind
-    else:
-        node.type = kind
-
-
 def _toy_graph(res, kind: str):
     g = res.plan(["A"], (6, 4))
     (node,) = [p for p in g.live_passes if p.compositor == "A"]
-    _set_kind(node, kind)
+    node.kind = kind
     return g, node
 
 
@@ -52,7 +44,7 @@ def test_a_registered_pass_kind_runs_without_an_executor_edit(make_resources, to
     kind, runs = toy_kind
     res = make_resources(compositor("A", output(clear((1.0, 0.0, 0.0, 1.0)))))
     graph, node = _toy_graph(res, kind)
-    assert pass_kind(node) == kind
+    assert pass_kind(node) == kind and node.payload is not None    # a clear's payload
     ex = Executor(res.context, graph, res.catalog, res.caches)
     try:
         first = ex.render().image

@@ -64,7 +64,8 @@ def test_the_frame_graph_keeps_and_orders_the_marking_passes(res):
     # the fill writes only where the test passes: a partial write
     (colour,) = [v for v in fill.writes if v.surface is rt.surfaces[0]]
     assert colour.base is not None
-    assert fill.stencil.comp_func == "equal" and mark.stencil.pass_op == "replace"
+    assert fill.payload.stencil.comp_func == "equal"
+    assert mark.payload.stencil.pass_op == "replace"
 
 
 def test_a_target_without_stencil_passes_keeps_its_depth_format(res):

@@ -14,19 +14,20 @@ _NO_COLOUR = (False, False, False, False)
 
 def record_clear(p: PassNode, pc: PassContext) -> Record:
     f, colour, depth = pc.framebuffers.for_pass(p)
-    has_colour = "colour" in p.clear_buffers and (any(v is not None for v in colour)
+    c = p.payload
+    has_colour = "colour" in c.buffers and (any(v is not None for v in colour)
                                                  or p.target_texture.is_output)
-    has_depth = "depth" in p.clear_buffers and (depth is not None
+    has_depth = "depth" in c.buffers and (depth is not None
                                                 or (p.target_texture.is_output
                                                     and pc.framebuffers.screen is not None))
     masks = ((True,) * 4 if has_colour else _NO_COLOUR, has_depth)
-    fixed = p.clear_colour
-    d = 1.0 if p.clear_depth is None else float(p.clear_depth)
+    fixed = c.colour
+    d = 1.0 if c.depth is None else float(c.depth)
     fbo = f.fbo
     fs = pc.frame
     raw = pc.glctx.raw
-    stencil = "stencil" in p.clear_buffers and f.stencil
-    value = int(p.clear_stencil or 0)
+    stencil = "stencil" in c.buffers and f.stencil
+    value = int(c.stencil or 0)
 
     def run() -> None:
         f.set_masks(masks)

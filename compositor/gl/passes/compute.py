@@ -11,7 +11,8 @@ read and write. A memory barrier follows each dispatch, so later passes
 (sampling, framebuffer reads, other dispatches) see its stores.
 
 The target of a compute pass is not rendered into; what it writes is the
-images, which the frame graph declares (:mod:`compositor.graph.wire`).
+images, which the front end declares to the frame graph
+(:mod:`compositor.frontend.wire`).
 OGRE 1.12's script language has no buffer (SSBO) bindings for compute
 programs (its sample makes them in C++), so none are read here.
 """
@@ -25,7 +26,8 @@ from compositor.errors import GraphError
 from compositor.gl.passes.context import PassContext
 from compositor.gl.passes.registry import Record, register
 from compositor.gl.prepare import PreparedPass, UnitTexture
-from compositor.graph.model import ComputePass, PassNode
+from compositor.frontend.payloads import ComputePass
+from compositor.graph.model import PassNode
 
 
 @dataclass(eq=False)

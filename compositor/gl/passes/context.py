@@ -25,8 +25,9 @@ from compositor.gl.overrides import ParamOverrides
 from compositor.gl.prepare import PreparedPass, Preparer, UnitTexture
 from compositor.gl.renderstate import RenderState
 from compositor.gl.textures import cube_face_files
-from compositor.graph.catalog import Catalog
-from compositor.graph.model import PassNode, RenderGraph, ResolvedPass
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.payloads import ResolvedPass
+from compositor.graph.model import PassNode, RenderGraph
 
 if TYPE_CHECKING:
     from compositor.gl.scenedraws import SceneDraws

@@ -84,5 +84,4 @@ def recorder_for(p: PassNode) -> Recorder:
 
 
 def pass_kind(p: PassNode) -> str:
-    kind = getattr(p, "kind", None)
-    return kind if isinstance(kind, str) and kind else p.type
+    return p.kind

@@ -32,8 +32,9 @@ def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
     integer = [s.format.name for s in p.target_texture.surfaces
                if is_integer_storage(s.desc.storage)]
     vaos = pc.quad_vaos
-    stencil = renderstate.stencil_state(p.stencil) if p.stencil is not None else None
-    for rp in p.material_passes:
+    q = p.payload
+    stencil = renderstate.stencil_state(q.stencil) if q.stencil is not None else None
+    for rp in q.passes:
         pp = pc.preparer.prepare(rp, pc.geometry("quad", p), target, has_depth,
                                  pc.unit_textures(rp))
         pc.keep(pp)
@@ -43,10 +44,10 @@ def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
                 f"pass '{p.name}' renders into {', '.join(integer)} but program "
                 f"'{frag.program}' writes no integer output (out ivec4/uvec4): GL leaves "
                 f"the values undefined", p.loc))
-        key = (id(pp.cp), p.quad_normals, aspect)
+        key = (id(pp.cp), q.quad_normals, aspect)
         vao = vaos.get(key)
         if vao is None:
-            vao = pc.quad.vertex_array(pp.cp.program, pp.cp.attributes, p.quad_normals,
+            vao = pc.quad.vertex_array(pp.cp.program, pp.cp.attributes, q.quad_normals,
                                        aspect)
             vaos[key] = vao
         state = renderstate.with_stencil(pp.state, stencil)

@@ -5,7 +5,7 @@ mask N  fail_op OP  depth_fail_op OP  pass_op OP  two_sided on|off }``. As
 OGRE's RSStencilOperation it sets state, not pixels: the draws of the later
 passes of the target (up to the next ``pass stencil``) are tested against,
 and update, the target's stencil buffer with it. The front end gives those
-passes the state (``PassNode.stencil``) and a depth-stencil buffer to their
+passes the state (their payload's ``stencil``) and a depth-stencil buffer to their
 target, and declares the stencil buffer's reads and writes, so a marking
 pass is kept and ordered before the pass its marks limit; the draw
 recorders carry the state in each draw's render state
@@ -22,7 +22,7 @@ from compositor.graph.model import PassNode
 
 
 def record_stencil(p: PassNode, pc: PassContext) -> Record:
-    if p.stencil is not None and p.stencil.check and not pc.glctx.raw.stencil:
+    if p.payload.stencil.check and not pc.glctx.raw.stencil:
         raise GraphError(f"pass '{p.name}': this GL context gives no raw GL stencil entry "
                          f"points, so stencil passes cannot run", p.loc)
     return Record(p, _nothing)
