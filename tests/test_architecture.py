@@ -141,6 +141,13 @@ def test_script_is_text_to_tree_only():
     assert "library" not in ALLOWED["defs"]
 
 
+def test_the_frame_graph_core_is_self_contained():
+    # issue 11: the graph knows nothing of definitions, scripts, files or GL;
+    # its OGRE front end knows nothing of GL or text
+    assert ALLOWED["graph"] == {"errors"}
+    assert not ALLOWED["frontend"] & {"gl", "script", "scene", "api"}
+
+
 def test_the_applications_import_one_way():
     # issue 11: ssao <-> eval was a cycle, and the viewer reached into commands
     apps = ("ssao", "eval", "viewer", "testing", "commands", "cli")
@@ -148,13 +155,6 @@ def test_the_applications_import_one_way():
         for b in ALLOWED[a] & set(apps):
             assert a not in ALLOWED[b], f"{a} and {b} may import each other"
     assert "eval" not in ALLOWED["ssao"] and "commands" not in ALLOWED["viewer"]
-
-
-def test_the_frame_graph_core_is_self_contained():
-    # issue 11: the graph knows nothing of definitions, scripts, files or GL;
-    # its OGRE front end knows nothing of GL or text
-    assert ALLOWED["graph"] == {"errors"}
-    assert not ALLOWED["frontend"] & {"gl", "script", "scene", "api"}
 
 
 def test_the_rules_see_an_import_that_breaks_them(tmp_path, monkeypatch):
