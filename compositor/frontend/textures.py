@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from compositor.defs.model import CompositorTextureDef
 from compositor.errors import GraphError
-from compositor.frontend.pixelformat import PixelFormat, UnknownFormat, lookup
+from compositor.frontend.pixelformat import DEPTH_STENCIL, PixelFormat, UnknownFormat, lookup
 from compositor.graph.model import LogicalTexture, Surface
 from compositor.graph.textures import Limits, SurfaceFactory
 
@@ -68,3 +68,9 @@ def declare(tdef: CompositorTextureDef, key: str, compositor: str,
 def add_depth(factory: SurfaceFactory, tex: LogicalTexture) -> Surface:
     """``tex``'s depth surface, in its declared depth format or OGRE's default."""
     return factory.add_depth(tex, lookup(IMPLICIT_DEPTH_FORMAT))
+
+
+def add_stencil(factory: SurfaceFactory, tex: LogicalTexture) -> Surface:
+    """``tex``'s depth surface with stencil (GL_DEPTH24_STENCIL8): the target
+    has stencil passes."""
+    return factory.add_stencil(tex, DEPTH_STENCIL)
