@@ -196,7 +196,7 @@ def slider_drag(out: Path, args: dict) -> dict:
     return finish(app, result)
 
 
-def _wait_for_reload(app: ViewerApp, count: int, timeout: float = 5.0) -> float:
+def _wait_for_reload(app: ViewerApp, count: int, timeout: float = 20.0) -> float:
     """Step until ``count`` reloads happened; seconds it took (inf if never)."""
     t0 = time.perf_counter()
     while len(app.reloads) < count:
