@@ -158,6 +158,9 @@ class TextureUnitDef:
     #: ``compare_test on`` / ``comp_func F``: depth-compare sampling.
     compare: bool = False
     comp_func: str = "less_equal"
+    #: ``unordered_access_mip N``: bound as an image of mip N (compute programs
+    #: load and store it), not sampled; None: sampled.
+    unordered_access_mip: int | None = None
     #: Properties with no effect on a programmable pipeline (colour_op, env_map,
     #: scroll_anim, ...) are validated and kept here verbatim.
     attributes: dict[str, tuple[str, ...]] = field(default_factory=dict)
@@ -369,6 +372,8 @@ class ComputePassDef:
     inputs: list[QuadInputDef] = field(default_factory=list)
     identifier: int = 0
     loc: SourceLoc = _NOWHERE
+    #: Where ``thread_groups`` is written (for "out of GL's limits").
+    thread_groups_loc: SourceLoc | None = field(default=None, compare=False, repr=False)
 
 
 CompositorPassDef = Union[ClearPassDef, RenderScenePassDef, RenderQuadPassDef,

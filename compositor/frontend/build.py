@@ -28,15 +28,17 @@ from dataclasses import dataclass, field
 from typing import Sequence
 
 from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechniqueDef,
-                                   CompositorTextureDef, RenderQuadPassDef, RenderScenePassDef,
-                                   TargetDef, TextureUnitDef)
+                                   CompositorTextureDef, ComputePassDef, RenderQuadPassDef,
+                                   RenderScenePassDef, StencilPassDef, TargetDef,
+                                   TextureUnitDef)
 from compositor.errors import GraphError, SourceLoc
 from compositor.frontend.catalog import Catalog
 from compositor.frontend.chain import ChainLike, chain_spec
 from compositor.frontend.deps import record_definition, record_material
 from compositor.frontend.materials import resolve_material
-from compositor.frontend.payloads import (SCENE_COMPOSITOR, ClearPass, Instance, QuadPass,
-                                          ScenePass, UnitBinding)
+from compositor.frontend.payloads import (SCENE_COMPOSITOR, ClearPass, ComputePass, Instance,
+                                          QuadPass, ResolvedPass, ScenePass, StencilPass,
+                                          UnitBinding)
 from compositor.frontend.pixelformat import UnknownFormat, lookup
 from compositor.frontend.scene import SceneMaterials
 from compositor.frontend.textures import declare
@@ -94,6 +96,7 @@ class _Emitter:
         self.globals: dict[tuple[str, str], LogicalTexture] = {}
         self._names: Counter[str] = Counter()
         self._emitted_outputs: set[int] = set()
+        self._stencil: StencilPassDef | None = None
 
     # ------------------------------------------------------------------
     def run(self) -> RenderGraph:
@@ -284,6 +287,9 @@ class _Emitter:
             self._emit_output_of(inst.previous, into, scheme, mask, only_initial)
         label = t.output if t.output is not None else "output"
         natural = inst.textures[t.output].key if t.output is not None else OUTPUT
+        # A target's passes start with the stencil test off (OGRE's state is
+        # set by a stencil pass for the passes after it).
+        self._stencil = None
         for i, p in enumerate(t.passes):
             name = f"{inst.name}:{label}#{i}:{p.type}"
             if into.key != natural:
@@ -346,17 +352,29 @@ class _Emitter:
                                  f"supported (a scene has one camera)", p.loc)
             payload = ScenePass(p, t, scheme=p.material_scheme or scheme, visibility_mask=mask,
                                 first_render_queue=p.first_render_queue,
-                                last_render_queue=p.last_render_queue)
+                                last_render_queue=p.last_render_queue, stencil=self._stencil)
             node.payload = payload
             self._scene_materials(node, payload, p.loc)
         elif isinstance(p, RenderQuadPassDef):
             node.payload = self._quad(inst, p, t, scheme)
+            node.payload.stencil = self._stencil
             node.label = p.material
             for rp in node.payload.passes:
                 record_material(node.deps, self.catalog, rp)
+        elif isinstance(p, ComputePassDef):
+            node.payload = self._compute(inst, p, t, scheme)
+            node.label = p.material
+            for rp in node.payload.passes:
+                record_material(node.deps, self.catalog, rp)
+        elif isinstance(p, StencilPassDef):
+            if not into.depth_allowed:
+                raise GraphError(f"stencil pass: target '{into.name}' is declared with "
+                                 f"depth_pool 0, so it has no depth-stencil buffer", p.loc)
+            self._stencil = p if p.check else None
+            node.payload = StencilPass(p)
         else:
             raise GraphError(f"pass {p.type} is not supported by this renderer (supported: "
-                             f"clear, render_scene, render_quad)", p.loc)
+                             f"clear, render_scene, render_quad, compute, stencil)", p.loc)
         self.passes.append(node)
 
     def _scene_materials(self, node: PassNode, payload: ScenePass, loc: SourceLoc | None
@@ -377,7 +395,45 @@ class _Emitter:
         if p.quad_normals not in ("", "camera_far_corners_view_space",
                                   "camera_far_corners_world_space"):
             raise GraphError(f"unknown quad_normals '{p.quad_normals}'", p.loc)
+        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
+                                  resolve_ref=self._ref_resolver(inst))
+        self._bind_inputs(inst, p, passes)
+        self._check_units(p.material, passes)
+        return QuadPass(p, t, material=p.material, passes=passes, quad_normals=p.quad_normals,
+                        identifier=p.identifier)
 
+    def _compute(self, inst: Instance, p: ComputePassDef, t: TargetDef, scheme: str
+                 ) -> ComputePass:
+        if not p.material:
+            raise GraphError("compute pass has no material", p.loc)
+        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
+                                  resolve_ref=self._ref_resolver(inst), compute=True)
+        self._bind_inputs(inst, p, passes)
+        self._check_units(p.material, passes)
+        for rp in passes:
+            for u in rp.units:
+                if ComputePass.is_image(u) and u.kind == "file":
+                    raise GraphError(f"material '{p.material}': texture unit {u.unit} is an "
+                                     f"image (unordered_access_mip) of the file '{u.file}'; a "
+                                     f"compute pass stores only into compositor textures "
+                                     f"(bind one with 'input {u.unit} TEXTURE')", u.loc)
+                if ComputePass.is_image(u) and u.defn.unordered_access_mip != 0:
+                    raise GraphError(f"material '{p.material}': unordered_access_mip "
+                                     f"{u.defn.unordered_access_mip}: compositor textures have "
+                                     f"one mip level here (0)", u.loc)
+        if not any(ComputePass.is_image(u) and u.kind == "surface"
+                   for rp in passes for u in rp.units):
+            # OGRE's Compute sample binds its image in C++: in the compositor
+            # alone, the dispatch stores into nothing.
+            self.warnings.append(GraphWarning(
+                f"compute pass of material '{p.material}' binds no image (a texture_unit with "
+                f"unordered_access_mip and an 'input' texture): it writes nothing, so it is "
+                f"culled", p.loc))
+        return ComputePass(p, t, material=p.material, passes=passes,
+                           thread_groups=tuple(p.thread_groups),
+                           thread_groups_loc=p.thread_groups_loc or p.loc)
+
+    def _ref_resolver(self, inst: Instance):
         def resolve_ref(tu: TextureUnitDef) -> Surface | None:
             ref = tu.compositor_ref
             if ref is None:
@@ -387,9 +443,11 @@ class _Emitter:
                                    else tu.loc, what="content_type compositor",
                                    allow_local=True)
             return self._surface(tex, ref.mrt, ref.loc if ref.loc.line else tu.loc)
+        return resolve_ref
 
-        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
-                                  resolve_ref=resolve_ref)
+    def _bind_inputs(self, inst: Instance, p: RenderQuadPassDef | ComputePassDef,
+                     passes: list[ResolvedPass]) -> None:
+        """``input N TEXTURE [MRT]``: the surface texture unit N reads."""
         for inp in p.inputs:
             tex = self._texture(inst, inp.name, inp.loc, f"input {inp.index}")
             surface = self._surface(tex, inp.mrt, inp.loc)
@@ -404,16 +462,17 @@ class _Emitter:
                 raise GraphError(f"input {inp.index} '{inp.name}': material '{p.material}' has no "
                                  f"texture unit {inp.index} (its pass has {counts} texture "
                                  f"unit{'s' if counts != '1' else ''})", inp.loc)
+
+    def _check_units(self, material: str, passes: list[ResolvedPass]) -> None:
         for rp in passes:
             if len(rp.units) > self.limits.max_texture_units:
-                raise GraphError(f"material '{p.material}' uses {len(rp.units)} texture units; "
+                raise GraphError(f"material '{material}' uses {len(rp.units)} texture units; "
                                  f"this GL has {self.limits.max_texture_units}", rp.defn.loc)
             for u in rp.units:
                 if u.kind == "none":
-                    self._ignored(f"material '{p.material}': texture unit {u.unit} has no "
-                                  f"texture (it samples black)", u.loc)
-        return QuadPass(p, t, material=p.material, passes=passes, quad_normals=p.quad_normals,
-                        identifier=p.identifier)
+                    what = ("is an image with no texture (stores into it are lost)"
+                            if ComputePass.is_image(u) else "has no texture (it samples black)")
+                    self._ignored(f"material '{material}': texture unit {u.unit} {what}", u.loc)
 
     def _ignored(self, message: str, loc: SourceLoc | None) -> None:
         """Something the script asks for that is left out: an error unless the

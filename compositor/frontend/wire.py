@@ -12,6 +12,12 @@ What a pass reads and writes, by type:
 - ``render_scene``: a partial write of every colour surface and of depth
   (geometry covers only part of the target), and a read of the depth it
   tests against.
+- ``compute``: reads the surfaces its texture units sample, and reads and
+  partially writes those bound as images (``unordered_access_mip``: a
+  dispatch may store into some texels only); its target is not touched.
+- ``stencil``: reads and partially writes the target's depth-stencil surface
+  (added for it); the passes after it in the target read that surface when
+  their stencil test is on, and write it when its operations change values.
 - ``render_quad``: reads the surfaces its texture units sample; writes the
   colour surfaces, fully unless its first material pass blends, masks colour
   writes, rejects by alpha or tests against the target's depth (then texels
@@ -21,11 +27,13 @@ What a pass reads and writes, by type:
 """
 from __future__ import annotations
 
-from compositor.frontend.textures import add_depth
+from compositor.frontend.payloads import ComputePass
+from compositor.frontend.pixelformat import DEPTH_STENCIL
+from compositor.frontend.textures import add_depth, add_stencil
 from compositor.graph.access import read as _read
 from compositor.graph.access import start_versions
 from compositor.graph.access import write as _write
-from compositor.graph.model import GraphWarning, PassNode, RenderGraph
+from compositor.graph.model import GraphWarning, PassNode, RenderGraph, Surface
 from compositor.graph.textures import SurfaceFactory
 
 
@@ -43,6 +51,8 @@ def _add_depth_surfaces(graph: RenderGraph) -> None:
         tex = p.target_texture
         if p.kind == "render_scene" and tex.depth is None and tex.depth_allowed:
             add_depth(factory, tex)
+        elif p.kind == "stencil":
+            add_stencil(factory, tex)
 
 
 def _quad_is_opaque(p: PassNode, depth_tested: bool) -> bool:
@@ -63,8 +73,19 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
         if "colour" in p.payload.buffers:
             for s in colour:
                 _write(p, s, partial=False)
-        if "depth" in p.payload.buffers and depth is not None:
+        if depth is not None and _has_stencil(depth):
+            # depth and stencil live in one surface: clearing one keeps the other
+            cleared = {"depth", "stencil"} & set(p.payload.buffers)
+            if cleared:
+                _write(p, depth, partial=len(cleared) < 2)
+        elif "depth" in p.payload.buffers and depth is not None:
             _write(p, depth, partial=False)
+        return
+    if p.kind == "stencil":
+        # its state is the later passes'; reading and writing the stencil
+        # buffer orders it between the passes that mark and those it limits
+        _read(p, depth)
+        _write(p, depth, partial=True)
         return
     if p.kind == "render_scene":
         if depth is not None:
@@ -73,6 +94,9 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
             _write(p, s, partial=True)
         if depth is not None:
             _write(p, depth, partial=True)
+        return
+    if p.kind == "compute":
+        _wire_compute(p)
         return
     # render_quad: sampled inputs first, so a pass reading its own target
     # reads the version before its write.
@@ -86,10 +110,15 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
     first = passes[0].defn if passes else None
     checks = depth is not None and first is not None and first.depth_check
     writes_depth = depth is not None and first is not None and first.depth_write
-    p.uses_depth = depth is not None and (checks or writes_depth)
-    if checks:
+    st = p.payload.stencil
+    stencil_tests = st is not None and st.check and depth is not None
+    if stencil_tests and any(op != "keep" for op in (st.fail_op, st.depth_fail_op,
+                                                      st.pass_op)):
+        writes_depth = True              # the stencil values it updates
+    p.uses_depth = depth is not None and (checks or writes_depth or stencil_tests)
+    if checks or stencil_tests:
         _read(p, depth)
-    opaque = _quad_is_opaque(p, checks)
+    opaque = _quad_is_opaque(p, checks) and not stencil_tests
     for s in colour:
         if s in sampled and not opaque:
             graph.warnings.append(GraphWarning(
@@ -98,3 +127,19 @@ def _wire_pass(graph: RenderGraph, p: PassNode) -> None:
         _write(p, s, partial=not opaque)
     if writes_depth:
         _write(p, depth, partial=True)
+
+
+def _wire_compute(p: PassNode) -> None:
+    images = []
+    for rp in p.payload.passes:
+        for u in rp.units:
+            if u.kind == "surface" and u.surface is not None:
+                u.version = _read(p, u.surface)
+                if ComputePass.is_image(u) and u.surface not in images:
+                    images.append(u.surface)
+    for s in images:
+        _write(p, s, partial=True)
+
+
+def _has_stencil(s: Surface) -> bool:
+    return s.desc.storage == DEPTH_STENCIL.storage
