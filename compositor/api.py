@@ -40,6 +40,8 @@ from compositor.graph.describe import describe, to_dot
 from compositor.graph.model import RenderGraph
 from compositor.graph.textures import Limits
 from compositor.library import Library
+from compositor import logic as compositor_logic
+from compositor.logic.attach import attach as _attach_logic
 from compositor.resource_groups import ResourceConfig, ResourceGroup, default_resources_cfg
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
@@ -171,7 +173,8 @@ class Resources:
         try:
             plan = build_graph(self.catalog, chain, size,
                                BuildOptions(output_format=output_format, keep=tuple(keep),
-                                            limits=limits, allow_ignored=allow_ignored))
+                                            limits=limits, allow_ignored=allow_ignored,
+                                            logics=frozenset(compositor_logic.names())))
         except GraphError as exc:
             raise self._with_script_errors(exc, chain) from None
         # What the graph uses must have compiled cleanly: a dropped line of a
@@ -276,6 +279,11 @@ class Graph:
                           timing=self._timing, borrow_from=old)
         except GraphError as exc:
             raise res._with_script_errors(exc) from None
+        try:
+            _attach_logic(ex, plan)
+        except BaseException:
+            ex.release()
+            raise
         plan.warnings.extend(w for w in ex.preparer.warnings if w not in plan.warnings)
         for name, value in self._overrides.items():
             try:

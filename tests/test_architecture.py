@@ -30,19 +30,25 @@ ALLOWED: dict[str, set[str]] = {
     # OGRE's ScriptCompilerManager: kinds, load, translate, link, cache
     "library": {"errors", "cachedir", "resource_groups", "script", "defs"},
     "builtin": {"resource_groups", "library"},
+    # textures made by code (OGRE's createManual): numpy arrays by name
+    "textures": {"errors"},
     # The render graph. Issue 11 still has to cut: graph/catalog.py and
     # graph/used.py importing library and resource_groups (the frame-graph core is
     # to import nothing of defs, GL or text, fed by an OGRE front end),
     # graph/materials.py resolving programs and files, and the lazy imports of
     # gl.textures in graph/materials.py and graph/files.py.
-    "graph": {"errors", "defs", "library", "resource_groups", "gl"},
+    "graph": {"errors", "defs", "library", "resource_groups", "gl", "textures"},
     # GL. Issue 11 still has to cut: the executor resolving scene materials
     # through graph.catalog/graph.materials at draw time, and gl/textures.py
     # reading resource_groups itself.
-    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resource_groups", "graph", "scene"},
+    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resource_groups", "graph", "scene",
+           "textures"},
     "scene": {"errors", "compat", "resource_groups"},
+    # compositor logic (OGRE's CompositorLogic/Listener): hooked to an executor
+    "logic": {"errors", "graph", "gl"},
     # the Python API over all of the above
-    "api": {"errors", "memory", "resource_groups", "library", "builtin", "graph", "gl", "scene"},
+    "api": {"errors", "memory", "resource_groups", "library", "builtin", "graph", "gl", "scene",
+            "logic"},
     # Applications of the API. Issue 11 still has to cut the eval <-> ssao
     # cycle (ssao/sheet.py importing eval.reference), viewer -> commands
     # (viewer/bench.py) and eval -> api taking Any where it means resources.

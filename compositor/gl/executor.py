@@ -148,6 +148,10 @@ class Executor:
         self._scene_vaos: list[moderngl.VertexArray] = []
         self._released = False
         self._owned: list = []
+        #: Called before each live pass runs, with the pass and the prepared
+        #: passes of its material (render_quad; empty for others): compositor
+        #: logic sets their uniforms there (``PreparedPass.set_uniform``).
+        self.before_pass: Callable[[PassNode, list[PreparedPass]], None] | None = None
         try:
             self._allocate(borrow_from)
             self.ogre_v = uses_ogre_convention(graph, catalog)
@@ -362,6 +366,13 @@ class Executor:
                 ci = self.caches.images.get(rf, u.loc, mipmaps=mipmaps, texture_type=ttype)
                 self._images.append(ci)
                 units.append(UnitTexture(ci.texture, ci.size, mipmaps, False))
+            elif u.kind == "generated":
+                from compositor.gl.textures import upload_image
+                from compositor.textures import generate
+                gt = generate(u.file, self.graph.size, u.loc)
+                tex = self._own("texture", upload_image(self.ctx, gt.pixels, gt.mipmaps,
+                                                        gt.kind), gt.pixels.nbytes)
+                units.append(UnitTexture(tex, gt.size, gt.mipmaps, False))
             else:
                 units.append(UnitTexture(self._null, (1, 1)))
         return units
@@ -587,8 +598,11 @@ class Executor:
         finish = self.ctx.finish
         if mode == "fenced":
             finish()
+        hook = self.before_pass
         for k, r in enumerate(records):
             i = k if index is None else index[id(r)]
+            if hook is not None:
+                hook(r.node, [d.pp for d in r.draws])
             if mode == "query":
                 q = r.query
                 t0 = perf()

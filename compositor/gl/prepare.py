@@ -20,6 +20,7 @@ the shader reads black) is a warning in :attr:`Preparer.warnings`.
 """
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -97,6 +98,13 @@ class PreparedPass:
     def write_constants(self) -> None:
         for w, data, _ in self.constants:
             w(data)
+        extra = _SET_BY_CODE.get(self.cp)
+        if extra:
+            # GL keeps a uniform's value in the shared program: one that code
+            # set for another pass must not leak into this one
+            for name, (w, zero) in extra.items():
+                if name not in self.params:
+                    w(zero)
         self.cp.owner = self.token
 
     def retoken(self) -> None:
@@ -112,6 +120,36 @@ class PreparedPass:
             raise GraphError(f"set_param {self.material}:{name}: {exc}") from None
         self.retoken()
         self.cp.owner = None
+
+    def set_uniform(self, name: str, value) -> None:
+        """Any value uniform of the pass's programs, as OGRE's
+        ``setNamedConstant``: a ``param_named`` one, or one the script never
+        sets (then it joins ``params``: a compositor logic's offsets, say)."""
+        if name in self.params:
+            self.set_param(name, value)
+            return
+        u = self.cp.uniforms.get(name)
+        if u is None or is_sampler(u):
+            known = sorted(n for n, x in self.cp.uniforms.items() if not is_sampler(x))
+            raise GraphError(f"material '{self.material}': its programs have no uniform "
+                             f"'{name}' to set (they have: {', '.join(known) or 'none'})")
+        try:
+            data = pack(u, value)
+        except (PackError, ValueError, TypeError) as exc:
+            raise GraphError(f"set {self.material}:{name}: {exc}") from None
+        self.uniforms[name] = u
+        w = writer(u)
+        _SET_BY_CODE.setdefault(self.cp, {})[name] = (w, bytes(len(data)))
+        self.constants.append([w, data, name])
+        self.params[name] = len(self.constants) - 1
+        self.retoken()
+        self.cp.owner = None
+
+
+#: Program -> uniforms that code set on some pass of it (set_uniform), with a
+#: writer and their zero bytes, which passes that do not set them write.
+_SET_BY_CODE: "weakref.WeakKeyDictionary[CachedProgram, dict[str, tuple]]" = \
+    weakref.WeakKeyDictionary()
 
 
 class Preparer:

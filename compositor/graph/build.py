@@ -48,6 +48,9 @@ class BuildOptions:
     #: logic, a texture unit with no texture), with a warning each; otherwise
     #: each is a build error, since the picture would be silently wrong.
     allow_ignored: bool = False
+    #: Names of the registered compositor logics (``compositor.logic``): a
+    #: technique naming one of them builds; any other is unknown.
+    logics: frozenset[str] = frozenset()
 
 
 def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
@@ -122,11 +125,13 @@ class _Emitter:
             for t in inst.technique.targets:
                 if not t.is_output:
                     self._emit_texture_target(inst, t)
-            if inst.technique.compositor_logic:
+            name = inst.technique.compositor_logic
+            if name and name not in self.options.logics:
+                known = ", ".join(sorted(self.options.logics)) or "none"
                 self._ignored(
-                    f"compositor '{inst.name}': compositor_logic "
-                    f"'{inst.technique.compositor_logic}' is C++ code in OGRE and is ignored "
-                    f"here (set its parameters with set_param)",
+                    f"compositor '{inst.name}': unknown compositor_logic '{name}'"
+                    f"{suggest(name, self.options.logics)} (registered: {known}; register it "
+                    f"with compositor.logic.register or --logic FILE.py)",
                     getattr(inst.technique, "compositor_logic_loc", None) or inst.technique.loc)
         last = self.instances[-1] if self.instances else scene
         self._emit_output_of(last, self.output, scheme="", mask=0xFFFFFFFF, only_initial=False)

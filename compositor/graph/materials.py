@@ -15,7 +15,8 @@ from typing import Callable
 
 from compositor.defs.model import (GpuProgramDef, MaterialDef, PassDef, ProgramRefDef,
                                    TechniqueDef, TextureUnitDef)
-from compositor.errors import GraphError, SourceLoc
+from compositor import textures as generated_textures
+from compositor.errors import GraphError, ResourceNotFound, SourceLoc
 from compositor.graph.catalog import Catalog
 from compositor.graph.lookup import suggest
 from compositor.graph.model import ResolvedPass, ResolvedProgram, Surface, UnitBinding
@@ -188,6 +189,15 @@ def _resolve_unit(catalog: Catalog, material: MaterialDef, unit: int, tu: Textur
                 catalog.find_file(name, group, tu.loc, what="cube map face" if faces else
                                   "texture")
             return UnitBinding(unit, tu, "file", file=tu.texture, group=group, loc=tu.loc)
-        catalog.find_file(tu.texture, group, tu.texture_loc or tu.loc, what="texture")
+        try:
+            catalog.find_file(tu.texture, group, tu.texture_loc or tu.loc, what="texture")
+        except ResourceNotFound:
+            # a file of the name wins; failing one, a texture made by code
+            if tu.texture_type in ("2d", "3d") and generated_textures.is_generated(tu.texture):
+                return UnitBinding(unit, tu, "generated", file=tu.texture, loc=tu.loc)
+            raise
         return UnitBinding(unit, tu, "file", file=tu.texture, group=group, loc=tu.loc)
+    gen = generated_textures.assigned(material.name, tu.name)
+    if gen is not None:
+        return UnitBinding(unit, tu, "generated", file=gen, loc=tu.loc)
     return UnitBinding(unit, tu, "none", loc=tu.loc)

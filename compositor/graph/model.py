@@ -196,8 +196,8 @@ class UnitBinding:
 
     unit: int
     defn: TextureUnitDef | None
-    kind: Literal["file", "surface", "none"]
-    file: str = ""                      # image file name (kind "file")
+    kind: Literal["file", "surface", "generated", "none"]
+    file: str = ""                      # image file name (kind "file"), texture name ("generated")
     group: str = ""
     surface: Surface | None = None      # compositor texture (kind "surface")
     version: Version | None = None      # the version read, set when the graph is wired

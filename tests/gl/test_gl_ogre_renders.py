@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
 import pytest
 
 from compositor.errors import CompositorError
@@ -25,20 +27,16 @@ MATCH_DB = 30.0
 BELOW = {
     "ASCII": (23.0, "24.0 dB: texel-boundary ties in mod(uv, tile) (rows 1, 4, 7, 10 of "
                     "each 12-pixel tile) round the other way than in OGRE's render"),
-    "HDR": (18.3, "19.3 dB: needs the Compositor sample's C++ logic (bloom and tone-map "
-                  "parameters set per frame), issue 12 item 4"),
-    "Gaussian Blur": (4.4, "5.4 dB: needs the Compositor sample's C++ logic "
-                           "(sampleOffsets/sampleWeights), issue 12 item 4"),
-    "Halftone": (2.9, "3.9 dB: needs the texture OGRE's Compositor sample makes in code "
-                      "(HalftoneVolume), issue 12 item 4"),
-    "Dither": (1.8, "2.9 dB: needs the texture OGRE's Compositor sample makes in code "
-                    "(DitherTex), issue 12 item 4"),
+    "Dither": (2.7, "3.7 dB: DitherTex is random noise (RangeRandom, C's rand() in OGRE's "
+                    "process); its distribution matches (test_dither_matches_in_distribution), "
+                    "its texels cannot"),
 }
 
-#: Compositors whose scripts use what is ignored here (compositor logic, a
-#: texture unit whose texture OGRE's sample makes in code): they fail unless
-#: the caller asks to go on (allow_ignored), and are compared when it does.
-IGNORED = {"HDR", "Gaussian Blur", "Halftone", "Dither"}
+#: Compositors whose scripts use what OGRE's Compositor sample does in C++
+#: (compositor logic, textures made by code): built in here, they render as
+#: any other; without them they would fail unless the caller asks to go on.
+FROM_THE_SAMPLE = {"HDR": "logic", "Gaussian Blur": "logic", "Halftone": "texture",
+                   "Dither": "texture"}
 
 #: compositor -> (error text that blocks it, which item of issue 12 lifts it).
 FAILS = {
@@ -94,11 +92,7 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
         with pytest.raises(CompositorError, match=text):
             render(ogre_res, name)
         return
-    if name in IGNORED:
-        with pytest.raises(CompositorError, match="the output would be wrong: pass "
-                                                  "allow_ignored=True"):
-            render(ogre_res, name)
-    image, ogre_v = render(ogre_res, name, allow_ignored=name in IGNORED)
+    image, ogre_v = render(ogre_res, name)
     got = psnr(image, reference(entry["file"]))
     if name is not None:
         # OGRE's quad programs run in OGRE's v convention
@@ -108,3 +102,56 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
     if name in BELOW:
         # still below the bar: the day it passes, move it out of BELOW
         assert got < MATCH_DB, f"{_id(entry)} now reaches {got:.2f} dB: take it out of BELOW"
+
+
+def _entry(name: str) -> dict:
+    return next(e for e in ENTRIES if e["compositor"] == name)
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+@pytest.mark.parametrize("name", sorted(FROM_THE_SAMPLE))
+def test_without_the_samples_code_it_fails_unless_allowed(ogre_res, name, monkeypatch):
+    """Without the built-in logic or texture, each of these fails (the
+    picture would be wrong), and asked to go on renders far from OGRE's."""
+    from compositor import logic, textures
+    if FROM_THE_SAMPLE[name] == "logic":
+        want = "unknown compositor_logic"
+        kept = {n: logic.get(n) for n in ("HDR", "GaussianBlur")}
+        for n in kept:
+            logic.unregister(n)
+        undo = lambda: [logic.register(n, lg) for n, lg in kept.items()]  # noqa: E731
+    else:
+        want = "has no texture"
+        monkeypatch.setattr(textures.registry, "_ASSIGNED", {})
+        undo = lambda: None  # noqa: E731
+    try:
+        with pytest.raises(CompositorError, match=f"{want}.*the output would be wrong"):
+            render(ogre_res, name)
+        image, _ = render(ogre_res, name, allow_ignored=True)
+    finally:
+        undo()
+    assert psnr(image, reference(_entry(name)["file"])) < 20.0
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+def test_dither_matches_in_distribution(ogre_res):
+    """DitherTex is uniform noise in 64..191: per grey level of the scene, the
+    share of white pixels is OGRE's (the texels themselves are its process's
+    rand() and cannot be matched)."""
+    image, _ = render(ogre_res, "Dither")
+    ours = image[..., 0] > 0.5
+    theirs = reference(_entry("Dither")["file"])[..., 0] > 0.5
+    scene = np.round(reference(_entry(None)["file"])[..., 0] * 255).astype(int)
+    levels = 0
+    for level in np.unique(scene):
+        mask = scene == level
+        n = int(mask.sum())
+        if n < 20000:
+            continue
+        levels += 1
+        # the expected share from the shader (white when lum + 2n - 1 <= 0.5)
+        expected = (np.floor(255 * (1.5 - level / 255) / 2) - 63) / 128
+        sigma = np.sqrt(expected * (1 - expected) / n)
+        assert abs(ours[mask].mean() - expected) < 4 * sigma + 1e-3, level
+        assert abs(ours[mask].mean() - theirs[mask].mean()) < 8 * sigma + 2e-3, level
+    assert levels >= 5

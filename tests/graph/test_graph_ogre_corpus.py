@@ -23,9 +23,11 @@ pytestmark = pytest.mark.skipif(not CORPUS.is_dir(),
 BUILDS = ["ASCII", "B&W", "Bloom", "Dither", "Embossed", "Gaussian Blur", "Glass", "HDR",
           "Halftone", "Invert", "Laplace", "Night Vision", "Old Movie", "Old TV", "Posterize",
           "Radial Blur", "Sharpen Edges", "TestMRT", "Tiling"]
-#: What these use is ignored here (compositor logic, a texture unit whose
-#: texture OGRE's sample makes in code): they build only when asked to go on.
-IGNORED = {"Dither", "Gaussian Blur", "HDR", "Halftone"}
+#: These name compositor logic, which a bare build_graph is not told of
+#: (BuildOptions.logics; the API passes compositor.logic's names): they build
+#: only when asked to go on. Dither and Halftone's empty texture units get
+#: OGRE's sample's generated textures (compositor.textures).
+IGNORED = {"Gaussian Blur", "HDR"}
 
 
 @pytest.fixture(scope="module")
@@ -45,6 +47,13 @@ def test_ogre_compositors_build(catalog, name):
     g = build_graph(catalog, [name], (800, 600), BuildOptions(allow_ignored=name in IGNORED))
     assert g.live_passes and g.live_passes[-1].target == "<output>"
     assert g.allocated_bytes() <= g.declared_bytes()
+
+
+@pytest.mark.parametrize("name", sorted(IGNORED))
+def test_a_registered_logic_builds(catalog, name):
+    logic = {"HDR": "HDR", "Gaussian Blur": "GaussianBlur"}[name]
+    g = build_graph(catalog, [name], (800, 600), BuildOptions(logics=frozenset({logic})))
+    assert not any("compositor_logic" in str(w) for w in g.warnings)
 
 
 def test_input_previous_of_ogre_bloom_inlines_the_scene(catalog):

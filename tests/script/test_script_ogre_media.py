@@ -87,9 +87,10 @@ def test_ignored_features_fail_unless_asked(tmp_path):
         "void main() { c = vec4(0.5) + texture(empty, vec2(0.5)); }\n")
     from compositor.resource_groups import data_root
     res = Resources.from_paths(tmp_path, data_root() / "materials", data_root() / "shaders")
-    with pytest.raises(GraphError, match=r"t.compositor:6:9: error: .*compositor_logic 'MyLogic' "
-                                         r"is C\+\+ code in OGRE and is ignored here.*"
-                                         r"allow_ignored=True"):
+    with pytest.raises(GraphError, match=r"t.compositor:6:9: error: .*unknown compositor_logic "
+                                         r"'MyLogic' \(registered: GaussianBlur, HDR; register "
+                                         r"it with compositor.logic.register or --logic FILE.py\)"
+                                         r".*allow_ignored=True"):
         res.plan(["WithLogic"], (8, 8))
     plan = res.plan(["WithLogic"], (8, 8), allow_ignored=True)
     warnings = [str(w) for w in plan.warnings]

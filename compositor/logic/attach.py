@@ -1,0 +1,103 @@
+"""Compositor logic on a compiled graph: a listener per compositor instance
+whose technique names a registered logic, heard before each of its
+``render_quad`` passes draws (the executor's ``before_pass`` hook)."""
+from __future__ import annotations
+
+from typing import Any
+
+from compositor.gl.executor import Executor
+from compositor.gl.prepare import PreparedPass
+from compositor.graph.model import PassNode, RenderGraph
+from compositor.logic.registry import (CompositorInstance, Listener, LogicError, TextureInfo,
+                                       get, names)
+
+
+class _PassMaterial:
+    """One pass's material parameters (the passes of its chosen technique)."""
+
+    def __init__(self, name: str, prepared: list[PreparedPass]) -> None:
+        self.name = name
+        self._prepared = prepared
+
+    def set(self, uniform: str, value: Any, pass_index: int | None = None) -> None:
+        targets = self._prepared if pass_index is None else [self._prepared[pass_index]]
+        for pp in targets:
+            pp.set_uniform(uniform, value)
+
+    def uniforms(self) -> list[str]:
+        from compositor.gl.uniforms import is_sampler
+        return sorted({n for pp in self._prepared for n, u in pp.cp.uniforms.items()
+                       if not is_sampler(u)})
+
+
+class LogicRun:
+    """The listeners of one executor, called from its ``before_pass`` hook."""
+
+    def __init__(self, listeners: dict[str, tuple[str, Listener]]) -> None:
+        self.listeners = listeners
+        self._materials: dict[int, _PassMaterial] = {}
+
+    def before_pass(self, node: PassNode, prepared: list[PreparedPass]) -> None:
+        entry = self.listeners.get(node.compositor)
+        if entry is None or node.type != "render_quad" or not prepared:
+            return
+        logic, listener = entry
+        mat = self._materials.get(node.index)
+        if mat is None:
+            mat = self._materials[node.index] = _PassMaterial(node.material, prepared)
+            _call(logic, node, "notify_material_setup", listener.notify_material_setup,
+                  node.identifier, mat)
+        _call(logic, node, "notify_material_render", listener.notify_material_render,
+              node.identifier, mat)
+
+
+def _call(logic: str, node: PassNode, what: str, fn, *args: Any) -> None:
+    try:
+        fn(*args)
+    except LogicError:
+        raise
+    except Exception as exc:        # the user's code: its name, the pass, the message
+        raise LogicError(f"compositor logic '{logic}' raised {type(exc).__name__} in {what} "
+                         f"of pass '{node.name}' (identifier {node.identifier}): {exc}",
+                         node.loc) from None
+
+
+def instance_info(graph: RenderGraph, inst) -> CompositorInstance:
+    textures = {}
+    for name, t in inst.textures.items():
+        textures[name] = TextureInfo(name, int(t.width), int(t.height),
+                                     tuple(s.format.name for s in t.surfaces))
+    return CompositorInstance(inst.name, inst.technique.compositor_logic, tuple(graph.size),
+                              textures)
+
+
+def attach(executor: Executor, graph: RenderGraph) -> LogicRun | None:
+    """Make the listeners of ``graph``'s instances that name a registered
+    logic and hook them to ``executor``; None when no instance names one."""
+    listeners: dict[str, tuple[str, Listener]] = {}
+    for inst in graph.instances:
+        tech = inst.technique
+        name = getattr(tech, "compositor_logic", "") if tech is not None else ""
+        logic = get(name) if name else None
+        if logic is None:
+            continue        # unknown: the build refused it, or the caller allowed it
+        info = instance_info(graph, inst)
+        loc = getattr(tech, "compositor_logic_loc", None) or tech.loc
+        try:
+            listener = logic.create_listener(info)
+            if not isinstance(listener, Listener):
+                raise TypeError(f"create_listener returned {type(listener).__name__}, "
+                                f"not a compositor.logic.Listener")
+            listener.notify_resources_created(info)
+        except Exception as exc:
+            raise LogicError(f"compositor logic '{name}' (compositor '{inst.name}') raised "
+                             f"{type(exc).__name__} making its listener: {exc}", loc) from None
+        listeners[inst.name] = (name, listener)
+    if not listeners:
+        return None
+    run = LogicRun(listeners)
+    executor.before_pass = run.before_pass
+    return run
+
+
+__all__ = ["LogicRun", "attach", "instance_info", "names"]
