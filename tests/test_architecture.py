@@ -60,8 +60,9 @@ ALLOWED: dict[str, set[str]] = {
     "viewer": {"errors", "cachedir", "resource_groups", "defs", "graph", "gl", "scene", "api",
                "ssao", "commands"},
     "testing": {"cachedir", "api", "gl", "scene"},
+    # logic: --logic FILE.py|MODULE imports users' compositor logic (logic/load.py)
     "commands": {"errors", "cachedir", "extras", "resource_groups", "library", "graph", "gl",
-                 "scene", "api", "eval", "ssao", "viewer"},
+                 "scene", "api", "eval", "ssao", "viewer", "logic"},
     "cli": {"errors", "extras"},
     "__main__": {"cli"},
     "__init__": {"errors", "cli", "api", "gl", "graph", "scene"},

@@ -20,6 +20,10 @@ def add_resource_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--location", metavar="DIR", type=Path, action="append", default=[],
                    help="add a folder of your own scripts and shaders to the General group "
                         "(repeatable)")
+    p.add_argument("--logic", metavar="FILE.py|MODULE", action="append", default=[],
+                   help="import a Python file or module that registers compositor logic "
+                        "(compositor.logic.register) or generated textures "
+                        "(compositor.textures.register) (repeatable)")
 
 
 def resources_from_args(args: argparse.Namespace):
@@ -29,6 +33,10 @@ def resources_from_args(args: argparse.Namespace):
     cfg = args.resources if args.resources is not None else default_resources_cfg()
     if not Path(cfg).is_file():
         raise UsageError(f"resource config '{cfg}' does not exist")
+    if getattr(args, "logic", None):
+        from compositor.logic.load import load
+        for spec in args.logic:
+            load(spec)
     res = Resources.from_cfg(cfg)
     for loc in getattr(args, "location", []) or []:
         res.add_location(loc)

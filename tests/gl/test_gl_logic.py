@@ -210,3 +210,112 @@ def test_what_a_logic_set_does_not_leak_into_another_graph(make_resources, regis
         np.testing.assert_allclose(r.render().image[0, 0], [1, 0, 0, 1])
         np.testing.assert_allclose(p.render().image[0, 0], [0, 0, 0, 0])
         np.testing.assert_allclose(r.render().image[0, 0], [1, 0, 0, 1])
+
+
+# -- the command line ------------------------------------------------------------
+TINT_SCRIPT = """
+compositor Tinted
+{
+    technique
+    {
+        compositor_logic Tint
+        target_output
+        {
+            pass render_quad
+            {
+                material Tint
+                identifier 3
+            }
+        }
+    }
+}
+material Tint
+{
+    technique { pass {
+        vertex_program_ref Ogre/Compositor/StdQuad_vp {}
+        fragment_program_ref Tint_fp {}
+    } }
+}
+fragment_program Tint_fp glsl { source tint_fp.glsl }
+"""
+TINT_FP = ("#version 330 core\nuniform vec4 tint;\nout vec4 c;\n"
+           "void main() { c = tint; }\n")
+TINT_LOGIC = '''
+from compositor import logic
+
+
+class Tint(logic.Listener):
+    def __init__(self, instance):
+        self.width = instance.viewport[0]
+
+    def notify_material_render(self, pass_id, material):
+        material.set("tint", (pass_id / 10, self.width / 100, 0.5, 1.0))
+
+
+logic.register("Tint", Tint)
+'''
+
+
+def _tint_files(tmp_path, logic_text=TINT_LOGIC):
+    (tmp_path / "t.compositor").write_text(TINT_SCRIPT)
+    (tmp_path / "tint_fp.glsl").write_text(TINT_FP)
+    (tmp_path / "tint_logic.py").write_text(logic_text)
+    return tmp_path / "tint_logic.py"
+
+
+def _render_cli(tmp_path, *extra):
+    from compositor.cli import main
+    from compositor.resource_groups import data_root
+    out = tmp_path / "o.npy"
+    code = main(["render", "--location", str(tmp_path), "--location",
+                 str(data_root() / "shaders" / "Common"), "--chain", "Tinted", "--size", "8x4",
+                 "-o", str(out), *extra])
+    return code, out
+
+
+def test_cli_logic_file_registers_and_renders(tmp_path, capsys):
+    path = _tint_files(tmp_path)
+    try:
+        code, out = _render_cli(tmp_path)
+        assert code == 1 and "unknown compositor_logic 'Tint'" in capsys.readouterr().err
+        code, out = _render_cli(tmp_path, "--logic", str(path))
+        assert code == 0, capsys.readouterr().err
+        np.testing.assert_allclose(np.load(out)[0, 0], [0.3, 0.08, 0.5, 1.0], atol=1e-6)
+    finally:
+        logic.unregister("Tint")
+
+
+def test_cli_logic_that_raises_is_one_line(tmp_path, capsys):
+    path = _tint_files(tmp_path, TINT_LOGIC.replace("pass_id / 10", "pass_id / 0"))
+    try:
+        code, _ = _render_cli(tmp_path, "--logic", str(path))
+    finally:
+        logic.unregister("Tint")
+    err = capsys.readouterr().err
+    assert code == 1 and "Traceback" not in err
+    assert ("compositor logic 'Tint' raised ZeroDivisionError in notify_material_render of "
+            "pass 'Tinted:") in err and "(identifier 3)" in err
+    assert "t.compositor:9:" in err
+
+
+@pytest.mark.parametrize("text, want", [
+    ("from compositor import logic\nlogic.register('Tint', 3)\n",
+     r"tint_logic.py:2:1: error: --logic .*tint_logic.py raised TypeError: compositor logic "
+     r"'Tint' is neither"),
+    ("def broken(:\n", r"tint_logic.py:1:\d+: error: --logic .*tint_logic.py: invalid syntax"),
+])
+def test_cli_logic_file_errors_are_located(tmp_path, capsys, text, want):
+    import re
+    path = _tint_files(tmp_path, text)
+    code, _ = _render_cli(tmp_path, "--logic", str(path))
+    err = capsys.readouterr().err
+    assert code == 1 and "Traceback" not in err
+    assert re.search(want, err), err
+
+
+def test_cli_logic_missing_file_or_module(tmp_path, capsys):
+    _tint_files(tmp_path)
+    assert _render_cli(tmp_path, "--logic", str(tmp_path / "nope.py"))[0] == 2   # usage
+    assert "nope.py: no such file" in capsys.readouterr().err
+    assert _render_cli(tmp_path, "--logic", "no_such_logic_module")[0] == 2
+    assert "no module named 'no_such_logic_module'" in capsys.readouterr().err
