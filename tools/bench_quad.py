@@ -1,5 +1,5 @@
-"""Benchmark: the full-screen triangle against OGRE's quad (a strip of two
-triangles with corners at +-1), the same chain of passes otherwise.
+"""Benchmark: the full-screen triangle against OGRE's quad (two triangles with
+corners at +-1), the same chain of passes otherwise.
 
 The chain is tools/bench_executor.py's: N full-screen copies between two
 textures (default 10 at 800x600, one fetch each, so the cost is raster and

@@ -148,6 +148,9 @@ class Executor:
         self._scene_vaos: list[moderngl.VertexArray] = []
         self._released = False
         self._owned: list = []
+        #: The output texture is stored top row first (OGRE's convention, see
+        #: ``_framebuffer``); Frame reads it back upright.
+        self.output_top_first = False
         #: Called before each live pass runs, with the pass and the prepared
         #: passes of its material (render_quad; empty for others): compositor
         #: logic sets their uniforms there (``PreparedPass.set_uniform``).
@@ -242,6 +245,11 @@ class Executor:
             for i in holes:
                 if not self.glctx.raw.detach_colour(fbo.glo, i):
                     raise RuntimeError("framebuffer incomplete after leaving an MRT slot empty")
+        if to_output and self.ogre_v:
+            # OGRE draws its output into a window, which Mesa rasterises from the
+            # top row: so must the output here, or ties such as ASCII's
+            # mod(uv, tile) at texel boundaries round the other way
+            self.output_top_first = self.glctx.raw.flip_y(fbo.glo)
         entry = _Fbo(fbo, attachments=len(attach))
         self._fbos[key] = entry
         return entry

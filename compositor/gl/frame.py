@@ -69,6 +69,8 @@ class Frame:
             else:
                 self._image = read_texture(ex.output_texture, out.desc.storage,
                                            out.format.channels)
+                if ex.output_top_first:
+                    self._image = np.ascontiguousarray(self._image[::-1])
         return self._image
 
     def texture(self, name: str, mrt: int | str = 0) -> np.ndarray:
@@ -105,7 +107,7 @@ class Frame:
         if phys is None:
             raise GraphError(f"'{s.name}' has no texture to read (a window's depth buffer)")
         img = read_texture(phys, s.desc.storage, s.format.channels)
-        if self._ex.ogre_v and not tex.is_output:
+        if self._ex.ogre_v and (not tex.is_output or self._ex.output_top_first):
             img = img[::-1]          # stored top row first (OGRE's convention)
         return img
 

@@ -38,11 +38,15 @@ from compositor.scene.model import Mesh
 
 #: NDC of the three vertices.
 TRIANGLE_NDC = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]])
-#: OGRE's quad: corners at (+-1, +-1) as OGRE's Rectangle2D draws them, one
-#: strip top-left, bottom-left, top-right, bottom-right (the same strip, not
-#: two triangles: llvmpipe interpolates from each triangle's first vertex, so
-#: texel-boundary cases such as ASCII's mod(uv, tile) round as in OGRE).
-QUAD_NDC = np.array([[-1.0, 1.0], [-1.0, -1.0], [1.0, 1.0], [1.0, -1.0]])
+#: OGRE's quad: corners at (+-1, +-1) as OGRE's Rectangle2D draws them, its
+#: strip top-left, bottom-left, top-right, bottom-right as the two triangles
+#: OGRE's draw gives llvmpipe: (top-left, bottom-left, top-right) and
+#: (bottom-left, bottom-right, top-right). llvmpipe interpolates from each
+#: triangle's first vertex, so texel-boundary cases such as ASCII's
+#: mod(uv, tile) round as in OGRE only with these vertex orders (probed
+#: against OGRE 1.12's own renders, uv0 bit for bit: README, "OGRE's window").
+TL, BL, TR, BR = (-1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (1.0, -1.0)
+QUAD_NDC = np.array([TL, BL, TR, BL, BR, TR])
 
 
 def far_corner_rays(camera: Camera, aspect: float, space: str,
@@ -140,7 +144,7 @@ class FullScreenQuad(FullScreenTriangle):
 
     ndc = QUAD_NDC
     uv_top_down = True
-    mode = moderngl.TRIANGLE_STRIP
+    mode = moderngl.TRIANGLES
 
 
 class MeshBuffers:

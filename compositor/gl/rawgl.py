@@ -28,6 +28,7 @@ GL_TEXTURE_WRAP_S = 0x2802
 GL_TEXTURE_WRAP_T = 0x2803
 GL_TEXTURE_WRAP_R = 0x8072
 GL_MIRRORED_REPEAT = 0x8370
+GL_FRAMEBUFFER_FLIP_Y_MESA = 0x8BBB
 
 _u = ctypes.c_uint
 _i = ctypes.c_int
@@ -62,6 +63,7 @@ class RawGL:
     def __init__(self, ctx) -> None:
         load = _loader(ctx)
         self.available = False
+        self.has_flip_y = False
         if load is None:
             return
 
@@ -91,9 +93,12 @@ class RawGL:
                             "glBlitFramebuffer")
             self.sampler_parameteri = fn(ctypes.CFUNCTYPE(None, _u, _u, _i),
                                          "glSamplerParameteri")
+            self._framebuffer_parameteri = fn(ctypes.CFUNCTYPE(None, _u, _u, _i),
+                                              "glFramebufferParameteri")
         except OSError:
             return
         self.available = True
+        self.has_flip_y = "GL_MESA_framebuffer_flip_y" in getattr(ctx, "extensions", ())
 
     def get_integer(self, pname: int) -> int:
         out = _i(0)
@@ -122,6 +127,18 @@ class RawGL:
         self._blit(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST)
         self._bind_framebuffer(GL_READ_FRAMEBUFFER, read0)
         self._bind_framebuffer(GL_DRAW_FRAMEBUFFER, draw0)
+
+    def flip_y(self, fbo_glo: int) -> bool:
+        """Make a framebuffer store its top row first and rasterise from it, as
+        Mesa does a window's (GL_MESA_framebuffer_flip_y); GL's coordinates are
+        unchanged. False where the extension is missing."""
+        if not (self.available and self.has_flip_y):
+            return False
+        previous = self.get_integer(GL_FRAMEBUFFER_BINDING)
+        self._bind_framebuffer(GL_FRAMEBUFFER, fbo_glo)
+        self._framebuffer_parameteri(GL_FRAMEBUFFER, GL_FRAMEBUFFER_FLIP_Y_MESA, 1)
+        self._bind_framebuffer(GL_FRAMEBUFFER, previous)
+        return True
 
     def mirror(self, sampler_glo: int, axes: tuple[bool, ...]) -> None:
         """Mirrored-repeat addressing (u, v[, w]), which moderngl's Sampler cannot set."""

@@ -144,3 +144,31 @@ def test_a_project_shader_keeps_gls_convention_without_the_pragma(make_resources
     monkeypatch.setattr(resources_module, "data_root", lambda: tmp_path)
     with res.compile(["S"], (W, H)) as g:
         assert not g.executor.ogre_v               # the project's own shaders/: GL's
+
+
+def test_ogres_output_is_rasterised_from_its_top_row(make_resources, tmp_path):
+    # OGRE draws its output into a window, which Mesa stores and rasterises top
+    # row first; the output here is made so too (GL_MESA_framebuffer_flip_y),
+    # and still reads back upright
+    px = up_image(tmp_path / "up.png")
+    vp, _ = ogre_defs()
+    m = material("T/Show", "T/Copy_fp", unit("up.png"), vp="T/OgreQuad_vp")
+    res = make_resources(vp, m, compositor("S", output(quad("T/Show"))), locations=[tmp_path])
+    with res.compile(["S"], (W, H), output_format="PF_BYTE_RGBA") as g:
+        ex = g.executor
+        if not ex.glctx.raw.has_flip_y:
+            pytest.skip("this GL has no GL_MESA_framebuffer_flip_y")
+        assert ex.output_top_first
+        frame = g.render()
+        stored = np.frombuffer(ex.output_texture.read(alignment=1), np.uint8).reshape(H, W, 4)
+        np.testing.assert_allclose(frame.image, px, atol=1e-6)
+        np.testing.assert_allclose(frame.texture("<output>"), px, atol=1e-6)
+    np.testing.assert_array_equal(stored[0], np.round(px[0] * 255))     # memory row 0: top
+
+
+def test_project_quads_keep_gls_output(make_resources, tmp_path):
+    up_image(tmp_path / "up.png")
+    m = material("T/Img", "T/Copy_fp", unit("up.png"))
+    res = make_resources(m, compositor("S", output(quad("T/Img"))), locations=[tmp_path])
+    with res.compile(["S"], (W, H)) as g:
+        assert not g.executor.ogre_v and not g.executor.output_top_first

@@ -25,8 +25,6 @@ MATCH_DB = 30.0
 #: compositor -> (PSNR floor in dB, why it is below 30 dB). Measured figures
 #: are in README's table; the floor sits about 1 dB under each.
 BELOW = {
-    "ASCII": (23.0, "24.0 dB: texel-boundary ties in mod(uv, tile) (rows 1, 4, 7, 10 of "
-                    "each 12-pixel tile) round the other way than in OGRE's render"),
     "Dither": (2.7, "3.7 dB: DitherTex is random noise (RangeRandom, C's rand() in OGRE's "
                     "process); its distribution matches (test_dither_matches_in_distribution), "
                     "its texels cannot"),
@@ -155,3 +153,16 @@ def test_dither_matches_in_distribution(ogre_res):
         assert abs(ours[mask].mean() - expected) < 4 * sigma + 1e-3, level
         assert abs(ours[mask].mean() - theirs[mask].mean()) < 8 * sigma + 2e-3, level
     assert levels >= 5
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+def test_ascii_texel_ties_fall_as_in_ogre(ogre_res):
+    """ASCII's mod(uv, tile) lands on texel boundaries of its character volume
+    in rows 1, 4, 7 and 10 of every 12-pixel tile (and in every column): only
+    uv0 interpolated exactly as OGRE's window gives it rounds them all alike."""
+    image, _ = render(ogre_res, "ASCII")
+    if not ogre_res.context.raw.has_flip_y:
+        pytest.skip("this GL has no GL_MESA_framebuffer_flip_y")
+    ours = np.round(np.clip(image[..., :3], 0, 1) * 255)
+    theirs = np.round(reference(_entry("ASCII")["file"]) * 255)
+    assert np.array_equal(ours, theirs)
