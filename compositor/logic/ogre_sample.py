@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from compositor.logic.registry import CompositorInstance, Listener, PassMaterial, register
 
 TAPS = 15
@@ -29,9 +31,12 @@ VERTICAL_PASS = 700
 
 
 def gaussian(x: float, offset: float, scale: float) -> float:
-    """OGRE's ``Math::gaussianDistribution``: the normal density at ``x``."""
-    return math.exp(-((x - offset) ** 2) / (2.0 * scale * scale)) / (
-        scale * math.sqrt(2.0 * math.pi))
+    """OGRE's ``Math::gaussianDistribution``: the normal density at ``x``, in
+    single precision as OGRE's ``Real`` computes it (the last bit decides ties)."""
+    f = np.float32
+    nom = np.exp(-np.square(f(x) - f(offset)) / (f(2) * np.square(f(scale))))
+    denom = f(scale) * np.sqrt(f(2) * f(math.pi))
+    return float(f(nom / denom))
 
 
 def bloom_taps(texel: float, side_gain: float = 1.0
@@ -39,13 +44,14 @@ def bloom_taps(texel: float, side_gain: float = 1.0
     """(horizontal offsets, vertical offsets, weights), 15 vec4s each."""
     horz = [[0.0, 0.0, 0.0, 0.0] for _ in range(TAPS)]
     vert = [[0.0, 0.0, 0.0, 0.0] for _ in range(TAPS)]
+    f = np.float32
     g0 = gaussian(0, 0, DEVIATION)
     weights = [[g0, g0, g0, 1.0]]
     for i in range(1, 8):
-        g = side_gain * gaussian(i, 0, DEVIATION)
+        g = float(f(side_gain) * f(gaussian(i, 0, DEVIATION)))
         weights.append([g, g, g, 1.0])
-        horz[i][0] = i * texel
-        vert[i][1] = i * texel
+        horz[i][0] = float(f(i) * f(texel))
+        vert[i][1] = horz[i][0]
     for i in range(8, TAPS):
         weights.append(list(weights[i - 7]))
         horz[i][0] = -horz[i - 7][0]
@@ -71,7 +77,7 @@ class _BloomTaps(Listener):
 class GaussianBlurListener(_BloomTaps):
     def __init__(self, instance: CompositorInstance) -> None:
         w, h = instance.viewport
-        super().__init__(1.0 / min(w, h), 1.0)
+        super().__init__(float(np.float32(1) / np.float32(min(w, h))), 1.0)
 
 
 class HDRListener(_BloomTaps):
@@ -80,7 +86,7 @@ class HDRListener(_BloomTaps):
         if bloom is None:
             raise ValueError(f"compositor '{instance.name}' has no texture rt_bloom0, whose "
                              f"width the HDR logic's bloom taps are in texels of")
-        super().__init__(1.0 / bloom.width, 1.25)
+        super().__init__(float(np.float32(1) / np.float32(bloom.width)), 1.25)
 
 
 register("GaussianBlur", GaussianBlurListener)
