@@ -40,7 +40,7 @@ from compositor.graph.describe import describe, to_dot
 from compositor.graph.model import RenderGraph
 from compositor.graph.textures import Limits
 from compositor.library import Library
-from compositor import logic as compositor_logic
+from compositor.logic import names as logic_names
 from compositor.logic.attach import attach as _attach_logic
 from compositor.resource_groups import ResourceConfig, ResourceGroup, default_resources_cfg
 from compositor.scene.camera import Camera
@@ -167,14 +167,15 @@ class Resources:
         """The render graph of ``chain`` without any GL (for inspection); the
         limits checked are the context's if one exists, else generous defaults.
         ``allow_ignored``: build even when the scripts ask for what is ignored
-        here (compositor logic, a texture unit with no texture), with warnings."""
+        here (a compositor logic no one registered with :mod:`compositor.logic`,
+        a texture unit with no texture), with warnings."""
         if limits is None:
             limits = self._context.limits if self._context is not None else Limits()
         try:
             plan = build_graph(self.catalog, chain, size,
                                BuildOptions(output_format=output_format, keep=tuple(keep),
                                             limits=limits, allow_ignored=allow_ignored,
-                                            logics=frozenset(compositor_logic.names())))
+                                            logics=frozenset(logic_names())))
         except GraphError as exc:
             raise self._with_script_errors(exc, chain) from None
         # What the graph uses must have compiled cleanly: a dropped line of a

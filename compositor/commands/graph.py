@@ -32,8 +32,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_resource_arguments(p)
     p.add_argument("--size", metavar="WxH", default="800x600", help="viewport size (800x600)")
     p.add_argument("--allow-ignored", action="store_true",
-                   help="plan even when the scripts use what is ignored here (compositor "
-                        "logic, a texture unit with no texture); they become warnings")
+                   help="plan even when the scripts use what is ignored here (a compositor "
+                        "logic no one registered, a texture unit with no texture); they "
+                        "become warnings")
     p.add_argument("--keep", metavar="TEX", action="append", default=[],
                    help="keep a texture for readback, as render --texture does")
     fmt = p.add_mutually_exclusive_group()

@@ -99,8 +99,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--stats", action="store_true", help="print per-pass times and memory")
     p.add_argument("--json", action="store_true", help="print the frame stats as JSON")
     p.add_argument("--allow-ignored", action="store_true",
-                   help="render even when the scripts use what is ignored here (compositor "
-                        "logic, a texture unit with no texture), with a warning each")
+                   help="render even when the scripts use what is ignored here (a compositor "
+                        "logic no one registered, a texture unit with no texture), with a "
+                        "warning each")
     p.add_argument("--output-format", default="PF_FLOAT32_RGBA", metavar="PF",
                    help="pixel format of the output (default PF_FLOAT32_RGBA)")
     p.set_defaults(func=run)
