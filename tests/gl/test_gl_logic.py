@@ -319,3 +319,24 @@ def test_cli_logic_missing_file_or_module(tmp_path, capsys):
     assert "nope.py: no such file" in capsys.readouterr().err
     assert _render_cli(tmp_path, "--logic", "no_such_logic_module")[0] == 2
     assert "no module named 'no_such_logic_module'" in capsys.readouterr().err
+
+
+def test_cli_logic_module_name(tmp_path, capsys, monkeypatch):
+    _tint_files(tmp_path)
+    (tmp_path / "i12_tint_module.py").write_text(TINT_LOGIC)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    try:
+        code, out = _render_cli(tmp_path, "--logic", "i12_tint_module")
+    finally:
+        logic.unregister("Tint")
+    assert code == 0, capsys.readouterr().err
+    np.testing.assert_allclose(np.load(out)[0, 0], [0.3, 0.08, 0.5, 1.0], atol=1e-6)
+
+
+def test_overriding_a_builtin_logic_needs_replace(tmp_path, capsys):
+    path = _tint_files(tmp_path, "from compositor import logic\n"
+                                 "logic.register('HDR', lambda instance: logic.Listener())\n")
+    code, _ = _render_cli(tmp_path, "--logic", str(path))
+    err = capsys.readouterr().err
+    assert code == 1 and "Traceback" not in err
+    assert "raised ValueError: compositor logic 'HDR' is already registered" in err
