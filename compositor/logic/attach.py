@@ -3,11 +3,11 @@ whose technique names a registered logic, heard before each of its
 ``render_quad`` passes draws (the executor's ``before_pass`` hook)."""
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Callable
 
 from compositor.gl.executor import Executor
 from compositor.gl.prepare import PreparedPass
-from compositor.graph.model import PassNode, RenderGraph
+from compositor.graph.model import Instance, PassNode, RenderGraph
 from compositor.logic.registry import (CompositorInstance, Listener, LogicError, TextureInfo,
                                        get, names)
 
@@ -51,7 +51,7 @@ class LogicRun:
               node.identifier, mat)
 
 
-def _call(logic: str, node: PassNode, what: str, fn, *args: Any) -> None:
+def _call(logic: str, node: PassNode, what: str, fn: Callable[..., None], *args: Any) -> None:
     try:
         fn(*args)
     except LogicError:
@@ -62,7 +62,8 @@ def _call(logic: str, node: PassNode, what: str, fn, *args: Any) -> None:
                          node.loc) from None
 
 
-def instance_info(graph: RenderGraph, inst) -> CompositorInstance:
+def instance_info(graph: RenderGraph, inst: Instance) -> CompositorInstance:
+    """What a listener of ``inst`` is told about it: names, viewport, textures."""
     textures = {}
     for name, t in inst.textures.items():
         textures[name] = TextureInfo(name, int(t.width), int(t.height),
