@@ -36,8 +36,9 @@ from compositor.gl.renderstate import RenderState, state_for
 from compositor.gl.textures import make_sampler
 from compositor.gl.tracker import ObjectTracker
 from compositor.gl.uniforms import PackError, is_sampler, pack, writer
-from compositor.graph.catalog import Catalog
-from compositor.graph.model import GraphWarning, ResolvedPass
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.payloads import ResolvedPass
+from compositor.graph.model import GraphWarning
 
 
 @dataclass
@@ -198,7 +199,7 @@ class Preparer:
                 target: tuple[int, int], units: list[UnitTexture | None]) -> None:
         params: dict[str, tuple[ParamDef, str]] = {}
         for stage in ("vertex", "geometry", "tessellation_hull", "tessellation_domain",
-                      "fragment"):
+                      "fragment", "compute"):
             prog = rp.programs.get(stage)
             if prog is None:
                 continue

@@ -6,8 +6,9 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from compositor.gl.executor import Executor
+from compositor.frontend.payloads import Instance, QuadPass
 from compositor.gl.prepare import PreparedPass
-from compositor.graph.model import Instance, PassNode, RenderGraph
+from compositor.graph.model import PassNode, RenderGraph
 from compositor.logic.registry import (CompositorInstance, Listener, LogicError, TextureInfo,
                                        get, names)
 
@@ -39,16 +40,18 @@ class LogicRun:
 
     def before_pass(self, node: PassNode, prepared: list[PreparedPass]) -> None:
         entry = self.listeners.get(node.compositor)
-        if entry is None or node.type != "render_quad" or not prepared:
+        quad = node.payload
+        if entry is None or node.kind != "render_quad" or not isinstance(quad, QuadPass) \
+                or not prepared:
             return
         logic, listener = entry
         mat = self._materials.get(node.index)
         if mat is None:
-            mat = self._materials[node.index] = _PassMaterial(node.material, prepared)
+            mat = self._materials[node.index] = _PassMaterial(quad.material, prepared)
             _call(logic, node, "notify_material_setup", listener.notify_material_setup,
-                  node.identifier, mat)
+                  quad.identifier, mat)
         _call(logic, node, "notify_material_render", listener.notify_material_render,
-              node.identifier, mat)
+              quad.identifier, mat)
 
 
 def _call(logic: str, node: PassNode, what: str, fn: Callable[..., None], *args: Any) -> None:
@@ -58,7 +61,7 @@ def _call(logic: str, node: PassNode, what: str, fn: Callable[..., None], *args:
         raise
     except Exception as exc:        # the user's code: its name, the pass, the message
         raise LogicError(f"compositor logic '{logic}' raised {type(exc).__name__} in {what} "
-                         f"of pass '{node.name}' (identifier {node.identifier}): {exc}",
+                         f"of pass '{node.name}' (identifier {node.payload.identifier}): {exc}",
                          node.loc) from None
 
 

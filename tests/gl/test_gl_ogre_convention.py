@@ -160,7 +160,7 @@ def test_ogres_output_is_rasterised_from_its_top_row(make_resources, tmp_path):
             pytest.skip("this GL has no GL_MESA_framebuffer_flip_y")
         assert ex.output_top_first
         frame = g.render()
-        stored = np.frombuffer(ex.output_texture.read(alignment=1), np.uint8).reshape(H, W, 4)
+        stored = np.frombuffer(ex.framebuffers.output_texture.read(alignment=1), np.uint8).reshape(H, W, 4)
         np.testing.assert_allclose(frame.image, px, atol=1e-6)
         np.testing.assert_allclose(frame.texture("<output>"), px, atol=1e-6)
     np.testing.assert_array_equal(stored[0], np.round(px[0] * 255))     # memory row 0: top

@@ -36,9 +36,13 @@ BELOW = {
 FROM_THE_SAMPLE = {"HDR": "logic", "Gaussian Blur": "logic", "Halftone": "texture",
                    "Dither": "texture"}
 
+#: Compositors with no full-screen quad (nothing in them runs OGRE's quad
+#: programs, so nothing decides the v convention): OGRE's Compute, whose one
+#: pass is a compute dispatch.
+NO_QUAD = {"Compute"}
+
 #: compositor -> (error text that blocks it, which item of issue 12 lifts it).
 FAILS = {
-    "Compute": ("pass compute is not supported", "compute passes, item 8"),
     "SSAO/GBuffer": ("fixed-function passes are not supported",
                      "the RTSS G-buffer, item 1"),
     "DeferredShading/GBuffer": ("unknown compositor 'DeferredShading/GBuffer'",
@@ -92,7 +96,7 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
         return
     image, ogre_v = render(ogre_res, name)
     got = psnr(image, reference(entry["file"]))
-    if name is not None:
+    if name is not None and name not in NO_QUAD:
         # OGRE's quad programs run in OGRE's v convention
         assert ogre_v
     floor, why = BELOW.get(name, (MATCH_DB, ""))
@@ -166,3 +170,20 @@ def test_ascii_texel_ties_fall_as_in_ogre(ogre_res):
     ours = np.round(np.clip(image[..., :3], 0, 1) * 255)
     theirs = np.round(reference(_entry("ASCII")["file"]) * 255)
     assert np.array_equal(ours, theirs)
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+def test_ogre_compute_compositor_builds_and_says_why_its_dispatch_is_culled(ogre_res):
+    """OGRE's Compute compositor, from OGRE's scripts unchanged: its material
+    binds no image (OGRE's Compute sample adds the texture unit in C++), so
+    the dispatch stores into nothing, the graph culls it and says so, and
+    the output is the plain scene, as in OGRE's render (Compute.png equals
+    none.png). OGRE's compute program itself runs in
+    tests/gl/test_gl_compute.py, with an image bound."""
+    with ogre_res.compile(["Compute"], SIZE) as g:
+        (compute,) = [p for p in g.plan.passes if p.type == "compute"]
+        assert compute.culled and "stores into no image" in compute.reason
+        assert any("binds no image" in str(w) for w in g.plan.warnings)
+        image = g.render(ogre_scene("Compat/White"), time=0.0).image
+    plain = next(e for e in ENTRIES if e["compositor"] is None)
+    assert psnr(image, reference(plain["file"])) > MATCH_DB

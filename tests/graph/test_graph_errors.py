@@ -7,7 +7,8 @@ from graph_defs import (LOCATIONS, compositor, library, material, named, output,
 
 from compositor.defs.model import ComputePassDef, StencilPassDef
 from compositor.errors import GraphError, ResourceNotFound
-from compositor.graph import BuildOptions, Catalog, Limits, build_graph
+from compositor.frontend import BuildOptions, Catalog, build_graph
+from compositor.graph import Limits
 from compositor.resource_groups import ResourceConfig
 
 
@@ -124,7 +125,7 @@ def test_unified_program_picks_its_glsl_delegate():
     uni = GpuProgramDef("T/X", "fragment", ("unified",), delegates=("T/X_cg", "T/X_glsl"))
     m = material("T/Uni", "T/X")
     g = build(compositor("A", output(quad("T/Uni"))), cg, gl, uni, m)
-    rp = g.live_passes[0].material_passes[0]
+    rp = g.live_passes[0].payload.passes[0]
     assert rp.programs["fragment"].defn.name == "T/X_glsl"
 
 
@@ -147,11 +148,18 @@ def test_unknown_compositor_in_chain():
     assert "unknown compositor 'B'" in info.value.message
 
 
-def test_unsupported_pass_types_name_their_line():
-    for p in (StencilPassDef(loc=__import__("graph_defs").loc()),
-              ComputePassDef(loc=__import__("graph_defs").loc())):
-        e = error(compositor("A", output(p)))
-        assert e.loc == p.loc and "not supported" in e.message
+def test_a_stencil_pass_in_a_target_without_depth_is_an_error_at_its_line():
+    p = StencilPassDef(check=True, loc=__import__("graph_defs").loc())
+    rt = tex("rt")
+    rt.depth_pool = 0
+    e = error(compositor("A", target("rt", p), output(quad("T/Copy", (0, "rt"))), textures=[rt]))
+    assert e.loc == p.loc and "depth_pool 0" in e.message and "stencil" in e.message
+
+
+def test_compute_pass_without_material():
+    p = ComputePassDef(loc=__import__("graph_defs").loc())
+    e = error(compositor("A", output(p)))
+    assert e.loc == p.loc and e.message == "compute pass has no material"
 
 
 def test_render_quad_without_material():
@@ -191,5 +199,5 @@ def test_scheme_fallback_material_errors_at_build():
 def test_sampler_param_in_material_is_kept():
     m = material("T/P", "T/Fill_fp", params=[named("colour", "float4", 1, 2, 3, 4)])
     g = build(compositor("A", output(quad("T/P"))), m)
-    params = g.live_passes[0].material_passes[0].programs["fragment"].params
+    params = g.live_passes[0].payload.passes[0].programs["fragment"].params
     assert params[-1].values == (1, 2, 3, 4)

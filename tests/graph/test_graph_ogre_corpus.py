@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from compositor.errors import GraphError
-from compositor.graph import Catalog, build_graph
-from compositor.graph.build import BuildOptions
-from compositor.graph.model import SCENE_COMPOSITOR
+from compositor.frontend import Catalog, build_graph
+from compositor.frontend.build import BuildOptions
+from compositor.frontend.payloads import SCENE_COMPOSITOR
 from compositor.resource_groups import ResourceConfig
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
@@ -85,11 +85,19 @@ def test_hdr_logic_is_reported_and_luminance_chain_built(catalog):
 def test_mrt_scheme_of_ogre_testmrt(catalog):
     g = build_graph(catalog, ["TestMRT"], (800, 600))
     scene = next(p for p in g.live_passes if p.type == "render_scene")
-    assert scene.scheme == "MRT" and scene.mrt_mask == 0b1111
+    assert scene.payload.scheme == "MRT" and scene.mrt_mask == 0b1111
+
+
+def test_ogre_compute_builds_and_culls_its_imageless_dispatch(catalog):
+    g = build_graph(catalog, ["Compute"], (800, 600))
+    (compute,) = [p for p in g.passes if p.type == "compute"]
+    assert compute.culled and compute.payload.thread_groups == (16, 16, 1)
+    assert compute.payload.passes[0].programs["compute"].source == "ComputeCS.glsl"
+    (w,) = [w for w in g.warnings if "binds no image" in w.message]
+    assert w.loc.file.endswith("Examples.compositor") and w.loc.line > 0
 
 
 @pytest.mark.parametrize("name, where, what", [
-    ("Compute", "Examples.compositor", "pass compute is not supported"),
     ("SSAO/Crytek", "SSAO.compositor", "not in the chain"),
 ])
 def test_what_is_not_supported_is_named_at_its_line(catalog, name, where, what):

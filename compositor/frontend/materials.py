@@ -17,9 +17,11 @@ from compositor.defs.model import (GpuProgramDef, MaterialDef, PassDef, ProgramR
                                    TechniqueDef, TextureUnitDef)
 from compositor import textures as generated_textures
 from compositor.errors import GraphError, ResourceNotFound, SourceLoc
-from compositor.graph.catalog import Catalog
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.cubemaps import cube_face_files
+from compositor.frontend.payloads import ResolvedPass, ResolvedProgram, UnitBinding
 from compositor.graph.lookup import suggest
-from compositor.graph.model import ResolvedPass, ResolvedProgram, Surface, UnitBinding
+from compositor.graph.model import Surface
 
 #: Program languages this executor runs, in order of preference.
 GLSL_LANGUAGES = ("glsl", "glsl330", "glsl400", "glsl150", "glsl140", "glsl130", "glsl120",
@@ -91,7 +93,22 @@ def _glsl_variant(catalog: Catalog, defn: GpuProgramDef, ref: ProgramRefDef, mat
                       f"({'; '.join(reasons) or 'no delegates'})", defn.loc)
 
 
-def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef) -> dict[str, ResolvedProgram]:
+_DRAW_STAGES = ("vertex", "fragment", "geometry", "tessellation_hull", "tessellation_domain")
+
+
+def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef, compute: bool = False
+                ) -> dict[str, ResolvedProgram]:
+    if compute:
+        # A compute pass's material runs its compute program and nothing else.
+        ref = p.programs.get("compute")
+        if ref is None:
+            raise Unsupported(f"material '{material.name}' has a pass without a compute "
+                              f"program (compute_program_ref); a compute pass needs one", p.loc)
+        other = next((r for s, r in p.programs.items() if s != "compute"), None)
+        if other is not None:
+            raise Unsupported(f"{other.stage} program '{other.name}' in the material of a "
+                              f"compute pass: only its compute program runs", other.loc)
+        return {"compute": resolve_program(catalog, ref, material.name)}
     if "vertex" not in p.programs or "fragment" not in p.programs:
         missing = [s for s in ("vertex", "fragment") if s not in p.programs]
         raise Unsupported(f"material '{material.name}' has a pass without a "
@@ -99,14 +116,14 @@ def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef) -> dict[str
                           f"supported (give it GLSL programs)", p.loc)
     out = {}
     for stage, ref in p.programs.items():
-        if stage not in ("vertex", "fragment", "geometry", "tessellation_hull",
-                         "tessellation_domain"):
+        if stage not in _DRAW_STAGES:
             raise Unsupported(f"{stage} programs are not supported in a draw pass", ref.loc)
         out[stage] = resolve_program(catalog, ref, material.name)
     return out
 
 
-def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
+def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = "",
+                     compute: bool = False
                      ) -> tuple[TechniqueDef, list[dict[str, ResolvedProgram]]]:
     """The technique OGRE would draw ``material`` with in ``scheme``, with the
     programs of each of its passes. Raises GraphError naming why none fits."""
@@ -119,7 +136,7 @@ def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
     reasons: list[Unsupported] = []
     for tech in in_scheme:
         try:
-            return tech, [_check_pass(catalog, material, p) for p in tech.passes]
+            return tech, [_check_pass(catalog, material, p, compute) for p in tech.passes]
         except Unsupported as exc:
             reasons.append(exc)
     if not material.techniques:
@@ -131,18 +148,19 @@ def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
 
 def resolve_material(catalog: Catalog, name: str, scheme: str, loc: SourceLoc | None,
                      resolve_ref: CompositorRefResolver | None = None,
-                     what: str = "material") -> list[ResolvedPass]:
+                     what: str = "material", compute: bool = False) -> list[ResolvedPass]:
     """The passes ``name`` draws with in ``scheme``, texture units resolved.
 
     ``resolve_ref`` turns a ``content_type compositor`` unit into the surface
     it reads (the graph builder knows the chain); without one such a unit is
-    an error.
+    an error. ``compute``: the material of a compute pass (its passes run a
+    compute program only).
     """
     material = catalog.materials.get(name)
     if material is None:
         raise GraphError(f"{what} '{name}' is not defined{suggest(name, catalog.materials)}",
                          loc)
-    tech, programs = choose_technique(catalog, material, scheme)
+    tech, programs = choose_technique(catalog, material, scheme, compute)
     group = catalog.group_of_material(name)
     out = []
     for i, (p, progs) in enumerate(zip(tech.passes, programs)):
@@ -183,7 +201,6 @@ def _resolve_unit(catalog: Catalog, material: MaterialDef, unit: int, tu: Textur
             raise GraphError(f"material '{material.name}': {tu.texture_type} textures are not "
                              f"supported (1d, 2d, 3d and cubic images are)", tu.loc)
         if tu.texture_type == "cubic":
-            from compositor.gl.textures import cube_face_files
             faces = cube_face_files(tu)
             for name in faces or [tu.texture]:
                 catalog.find_file(name, group, tu.loc, what="cube map face" if faces else

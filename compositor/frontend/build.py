@@ -12,8 +12,14 @@ physical texture slots assigned. It runs in four steps, each its own module:
    compositor's ``target_output`` goes to the chain's output. Every name is
    resolved and checked here, so errors name the offending declaration.
 2. *wire* (:mod:`.wire`): give every read and write a surface version.
-3. *cull* (:mod:`.cull`): from the output backwards, keep what is needed.
-4. *lifetimes* (:mod:`.lifetimes`): segments, first/last use, slot sharing.
+3. *cull* (:mod:`compositor.graph.cull`): from the output backwards, keep
+   what is needed.
+4. *lifetimes* (:mod:`compositor.graph.lifetimes`): segments, first/last
+   use, slot sharing.
+
+Steps 1 and 2 are OGRE's semantics (this package, the front end); 3 and 4
+are the frame graph's own (:mod:`compositor.graph`), which knows nothing of
+compositor scripts.
 """
 from __future__ import annotations
 
@@ -22,18 +28,25 @@ from dataclasses import dataclass, field
 from typing import Sequence
 
 from compositor.defs.model import (ClearPassDef, CompositorDef, CompositorTechniqueDef,
-                                   CompositorTextureDef, RenderQuadPassDef, RenderScenePassDef,
-                                   TargetDef, TextureUnitDef)
+                                   CompositorTextureDef, ComputePassDef, RenderQuadPassDef,
+                                   RenderScenePassDef, StencilPassDef, TargetDef,
+                                   TextureUnitDef)
 from compositor.errors import GraphError, SourceLoc
-from compositor.graph.catalog import Catalog
-from compositor.graph.chain import ChainLike, chain_spec
+from compositor.frontend.catalog import Catalog
+from compositor.frontend.chain import ChainLike, chain_spec
+from compositor.frontend.deps import record_definition, record_material
+from compositor.frontend.materials import resolve_material
+from compositor.frontend.payloads import (SCENE_COMPOSITOR, ClearPass, ComputePass, Instance,
+                                          QuadPass, ResolvedPass, ScenePass, StencilPass,
+                                          UnitBinding)
+from compositor.frontend.pixelformat import UnknownFormat, lookup
+from compositor.frontend.scene import SceneMaterials
+from compositor.frontend.textures import declare
+from compositor.graph.compile import finish
 from compositor.graph.lookup import suggest
-from compositor.graph.materials import resolve_material
-from compositor.graph.model import (OUTPUT, SCENE_COMPOSITOR, CulledDeclaration, GraphWarning,
-                                    Instance, LogicalTexture, PassNode, RenderGraph, Surface,
-                                    UnitBinding)
-from compositor.graph.pixelformat import UnknownFormat, lookup
-from compositor.graph.textures import Limits, SurfaceFactory, declare
+from compositor.graph.model import (OUTPUT, CulledDeclaration, GraphWarning, LogicalTexture,
+                                    PassNode, Persistence, RenderGraph, Surface)
+from compositor.graph.textures import Limits, SurfaceFactory
 
 
 @dataclass
@@ -56,9 +69,7 @@ class BuildOptions:
 def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
                 options: BuildOptions | None = None) -> RenderGraph:
     """Compile ``chain`` for a viewport of ``size`` (width, height)."""
-    from compositor.graph.cull import cull
-    from compositor.graph.lifetimes import assign_lifetimes
-    from compositor.graph.wire import wire
+    from compositor.frontend.wire import wire
 
     options = options or BuildOptions()
     w, h = (int(size[0]), int(size[1]))
@@ -69,19 +80,7 @@ def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
         raise GraphError(f"viewport {w}x{h} is larger than this GL's maximum size {lim}")
     graph = _Emitter(catalog, chain, (w, h), options).run()
     wire(graph)
-    _apply_keep(graph, options.keep)
-    cull(graph)
-    assign_lifetimes(graph)
-    return graph
-
-
-def _apply_keep(graph: RenderGraph, keep: Sequence[str]) -> None:
-    for name in keep:
-        tex = graph.texture(name)
-        graph.kept.add(tex.key)
-        for s in tex.surfaces:
-            s.persistent = True
-            s.persistent_reason = "kept for readback"
+    return finish(graph, options.keep)
 
 
 class _Emitter:
@@ -100,6 +99,7 @@ class _Emitter:
         self.globals: dict[tuple[str, str], LogicalTexture] = {}
         self._names: Counter[str] = Counter()
         self._emitted_outputs: set[int] = set()
+        self._stencil: StencilPassDef | None = None
 
     # ------------------------------------------------------------------
     def run(self) -> RenderGraph:
@@ -140,6 +140,11 @@ class _Emitter:
                             surfaces=self.factory.surfaces, passes=self.passes,
                             output=self.output, warnings=self.warnings)
         graph.never_emitted = self._never_emitted()
+        chain = self.catalog.chains.get(self.spec.name)
+        if chain is not None:
+            record_definition(graph.deps, "chain", chain.name, chain)
+        for inst in self.instances:
+            record_definition(graph.deps, "compositor", inst.defn.name, inst.defn)
         return graph
 
     # ------------------------------------------------------------------
@@ -209,8 +214,7 @@ class _Emitter:
             tex = declare(tdef, f"{compositor}:{tdef.name}", compositor, self.size, self.limits,
                           self.factory)
             for s in tex.all_surfaces():
-                s.persistent = True
-                s.persistent_reason = "global_scope: shared by every chain"
+                s.persist(Persistence.GLOBAL_SCOPE)
             self.globals[key] = tex
             self.textures.append(tex)
         return tex
@@ -288,6 +292,9 @@ class _Emitter:
             self._emit_output_of(inst.previous, into, scheme, mask, only_initial)
         label = t.output if t.output is not None else "output"
         natural = inst.textures[t.output].key if t.output is not None else OUTPUT
+        # A target's passes start with the stencil test off (OGRE's state is
+        # set by a stencil pass for the passes after it).
+        self._stencil = None
         for i, p in enumerate(t.passes):
             name = f"{inst.name}:{label}#{i}:{p.type}"
             if into.key != natural:
@@ -315,15 +322,17 @@ class _Emitter:
                     ) -> None:
         suffix = "" if into.key == OUTPUT else f"->{into.key}"
         clear = PassNode(len(self.passes), self._unique(f"{SCENE_COMPOSITOR}:output#0:clear{suffix}"),
-                         "clear", SCENE_COMPOSITOR, into.key, None, None, into,
-                         only_initial=only_initial, clear_colour=None, clear_depth=1.0,
-                         clear_buffers=frozenset({"colour", "depth"}))
+                         "clear", SCENE_COMPOSITOR, into.key, into,
+                         ClearPass(None, None, buffers=frozenset({"colour", "depth"}),
+                                   colour=None, depth=1.0),
+                         only_initial=only_initial)
         self.passes.append(clear)
+        payload = ScenePass(None, None, scheme=scheme, visibility_mask=mask)
         scene = PassNode(len(self.passes),
                          self._unique(f"{SCENE_COMPOSITOR}:output#1:render_scene{suffix}"),
-                         "render_scene", SCENE_COMPOSITOR, into.key, None, None, into,
-                         only_initial=only_initial, scheme=scheme, visibility_mask=mask)
-        self._scene_fallback(scene, None)
+                         "render_scene", SCENE_COMPOSITOR, into.key, into, payload,
+                         only_initial=only_initial)
+        self._scene_materials(scene, payload, None)
         self.passes.append(scene)
 
     def _unique(self, name: str) -> str:
@@ -334,47 +343,102 @@ class _Emitter:
     # -- passes ----------------------------------------------------------
     def _emit_pass(self, inst: Instance, t: TargetDef, p, into: LogicalTexture, scheme: str,
                    mask: int, only_initial: bool, name: str) -> None:
-        node = PassNode(len(self.passes), name, p.type, inst.name, into.key, p, t, into,
-                        loc=p.loc, only_initial=only_initial, identifier=p.identifier)
+        node = PassNode(len(self.passes), name, p.type, inst.name, into.key, into,
+                        loc=p.loc, only_initial=only_initial)
+        record_definition(node.deps, "compositor", inst.defn.name, inst.defn)
         if isinstance(p, ClearPassDef):
-            node.clear_buffers = frozenset(p.buffers)
             # ``colour_value auto``: the viewport's (scene's) background.
-            node.clear_colour = None if getattr(p, "automatic_colour", False) else tuple(p.colour)
-            node.clear_depth = p.depth
-            node.clear_stencil = p.stencil
+            colour = None if getattr(p, "automatic_colour", False) else tuple(p.colour)
+            node.payload = ClearPass(p, t, buffers=frozenset(p.buffers), colour=colour,
+                                     depth=p.depth, stencil=p.stencil)
         elif isinstance(p, RenderScenePassDef):
             if p.camera:
                 raise GraphError(f"render_scene camera '{p.camera}': named cameras are not "
                                  f"supported (a scene has one camera)", p.loc)
-            node.scheme = p.material_scheme or scheme
-            node.visibility_mask = mask
-            node.first_render_queue = p.first_render_queue
-            node.last_render_queue = p.last_render_queue
-            self._scene_fallback(node, p.loc)
+            payload = ScenePass(p, t, scheme=p.material_scheme or scheme, visibility_mask=mask,
+                                first_render_queue=p.first_render_queue,
+                                last_render_queue=p.last_render_queue, stencil=self._stencil)
+            node.payload = payload
+            self._scene_materials(node, payload, p.loc)
         elif isinstance(p, RenderQuadPassDef):
-            self._quad(inst, node, p, scheme)
+            node.payload = self._quad(inst, p, t, scheme)
+            node.payload.stencil = self._stencil
+            node.label = p.material
+            for rp in node.payload.passes:
+                record_material(node.deps, self.catalog, rp)
+        elif isinstance(p, ComputePassDef):
+            node.payload = self._compute(inst, p, t, scheme)
+            node.label = p.material
+            for rp in node.payload.passes:
+                record_material(node.deps, self.catalog, rp)
+        elif isinstance(p, StencilPassDef):
+            if not into.depth_allowed:
+                raise GraphError(f"stencil pass: target '{into.name}' is declared with "
+                                 f"depth_pool 0, so it has no depth-stencil buffer", p.loc)
+            self._stencil = p if p.check else None
+            node.payload = StencilPass(p)
         else:
             raise GraphError(f"pass {p.type} is not supported by this renderer (supported: "
-                             f"clear, render_scene, render_quad)", p.loc)
+                             f"clear, render_scene, render_quad, compute, stencil)", p.loc)
         self.passes.append(node)
 
-    def _scene_fallback(self, node: PassNode, loc: SourceLoc | None) -> None:
-        fallback = self.catalog.scheme_fallback(node.scheme)
+    def _scene_materials(self, node: PassNode, payload: ScenePass, loc: SourceLoc | None
+                         ) -> None:
+        fallback = self.catalog.scheme_fallback(payload.scheme)
         if fallback is not None:
             # Validate now, so a broken G-buffer material is a build error.
-            resolve_material(self.catalog, fallback, node.scheme, loc,
-                             what=f"material for scheme '{node.scheme}'")
-            node.scheme_fallback = fallback
+            for rp in resolve_material(self.catalog, fallback, payload.scheme, loc,
+                                       what=f"material for scheme '{payload.scheme}'"):
+                record_material(node.deps, self.catalog, rp)
+            payload.scheme_fallback = fallback
+        payload.materials = SceneMaterials(self.catalog, payload.scheme, fallback, loc)
 
-    def _quad(self, inst: Instance, node: PassNode, p: RenderQuadPassDef, scheme: str) -> None:
+    def _quad(self, inst: Instance, p: RenderQuadPassDef, t: TargetDef, scheme: str
+              ) -> QuadPass:
         if not p.material:
             raise GraphError("render_quad pass has no material", p.loc)
         if p.quad_normals not in ("", "camera_far_corners_view_space",
                                   "camera_far_corners_world_space"):
             raise GraphError(f"unknown quad_normals '{p.quad_normals}'", p.loc)
-        node.material = p.material
-        node.quad_normals = p.quad_normals
+        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
+                                  resolve_ref=self._ref_resolver(inst))
+        self._bind_inputs(inst, p, passes)
+        self._check_units(p.material, passes)
+        return QuadPass(p, t, material=p.material, passes=passes, quad_normals=p.quad_normals,
+                        identifier=p.identifier)
 
+    def _compute(self, inst: Instance, p: ComputePassDef, t: TargetDef, scheme: str
+                 ) -> ComputePass:
+        if not p.material:
+            raise GraphError("compute pass has no material", p.loc)
+        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
+                                  resolve_ref=self._ref_resolver(inst), compute=True)
+        self._bind_inputs(inst, p, passes)
+        self._check_units(p.material, passes)
+        for rp in passes:
+            for u in rp.units:
+                if ComputePass.is_image(u) and u.kind == "file":
+                    raise GraphError(f"material '{p.material}': texture unit {u.unit} is an "
+                                     f"image (unordered_access_mip) of the file '{u.file}'; a "
+                                     f"compute pass stores only into compositor textures "
+                                     f"(bind one with 'input {u.unit} TEXTURE')", u.loc)
+                if ComputePass.is_image(u) and u.defn.unordered_access_mip != 0:
+                    raise GraphError(f"material '{p.material}': unordered_access_mip "
+                                     f"{u.defn.unordered_access_mip}: compositor textures have "
+                                     f"one mip level here (0)", u.loc)
+        if not any(ComputePass.is_image(u) and u.kind == "surface"
+                   for rp in passes for u in rp.units):
+            # OGRE's Compute sample binds its image in C++: in the compositor
+            # alone, the dispatch stores into nothing.
+            self.warnings.append(GraphWarning(
+                f"compute pass of material '{p.material}' binds no image (a texture_unit with "
+                f"unordered_access_mip and an 'input' texture): it writes nothing, so it is "
+                f"culled", p.loc))
+        return ComputePass(p, t, material=p.material, passes=passes,
+                           thread_groups=tuple(p.thread_groups),
+                           thread_groups_loc=p.thread_groups_loc or p.loc)
+
+    def _ref_resolver(self, inst: Instance):
         def resolve_ref(tu: TextureUnitDef) -> Surface | None:
             ref = tu.compositor_ref
             if ref is None:
@@ -384,9 +448,11 @@ class _Emitter:
                                    else tu.loc, what="content_type compositor",
                                    allow_local=True)
             return self._surface(tex, ref.mrt, ref.loc if ref.loc.line else tu.loc)
+        return resolve_ref
 
-        passes = resolve_material(self.catalog, p.material, scheme, p.loc,
-                                  resolve_ref=resolve_ref)
+    def _bind_inputs(self, inst: Instance, p: RenderQuadPassDef | ComputePassDef,
+                     passes: list[ResolvedPass]) -> None:
+        """``input N TEXTURE [MRT]``: the surface texture unit N reads."""
         for inp in p.inputs:
             tex = self._texture(inst, inp.name, inp.loc, f"input {inp.index}")
             surface = self._surface(tex, inp.mrt, inp.loc)
@@ -401,15 +467,17 @@ class _Emitter:
                 raise GraphError(f"input {inp.index} '{inp.name}': material '{p.material}' has no "
                                  f"texture unit {inp.index} (its pass has {counts} texture "
                                  f"unit{'s' if counts != '1' else ''})", inp.loc)
+
+    def _check_units(self, material: str, passes: list[ResolvedPass]) -> None:
         for rp in passes:
             if len(rp.units) > self.limits.max_texture_units:
-                raise GraphError(f"material '{p.material}' uses {len(rp.units)} texture units; "
+                raise GraphError(f"material '{material}' uses {len(rp.units)} texture units; "
                                  f"this GL has {self.limits.max_texture_units}", rp.defn.loc)
             for u in rp.units:
                 if u.kind == "none":
-                    self._ignored(f"material '{p.material}': texture unit {u.unit} has no "
-                                  f"texture (it samples black)", u.loc)
-        node.material_passes = passes
+                    what = ("is an image with no texture (stores into it are lost)"
+                            if ComputePass.is_image(u) else "has no texture (it samples black)")
+                    self._ignored(f"material '{material}': texture unit {u.unit} {what}", u.loc)
 
     def _ignored(self, message: str, loc: SourceLoc | None) -> None:
         """Something the script asks for that is left out: an error unless the
