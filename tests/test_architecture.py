@@ -34,21 +34,28 @@ ALLOWED: dict[str, set[str]] = {
     # OGRE's ScriptCompilerManager: kinds, load, translate, link, cache
     "library": {"errors", "cachedir", "resource_groups", "script", "defs"},
     "builtin": {"resource_groups", "library"},
+    # textures made by code (OGRE's createManual): numpy arrays by name
+    "textures": {"errors"},
     # The frame graph: passes with kinds and opaque payloads, versions, cull,
     # lifetimes, pool. Nothing of definitions, scripts, files or GL.
     "graph": {"errors"},
     # OGRE's front end of the frame graph: compositor definitions -> graph passes
-    # (chains, materials and programs resolved, files found, payloads).
-    "frontend": {"errors", "resource_groups", "defs", "library", "graph"},
+    # (chains, materials and programs resolved, files found, payloads);
+    # textures: a texture unit naming a texture made by code.
+    "frontend": {"errors", "resource_groups", "defs", "library", "graph", "textures"},
     # GL. frontend: the payload types its pass recorders read, the catalog's
-    # file lookup (shader sources and images of resolved passes). Issue 11
-    # still has to cut gl/textures.py reading resource_groups itself.
+    # file lookup (shader sources and images of resolved passes); textures: the
+    # pixels of a unit's generated texture. Issue 11 still has to cut
+    # gl/textures.py reading resource_groups itself.
     "gl": {"errors", "compat", "cachedir", "memory", "defs", "resource_groups", "graph",
-           "frontend", "scene"},
+           "frontend", "scene", "textures"},
     "scene": {"errors", "compat", "resource_groups"},
+    # compositor logic (OGRE's CompositorLogic/Listener): hooked to an executor;
+    # frontend: the compositor instances and render_quad payloads it listens to
+    "logic": {"errors", "graph", "frontend", "gl"},
     # the Python API over all of the above
     "api": {"errors", "memory", "resource_groups", "library", "builtin", "graph", "frontend",
-            "gl", "scene"},
+            "gl", "scene", "logic"},
     # Applications of the API. ``eval`` scores the SSAO sample, so it may
     # import ``ssao`` and not the other way round (the sheet's reference
     # column is baked by the command); the viewer imports nothing of
@@ -61,8 +68,9 @@ ALLOWED: dict[str, set[str]] = {
     "viewer": {"errors", "argtypes", "bench", "cachedir", "resource_groups", "defs", "graph",
                "frontend", "gl", "scene", "api", "ssao"},
     "testing": {"cachedir", "api", "gl", "scene"},
+    # logic: --logic FILE.py|MODULE imports users' compositor logic (logic/load.py)
     "commands": {"errors", "argtypes", "bench", "cachedir", "extras", "resource_groups", "library",
-                 "graph", "frontend", "gl", "scene", "api", "eval", "ssao", "viewer"},
+                 "graph", "frontend", "gl", "scene", "api", "eval", "ssao", "viewer", "logic"},
     "cli": {"errors", "extras"},
     "__main__": {"cli"},
     "__init__": {"errors", "cli", "api", "gl", "graph", "frontend", "scene"},

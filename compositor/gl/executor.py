@@ -23,6 +23,7 @@ in order and hands back a :class:`~compositor.gl.frame.Frame`.
 from __future__ import annotations
 
 import time
+from typing import Callable
 
 import moderngl
 import numpy as np
@@ -39,12 +40,12 @@ from compositor.gl.geometry import FullScreenQuad, FullScreenTriangle
 from compositor.gl.overrides import ParamOverrides
 from compositor.gl.passes import Record, recorder_for
 from compositor.gl.passes.context import FrameState, PassContext
-from compositor.gl.prepare import AutoTable, Preparer
+from compositor.gl.prepare import AutoTable, PreparedPass, Preparer
 from compositor.gl.readback import read_framebuffer, read_texture
 from compositor.gl.scenedraws import SceneDraws
 from compositor.gl.timing import PassTimer, choose_mode
 from compositor.frontend.catalog import Catalog
-from compositor.graph.model import RenderGraph, Segment
+from compositor.graph.model import PassNode, RenderGraph, Segment
 from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
@@ -77,10 +78,19 @@ class Executor:
         self.framebuffers: Framebuffers | None = None
         self.overrides = ParamOverrides(self._all_prepared)
         self.tri: FullScreenQuad | FullScreenTriangle | None = None
+        #: Called before each live pass runs (outside its timing), with the
+        #: pass and the prepared passes of its draws (a render_quad's material
+        #: passes; empty for passes that draw nothing): compositor logic sets
+        #: their uniforms there (``PreparedPass.set_uniform``,
+        #: :mod:`compositor.logic.attach`).
+        self.before_pass: Callable[[PassNode, list[PreparedPass]], None] | None = None
         try:
-            self.framebuffers = Framebuffers(glctx, graph, caches, target, owner=self,
-                                             borrow_from=borrow_from)
             self.ogre_v = uses_ogre_convention(graph, catalog)
+            # OGRE's output is a window, which Mesa stores and rasterises top
+            # row first: the output framebuffer here is made so too
+            self.framebuffers = Framebuffers(glctx, graph, caches, target, owner=self,
+                                             borrow_from=borrow_from,
+                                             flip_output=self.ogre_v)
             self.tri = (FullScreenQuad if self.ogre_v else FullScreenTriangle)(self.ctx,
                                                                               self.tracker)
             self._pc = PassContext(glctx, graph, catalog, caches, self.preparer,
@@ -112,6 +122,13 @@ class Executor:
         return self.glctx.renderer
 
     @property
+    def output_top_first(self) -> bool:
+        """The output texture is stored top row first (OGRE's output, made
+        with GL_MESA_framebuffer_flip_y: :mod:`compositor.gl.framebuffers`);
+        :meth:`read_output` gives it upright all the same."""
+        return self.framebuffers.output_top_first if self.framebuffers else False
+
+    @property
     def slot_textures(self) -> list:
         return self.framebuffers.slot_textures if self.framebuffers else []
 
@@ -126,7 +143,10 @@ class Executor:
         out = self.graph.output.surfaces[0]
         if fb.output_texture is None:
             return read_framebuffer(fb.screen, 4, self.graph.size, self.glctx.raw)
-        return read_texture(fb.output_texture, out.desc.storage, out.format.channels)
+        img = read_texture(fb.output_texture, out.desc.storage, out.format.channels)
+        if fb.output_top_first:
+            img = np.ascontiguousarray(img[::-1])
+        return img
 
     def segment_texture(self, seg: Segment) -> moderngl.Texture | None:
         """The physical texture a segment of a surface lives in."""
@@ -174,7 +194,9 @@ class Executor:
         records = self.records if number == 0 else [r for r in self.records
                                                      if not r.node.only_initial]
         t_start = time.perf_counter()
-        self._timer.run(records)
+        hook = self.before_pass
+        self._timer.run(records, None if hook is None else
+                        (lambda r: hook(r.node, [d.pp for d in r.draws])))
         renderstate.leave(self.ctx, fs.state, self.glctx.raw)
         if finish or self.timing != "off":
             self.ctx.finish()

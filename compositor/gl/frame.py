@@ -34,6 +34,10 @@ class FrameSource(Protocol):
     def released(self) -> bool: ...
     @property
     def renderer(self) -> str: ...
+    #: The output is stored top row first (OGRE's, as a window); read_output
+    #: gives it upright all the same, a depth surface of it is read flipped.
+    @property
+    def output_top_first(self) -> bool: ...
     def read_output(self) -> np.ndarray: ...
     def segment_texture(self, seg: Segment) -> Any: ...
 
@@ -113,7 +117,7 @@ class Frame:
         if phys is None:
             raise GraphError(f"'{s.name}' has no texture to read (a window's depth buffer)")
         img = read_texture(phys, s.desc.storage, s.format.channels)
-        if self._ex.ogre_v and not tex.is_output:
+        if self._ex.ogre_v and (not tex.is_output or self._ex.output_top_first):
             img = img[::-1]          # stored top row first (OGRE's convention)
         return img
 

@@ -11,6 +11,13 @@ An MRT surface that no later pass reads is not allocated; its framebuffer
 slot is left empty (the fragment output at that location is discarded), or,
 on a GL without the raw entry point to detach it, given a counted texture of
 its own.
+
+In OGRE's convention (``flip_output``) the output texture's framebuffers are
+made with GL_MESA_framebuffer_flip_y: OGRE draws its output into a window,
+which Mesa stores and rasterises from the top row, so the output here is too,
+or ties such as ASCII's ``mod(uv, tile)`` at texel boundaries round the other
+way. :attr:`Framebuffers.output_top_first` says whether it is (False on a GL
+without the extension); GL's coordinates are unchanged.
 """
 from __future__ import annotations
 
@@ -63,7 +70,7 @@ class Framebuffers:
 
     def __init__(self, glctx: GLContext, graph: RenderGraph, caches: GLCaches,
                  screen: moderngl.Framebuffer | None, owner: Hashable,
-                 borrow_from: Hashable | None = None) -> None:
+                 borrow_from: Hashable | None = None, flip_output: bool = False) -> None:
         self.glctx = glctx
         self.ctx = glctx.ctx
         self.graph = graph
@@ -77,6 +84,10 @@ class Framebuffers:
         self.slot_textures: list[moderngl.Texture | None] = [None] * len(graph.slots)
         self.output_texture: moderngl.Texture | None = None
         self.output_depth: moderngl.Texture | None = None
+        #: Store the output texture top row first, as a window (OGRE's convention).
+        self.flip_output = flip_output
+        #: The output texture is stored top row first (its framebuffers flip y).
+        self.output_top_first = False
         try:
             self._lease(borrow_from)
         except BaseException:
@@ -202,6 +213,8 @@ class Framebuffers:
             for i in holes:
                 if not self.glctx.raw.detach_colour(fbo.glo, i):
                     raise RuntimeError("framebuffer incomplete after leaving an MRT slot empty")
+        if to_output and self.flip_output:
+            self.output_top_first = self.glctx.raw.flip_y(fbo.glo)
         entry = Fbo(fbo, attachments=len(attach), stencil=stencil)
         self._fbos[key] = entry
         return entry

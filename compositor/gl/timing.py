@@ -19,6 +19,7 @@ the frame stats say which mode produced them.
 from __future__ import annotations
 
 import time
+from typing import Any, Callable
 
 MODES = ("auto", "query", "fenced", "off")
 
@@ -51,7 +52,10 @@ class PassTimer:
         self.cpu = [0.0] * len(records)
         self.gpu = [0.0] * len(records)
 
-    def run(self, records: list) -> None:
+    def run(self, records: list, before: Callable[[Any], None] | None = None) -> None:
+        """Run ``records`` in order; ``before(record)``, when given, is called
+        before each one runs, outside its timing (the executor's
+        ``before_pass`` hook: compositor logic)."""
         perf = time.perf_counter
         cpu, gpu = self.cpu, self.gpu
         index = ([self._position[id(r)] for r in records]
@@ -61,6 +65,8 @@ class PassTimer:
         if mode == "query":
             queries = self._queries
             for i, r in zip(index, records):
+                if before is not None:
+                    before(r)
                 q = queries[i]
                 t0 = perf()
                 with q:         # Query's own begin/end, no private mglo call
@@ -71,6 +77,8 @@ class PassTimer:
         elif mode == "fenced":
             finish()
             for i, r in zip(index, records):
+                if before is not None:
+                    before(r)
                 t0 = perf()
                 r.run()
                 t1 = perf()
@@ -79,6 +87,8 @@ class PassTimer:
                 gpu[i] = perf() - t0
         else:
             for i, r in zip(index, records):
+                if before is not None:
+                    before(r)
                 t0 = perf()
                 r.run()
                 cpu[i] = perf() - t0

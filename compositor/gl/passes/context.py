@@ -95,8 +95,9 @@ class PassContext:
 
     def unit_textures(self, rp: ResolvedPass) -> list[UnitTexture | None]:
         """What each texture unit of a material pass binds: a graph surface's
-        texture (None when it was never allocated), an image file's, or a 1x1
-        black texture for a unit with nothing to sample."""
+        texture (None when it was never allocated), an image file's, a texture
+        made by code (:mod:`compositor.textures`), or a 1x1 black texture for a
+        unit with nothing to sample."""
         units: list[UnitTexture | None] = []
         for u in rp.units:
             if u.kind == "surface" and u.version is not None:
@@ -120,6 +121,15 @@ class PassContext:
                 ci = self.caches.images.get(rf, u.loc, mipmaps=mipmaps, texture_type=ttype)
                 self._images.append(ci)
                 units.append(UnitTexture(ci.texture, ci.size, mipmaps, False))
+            elif u.kind == "generated":
+                # a texture made by code (compositor.textures), released with the graph
+                from compositor.gl.textures import upload_image
+                from compositor.textures import generate
+                gt = generate(u.file, self.graph.size, u.loc)
+                tex = self.framebuffers.own("texture", upload_image(self.ctx, gt.pixels,
+                                                                    gt.mipmaps, gt.kind),
+                                            gt.pixels.nbytes)
+                units.append(UnitTexture(tex, gt.size, gt.mipmaps, False))
             else:
                 units.append(UnitTexture(self.null_texture, (1, 1)))
         return units
