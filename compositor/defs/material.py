@@ -13,6 +13,7 @@ Script form (OGRE 1.x)::
                 scene_blend add|modulate|colour_blend|alpha_blend | SRC DST
                 ambient/diffuse/emissive R G B [A] | vertexcolour   specular R G B A [S]
                 vertex_program_ref NAME { PARAM... }      (and the other stages)
+                rtshader_system [SCHEME] { lighting_stage ... }   (kept as written)
                 texture_unit [NAME] {
                     texture FILE [1d|2d|3d|cubic|2darray] [N|unlimited] [PF] [gamma]
                     content_type named|shadow|compositor COMP TEX [MRT]
@@ -24,9 +25,10 @@ Script form (OGRE 1.x)::
         }
     }
 
-Fixed-function properties with no effect on a programmable pipeline
-(``colour_op_ex``, ``fog_override``, ``shading``, ...) are checked and kept
-in the definitions' ``attributes``. A program declared inside a pass is
+Fixed-function properties (``colour_op_ex``, ``fog_override``, ``shading``,
+...) are checked and kept in the definitions' ``attributes``, where
+:mod:`compositor.ffp` reads the ones it emulates for a pass without
+programs. A program declared inside a pass is
 defined and used by that pass, as OGRE does.
 """
 from __future__ import annotations
@@ -35,8 +37,8 @@ from compositor.defs.keywords import (BadValue, Ctx, Keyword, KeywordTable, bool
                                       check_choice, check_numbers, choice, colour, enum, flag,
                                       index, integer, keep, number, string)
 from compositor.defs import pixel_formats
-from compositor.defs.model import (CompositorTextureRef, MaterialDef, PassDef,
-                                   TechniqueDef, TextureUnitDef)
+from compositor.defs.model import (CompositorTextureRef, MaterialDef, PassDef, RtssDef,
+                                   RtssPropDef, TechniqueDef, TextureUnitDef)
 from compositor.defs.program import (PROGRAM_CLASSES, PROGRAM_REF_CLASSES, translate_program,
                                      translate_program_ref)
 from compositor.defs.sampler import COMPARE_FUNCTIONS, SAMPLER_KEYWORDS
@@ -411,12 +413,30 @@ PASS = KeywordTable("pass", {
                                    _check_point_attenuation),
     "point_size_min": keep(1, 1, "number", check_numbers()),
     "point_size_max": keep(1, 1, "number", check_numbers()),
-}, objects=("texture_unit", *PROGRAM_REF_CLASSES, *PROGRAM_CLASSES,
+}, objects=("texture_unit", "rtshader_system", *PROGRAM_REF_CLASSES, *PROGRAM_CLASSES,
             "shadow_caster_vertex_program_ref", "shadow_caster_fragment_program_ref",
             "shadow_receiver_vertex_program_ref", "shadow_receiver_fragment_program_ref"))
 
 _SHADOW_REFS = ("shadow_caster_vertex_program_ref", "shadow_caster_fragment_program_ref",
                 "shadow_receiver_vertex_program_ref", "shadow_receiver_fragment_program_ref")
+
+
+def translate_rtshader(obj: Obj, ctx: Ctx, ps: PassDef) -> None:
+    """``rtshader_system [SCHEME] { PROPERTY VALUE... }``: kept as written, one
+    block per scheme (a later block of the same scheme adds to it, as OGRE's
+    RTSS adds sub-render states to one render state per scheme). Which
+    properties are supported is decided where the programs are generated,
+    so that ``check`` of OGRE's corpus accepts every block OGRE accepts."""
+    block = next((b for b in ps.rtshader if b.scheme == obj.name), None)
+    if block is None:
+        block = RtssDef(obj.name, loc=obj.loc(obj.name_tok))
+        ps.rtshader.append(block)
+    for c in obj.children:
+        if isinstance(c, Prop):
+            block.properties.append(RtssPropDef(c.key.value, tuple(v.value for v in c.values),
+                                                c.loc()))
+        else:
+            ctx.error(c, f"'rtshader_system' takes properties, not a '{c.cls}' object")
 
 
 def translate_pass(obj: Obj, ctx: Ctx, material: str) -> PassDef:
@@ -429,6 +449,8 @@ def translate_pass(obj: Obj, ctx: Ctx, material: str) -> PassDef:
         cls = c.cls
         if cls == "texture_unit":
             ps.texture_units.append(translate_texture_unit(c, ctx, f"material '{material}'"))
+        elif cls == "rtshader_system":
+            translate_rtshader(c, ctx, ps)
         elif cls in PROGRAM_REF_CLASSES:
             ref = translate_program_ref(c, ctx)
             if ref is not None:

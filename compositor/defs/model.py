@@ -184,6 +184,29 @@ class BlendDef:
 
 
 @dataclass
+class RtssPropDef:
+    """One property of an ``rtshader_system`` block, kept as written
+    (``lighting_stage gbuffer normal_viewdepth viewpos``): what OGRE's RTSS
+    makes of it is decided where its programs are generated
+    (:mod:`compositor.ffp`)."""
+
+    name: str
+    values: tuple[str, ...] = ()
+    loc: SourceLoc = _NOWHERE
+
+
+@dataclass
+class RtssDef:
+    """``rtshader_system [SCHEME] { ... }`` in a pass: OGRE's run-time shader
+    system's sub-render states for the pass, used when the pass is drawn in
+    ``scheme`` (empty: OGRE's default shader-generator scheme)."""
+
+    scheme: str = ""
+    properties: list[RtssPropDef] = field(default_factory=list)
+    loc: SourceLoc = _NOWHERE
+
+
+@dataclass
 class PassDef:
     """A material pass with its render state and programs."""
 
@@ -208,6 +231,8 @@ class PassDef:
     programs: dict[str, ProgramRefDef] = field(default_factory=dict)
     texture_units: list[TextureUnitDef] = field(default_factory=list)
     iteration: tuple[str, ...] = ("once",)
+    #: ``rtshader_system`` blocks (OGRE's RTSS), at most one per scheme.
+    rtshader: list[RtssDef] = field(default_factory=list)
     attributes: dict[str, tuple[str, ...]] = field(default_factory=dict)
     loc: SourceLoc = _NOWHERE
 

@@ -195,10 +195,23 @@ def test_lenient_numbers_warn(compile_script, messages):
 
 
 def test_unknown_plugin_object_is_kept_and_warned_once(compile_script, messages):
-    lib, ps = one_pass(compile_script, "rtshader_system { lighting_stage per_pixel }\n"
-                                       "rtshader_system { }")
-    assert len(lib.unknown) == 2 and lib.unknown[0].cls == "rtshader_system"
+    lib, ps = one_pass(compile_script, "particle_system { quota 10 }\n"
+                                       "particle_system { }")
+    assert len(lib.unknown) == 2 and lib.unknown[0].cls == "particle_system"
     assert lib.unknown[0].parent == "pass of material 'M'"
     (w,) = messages(lib, "warning")
-    assert w.startswith("unknown object class 'rtshader_system' in pass of material 'M': kept")
+    assert w.startswith("unknown object class 'particle_system' in pass of material 'M': kept")
     assert lib.errors == []
+
+
+def test_rtshader_system_is_kept_per_scheme(compile_script, messages):
+    lib, ps = one_pass(compile_script, "rtshader_system GBuffer\n{\n"
+                                       "    lighting_stage gbuffer normal_viewdepth viewpos\n}\n"
+                                       "rtshader_system { lighting_stage per_pixel }\n"
+                                       "rtshader_system GBuffer { light_count 1 }")
+    assert lib.unknown == [] and lib.errors == [] and messages(lib, "warning") == []
+    gb, default = ps.rtshader
+    assert (gb.scheme, default.scheme) == ("GBuffer", "")
+    assert [(p.name, p.values) for p in gb.properties] == [
+        ("lighting_stage", ("gbuffer", "normal_viewdepth", "viewpos")), ("light_count", ("1",))]
+    assert gb.properties[0].loc.column == 5 and default.properties[0].values == ("per_pixel",)
