@@ -34,8 +34,11 @@ ALLOWED: dict[str, set[str]] = {
     # graph/used.py importing library and resource_groups (the frame-graph core is
     # to import nothing of defs, GL or text, fed by an OGRE front end),
     # graph/materials.py resolving programs and files, and the lazy imports of
-    # gl.textures in graph/materials.py and graph/files.py.
-    "graph": {"errors", "defs", "library", "resource_groups", "gl"},
+    # gl.textures in graph/materials.py and graph/files.py. ffp: the programs of a
+    # pass without any (graph/materials.py, the OGRE front end's job once cut).
+    "graph": {"errors", "defs", "library", "resource_groups", "gl", "ffp"},
+    # fixed-function and RTSS programs from pass definitions: data only, no GL
+    "ffp": {"errors", "defs", "resource_groups"},
     # GL. Issue 11 still has to cut: the executor resolving scene materials
     # through graph.catalog/graph.materials at draw time, and gl/textures.py
     # reading resource_groups itself.

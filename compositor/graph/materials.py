@@ -4,7 +4,10 @@ As OGRE does it: a material's technique is picked by material scheme (the
 target's ``material_scheme``; ``Default`` otherwise), and among a scheme's
 techniques the first *supported* one wins; here supported means that every
 pass has GLSL vertex and fragment programs (a ``unified`` program delegates
-to its first GLSL delegate). Fixed-function passes are not emulated.
+to its first GLSL delegate) or none at all: a pass without programs gets the
+programs OGRE's run-time shader system would generate for it
+(:mod:`compositor.ffp`, from its fixed-function state and its
+``rtshader_system`` block of the scheme drawn).
 
 All of it is data and file-name lookups; the executor compiles the GLSL.
 """
@@ -90,12 +93,30 @@ def _glsl_variant(catalog: Catalog, defn: GpuProgramDef, ref: ProgramRefDef, mat
                       f"({'; '.join(reasons) or 'no delegates'})", defn.loc)
 
 
-def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef) -> dict[str, ResolvedProgram]:
+def _generated(catalog: Catalog, material: MaterialDef, p: PassDef, scheme: str
+               ) -> dict[str, ResolvedProgram]:
+    """The programs of a pass without any (OGRE's RTSS, :mod:`compositor.ffp`)."""
+    from compositor import ffp
+    try:
+        progs = ffp.generate(material, p, scheme)
+    except ffp.Unsupported as exc:
+        raise Unsupported(exc.message, exc.loc) from None
+    catalog.groups.setdefault(ffp.FFP_GROUP, ffp.shader_group())
+    return {d.stage: ResolvedProgram(d.stage, d, d.name, d.source or "", ffp.FFP_GROUP,
+                                     list(d.default_params), p.loc)
+            for d in (progs.vertex, progs.fragment)}
+
+
+def _check_pass(catalog: Catalog, material: MaterialDef, p: PassDef, scheme: str = ""
+                ) -> dict[str, ResolvedProgram]:
+    if not p.programs:
+        return _generated(catalog, material, p, scheme)
     if "vertex" not in p.programs or "fragment" not in p.programs:
         missing = [s for s in ("vertex", "fragment") if s not in p.programs]
         raise Unsupported(f"material '{material.name}' has a pass without a "
-                          f"{' and '.join(missing)} program; fixed-function passes are not "
-                          f"supported (give it GLSL programs)", p.loc)
+                          f"{' and '.join(missing)} program; a pass with programs needs both "
+                          f"(or none: then its programs are generated from its "
+                          f"fixed-function state)", p.loc)
     out = {}
     for stage, ref in p.programs.items():
         if stage not in ("vertex", "fragment", "geometry", "tessellation_hull",
@@ -118,7 +139,7 @@ def choose_technique(catalog: Catalog, material: MaterialDef, scheme: str = ""
     reasons: list[Unsupported] = []
     for tech in in_scheme:
         try:
-            return tech, [_check_pass(catalog, material, p) for p in tech.passes]
+            return tech, [_check_pass(catalog, material, p, scheme) for p in tech.passes]
         except Unsupported as exc:
             reasons.append(exc)
     if not material.techniques:

@@ -1,0 +1,283 @@
+"""A pass without programs -> the FFP templates' defines and parameters.
+
+:func:`generate` reads the pass's fixed-function state (and the
+``rtshader_system`` block of the scheme it is drawn in) and returns the two
+programs OGRE's RTSS would make of it, as program definitions whose source
+is ``FFP_vp.glsl`` / ``FFP_fp.glsl`` in :data:`FFP_GROUP` and whose
+``defines`` specialise the template. Supported, as OGRE 1.12's RTSS draws it:
+
+- ``lighting on|off``; ``ambient``, ``diffuse``, ``specular``, ``emissive``
+  (colours or ``vertexcolour``), per-pixel lighting of the scene's light;
+- up to :data:`MAX_UNITS` 2D texture units: ``colour_op``, ``colour_op_ex``,
+  ``alpha_op_ex`` (every operation and source of OGRE's, manual colours and
+  factors included), ``tex_coord_set``, ``scroll``, ``scale``, ``rotate``,
+  ``transform``;
+- ``alpha_rejection``; ``scene_blend``, ``depth_*``, ``cull_hardware``,
+  ``colour_write`` are render state, applied as for any pass;
+- ``rtshader_system { lighting_stage gbuffer ... }`` (:mod:`compositor.ffp.rtss`).
+
+What changes the picture and is not emulated (animated texture transforms,
+environment maps, fog, 3D and cube textures, vertex-stage texture units) is
+:class:`Unsupported`, naming the property at its line.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from compositor.defs.model import (GpuProgramDef, MaterialDef, ParamDef, PassDef,
+                                   TextureUnitDef)
+from compositor.errors import SourceLoc
+from compositor.ffp import rtss
+from compositor.resource_groups import ResourceGroup, data_root
+
+#: The resource group the templates are looked up in (OGRE's own group).
+FFP_GROUP = "OgreInternal/FFP"
+VERTEX_SOURCE = "FFP_vp.glsl"
+FRAGMENT_SOURCE = "FFP_fp.glsl"
+#: Texture units a generated pass may have (the templates' unrolled stages).
+MAX_UNITS = 4
+#: Texture coordinate sets the vertex template reads.
+MAX_UV_SETS = 4
+
+# Codes shared with shaders/FFP/FFP_fp.glsl.
+_OPS = {"source1": 0, "source2": 1, "modulate": 2, "modulate_x2": 3, "modulate_x4": 4,
+        "add": 5, "add_signed": 6, "add_smooth": 7, "subtract": 8, "blend_diffuse_alpha": 9,
+        "blend_texture_alpha": 10, "blend_current_alpha": 11, "blend_manual": 12,
+        "dotproduct": 13, "blend_diffuse_colour": 14}
+_SOURCES = {"src_current": 0, "src_texture": 1, "src_diffuse": 2, "src_specular": 3,
+            "src_manual": 4}
+#: ``colour_op`` as OGRE's TextureUnitState::setColourOperation spells it out
+#: (the alpha operation stays modulate).
+_COLOUR_OP = {"replace": "source1", "add": "add", "modulate": "modulate",
+              "alpha_blend": "blend_texture_alpha"}
+_COMPARE = {"always_fail": "false", "always_pass": "true", "less": "<", "less_equal": "<=",
+            "equal": "==", "not_equal": "!=", "greater_equal": ">=", "greater": ">"}
+#: Texture unit properties that change nothing in the generated programs.
+_UNIT_NO_EFFECT = {"colour_op_multipass_fallback", "texture_alias", "unit_name", "alpha"}
+#: Texture unit properties that would change the picture and are not emulated.
+_UNIT_UNSUPPORTED = {
+    "scroll_anim": "animated texture scrolling",
+    "rotate_anim": "animated texture rotation",
+    "wave_xform": "animated texture transforms",
+    "env_map": "environment mapping",
+    "unordered_access_mip": "unordered access",
+}
+
+
+class Unsupported(Exception):
+    """A fixed-function feature no generated program here draws."""
+
+    def __init__(self, message: str, loc: SourceLoc | None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.loc = loc
+
+
+@dataclass
+class FfpPrograms:
+    """The generated stages of one pass, as program definitions."""
+
+    vertex: GpuProgramDef
+    fragment: GpuProgramDef
+
+
+def shader_group() -> ResourceGroup:
+    """Where the templates are: the package's ``shaders/FFP``."""
+    group = ResourceGroup(FFP_GROUP)
+    group.add_location("FileSystem", data_root() / "shaders" / "FFP")
+    return group
+
+
+def _auto(name: str, auto: str, loc: SourceLoc, *extra: float) -> ParamDef:
+    return ParamDef("named_auto", name=name, auto=auto, extra=tuple(extra), loc=loc)
+
+
+def _named(name: str, type_: str, values: tuple, loc: SourceLoc) -> ParamDef:
+    return ParamDef("named", name=name, type=type_, values=tuple(values), loc=loc)
+
+
+def _unsupported(material: str, what: str, loc: SourceLoc | None) -> Unsupported:
+    return Unsupported(f"material '{material}': {what} in a pass without programs is not "
+                       f"supported (give the pass GLSL programs)", loc)
+
+
+def generate(material: MaterialDef, p: PassDef, scheme: str = "") -> FfpPrograms:
+    """The programs OGRE's RTSS makes of pass ``p`` of ``material`` when it is
+    drawn in material scheme ``scheme``. Raises :class:`Unsupported`."""
+    name = material.name
+    try:
+        state = rtss.read(rtss.block_for(p, scheme), name)
+    except rtss.RtssError as exc:
+        raise Unsupported(exc.message, exc.loc) from None
+    _check_pass(p, name)
+    vdefs: dict[str, str] = {}
+    fdefs: dict[str, str] = {}
+    vparams = [_auto("ffpWorldViewProj", "worldviewproj_matrix", p.loc)]
+    fparams: list[ParamDef] = []
+
+    gbuffer = state.gbuffer
+    # OGRE's GBuffer sub-render state takes the lighting stage's place.
+    lighting = p.lighting and not gbuffer
+    view_space = lighting or any(g in rtss.VIEW_SPACE_LAYOUTS for g in gbuffer)
+    if view_space:
+        for d in (vdefs, fdefs):
+            d["FFP_VIEW_SPACE"] = ""
+        vparams += [_auto("ffpWorldView", "worldview_matrix", p.loc),
+                    _auto("ffpNormalMatrix", "inverse_transpose_worldview_matrix", p.loc)]
+    tracked = [c for c in ("ambient", "diffuse", "specular", "emissive")
+               if p.attributes.get(c) == ("vertexcolour",)]
+    if tracked:
+        for d in (vdefs, fdefs):
+            d["FFP_VERTEX_COLOUR"] = ""
+        for c in tracked:
+            fdefs[f"FFP_TRACK_{c.upper()}"] = ""
+    if lighting:
+        fdefs["FFP_LIGHTING"] = ""
+        fparams += [_auto("ffpAmbientLight", "ambient_light_colour", p.loc),
+                    _auto("ffpSurfaceAmbient", "surface_ambient_colour", p.loc),
+                    _auto("ffpSurfaceDiffuse", "surface_diffuse_colour", p.loc),
+                    _auto("ffpSurfaceEmissive", "surface_emissive_colour", p.loc),
+                    _auto("ffpLightDiffuse", "light_diffuse_colour", p.loc, 0),
+                    _auto("ffpLightPosition", "light_position_view_space", p.loc, 0),
+                    _auto("ffpLightAttenuation", "light_attenuation", p.loc, 0)]
+        # As OGRE's RTSS: specular only for a non-black colour and a shininess.
+        if "specular" in tracked or (any(p.specular[:3]) and p.specular[4] > 0):
+            fdefs["FFP_SPECULAR"] = ""
+            fparams += [_auto("ffpSurfaceSpecular", "surface_specular_colour", p.loc),
+                        _auto("ffpShininess", "surface_shininess", p.loc),
+                        _auto("ffpLightSpecular", "light_specular_colour", p.loc, 0)]
+
+    codes = [rtss.GBUFFER_LAYOUTS[g] for g in gbuffer] + [0, 0]
+    fdefs.update(FFP_GBUFFER=str(len(gbuffer)), FFP_GBUFFER_0=str(codes[0]),
+                 FFP_GBUFFER_1=str(codes[1]))
+    if "normal_viewdepth" in gbuffer:
+        fparams.append(_auto("ffpFarClip", "far_clip_distance", state.loc or p.loc))
+    if "diffuse_specular" in gbuffer:
+        fparams += [_auto("ffpGBufferDiffuse", "surface_diffuse_colour", p.loc),
+                    _auto("ffpGBufferShininess", "surface_shininess", p.loc)]
+
+    units = p.texture_units
+    if len(units) > MAX_UNITS:
+        raise _unsupported(name, f"{len(units)} texture units (at most {MAX_UNITS})",
+                           units[MAX_UNITS].loc)
+    uv_sets = 0
+    for k, tu in enumerate(units):
+        uv_sets = max(uv_sets, _unit(name, k, tu, vdefs, fdefs, vparams, fparams) + 1)
+    for d in (vdefs, fdefs):
+        d["FFP_UNITS"] = str(len(units))
+    vdefs["FFP_UV_SETS"] = str(uv_sets)
+
+    func, value = p.alpha_rejection
+    if func != "always_pass":
+        cmp = _COMPARE[func]
+        fdefs["FFP_ALPHA_PASSES(a)"] = (f"({cmp})" if cmp in ("true", "false") else
+                                        f"((a) {cmp} {value / 255.0:.9g})")
+
+    origin = material.origin
+    tag = f"{name}#ffp"
+    return FfpPrograms(
+        GpuProgramDef(f"{tag}_vp", "vertex", ("glsl",), source=VERTEX_SOURCE,
+                      default_params=vparams, defines=vdefs, origin=origin, loc=p.loc),
+        GpuProgramDef(f"{tag}_fp", "fragment", ("glsl",), source=FRAGMENT_SOURCE,
+                      default_params=fparams, defines=fdefs, origin=origin, loc=p.loc))
+
+
+def _check_pass(p: PassDef, material: str) -> None:
+    fog = p.attributes.get("fog_override")
+    if fog and fog[0] in ("on", "true", "yes") and (len(fog) < 2 or fog[1] != "none"):
+        raise _unsupported(material, "fog (fog_override on)", p.loc)
+    for key in ("point_sprites",):
+        v = p.attributes.get(key)
+        if v and v[0] in ("on", "true", "yes"):
+            raise _unsupported(material, f"'{key} on'", p.loc)
+
+
+def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
+          vparams: list, fparams: list) -> int:
+    """Defines and parameters of texture unit ``k``; returns its uv set."""
+    loc = tu.loc
+    for key, what in _UNIT_UNSUPPORTED.items():
+        v = tu.attributes.get(key)
+        if v is not None and not (key == "env_map" and v[0] == "off"):
+            raise _unsupported(material, f"'{key}' ({what})", loc)
+    if len(tu.attributes.get("anim_texture", ())) > 3 or (
+            len(tu.attributes.get("anim_texture", ())) == 3
+            and int(float(tu.attributes["anim_texture"][1])) > 1):
+        raise _unsupported(material, "'anim_texture' with several frames", loc)
+    if tu.binding_type == "vertex":
+        raise _unsupported(material, "a vertex-stage texture unit (binding_type vertex)", loc)
+    if tu.content_type == "shadow":
+        raise _unsupported(material, "a shadow texture unit", loc)
+    if tu.content_type != "compositor" and tu.texture and tu.texture_type != "2d":
+        raise _unsupported(material, f"a {tu.texture_type} texture", tu.texture_loc or loc)
+    if tu.tex_coord_set >= MAX_UV_SETS:
+        raise _unsupported(material, f"tex_coord_set {tu.tex_coord_set} (sets 0.."
+                                     f"{MAX_UV_SETS - 1} are)", loc)
+    vdefs[f"FFP_UV{k}"] = f"uv{tu.tex_coord_set}"
+    fdefs[f"FFP_SAMPLER{k}"] = "sampler2D"
+    fdefs[f"FFP_LOOKUP{k}"] = "texture"
+    row_u, row_v = _texture_matrix(tu)
+    vparams += [_named(f"ffpTexMatU{k}", "float4", row_u, loc),
+                _named(f"ffpTexMatV{k}", "float4", row_v, loc)]
+
+    cop, c1, c2 = "modulate", "src_texture", "src_current"
+    manual1, manual2 = [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]
+    factor = [0.0, 0.0, 0.0, 0.0]
+    if "colour_op" in tu.attributes:
+        cop = _COLOUR_OP[tu.attributes["colour_op"][0]]
+    if "colour_op_ex" in tu.attributes:
+        cop, c1, c2, rest = _op_ex(tu.attributes["colour_op_ex"])
+        rest = list(rest)
+        if cop == "blend_manual" and rest:
+            factor[0] = rest.pop(0)
+        for src, manual in ((c1, manual1), (c2, manual2)):
+            if src == "src_manual":
+                rgb, rest = rest[:3], rest[3:]
+                manual[:len(rgb)] = rgb
+    aop, a1, a2 = "modulate", "src_texture", "src_current"
+    if "alpha_op_ex" in tu.attributes:
+        aop, a1, a2, rest = _op_ex(tu.attributes["alpha_op_ex"])
+        rest = list(rest)
+        if aop == "blend_manual" and rest:
+            factor[1] = rest.pop(0)
+        for src, manual in ((a1, manual1), (a2, manual2)):
+            if src == "src_manual" and rest:
+                manual[3] = rest.pop(0)
+    fdefs[f"FFP_OP{k}"] = ", ".join(str(c) for c in (
+        _OPS[cop], _SOURCES[c1], _SOURCES[c2], _OPS[aop], _SOURCES[a1], _SOURCES[a2]))
+    fparams += [_named(f"ffpTex{k}", "int", (k,), loc),
+                _named(f"ffpManual1_{k}", "float4", tuple(manual1), loc),
+                _named(f"ffpManual2_{k}", "float4", tuple(manual2), loc),
+                _named(f"ffpFactor{k}", "float4", tuple(factor), loc)]
+    return tu.tex_coord_set
+
+
+def _op_ex(values: tuple[str, ...]) -> tuple[str, str, str, tuple[float, ...]]:
+    # the translator checked the words and that the rest are numbers
+    return values[0], values[1], values[2], tuple(float(v) for v in values[3:])
+
+
+def _texture_matrix(tu: TextureUnitDef) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The first two rows of the unit's texture matrix, composed as OGRE's
+    TextureUnitState does: scale about the centre (by 1/scale), then
+    scroll, then rotation about the centre; or ``transform`` as given."""
+    if "transform" in tu.attributes:
+        m = [float(v) for v in tu.attributes["transform"]]
+        return tuple(m[0:4]), tuple(m[4:8])
+    su, sv = (float(v) for v in tu.attributes.get("scale", ("1", "1")))
+    du, dv = (float(v) for v in tu.attributes.get("scroll", ("0", "0")))
+    angle = math.radians(float(tu.attributes.get("rotate", ("0",))[0]))
+    # 3x3 affine in (u, v, 1)
+    m = [[1.0 / su if su else 1.0, 0.0, 0.0], [0.0, 1.0 / sv if sv else 1.0, 0.0],
+         [0.0, 0.0, 1.0]]
+    m[0][2] = 0.5 - 0.5 * m[0][0]
+    m[1][2] = 0.5 - 0.5 * m[1][1]
+    m[0][2] += du
+    m[1][2] += dv
+    if angle:
+        c, s = math.cos(angle), math.sin(angle)
+        rot = [[c, -s, 0.5 - 0.5 * c + 0.5 * s], [s, c, 0.5 - 0.5 * s - 0.5 * c],
+               [0.0, 0.0, 1.0]]
+        m = [[sum(rot[i][k] * m[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    return (m[0][0], m[0][1], 0.0, m[0][2]), (m[1][0], m[1][1], 0.0, m[1][2])

@@ -1,0 +1,159 @@
+"""compositor.ffp: what OGRE's RTSS would generate for a pass without
+programs, as template defines and parameters (no GL here; tests/gl/test_gl_ffp.py
+renders them)."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from compositor.ffp import Unsupported, generate
+from compositor.ffp.programs import _texture_matrix
+
+
+def one_pass(compile_script, body: str, units: str = ""):
+    lib = compile_script("material M\n{\n technique\n {\n  pass\n  {\n" + body + "\n" + units
+                         + "\n  }\n }\n}\n")
+    assert lib.errors == [], [e.message for e in lib.errors]
+    m = lib.materials["M"]
+    return m, m.techniques[0].passes[0]
+
+
+def params(prog):
+    return {p.name: (p.auto or p.type, p.extra or p.values) for p in prog.default_params}
+
+
+def test_a_lit_pass_gets_per_pixel_lighting_of_the_scene_light(compile_script):
+    m, p = one_pass(compile_script, "ambient 0.5 0.5 0.5\ndiffuse 1 0 0")
+    progs = generate(m, p)
+    f, v = progs.fragment, progs.vertex
+    assert (v.source, f.source) == ("FFP_vp.glsl", "FFP_fp.glsl")
+    assert "FFP_LIGHTING" in f.defines and "FFP_VIEW_SPACE" in v.defines
+    assert "FFP_SPECULAR" not in f.defines            # black specular: none, as OGRE
+    fp = params(f)
+    assert fp["ffpLightDiffuse"] == ("light_diffuse_colour", (0,))
+    assert fp["ffpSurfaceAmbient"][0] == "surface_ambient_colour"
+    assert params(v)["ffpWorldViewProj"][0] == "worldviewproj_matrix"
+    assert f.defines["FFP_UNITS"] == "0" and f.defines["FFP_GBUFFER"] == "0"
+
+
+def test_lighting_off_is_unlit_and_specular_needs_colour_and_shininess(compile_script):
+    m, p = one_pass(compile_script, "lighting off")
+    f = generate(m, p).fragment
+    assert "FFP_LIGHTING" not in f.defines and "FFP_VIEW_SPACE" not in f.defines
+    m, p = one_pass(compile_script, "specular 1 1 1 1 0")
+    assert "FFP_SPECULAR" not in generate(m, p).fragment.defines
+    m, p = one_pass(compile_script, "specular 1 1 1 1 12")
+    assert "FFP_SPECULAR" in generate(m, p).fragment.defines
+
+
+def test_vertexcolour_tracks_the_vertex_colour(compile_script):
+    m, p = one_pass(compile_script, "diffuse vertexcolour\nambient vertexcolour")
+    progs = generate(m, p)
+    assert "FFP_VERTEX_COLOUR" in progs.vertex.defines
+    assert {"FFP_TRACK_DIFFUSE", "FFP_TRACK_AMBIENT"} <= set(progs.fragment.defines)
+    assert "FFP_TRACK_EMISSIVE" not in progs.fragment.defines
+
+
+def test_equal_states_give_equal_programs_and_different_ones_do_not(compile_script):
+    # the executor caches programs by text: one program per state combination
+    m1, p1 = one_pass(compile_script, "diffuse 1 0 0")
+    m2, p2 = one_pass(compile_script, "diffuse 0 1 0")
+    assert generate(m1, p1).fragment.defines == generate(m2, p2).fragment.defines
+    m3, p3 = one_pass(compile_script, "lighting off")
+    assert generate(m1, p1).fragment.defines != generate(m3, p3).fragment.defines
+
+
+def test_colour_ops_and_their_codes(compile_script):
+    m, p = one_pass(compile_script, "lighting off", """
+    texture_unit { }
+    texture_unit
+    {
+        colour_op replace
+    }
+    texture_unit
+    {
+        colour_op_ex blend_manual src_texture src_manual 0.25 0.1 0.2 0.3
+        alpha_op_ex source2 src_texture src_manual 0.5
+        tex_coord_set 1
+    }""".replace("texture_unit { }", "texture_unit\n    {\n    }"))
+    progs = generate(m, p)
+    f = progs.fragment
+    # (colour op, source 1, source 2, alpha op, source 1, source 2)
+    assert f.defines["FFP_OP0"] == "2, 1, 0, 2, 1, 0"        # OGRE's default: modulate
+    assert f.defines["FFP_OP1"] == "0, 1, 0, 2, 1, 0"        # replace = source1 texture
+    assert f.defines["FFP_OP2"] == "12, 1, 4, 1, 1, 4"
+    fp = params(f)
+    assert fp["ffpFactor2"][1][:2] == (0.25, 0.0)
+    assert fp["ffpManual2_2"][1] == (0.1, 0.2, 0.3, 0.5)
+    assert fp["ffpTex2"] == ("int", (2,))
+    assert progs.vertex.defines["FFP_UV2"] == "uv1" and progs.vertex.defines["FFP_UV_SETS"] == "2"
+
+
+def test_alpha_rejection_becomes_a_discard_test(compile_script):
+    m, p = one_pass(compile_script, "alpha_rejection greater_equal 128")
+    assert generate(m, p).fragment.defines["FFP_ALPHA_PASSES(a)"] == "((a) >= 0.501960784)"
+    m, p = one_pass(compile_script, "alpha_rejection always_fail")
+    assert generate(m, p).fragment.defines["FFP_ALPHA_PASSES(a)"] == "(false)"
+
+
+def test_texture_matrix_is_ogres_scale_scroll_rotate():
+    from compositor.defs.model import TextureUnitDef
+    assert _texture_matrix(TextureUnitDef()) == ((1, 0, 0, 0), (0, 1, 0, 0))
+    u, v = _texture_matrix(TextureUnitDef(attributes={"scale": ("2", "4"),
+                                                      "scroll": ("0.1", "0")}))
+    # scaled by 1/scale about the centre, then moved
+    assert u == (0.5, 0.0, 0.0, pytest.approx(0.35)) and v == (0.0, 0.25, 0.0, 0.375)
+    u, v = _texture_matrix(TextureUnitDef(attributes={"rotate": ("90",)}))
+    # a quarter turn about (0.5, 0.5): (1, 0.5) -> (0.5, 1)
+    at = (u[0] * 1 + u[1] * 0.5 + u[3], v[0] * 1 + v[1] * 0.5 + v[3])
+    assert at == (pytest.approx(0.5), pytest.approx(1.0))
+    assert math.isclose(u[1], -1.0)
+
+
+def test_the_gbuffer_lighting_stage_of_the_scheme_drawn(compile_script):
+    m, p = one_pass(compile_script, "rtshader_system GBuffer\n{\n"
+                                    "    lighting_stage gbuffer normal_viewdepth viewpos\n}")
+    gb = generate(m, p, "GBuffer").fragment
+    assert (gb.defines["FFP_GBUFFER"], gb.defines["FFP_GBUFFER_0"],
+            gb.defines["FFP_GBUFFER_1"]) == ("2", "4", "3")
+    # the GBuffer sub-render state replaces lighting
+    assert "FFP_LIGHTING" not in gb.defines and "FFP_VIEW_SPACE" in gb.defines
+    assert params(gb)["ffpFarClip"][0] == "far_clip_distance"
+    # drawn in another scheme, the block is not used: the plain lit pass
+    plain = generate(m, p, "Default").fragment
+    assert plain.defines["FFP_GBUFFER"] == "0" and "FFP_LIGHTING" in plain.defines
+
+
+@pytest.mark.parametrize("body, line, col, message", [
+    ("rtshader_system\n{\n    lighting_stage normal_map rock.png\n}", 9, 5,
+     "material 'M': rtshader_system lighting_stage 'normal_map' is not supported "
+     "(supported: ffp, per_pixel, gbuffer)"),
+    ("rtshader_system\n{\n    triplanarTexturing 1 2 3\n}", 9, 5,
+     "material 'M': rtshader_system 'triplanarTexturing' is not supported"),
+    ("rtshader_system\n{\n    lighting_stage gbuffer depht\n}", 9, 5,
+     "material 'M': unknown GBuffer layout 'depht' (OGRE 1.12's layouts: depth, normal, "
+     "viewpos, normal_viewdepth, diffuse_specular)"),
+])
+def test_rtss_stages_not_supported_are_located(compile_script, body, line, col, message):
+    m, p = one_pass(compile_script, body)
+    with pytest.raises(Unsupported) as exc:
+        generate(m, p)
+    assert exc.value.message.startswith(message)
+    assert (exc.value.loc.line, exc.value.loc.column) == (line, col)
+
+
+@pytest.mark.parametrize("unit, what, line", [
+    # the texture unit's line (its properties are kept without a location),
+    # the texture's own line for its type
+    ("env_map spherical", "'env_map' (environment mapping)", 8),
+    ("scroll_anim 0.1 0", "'scroll_anim' (animated texture scrolling)", 8),
+    ("texture cube.png cubic", "a cubic texture", 10),
+])
+def test_fixed_function_features_not_emulated_are_located(compile_script, unit, what, line):
+    m, p = one_pass(compile_script, "", "texture_unit\n{\n" + unit + "\n}")
+    with pytest.raises(Unsupported) as exc:
+        generate(m, p)
+    assert exc.value.message == (f"material 'M': {what} in a pass without programs is not "
+                                 f"supported (give the pass GLSL programs)")
+    assert exc.value.loc.line == line
