@@ -298,11 +298,17 @@ class _Emitter:
         out = inst.technique.output_target
         if out is None:
             # OGRE's default output target: input none, no passes. OGRE
-            # accepts it; the picture is black, so say so.
+            # accepts it and the viewport shows its background colour (its
+            # render of SSAO/GBuffer is flat grey), so clear to it, and say so.
             self.warnings.append(GraphWarning(
                 f"compositor '{inst.name}' has no target_output: nothing renders its output, "
-                f"which stays black (add 'target_output {{ input previous }}' or passes)",
-                inst.technique.loc or inst.loc))
+                f"which shows the background colour (add 'target_output {{ input previous }}' "
+                f"or passes)", inst.technique.loc or inst.loc))
+            suffix = "" if into.key == OUTPUT else f"->{into.key}"
+            self.passes.append(PassNode(
+                len(self.passes), self._unique(f"{inst.name}:output#0:clear{suffix}"), "clear",
+                inst.name, into.key, None, None, into, only_initial=only_initial,
+                clear_colour=None, clear_depth=1.0, clear_buffers=frozenset({"colour", "depth"})))
             return
         self._emit_target(inst, out, into, scheme, mask, only_initial)
 

@@ -43,13 +43,18 @@ IGNORED = {"HDR", "Gaussian Blur", "Halftone", "Dither"}
 #: compositor -> (error text that blocks it, which item of issue 12 lifts it).
 FAILS = {
     "Compute": ("pass compute is not supported", "compute passes, item 8"),
-    "SSAO/GBuffer": ("fixed-function passes are not supported",
-                     "the RTSS G-buffer, item 1"),
     "DeferredShading/GBuffer": ("unknown compositor 'DeferredShading/GBuffer'",
                                 "its scripts are not in ../shared/ogre-scripts"),
+    # The G-buffer (OGRE's RTSS, compositor.ffp) builds; what stops the chain
+    # is that OGRE's SSAO sample GLSL (CrytekFP.glsl, CrossBilateralFilter*FP.glsl)
+    # is in neither ../shared/ogre-media nor Debian's OGRE.
     "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/CrossBilateralFilter": (
-        "fixed-function passes are not supported", "the RTSS G-buffer, item 1"),
+        "program source 'CrytekFP.glsl' not found", "OGRE's SSAO sample shaders are missing"),
 }
+
+
+#: Compositors with no full-screen pass (no quad program decides the convention).
+NO_QUAD = {"SSAO/GBuffer"}
 
 
 def _entries() -> list[dict]:
@@ -100,7 +105,7 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
             render(ogre_res, name)
     image, ogre_v = render(ogre_res, name, allow_ignored=name in IGNORED)
     got = psnr(image, reference(entry["file"]))
-    if name is not None:
+    if name is not None and name not in NO_QUAD:
         # OGRE's quad programs run in OGRE's v convention
         assert ogre_v
     floor, why = BELOW.get(name, (MATCH_DB, ""))
