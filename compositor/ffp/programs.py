@@ -11,13 +11,13 @@ is ``FFP_vp.glsl`` / ``FFP_fp.glsl`` in :data:`FFP_GROUP` and whose
 - up to :data:`MAX_UNITS` 2D texture units: ``colour_op``, ``colour_op_ex``,
   ``alpha_op_ex`` (every operation and source of OGRE's, manual colours and
   factors included), ``tex_coord_set``, ``scroll``, ``scale``, ``rotate``,
-  ``transform``;
+  ``transform``, ``env_map spherical``;
 - ``alpha_rejection``; ``scene_blend``, ``depth_*``, ``cull_hardware``,
   ``colour_write`` are render state, applied as for any pass;
 - ``rtshader_system { lighting_stage gbuffer ... }`` (:mod:`compositor.ffp.rtss`).
 
 What changes the picture and is not emulated (animated texture transforms,
-environment maps, fog, 3D and cube textures, vertex-stage texture units) is
+planar and cubic environment maps, fog, 3D and cube textures, vertex-stage texture units) is
 :class:`Unsupported`, naming the property at its line.
 """
 from __future__ import annotations
@@ -60,7 +60,7 @@ _UNIT_UNSUPPORTED = {
     "scroll_anim": "animated texture scrolling",
     "rotate_anim": "animated texture rotation",
     "wave_xform": "animated texture transforms",
-    "env_map": "environment mapping",
+    "env_map": "environment mapping other than spherical",
     "unordered_access_mip": "unordered access",
 }
 
@@ -199,7 +199,7 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
     loc = tu.loc
     for key, what in _UNIT_UNSUPPORTED.items():
         v = tu.attributes.get(key)
-        if v is not None and not (key == "env_map" and v[0] == "off"):
+        if v is not None and not (key == "env_map" and v[0] in ("off", "spherical")):
             raise _unsupported(material, f"'{key}' ({what})", loc)
     if len(tu.attributes.get("anim_texture", ())) > 3 or (
             len(tu.attributes.get("anim_texture", ())) == 3
@@ -214,7 +214,15 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
     if tu.tex_coord_set >= MAX_UV_SETS:
         raise _unsupported(material, f"tex_coord_set {tu.tex_coord_set} (sets 0.."
                                      f"{MAX_UV_SETS - 1} are)", loc)
-    vdefs[f"FFP_UV{k}"] = f"uv{tu.tex_coord_set}"
+    if tu.attributes.get("env_map", ("off",))[0] == "spherical":
+        vdefs[f"FFP_UV{k}"] = "ffpSphereMap()"
+        if "FFP_ENV_SPHERE" not in vdefs:
+            vdefs["FFP_ENV_SPHERE"] = ""
+            vparams += [_auto("ffpWorld", "world_matrix", loc),
+                        _auto("ffpView", "view_matrix", loc),
+                        _auto("ffpWorldViewIT", "inverse_transpose_worldview_matrix", loc)]
+    else:
+        vdefs[f"FFP_UV{k}"] = f"uv{tu.tex_coord_set}.xy"
     fdefs[f"FFP_SAMPLER{k}"] = "sampler2D"
     fdefs[f"FFP_LOOKUP{k}"] = "texture"
     row_u, row_v = _texture_matrix(tu)

@@ -16,8 +16,10 @@ uniform mat4 ffpNormalMatrix;           // inverse_transpose_worldview_matrix
 #endif
 
 in vec4 vertex;
-#ifdef FFP_VIEW_SPACE
+#if defined(FFP_VIEW_SPACE) || defined(FFP_ENV_SPHERE)
 in vec3 normal;
+#endif
+#ifdef FFP_VIEW_SPACE
 out vec3 ffpViewPos;
 out vec3 ffpViewNormal;
 #endif
@@ -26,8 +28,9 @@ in vec4 colour;
 out vec4 ffpColour;
 #endif
 
-// Texture coordinates: unit k reads the set FFP_UVk (tex_coord_set), moved by
-// its texture matrix (scroll, scale, rotate), given as its two rows.
+// Texture coordinates: unit k reads FFP_UVk (its tex_coord_set, or a
+// generated environment map coordinate), moved by its texture matrix
+// (scroll, scale, rotate), given as its two rows.
 #if FFP_UV_SETS > 0
 in vec4 uv0;
 #endif
@@ -41,7 +44,25 @@ in vec4 uv2;
 in vec4 uv3;
 #endif
 
-#define FFP_UNIT_UV(k, set) ffpUV##k = vec2(dot(ffpTexMatU##k, vec4(set.xy, 0.0, 1.0)), dot(ffpTexMatV##k, vec4(set.xy, 0.0, 1.0)));
+#define FFP_UNIT_UV(k, st) ffpUV##k = vec2(dot(ffpTexMatU##k, vec4(st, 0.0, 1.0)), dot(ffpTexMatV##k, vec4(st, 0.0, 1.0)));
+
+#ifdef FFP_ENV_SPHERE
+// env_map spherical, as OGRE's RTSS generates it per vertex: the eye ray
+// reflected about the normal, both in view space (the eye ray normalised as
+// a 4-vector with w = 1, as OGRE's FFP_GenerateTexCoord_EnvMap_Sphere does).
+uniform mat4 ffpWorld;                  // world_matrix
+uniform mat4 ffpView;                   // view_matrix
+uniform mat4 ffpWorldViewIT;            // inverse_transpose_worldview_matrix
+
+vec2 ffpSphereMap()
+{
+    vec3 n = normalize((ffpWorldViewIT * vec4(normal, 0.0)).xyz);
+    vec3 eye = normalize(ffpView * ffpWorld * vertex).xyz;
+    vec3 r = reflect(eye, n);
+    float m = 2.0 * sqrt(r.x * r.x + r.y * r.y + (r.z + 1.0) * (r.z + 1.0));
+    return vec2(0.5 + r.x / m, 0.5 - r.y / m);
+}
+#endif
 
 #if FFP_UNITS > 0
 uniform vec4 ffpTexMatU0;

@@ -87,7 +87,7 @@ def test_colour_ops_and_their_codes(compile_script):
     assert fp["ffpFactor2"][1][:2] == (0.25, 0.0)
     assert fp["ffpManual2_2"][1] == (0.1, 0.2, 0.3, 0.5)
     assert fp["ffpTex2"] == ("int", (2,))
-    assert progs.vertex.defines["FFP_UV2"] == "uv1" and progs.vertex.defines["FFP_UV_SETS"] == "2"
+    assert progs.vertex.defines["FFP_UV2"] == "uv1.xy" and progs.vertex.defines["FFP_UV_SETS"] == "2"
 
 
 def test_alpha_rejection_becomes_a_discard_test(compile_script):
@@ -146,7 +146,7 @@ def test_rtss_stages_not_supported_are_located(compile_script, body, line, col, 
 @pytest.mark.parametrize("unit, what, line", [
     # the texture unit's line (its properties are kept without a location),
     # the texture's own line for its type
-    ("env_map spherical", "'env_map' (environment mapping)", 8),
+    ("env_map cubic_reflection", "'env_map' (environment mapping other than spherical)", 8),
     ("scroll_anim 0.1 0", "'scroll_anim' (animated texture scrolling)", 8),
     ("texture cube.png cubic", "a cubic texture", 10),
 ])

@@ -1,0 +1,101 @@
+"""Render a mesh with OGRE 1.12 itself (Debian's python3-ogre-1.12, GL3Plus,
+its run-time shader system for passes without programs): reference images
+for the fixed-function tests (tests/data/ogre-ffp), made outside the tests.
+
+    xvfb-run -a -s "-screen 0 864x664x24" /usr/bin/python3 tools/ogre_render.py \\
+        --mesh ogrehead.mesh --camera 0,0,120,0,0,0 --size 320x240 -o out.png
+
+The scene is ../shared/ogre-renders/README.md's (background 0.5, ambient 0.2,
+one directional light of diffuse 0.8 towards (0.3, -0.5, -1), world space;
+vertical field of view 45 degrees, near 0.1, far 400) with the mesh drawn
+with the materials its file names (``--material`` replaces them), OGRE's
+media as the resource group (../shared/ogre-media, ../shared/ogre-scripts).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = next((p / "shared" for p in (ROOT.parent, ROOT.parent.parent)
+               if (p / "shared").is_dir()), ROOT.parent / "shared")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mesh", default="cornell.mesh")
+    ap.add_argument("--material", default=None)
+    ap.add_argument("--camera", default="0,5,20,0,5,0", help="PX,PY,PZ,TX,TY,TZ")
+    ap.add_argument("--size", default="800x600")
+    ap.add_argument("-o", "--output", type=Path, required=True)
+    args = ap.parse_args(argv)
+    import Ogre
+    import Ogre.Bites
+    import Ogre.RTShader
+
+    w, h = (int(x) for x in args.size.lower().split("x"))
+    cam_pos = [float(x) for x in args.camera.split(",")]
+
+    class App(Ogre.Bites.ApplicationContext):
+        def oneTimeConfig(self):
+            root = self.getRoot()
+            root.setRenderSystem(root.getRenderSystemByName("OpenGL 3+ Rendering Subsystem"))
+            return True
+
+        def locateResources(self):
+            rgm = Ogre.ResourceGroupManager.getSingleton()
+            for sub in ("RTShaderLib/materials", "RTShaderLib/GLSL", "ShadowVolume"):
+                rgm.addResourceLocation(f"/usr/share/OGRE/Media/{sub}", "FileSystem",
+                                        "OgreInternal")
+            media = SHARED / "ogre-media"
+            for sub in ("materials/programs/GLSL", "materials/programs/GLSL120",
+                        "materials/programs/GLSL150", "materials/programs/GLSL400",
+                        "materials/textures", "models"):
+                rgm.addResourceLocation(str(media / sub), "FileSystem", "General")
+            rgm.addResourceLocation(str(SHARED / "ogre-scripts"), "FileSystem", "General")
+
+    app = App("ogre_render")
+    app.initApp()
+    root = app.getRoot()
+    win = app.getRenderWindow()
+    win.resize(w, h)
+    scn = root.createSceneManager()
+    Ogre.RTShader.ShaderGenerator.getSingleton().addSceneManager(scn)
+    scn.setAmbientLight(Ogre.ColourValue(0.2, 0.2, 0.2))
+    light = scn.createLight()
+    light.setType(Ogre.Light.LT_DIRECTIONAL)
+    light.setDiffuseColour(Ogre.ColourValue(0.8, 0.8, 0.8))
+    ln = scn.getRootSceneNode().createChildSceneNode()
+    ln.attachObject(light)
+    ln.setDirection(Ogre.Vector3(0.3, -0.5, -1.0), Ogre.Node.TS_WORLD)
+    ent = scn.createEntity(args.mesh)
+    if args.material:
+        ent.setMaterialName(args.material)
+    scn.getRootSceneNode().createChildSceneNode().attachObject(ent)
+    cam = scn.createCamera("cam")
+    cam.setNearClipDistance(0.1)
+    cam.setFarClipDistance(400)
+    cam.setFOVy(Ogre.Radian(Ogre.Degree(45)))
+    cam.setAspectRatio(w / h)
+    cn = scn.getRootSceneNode().createChildSceneNode()
+    cn.attachObject(cam)
+    # a camera keeps +y up, as the project's cameras do (a node alone would roll)
+    cn.setFixedYawAxis(True)
+    cn.setPosition(Ogre.Vector3(*cam_pos[:3]))
+    cn.lookAt(Ogre.Vector3(*cam_pos[3:]), Ogre.Node.TS_WORLD)
+    vp = win.addViewport(cam)
+    vp.setBackgroundColour(Ogre.ColourValue(0.5, 0.5, 0.5))
+    vp.setMaterialScheme(Ogre.RTShader.ShaderGenerator.DEFAULT_SCHEME_NAME)
+    for _ in range(3):
+        root.renderOneFrame()
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    win.writeContentsToFile(str(args.output))
+    print(f"wrote {args.output}", flush=True)
+    os._exit(0)             # OGRE's shutdown under Xvfb crashes now and then
+
+
+if __name__ == "__main__":
+    sys.exit(main())
