@@ -4,12 +4,18 @@ for the fixed-function tests (tests/data/ogre-ffp), made outside the tests.
 
     xvfb-run -a -s "-screen 0 864x664x24" /usr/bin/python3 tools/ogre_render.py \\
         --mesh ogrehead.mesh --camera 0,0,120,0,0,0 --size 320x240 -o out.png
+    ... tools/ogre_render.py --material Compat/White --location ../shared/ogre-renders/scene \\
+        --location tests/data/ogre-gbuffer --chain SSAO/GBuffer,GBufferCheck/Normals -o n.png
 
 The scene is ../shared/ogre-renders/README.md's (background 0.5, ambient 0.2,
 one directional light of diffuse 0.8 towards (0.3, -0.5, -1), world space;
 vertical field of view 45 degrees, near 0.1, far 400) with the mesh drawn
 with the materials its file names (``--material`` replaces them), OGRE's
-media as the resource group (../shared/ogre-media, ../shared/ogre-scripts).
+media as the resource group (../shared/ogre-media, ../shared/ogre-scripts and
+its SSAO folder, and each ``--location``). ``--chain`` adds compositors to the
+viewport; the G-buffer scheme is handed to every object as OGRE's SSAO sample
+does (handleSchemeNotFound: SSAO/GBuffer's technique of scheme GBuffer, the
+one OGRE's RTSS generates from its ``rtshader_system GBuffer`` block).
 """
 from __future__ import annotations
 
@@ -30,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--material", default=None)
     ap.add_argument("--camera", default="0,5,20,0,5,0", help="PX,PY,PZ,TX,TY,TZ")
     ap.add_argument("--size", default="800x600")
+    ap.add_argument("--chain", default="", help="compositors, comma-separated")
+    ap.add_argument("--location", action="append", default=[], type=Path)
     ap.add_argument("-o", "--output", type=Path, required=True)
     args = ap.parse_args(argv)
     import Ogre
@@ -56,6 +64,20 @@ def main(argv: list[str] | None = None) -> int:
                         "materials/textures", "models"):
                 rgm.addResourceLocation(str(media / sub), "FileSystem", "General")
             rgm.addResourceLocation(str(SHARED / "ogre-scripts"), "FileSystem", "General")
+            rgm.addResourceLocation(str(SHARED / "ogre-scripts" / "SSAO"), "FileSystem",
+                                    "General")
+            for loc in args.location:
+                rgm.addResourceLocation(str(loc.resolve()), "FileSystem", "General")
+
+    class SchemeHandler(Ogre.MaterialManager_Listener):
+        def handleSchemeNotFound(self, index, scheme, mat, lod, rend):
+            if scheme != "GBuffer":
+                return None
+            g = Ogre.MaterialManager.getSingleton().getByName("SSAO/GBuffer")
+            for t in g.getTechniques():
+                if t.getSchemeName() == "GBuffer":
+                    return t
+            return None
 
     app = App("ogre_render")
     app.initApp()
@@ -64,6 +86,8 @@ def main(argv: list[str] | None = None) -> int:
     win.resize(w, h)
     scn = root.createSceneManager()
     Ogre.RTShader.ShaderGenerator.getSingleton().addSceneManager(scn)
+    handler = SchemeHandler()
+    Ogre.MaterialManager.getSingleton().addListener(handler)
     scn.setAmbientLight(Ogre.ColourValue(0.2, 0.2, 0.2))
     light = scn.createLight()
     light.setType(Ogre.Light.LT_DIRECTIONAL)
@@ -89,6 +113,10 @@ def main(argv: list[str] | None = None) -> int:
     vp = win.addViewport(cam)
     vp.setBackgroundColour(Ogre.ColourValue(0.5, 0.5, 0.5))
     vp.setMaterialScheme(Ogre.RTShader.ShaderGenerator.DEFAULT_SCHEME_NAME)
+    cm = Ogre.CompositorManager.getSingleton()
+    for name in filter(None, args.chain.split(",")):
+        cm.addCompositor(vp, name)
+        cm.setCompositorEnabled(vp, name, True)
     for _ in range(3):
         root.renderOneFrame()
     args.output.parent.mkdir(parents=True, exist_ok=True)

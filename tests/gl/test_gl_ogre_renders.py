@@ -11,7 +11,9 @@ the day one starts working the test says so.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from compositor.errors import CompositorError
@@ -113,3 +115,33 @@ def test_compositor_looks_as_ogre_draws_it(ogre_res, entry):
     if name in BELOW:
         # still below the bar: the day it passes, move it out of BELOW
         assert got < MATCH_DB, f"{_id(entry)} now reaches {got:.2f} dB: take it out of BELOW"
+
+
+GBUFFER_VIEWS = Path(__file__).resolve().parents[1] / "data" / "ogre-gbuffer"
+
+
+@pytest.fixture(scope="module")
+def gbuffer_res(glctx):
+    from compositor.api import Resources
+    from compositor.resource_groups import ResourceConfig
+    from ogre_scene import MEDIA, SCENE_SCRIPTS
+    cfg = ResourceConfig.parse(MEDIA / "resources.cfg")
+    cfg.groups["General"].add_location("FileSystem", SCENE_SCRIPTS)
+    cfg.groups["General"].add_location("FileSystem", GBUFFER_VIEWS)
+    res = Resources(cfg, context=glctx)
+    yield res
+    res.release()
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+@pytest.mark.parametrize("view", ["Normals", "Depth", "ViewPos"])
+def test_ogres_ssao_gbuffer_is_what_ogres_rtss_writes(gbuffer_res, view):
+    """OGRE's SSAO/GBuffer (rtshader_system lighting_stage gbuffer
+    normal_viewdepth viewpos, compositor.ffp here) against OGRE 1.12's own
+    RTSS, one layout at a time (tests/data/ogre-gbuffer): every pixel."""
+    from PIL import Image
+    with gbuffer_res.compile(["SSAO/GBuffer", f"GBufferCheck/{view}"], (320, 240)) as g:
+        image = g.render(ogre_scene("Compat/White"), time=0.0).image
+    expected = np.asarray(Image.open(GBUFFER_VIEWS / f"cornell_{view}.png").convert("RGB"),
+                          np.float64) / 255.0
+    assert psnr(image, expected) == float("inf")
