@@ -145,3 +145,22 @@ def test_ogres_ssao_gbuffer_is_what_ogres_rtss_writes(gbuffer_res, view):
     expected = np.asarray(Image.open(GBUFFER_VIEWS / f"cornell_{view}.png").convert("RGB"),
                           np.float64) / 255.0
     assert psnr(image, expected) == float("inf")
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+@pytest.mark.parametrize("chain", [
+    "SSAO/GBuffer,SSAO/ShowNormals,SSAO/Post/NoFilter",
+    "SSAO/GBuffer,SSAO/ShowNormals,SSAO/Post/NoFilter,SSAO/Post/Modulate"])
+def test_ogres_fixed_function_ssao_post_materials(gbuffer_res, chain):
+    """OGRE's own SSAO chain pieces that are fixed-function (SSAO/Post/NoFilter,
+    SSAO/Post/Modulate: no programs, OGRE's RTSS draws them) after OGRE's
+    G-buffer and SSAO/ShowNormals (its GLSL, which ../shared lacks, stood in
+    for by tests/data/ogre-gbuffer/ShowNormalsFP.glsl), against OGRE 1.12's
+    renders of the same chains: every pixel."""
+    from PIL import Image
+    with gbuffer_res.compile(chain.split(","), (320, 240)) as g:
+        image = g.render(ogre_scene("Compat/White"), time=0.0).image
+        assert g.warnings == []
+    name = "cornell_" + "_".join(c.rsplit("/", 1)[-1] for c in chain.split(",")[1:]) + ".png"
+    expected = np.asarray(Image.open(GBUFFER_VIEWS / name).convert("RGB"), np.float64) / 255.0
+    assert psnr(image, expected) == float("inf")
