@@ -11,13 +11,14 @@ is ``FFP_vp.glsl`` / ``FFP_fp.glsl`` in :data:`FFP_GROUP` and whose
 - up to :data:`MAX_UNITS` 2D texture units: ``colour_op``, ``colour_op_ex``,
   ``alpha_op_ex`` (every operation and source of OGRE's, manual colours and
   factors included), ``tex_coord_set``, ``scroll``, ``scale``, ``rotate``,
-  ``transform``, ``env_map spherical``;
+  ``transform``, ``scroll_anim``, ``rotate_anim`` (driven by the frame's
+  ``time``), ``env_map spherical``;
 - ``alpha_rejection``; ``scene_blend``, ``depth_*``, ``cull_hardware``,
   ``colour_write`` are render state, applied as for any pass;
 - ``rtshader_system { lighting_stage gbuffer ... }`` (:mod:`compositor.ffp.rtss`).
 
-What changes the picture and is not emulated (animated texture transforms,
-planar and cubic environment maps, fog, 3D and cube textures, vertex-stage texture units) is
+What changes the picture and is not emulated (``wave_xform``, planar and
+cubic environment maps, fog, 3D and cube textures, vertex-stage texture units) is
 :class:`Unsupported`, naming the property at its line.
 """
 from __future__ import annotations
@@ -57,9 +58,7 @@ _COMPARE = {"always_fail": "false", "always_pass": "true", "less": "<", "less_eq
 _UNIT_NO_EFFECT = {"colour_op_multipass_fallback", "texture_alias", "unit_name", "alpha"}
 #: Texture unit properties that would change the picture and are not emulated.
 _UNIT_UNSUPPORTED = {
-    "scroll_anim": "animated texture scrolling",
-    "rotate_anim": "animated texture rotation",
-    "wave_xform": "animated texture transforms",
+    "wave_xform": "wave-driven texture transforms",
     "env_map": "environment mapping other than spherical",
     "unordered_access_mip": "unordered access",
 }
@@ -228,6 +227,21 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
     row_u, row_v = _texture_matrix(tu)
     vparams += [_named(f"ffpTexMatU{k}", "float4", row_u, loc),
                 _named(f"ffpTexMatV{k}", "float4", row_v, loc)]
+    if "scroll_anim" in tu.attributes or "rotate_anim" in tu.attributes:
+        if "transform" in tu.attributes:
+            raise _unsupported(material, "'transform' with scroll_anim or rotate_anim", loc)
+        vdefs[f"FFP_TEXANIM{k}"] = ""
+        if "FFP_TEXANIM" not in vdefs:
+            vdefs["FFP_TEXANIM"] = ""
+            vparams.append(_auto("ffpTime", "time", loc))
+        su, sv = (float(v) for v in tu.attributes.get("scale", ("1", "1")))
+        du, dv = (float(v) for v in tu.attributes.get("scroll", ("0", "0")))
+        speed_u, speed_v = (float(v) for v in tu.attributes.get("scroll_anim", ("0", "0")))
+        turns = float(tu.attributes.get("rotate_anim", ("0",))[0])
+        angle = math.radians(float(tu.attributes.get("rotate", ("0",))[0]))
+        vparams += [_named(f"ffpTexScaleScroll{k}", "float4",
+                           (1.0 / su if su else 1.0, 1.0 / sv if sv else 1.0, du, dv), loc),
+                    _named(f"ffpTexRotation{k}", "float4", (angle, speed_u, speed_v, turns), loc)]
 
     cop, c1, c2 = "modulate", "src_texture", "src_current"
     manual1, manual2 = [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]

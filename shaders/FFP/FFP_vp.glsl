@@ -46,6 +46,30 @@ in vec4 uv3;
 
 #define FFP_UNIT_UV(k, st) ffpUV##k = vec2(dot(ffpTexMatU##k, vec4(st, 0.0, 1.0)), dot(ffpTexMatV##k, vec4(st, 0.0, 1.0)));
 
+#ifdef FFP_TEXANIM
+// scroll_anim / rotate_anim: OGRE's TextureUnitState composes scale (about
+// the centre), scroll and rotation (about the centre); its controllers set
+// the scroll to speed x time and the rotation to turns x time, each wrapped
+// to one period (fmod, keeping the sign).
+uniform float ffpTime;                  // time
+vec2 ffpAnimated(vec2 st, vec4 scaleScroll, vec4 rotation)
+{
+    vec2 scroll = scaleScroll.zw;
+    if (rotation.y != 0.0 || rotation.z != 0.0) {
+        vec2 x = ffpTime * rotation.yz;
+        scroll = x - trunc(x);
+    }
+    float angle = rotation.x;
+    if (rotation.w != 0.0) {
+        float x = ffpTime * rotation.w;
+        angle = 6.283185307 * (x - trunc(x));
+    }
+    vec2 p = (st - 0.5) * scaleScroll.xy + 0.5 + scroll - 0.5;
+    float c = cos(angle), s = sin(angle);
+    return vec2(c * p.x - s * p.y, s * p.x + c * p.y) + 0.5;
+}
+#endif
+
 #ifdef FFP_ENV_SPHERE
 // env_map spherical, as OGRE's RTSS generates it per vertex: the eye ray
 // reflected about the normal, both in view space (the eye ray normalised as
@@ -69,20 +93,36 @@ uniform vec4 ffpTexMatU0;
 uniform vec4 ffpTexMatV0;
 out vec2 ffpUV0;
 #endif
+#ifdef FFP_TEXANIM0
+uniform vec4 ffpTexScaleScroll0;
+uniform vec4 ffpTexRotation0;
+#endif
 #if FFP_UNITS > 1
 uniform vec4 ffpTexMatU1;
 uniform vec4 ffpTexMatV1;
 out vec2 ffpUV1;
+#endif
+#ifdef FFP_TEXANIM1
+uniform vec4 ffpTexScaleScroll1;
+uniform vec4 ffpTexRotation1;
 #endif
 #if FFP_UNITS > 2
 uniform vec4 ffpTexMatU2;
 uniform vec4 ffpTexMatV2;
 out vec2 ffpUV2;
 #endif
+#ifdef FFP_TEXANIM2
+uniform vec4 ffpTexScaleScroll2;
+uniform vec4 ffpTexRotation2;
+#endif
 #if FFP_UNITS > 3
 uniform vec4 ffpTexMatU3;
 uniform vec4 ffpTexMatV3;
 out vec2 ffpUV3;
+#endif
+#ifdef FFP_TEXANIM3
+uniform vec4 ffpTexScaleScroll3;
+uniform vec4 ffpTexRotation3;
 #endif
 
 void main()
@@ -96,15 +136,31 @@ void main()
     ffpColour = colour;
 #endif
 #if FFP_UNITS > 0
+#ifdef FFP_TEXANIM0
+    ffpUV0 = ffpAnimated(FFP_UV0, ffpTexScaleScroll0, ffpTexRotation0);
+#else
     FFP_UNIT_UV(0, FFP_UV0)
 #endif
+#endif
 #if FFP_UNITS > 1
+#ifdef FFP_TEXANIM1
+    ffpUV1 = ffpAnimated(FFP_UV1, ffpTexScaleScroll1, ffpTexRotation1);
+#else
     FFP_UNIT_UV(1, FFP_UV1)
 #endif
+#endif
 #if FFP_UNITS > 2
+#ifdef FFP_TEXANIM2
+    ffpUV2 = ffpAnimated(FFP_UV2, ffpTexScaleScroll2, ffpTexRotation2);
+#else
     FFP_UNIT_UV(2, FFP_UV2)
 #endif
+#endif
 #if FFP_UNITS > 3
+#ifdef FFP_TEXANIM3
+    ffpUV3 = ffpAnimated(FFP_UV3, ffpTexScaleScroll3, ffpTexRotation3);
+#else
     FFP_UNIT_UV(3, FFP_UV3)
+#endif
 #endif
 }

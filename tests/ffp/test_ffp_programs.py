@@ -147,7 +147,7 @@ def test_rtss_stages_not_supported_are_located(compile_script, body, line, col, 
     # the texture unit's line (its properties are kept without a location),
     # the texture's own line for its type
     ("env_map cubic_reflection", "'env_map' (environment mapping other than spherical)", 8),
-    ("scroll_anim 0.1 0", "'scroll_anim' (animated texture scrolling)", 8),
+    ("wave_xform scroll_x sine 0 1 0 1", "'wave_xform' (wave-driven texture transforms)", 8),
     ("texture cube.png cubic", "a cubic texture", 10),
 ])
 def test_fixed_function_features_not_emulated_are_located(compile_script, unit, what, line):

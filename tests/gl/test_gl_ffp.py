@@ -248,3 +248,24 @@ def test_an_unsupported_rtss_stage_is_one_located_error(glctx, tmp_path):
         f"supports: material 'Bad': rtshader_system lighting_stage 'normal_map' is not "
         f"supported (supported: ffp, per_pixel, gbuffer)")
     res.release()
+
+
+def test_scroll_anim_moves_with_time(res):
+    with res.compile(["FFP/ScrollAnim"], (W, H)) as g:
+        still = g.render(time=0.0).image.astype(np.float64)
+        later = g.render(time=1.5).image.astype(np.float64)
+    np.testing.assert_allclose(still, tex(_a()), atol=1e-6)
+    # -0.5 per second for 1.5 s: -0.75, wrapped to one period: u - 0.75 (12 texels)
+    np.testing.assert_allclose(later, np.roll(tex(_a()), 12, axis=1), atol=1e-6)
+
+
+def test_rotate_anim_turns_about_the_centre(res):
+    a = tex(_a())
+    with res.compile(["FFP/RotateAnim"], (W, H)) as g:
+        # a quarter turn per second: after 2 s half a turn, (u, v) -> (1-u, 1-v),
+        # which lands on texel centres again
+        half = g.render(time=2.0).image.astype(np.float64)
+        quarter = g.render(time=1.0).image.astype(np.float64)
+    np.testing.assert_allclose(half, a[::-1, ::-1], atol=1e-5)
+    # a quarter turn maps u to v: the texture's u ramp now runs along the rows
+    assert not np.allclose(quarter, a, atol=0.05) and np.ptp(quarter[:, 8, 0]) > 0.3
