@@ -97,8 +97,9 @@ def _named(name: str, type_: str, values: tuple, loc: SourceLoc) -> ParamDef:
 
 
 def _unsupported(material: str, what: str, loc: SourceLoc | None) -> Unsupported:
-    return Unsupported(f"material '{material}': {what} in a pass without programs is not "
-                       f"supported (give the pass GLSL programs)", loc)
+    # the caller names the material ("material 'M' has no technique ...: ")
+    return Unsupported(f"{what} in a pass without programs is not supported (give the pass "
+                       f"GLSL programs)", loc)
 
 
 def generate(material: MaterialDef, p: PassDef, scheme: str = "") -> FfpPrograms:
@@ -106,7 +107,7 @@ def generate(material: MaterialDef, p: PassDef, scheme: str = "") -> FfpPrograms
     drawn in material scheme ``scheme``. Raises :class:`Unsupported`."""
     name = material.name
     try:
-        state = rtss.read(rtss.block_for(p, scheme), name)
+        state = rtss.read(rtss.block_for(p, scheme))
     except rtss.RtssError as exc:
         raise Unsupported(exc.message, exc.loc) from None
     _check_pass(p, name)

@@ -52,7 +52,7 @@ def block_for(p: PassDef, scheme: str) -> RtssDef | None:
     return None
 
 
-def read(block: RtssDef | None, material: str) -> RtssState:
+def read(block: RtssDef | None) -> RtssState:
     state = RtssState(loc=block.loc if block else None)
     if block is None:
         return state
@@ -60,29 +60,25 @@ def read(block: RtssDef | None, material: str) -> RtssState:
         if prop.name in _NO_EFFECT:
             continue
         if prop.name != "lighting_stage":
-            raise RtssError(f"material '{material}': rtshader_system '{prop.name}' is not "
-                            f"supported (supported: lighting_stage ffp|per_pixel|gbuffer, "
-                            f"light_count)", prop.loc)
+            raise RtssError(f"rtshader_system '{prop.name}' is not supported (supported: "
+                            f"lighting_stage ffp|per_pixel|gbuffer, light_count)", prop.loc)
         stage = prop.values[0] if prop.values else ""
         if stage not in _LIGHTING_STAGES:
-            raise RtssError(f"material '{material}': rtshader_system lighting_stage "
-                            f"'{stage}' is not supported (supported: "
-                            f"{', '.join(_LIGHTING_STAGES)})", prop.loc)
+            raise RtssError(f"rtshader_system lighting_stage '{stage}' is not supported "
+                            f"(supported: {', '.join(_LIGHTING_STAGES)})", prop.loc)
         if stage != "gbuffer":
             if len(prop.values) > 1:
-                raise RtssError(f"material '{material}': lighting_stage {stage} takes no "
-                                f"further arguments", prop.loc)
+                raise RtssError(f"lighting_stage {stage} takes no further arguments", prop.loc)
             continue
         layouts = list(prop.values[1:])
         if not 1 <= len(layouts) <= 2:
-            raise RtssError(f"material '{material}': lighting_stage gbuffer expects one or two "
-                            f"target layouts ({'|'.join(GBUFFER_LAYOUTS)}), got "
-                            f"{len(layouts)}", prop.loc)
+            raise RtssError(f"lighting_stage gbuffer expects one or two target layouts "
+                            f"({'|'.join(GBUFFER_LAYOUTS)}), got {len(layouts)}", prop.loc)
         for lay in layouts:
             if lay not in GBUFFER_LAYOUTS:
                 # OGRE's translator reads any other word as diffuse_specular;
                 # a typo would silently give colours, so it is an error here.
-                raise RtssError(f"material '{material}': unknown GBuffer layout '{lay}' "
+                raise RtssError(f"unknown GBuffer layout '{lay}' "
                                 f"(OGRE 1.12's layouts: {', '.join(GBUFFER_LAYOUTS)})",
                                 prop.loc)
         state.gbuffer = layouts

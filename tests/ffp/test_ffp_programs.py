@@ -127,12 +127,12 @@ def test_the_gbuffer_lighting_stage_of_the_scheme_drawn(compile_script):
 
 @pytest.mark.parametrize("body, line, col, message", [
     ("rtshader_system\n{\n    lighting_stage normal_map rock.png\n}", 9, 5,
-     "material 'M': rtshader_system lighting_stage 'normal_map' is not supported "
+     "rtshader_system lighting_stage 'normal_map' is not supported "
      "(supported: ffp, per_pixel, gbuffer)"),
     ("rtshader_system\n{\n    triplanarTexturing 1 2 3\n}", 9, 5,
-     "material 'M': rtshader_system 'triplanarTexturing' is not supported"),
+     "rtshader_system 'triplanarTexturing' is not supported"),
     ("rtshader_system\n{\n    lighting_stage gbuffer depht\n}", 9, 5,
-     "material 'M': unknown GBuffer layout 'depht' (OGRE 1.12's layouts: depth, normal, "
+     "unknown GBuffer layout 'depht' (OGRE 1.12's layouts: depth, normal, "
      "viewpos, normal_viewdepth, diffuse_specular)"),
 ])
 def test_rtss_stages_not_supported_are_located(compile_script, body, line, col, message):
@@ -154,6 +154,6 @@ def test_fixed_function_features_not_emulated_are_located(compile_script, unit, 
     m, p = one_pass(compile_script, "", "texture_unit\n{\n" + unit + "\n}")
     with pytest.raises(Unsupported) as exc:
         generate(m, p)
-    assert exc.value.message == (f"material 'M': {what} in a pass without programs is not "
-                                 f"supported (give the pass GLSL programs)")
+    assert exc.value.message == (f"{what} in a pass without programs is not supported (give "
+                                 f"the pass GLSL programs)")
     assert exc.value.loc.line == line

@@ -245,8 +245,8 @@ def test_an_unsupported_rtss_stage_is_one_located_error(glctx, tmp_path):
     text = str(exc.value)
     assert text.splitlines()[0] == (
         f"{tmp_path / 'm.material'}:9:5: error: material 'Bad' has no technique this renderer "
-        f"supports: material 'Bad': rtshader_system lighting_stage 'normal_map' is not "
-        f"supported (supported: ffp, per_pixel, gbuffer)")
+        f"supports: rtshader_system lighting_stage 'normal_map' is not supported (supported: "
+        f"ffp, per_pixel, gbuffer)")
     res.release()
 
 
