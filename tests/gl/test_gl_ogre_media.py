@@ -130,10 +130,19 @@ def test_obj_usemtl_names_map_to_script_materials(tmp_path, make_resources):
 
 def test_render_cli_mesh_material_override(media, tmp_path, capsys):
     from compositor.cli import main
+    from PIL import Image
     base = ["render", "--resources", str(media / "resources.cfg"),
             "--mesh", str(media / "models" / "ogrehead.mesh"), "--size", "40x30"]
     out = tmp_path / "head.png"
-    # ogrehead's own materials (Ogre/Eyes, ...) are fixed-function: a located error
-    assert main(base + ["-o", str(out)]) != 0
-    assert "Ogre.material:" in capsys.readouterr().err and not out.exists()
+    # ogrehead's own materials (Ogre/Eyes, ...) are fixed-function: generated programs
+    assert main(base + ["-o", str(out)]) == 0 and out.exists()
+    own = np.asarray(Image.open(out).convert("RGB"))
     assert main(base + ["--material", "BaseWhite", "-o", str(out)]) == 0 and out.exists()
+    white = np.asarray(Image.open(out).convert("RGB"))
+    # where the head is (not the grey background) its skin is green; BaseWhite
+    # is grey: the override took
+    head = np.any(own != own[0, 0], axis=-1)
+    assert head.sum() > 50
+    assert own[head][:, 1].astype(int).sum() > 1.3 * own[head][:, 0].astype(int).sum()
+    grey = white[head].astype(int)
+    assert np.abs(grey[:, 1] - grey[:, 0]).max() <= 1

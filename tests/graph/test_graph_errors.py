@@ -128,11 +128,21 @@ def test_unified_program_picks_its_glsl_delegate():
     assert rp.programs["fragment"].defn.name == "T/X_glsl"
 
 
-def test_fixed_function_pass():
+def test_fixed_function_pass_gets_generated_programs():
     from compositor.defs.model import MaterialDef, PassDef, TechniqueDef
     m = MaterialDef("T/FF", [TechniqueDef(passes=[PassDef(loc=__import__("graph_defs").loc())])])
-    e = error(compositor("A", output(quad("T/FF"))), m)
-    assert "fixed-function passes are not supported" in e.message
+    g = build(compositor("A", output(quad("T/FF"))), m)
+    progs = g.live_passes[0].material_passes[0].programs
+    assert (progs["vertex"].source, progs["fragment"].source) == ("FFP_vp.glsl", "FFP_fp.glsl")
+
+
+def test_a_pass_with_one_program_only():
+    from compositor.defs.model import MaterialDef, PassDef, ProgramRefDef, TechniqueDef
+    gl = program("T/Only_fp", "fragment", "copy_fp.glsl")
+    ps = PassDef(programs={"fragment": ProgramRefDef("fragment", "T/Only_fp")},
+                 loc=__import__("graph_defs").loc())
+    e = error(compositor("A", output(quad("T/Half"))), gl, MaterialDef("T/Half", [TechniqueDef(passes=[ps])]))
+    assert "has a pass without a vertex program; a pass with programs needs both" in e.message
 
 
 def test_stage_mismatch():

@@ -90,8 +90,16 @@ def test_what_is_not_supported_is_named_at_its_line(catalog, name, where, what):
     assert what in info.value.message
 
 
-def test_ogre_ssao_gbuffer_needs_the_rtss(catalog):
-    # OGRE's SSAO G-buffer material is an RTSS block: fixed function here.
-    with pytest.raises(GraphError, match="fixed-function") as info:
-        build_graph(catalog, "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600))
-    assert info.value.loc.file.endswith("GBuffer.material")
+def test_ogre_ssao_gbuffer_gets_the_rtss_programs(catalog):
+    # OGRE's SSAO G-buffer material is a pass without programs and an RTSS
+    # block of scheme GBuffer: its programs are generated (compositor.ffp)
+    g = build_graph(catalog, "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600))
+    scene = next(p for p in g.live_passes if p.type == "render_scene" and p.scheme == "GBuffer")
+    assert scene.scheme_fallback == "SSAO/GBuffer"
+    from compositor.graph.materials import resolve_material
+    (rp,) = resolve_material(catalog, "SSAO/GBuffer", "GBuffer", None)
+    fp = rp.programs["fragment"]
+    assert fp.source == "FFP_fp.glsl" and fp.defn.defines["FFP_GBUFFER"] == "2"
+    # NoFilter is fixed-function too: a generated quad program reading unit 0
+    nofilter = next(p for p in g.live_passes if p.material == "SSAO/Post/NoFilter")
+    assert nofilter.material_passes[0].programs["vertex"].source == "FFP_vp.glsl"
