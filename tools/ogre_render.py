@@ -15,7 +15,8 @@ media as the resource group (../shared/ogre-media, ../shared/ogre-scripts and
 its SSAO folder, and each ``--location``). ``--chain`` adds compositors to the
 viewport; the G-buffer scheme is handed to every object as OGRE's SSAO sample
 does (handleSchemeNotFound: SSAO/GBuffer's technique of scheme GBuffer, the
-one OGRE's RTSS generates from its ``rtshader_system GBuffer`` block).
+one OGRE's RTSS generates from its ``rtshader_system GBuffer`` block); another
+scheme GBuffer* is drawn with the material of its name.
 """
 from __future__ import annotations
 
@@ -70,12 +71,19 @@ def main(argv: list[str] | None = None) -> int:
                 rgm.addResourceLocation(str(loc.resolve()), "FileSystem", "General")
 
     class SchemeHandler(Ogre.MaterialManager_Listener):
+        """A material without a technique of scheme S draws with the RTSS
+        technique of S of the material named S (SSAO/GBuffer for GBuffer, as
+        OGRE's SSAO sample does)."""
+
         def handleSchemeNotFound(self, index, scheme, mat, lod, rend):
-            if scheme != "GBuffer":
+            if not scheme.startswith("GBuffer"):
+                return None        # the RTSS's own schemes are not ours to hand out
+            name = "SSAO/GBuffer" if scheme == "GBuffer" else scheme
+            g = Ogre.MaterialManager.getSingleton().getByName(name)
+            if not g:
                 return None
-            g = Ogre.MaterialManager.getSingleton().getByName("SSAO/GBuffer")
             for t in g.getTechniques():
-                if t.getSchemeName() == "GBuffer":
+                if t.getSchemeName() == scheme:
                     return t
             return None
 

@@ -134,17 +134,26 @@ def gbuffer_res(glctx):
 
 
 @pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
-@pytest.mark.parametrize("view", ["Normals", "Depth", "ViewPos"])
-def test_ogres_ssao_gbuffer_is_what_ogres_rtss_writes(gbuffer_res, view):
+@pytest.mark.parametrize("gbuffer, view, floor", [
+    ("SSAO/GBuffer", "Normals", None), ("SSAO/GBuffer", "Depth", None),
+    ("SSAO/GBuffer", "ViewPos", None),
+    # the depth layout's window depth, its last decimals magnified: 1 pixel by 1/255
+    ("GBufferCheck/DepthNormal", "ClipDepth", 95.0),
+    ("GBufferCheck/DepthNormal", "Normal", None),
+    ("GBufferCheck/Colour", "DiffuseSpecular", None)])
+def test_ogres_gbuffer_layouts_are_what_ogres_rtss_writes(gbuffer_res, gbuffer, view, floor):
     """OGRE's SSAO/GBuffer (rtshader_system lighting_stage gbuffer
-    normal_viewdepth viewpos, compositor.ffp here) against OGRE 1.12's own
-    RTSS, one layout at a time (tests/data/ogre-gbuffer): every pixel."""
+    normal_viewdepth viewpos) and G-buffers of OGRE 1.12's other layouts
+    (depth normal, diffuse_specular), compositor.ffp here, against OGRE 1.12's
+    own RTSS, one layout at a time (tests/data/ogre-gbuffer): every pixel
+    (where ``floor`` is None) or above ``floor`` dB."""
     from PIL import Image
-    with gbuffer_res.compile(["SSAO/GBuffer", f"GBufferCheck/{view}"], (320, 240)) as g:
+    with gbuffer_res.compile([gbuffer, f"GBufferCheck/{view}"], (320, 240)) as g:
         image = g.render(ogre_scene("Compat/White"), time=0.0).image
     expected = np.asarray(Image.open(GBUFFER_VIEWS / f"cornell_{view}.png").convert("RGB"),
                           np.float64) / 255.0
-    assert psnr(image, expected) == float("inf")
+    got = psnr(image, expected)
+    assert got == float("inf") if floor is None else got > floor, f"{got:.2f} dB"
 
 
 @pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
