@@ -96,6 +96,12 @@ def _named(name: str, type_: str, values: tuple, loc: SourceLoc) -> ParamDef:
     return ParamDef("named", name=name, type=type_, values=tuple(values), loc=loc)
 
 
+def _vec4(values) -> str:
+    """A GLSL vec4 constant; the pass's constants go into the program text
+    (not parameters a user could set, and equal passes still share it)."""
+    return "vec4(" + ", ".join(f"{float(v):.9g}" for v in values) + ")"
+
+
 def _unsupported(material: str, what: str, loc: SourceLoc | None) -> Unsupported:
     # the caller names the material ("material 'M' has no technique ...: ")
     return Unsupported(f"{what} in a pass without programs is not supported (give the pass "
@@ -110,7 +116,7 @@ def generate(material: MaterialDef, p: PassDef, scheme: str = "") -> FfpPrograms
         state = rtss.read(rtss.block_for(p, scheme))
     except rtss.RtssError as exc:
         raise Unsupported(exc.message, exc.loc) from None
-    _check_pass(p, name)
+    _check_pass_state(p, name)
     vdefs: dict[str, str] = {}
     fdefs: dict[str, str] = {}
     vparams = [_auto("ffpWorldViewProj", "worldviewproj_matrix", p.loc)]
@@ -183,7 +189,7 @@ def generate(material: MaterialDef, p: PassDef, scheme: str = "") -> FfpPrograms
                       default_params=fparams, defines=fdefs, origin=origin, loc=p.loc))
 
 
-def _check_pass(p: PassDef, material: str) -> None:
+def _check_pass_state(p: PassDef, material: str) -> None:
     fog = p.attributes.get("fog_override")
     if fog and fog[0] in ("on", "true", "yes") and (len(fog) < 2 or fog[1] != "none"):
         raise _unsupported(material, "fog (fog_override on)", p.loc)
@@ -226,8 +232,8 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
     fdefs[f"FFP_SAMPLER{k}"] = "sampler2D"
     fdefs[f"FFP_LOOKUP{k}"] = "texture"
     row_u, row_v = _texture_matrix(tu)
-    vparams += [_named(f"ffpTexMatU{k}", "float4", row_u, loc),
-                _named(f"ffpTexMatV{k}", "float4", row_v, loc)]
+    vdefs[f"FFP_TEXMAT_U{k}"] = _vec4(row_u)
+    vdefs[f"FFP_TEXMAT_V{k}"] = _vec4(row_v)
     if "scroll_anim" in tu.attributes or "rotate_anim" in tu.attributes:
         if "transform" in tu.attributes:
             raise _unsupported(material, "'transform' with scroll_anim or rotate_anim", loc)
@@ -240,9 +246,9 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
         speed_u, speed_v = (float(v) for v in tu.attributes.get("scroll_anim", ("0", "0")))
         turns = float(tu.attributes.get("rotate_anim", ("0",))[0])
         angle = math.radians(float(tu.attributes.get("rotate", ("0",))[0]))
-        vparams += [_named(f"ffpTexScaleScroll{k}", "float4",
-                           (1.0 / su if su else 1.0, 1.0 / sv if sv else 1.0, du, dv), loc),
-                    _named(f"ffpTexRotation{k}", "float4", (angle, speed_u, speed_v, turns), loc)]
+        vdefs[f"FFP_TEXSCALESCROLL{k}"] = _vec4((1.0 / su if su else 1.0,
+                                                1.0 / sv if sv else 1.0, du, dv))
+        vdefs[f"FFP_TEXROTATION{k}"] = _vec4((angle, speed_u, speed_v, turns))
 
     cop, c1, c2 = "modulate", "src_texture", "src_current"
     manual1, manual2 = [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]
@@ -269,10 +275,10 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
                 manual[3] = rest.pop(0)
     fdefs[f"FFP_OP{k}"] = ", ".join(str(c) for c in (
         _OPS[cop], _SOURCES[c1], _SOURCES[c2], _OPS[aop], _SOURCES[a1], _SOURCES[a2]))
-    fparams += [_named(f"ffpTex{k}", "int", (k,), loc),
-                _named(f"ffpManual1_{k}", "float4", tuple(manual1), loc),
-                _named(f"ffpManual2_{k}", "float4", tuple(manual2), loc),
-                _named(f"ffpFactor{k}", "float4", tuple(factor), loc)]
+    fdefs[f"FFP_MANUAL1_{k}"] = _vec4(manual1)
+    fdefs[f"FFP_MANUAL2_{k}"] = _vec4(manual2)
+    fdefs[f"FFP_FACTOR{k}"] = _vec4(factor)
+    fparams.append(_named(f"ffpTex{k}", "int", (k,), loc))
     return tu.tex_coord_set
 
 

@@ -101,7 +101,8 @@ def _generated(catalog: Catalog, material: MaterialDef, p: PassDef, scheme: str
         progs = ffp.generate(material, p, scheme)
     except ffp.Unsupported as exc:
         raise Unsupported(exc.message, exc.loc) from None
-    catalog.groups.setdefault(ffp.FFP_GROUP, ffp.shader_group())
+    if ffp.FFP_GROUP not in catalog.groups:
+        catalog.groups[ffp.FFP_GROUP] = ffp.shader_group()
     return {d.stage: ResolvedProgram(d.stage, d, d.name, d.source or "", ffp.FFP_GROUP,
                                      list(d.default_params), p.loc)
             for d in (progs.vertex, progs.fragment)}

@@ -119,10 +119,10 @@ vec4 ffpSource(int src, vec4 texel, vec4 current, vec4 diffuse, vec4 specular, v
 }
 
 // One texture unit: FFP_OPk = (colour op, source 1, source 2, alpha op,
-// alpha source 1, alpha source 2); its manual colours and factors are
-// uniforms (colour_op_ex ... src_manual). Uniforms are declared one by one
-// (not by macro) so that their names stay readable in the source.
-#define FFP_APPLY_UNIT(k, lookup) { vec4 t = lookup(ffpTex##k, ffpUV##k); current = ffpStage(FFP_OP##k, t, current, diffuse, specular, ffpManual1_##k, ffpManual2_##k, ffpFactor##k.xy); }
+// alpha source 1, alpha source 2); its manual colours and factors
+// (colour_op_ex ... src_manual) are the constants FFP_MANUAL1_k, FFP_MANUAL2_k
+// and FFP_FACTORk (colour, alpha), as OGRE's RTSS writes them into its code.
+#define FFP_APPLY_UNIT(k, lookup) { vec4 t = lookup(ffpTex##k, ffpUV##k); current = ffpStage(FFP_OP##k, t, current, diffuse, specular, FFP_MANUAL1_##k, FFP_MANUAL2_##k, FFP_FACTOR##k.xy); }
 
 vec4 ffpStage(int cop, int cs1, int cs2, int aop, int as1, int as2, vec4 texel, vec4 current,
               vec4 diffuse, vec4 specular, vec4 manual1, vec4 manual2, vec2 factor)
@@ -138,30 +138,18 @@ vec4 ffpStage(int cop, int cs1, int cs2, int aop, int as1, int as2, vec4 texel, 
 
 #if FFP_UNITS > 0
 uniform FFP_SAMPLER0 ffpTex0;
-uniform vec4 ffpManual1_0;
-uniform vec4 ffpManual2_0;
-uniform vec4 ffpFactor0;
 in vec2 ffpUV0;
 #endif
 #if FFP_UNITS > 1
 uniform FFP_SAMPLER1 ffpTex1;
-uniform vec4 ffpManual1_1;
-uniform vec4 ffpManual2_1;
-uniform vec4 ffpFactor1;
 in vec2 ffpUV1;
 #endif
 #if FFP_UNITS > 2
 uniform FFP_SAMPLER2 ffpTex2;
-uniform vec4 ffpManual1_2;
-uniform vec4 ffpManual2_2;
-uniform vec4 ffpFactor2;
 in vec2 ffpUV2;
 #endif
 #if FFP_UNITS > 3
 uniform FFP_SAMPLER3 ffpTex3;
-uniform vec4 ffpManual1_3;
-uniform vec4 ffpManual2_3;
-uniform vec4 ffpFactor3;
 in vec2 ffpUV3;
 #endif
 

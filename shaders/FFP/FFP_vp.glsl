@@ -30,7 +30,8 @@ out vec4 ffpColour;
 
 // Texture coordinates: unit k reads FFP_UVk (its tex_coord_set, or a
 // generated environment map coordinate), moved by its texture matrix
-// (scroll, scale, rotate), given as its two rows.
+// (scroll, scale, rotate), whose two rows FFP_TEXMAT_Uk/Vk are constants of
+// the pass (defines, not uniforms: they are not parameters a user sets).
 #if FFP_UV_SETS > 0
 in vec4 uv0;
 #endif
@@ -44,7 +45,7 @@ in vec4 uv2;
 in vec4 uv3;
 #endif
 
-#define FFP_UNIT_UV(k, st) ffpUV##k = vec2(dot(ffpTexMatU##k, vec4(st, 0.0, 1.0)), dot(ffpTexMatV##k, vec4(st, 0.0, 1.0)));
+#define FFP_UNIT_UV(k, st) ffpUV##k = vec2(dot(FFP_TEXMAT_U##k, vec4(st, 0.0, 1.0)), dot(FFP_TEXMAT_V##k, vec4(st, 0.0, 1.0)));
 
 #ifdef FFP_TEXANIM
 // scroll_anim / rotate_anim: OGRE's TextureUnitState composes scale (about
@@ -89,40 +90,16 @@ vec2 ffpSphereMap()
 #endif
 
 #if FFP_UNITS > 0
-uniform vec4 ffpTexMatU0;
-uniform vec4 ffpTexMatV0;
 out vec2 ffpUV0;
 #endif
-#ifdef FFP_TEXANIM0
-uniform vec4 ffpTexScaleScroll0;
-uniform vec4 ffpTexRotation0;
-#endif
 #if FFP_UNITS > 1
-uniform vec4 ffpTexMatU1;
-uniform vec4 ffpTexMatV1;
 out vec2 ffpUV1;
 #endif
-#ifdef FFP_TEXANIM1
-uniform vec4 ffpTexScaleScroll1;
-uniform vec4 ffpTexRotation1;
-#endif
 #if FFP_UNITS > 2
-uniform vec4 ffpTexMatU2;
-uniform vec4 ffpTexMatV2;
 out vec2 ffpUV2;
 #endif
-#ifdef FFP_TEXANIM2
-uniform vec4 ffpTexScaleScroll2;
-uniform vec4 ffpTexRotation2;
-#endif
 #if FFP_UNITS > 3
-uniform vec4 ffpTexMatU3;
-uniform vec4 ffpTexMatV3;
 out vec2 ffpUV3;
-#endif
-#ifdef FFP_TEXANIM3
-uniform vec4 ffpTexScaleScroll3;
-uniform vec4 ffpTexRotation3;
 #endif
 
 void main()
@@ -137,28 +114,28 @@ void main()
 #endif
 #if FFP_UNITS > 0
 #ifdef FFP_TEXANIM0
-    ffpUV0 = ffpAnimated(FFP_UV0, ffpTexScaleScroll0, ffpTexRotation0);
+    ffpUV0 = ffpAnimated(FFP_UV0, FFP_TEXSCALESCROLL0, FFP_TEXROTATION0);
 #else
     FFP_UNIT_UV(0, FFP_UV0)
 #endif
 #endif
 #if FFP_UNITS > 1
 #ifdef FFP_TEXANIM1
-    ffpUV1 = ffpAnimated(FFP_UV1, ffpTexScaleScroll1, ffpTexRotation1);
+    ffpUV1 = ffpAnimated(FFP_UV1, FFP_TEXSCALESCROLL1, FFP_TEXROTATION1);
 #else
     FFP_UNIT_UV(1, FFP_UV1)
 #endif
 #endif
 #if FFP_UNITS > 2
 #ifdef FFP_TEXANIM2
-    ffpUV2 = ffpAnimated(FFP_UV2, ffpTexScaleScroll2, ffpTexRotation2);
+    ffpUV2 = ffpAnimated(FFP_UV2, FFP_TEXSCALESCROLL2, FFP_TEXROTATION2);
 #else
     FFP_UNIT_UV(2, FFP_UV2)
 #endif
 #endif
 #if FFP_UNITS > 3
 #ifdef FFP_TEXANIM3
-    ffpUV3 = ffpAnimated(FFP_UV3, ffpTexScaleScroll3, ffpTexRotation3);
+    ffpUV3 = ffpAnimated(FFP_UV3, FFP_TEXSCALESCROLL3, FFP_TEXROTATION3);
 #else
     FFP_UNIT_UV(3, FFP_UV3)
 #endif

@@ -83,10 +83,10 @@ def test_colour_ops_and_their_codes(compile_script):
     assert f.defines["FFP_OP0"] == "2, 1, 0, 2, 1, 0"        # OGRE's default: modulate
     assert f.defines["FFP_OP1"] == "0, 1, 0, 2, 1, 0"        # replace = source1 texture
     assert f.defines["FFP_OP2"] == "12, 1, 4, 1, 1, 4"
-    fp = params(f)
-    assert fp["ffpFactor2"][1][:2] == (0.25, 0.0)
-    assert fp["ffpManual2_2"][1] == (0.1, 0.2, 0.3, 0.5)
-    assert fp["ffpTex2"] == ("int", (2,))
+    assert f.defines["FFP_FACTOR2"] == "vec4(0.25, 0, 0, 0)"
+    assert f.defines["FFP_MANUAL2_2"] == "vec4(0.1, 0.2, 0.3, 0.5)"
+    # samplers are the only parameters: nothing a user would take for a setting
+    assert params(f) == {f"ffpTex{k}": ("int", (k,)) for k in range(3)}
     assert progs.vertex.defines["FFP_UV2"] == "uv1.xy" and progs.vertex.defines["FFP_UV_SETS"] == "2"
 
 
