@@ -12,13 +12,14 @@ is ``FFP_vp.glsl`` / ``FFP_fp.glsl`` in :data:`FFP_GROUP` and whose
   ``alpha_op_ex`` (every operation and source of OGRE's, manual colours and
   factors included), ``tex_coord_set``, ``scroll``, ``scale``, ``rotate``,
   ``transform``, ``scroll_anim``, ``rotate_anim`` (driven by the frame's
-  ``time``), ``env_map spherical``;
+  ``time``), ``env_map spherical``; cube textures (``env_map
+  cubic_reflection``, or a sky box's three-component coordinates);
 - ``alpha_rejection``; ``scene_blend``, ``depth_*``, ``cull_hardware``,
   ``colour_write`` are render state, applied as for any pass;
 - ``rtshader_system { lighting_stage gbuffer ... }`` (:mod:`compositor.ffp.rtss`).
 
 What changes the picture and is not emulated (``wave_xform``, planar and
-cubic environment maps, fog, 3D and cube textures, vertex-stage texture units) is
+``cubic_normal`` environment maps, fog, 1D and 3D textures, vertex-stage texture units) is
 :class:`Unsupported`, naming the property at its line.
 """
 from __future__ import annotations
@@ -59,7 +60,7 @@ _UNIT_NO_EFFECT = {"colour_op_multipass_fallback", "texture_alias", "unit_name",
 #: Texture unit properties that would change the picture and are not emulated.
 _UNIT_UNSUPPORTED = {
     "wave_xform": "wave-driven texture transforms",
-    "env_map": "environment mapping other than spherical",
+    "env_map": "planar and cubic_normal environment mapping",
     "unordered_access_mip": "unordered access",
 }
 
@@ -205,7 +206,8 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
     loc = tu.loc
     for key, what in _UNIT_UNSUPPORTED.items():
         v = tu.attributes.get(key)
-        if v is not None and not (key == "env_map" and v[0] in ("off", "spherical")):
+        if v is not None and not (key == "env_map" and v[0] in ("off", "spherical",
+                                                                  "cubic_reflection")):
             raise _unsupported(material, f"'{key}' ({what})", loc)
     if len(tu.attributes.get("anim_texture", ())) > 3 or (
             len(tu.attributes.get("anim_texture", ())) == 3
@@ -215,12 +217,31 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
         raise _unsupported(material, "a vertex-stage texture unit (binding_type vertex)", loc)
     if tu.content_type == "shadow":
         raise _unsupported(material, "a shadow texture unit", loc)
-    if tu.content_type != "compositor" and tu.texture and tu.texture_type != "2d":
+    cube = tu.content_type != "compositor" and tu.texture_type == "cubic"
+    if tu.content_type != "compositor" and tu.texture and tu.texture_type not in ("2d", "cubic"):
         raise _unsupported(material, f"a {tu.texture_type} texture", tu.texture_loc or loc)
+    env = tu.attributes.get("env_map", ("off",))[0]
+    if (env == "cubic_reflection") != cube and env != "off":
+        raise _unsupported(material, f"'env_map {env}' on a "
+                                     f"{'cubic' if cube else tu.texture_type} texture", loc)
     if tu.tex_coord_set >= MAX_UV_SETS:
         raise _unsupported(material, f"tex_coord_set {tu.tex_coord_set} (sets 0.."
                                      f"{MAX_UV_SETS - 1} are)", loc)
-    if tu.attributes.get("env_map", ("off",))[0] == "spherical":
+    if cube:
+        vdefs[f"FFP_CUBE{k}"] = ""
+        fdefs[f"FFP_SAMPLER{k}"] = "samplerCube"
+        fdefs[f"FFP_LOOKUP{k}"] = "texture"
+        if env == "cubic_reflection":
+            vdefs[f"FFP_UV{k}"] = "ffpCubeReflect()"
+            if "FFP_ENV_CUBE" not in vdefs:
+                vdefs["FFP_ENV_CUBE"] = ""
+                vparams += [_auto("ffpWorldCube", "world_matrix", loc),
+                            _auto("ffpViewCube", "view_matrix", loc),
+                            _auto("ffpWorldITCube", "inverse_transpose_world_matrix", loc)]
+        else:
+            # a sky box's three-component coordinates
+            vdefs[f"FFP_UV{k}"] = f"uv{tu.tex_coord_set}.xyz"
+    elif env == "spherical":
         vdefs[f"FFP_UV{k}"] = "ffpSphereMap()"
         if "FFP_ENV_SPHERE" not in vdefs:
             vdefs["FFP_ENV_SPHERE"] = ""
@@ -229,8 +250,9 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
                         _auto("ffpWorldViewIT", "inverse_transpose_worldview_matrix", loc)]
     else:
         vdefs[f"FFP_UV{k}"] = f"uv{tu.tex_coord_set}.xy"
-    fdefs[f"FFP_SAMPLER{k}"] = "sampler2D"
-    fdefs[f"FFP_LOOKUP{k}"] = "texture"
+    if not cube:
+        fdefs[f"FFP_SAMPLER{k}"] = "sampler2D"
+        fdefs[f"FFP_LOOKUP{k}"] = "ffpLookup2D"
     row_u, row_v = _texture_matrix(tu)
     vdefs[f"FFP_TEXMAT_U{k}"] = _vec4(row_u)
     vdefs[f"FFP_TEXMAT_V{k}"] = _vec4(row_v)

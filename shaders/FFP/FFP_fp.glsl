@@ -124,6 +124,12 @@ vec4 ffpSource(int src, vec4 texel, vec4 current, vec4 diffuse, vec4 specular, v
 // and FFP_FACTORk (colour, alpha), as OGRE's RTSS writes them into its code.
 #define FFP_APPLY_UNIT(k, lookup) { vec4 t = lookup(ffpTex##k, ffpUV##k); current = ffpStage(FFP_OP##k, t, current, diffuse, specular, FFP_MANUAL1_##k, FFP_MANUAL2_##k, FFP_FACTOR##k.xy); }
 
+// 2D units read (u, v) of their coordinate; cube units all three.
+vec4 ffpLookup2D(sampler2D s, vec3 uv)
+{
+    return texture(s, uv.xy);
+}
+
 vec4 ffpStage(int cop, int cs1, int cs2, int aop, int as1, int as2, vec4 texel, vec4 current,
               vec4 diffuse, vec4 specular, vec4 manual1, vec4 manual2, vec2 factor)
 {
@@ -138,19 +144,19 @@ vec4 ffpStage(int cop, int cs1, int cs2, int aop, int as1, int as2, vec4 texel, 
 
 #if FFP_UNITS > 0
 uniform FFP_SAMPLER0 ffpTex0;
-in vec2 ffpUV0;
+in vec3 ffpUV0;
 #endif
 #if FFP_UNITS > 1
 uniform FFP_SAMPLER1 ffpTex1;
-in vec2 ffpUV1;
+in vec3 ffpUV1;
 #endif
 #if FFP_UNITS > 2
 uniform FFP_SAMPLER2 ffpTex2;
-in vec2 ffpUV2;
+in vec3 ffpUV2;
 #endif
 #if FFP_UNITS > 3
 uniform FFP_SAMPLER3 ffpTex3;
-in vec2 ffpUV3;
+in vec3 ffpUV3;
 #endif
 
 #if FFP_GBUFFER > 0

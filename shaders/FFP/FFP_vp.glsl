@@ -16,7 +16,7 @@ uniform mat4 ffpNormalMatrix;           // inverse_transpose_worldview_matrix
 #endif
 
 in vec4 vertex;
-#if defined(FFP_VIEW_SPACE) || defined(FFP_ENV_SPHERE)
+#if defined(FFP_VIEW_SPACE) || defined(FFP_ENV_SPHERE) || defined(FFP_ENV_CUBE)
 in vec3 normal;
 #endif
 #ifdef FFP_VIEW_SPACE
@@ -45,7 +45,7 @@ in vec4 uv2;
 in vec4 uv3;
 #endif
 
-#define FFP_UNIT_UV(k, st) ffpUV##k = vec2(dot(FFP_TEXMAT_U##k, vec4(st, 0.0, 1.0)), dot(FFP_TEXMAT_V##k, vec4(st, 0.0, 1.0)));
+#define FFP_UNIT_UV(k, st) ffpUV##k = vec3(dot(FFP_TEXMAT_U##k, vec4(st, 0.0, 1.0)), dot(FFP_TEXMAT_V##k, vec4(st, 0.0, 1.0)), 0.0);
 
 #ifdef FFP_TEXANIM
 // scroll_anim / rotate_anim: OGRE's TextureUnitState composes scale (about
@@ -71,6 +71,23 @@ vec2 ffpAnimated(vec2 st, vec4 scaleScroll, vec4 rotation)
 }
 #endif
 
+#ifdef FFP_ENV_CUBE
+// env_map cubic_reflection: the eye ray reflected about the normal, turned
+// into world space, with z negated (OGRE's cube maps are left-handed: what
+// its RTSS's FFP_GenerateTexCoord_EnvMap_Reflect works out to).
+uniform mat4 ffpWorldCube;              // world_matrix
+uniform mat4 ffpViewCube;               // view_matrix
+uniform mat4 ffpWorldITCube;            // inverse_transpose_world_matrix
+
+vec3 ffpCubeReflect()
+{
+    vec3 n = mat3(ffpViewCube) * (mat3(ffpWorldITCube) * normal);
+    vec3 eye = normalize((ffpViewCube * ffpWorldCube * vertex).xyz);
+    vec3 r = transpose(mat3(ffpViewCube)) * reflect(eye, n);
+    return vec3(r.xy, -r.z);
+}
+#endif
+
 #ifdef FFP_ENV_SPHERE
 // env_map spherical, as OGRE's RTSS generates it per vertex: the eye ray
 // reflected about the normal, both in view space (the eye ray normalised as
@@ -90,16 +107,16 @@ vec2 ffpSphereMap()
 #endif
 
 #if FFP_UNITS > 0
-out vec2 ffpUV0;
+out vec3 ffpUV0;
 #endif
 #if FFP_UNITS > 1
-out vec2 ffpUV1;
+out vec3 ffpUV1;
 #endif
 #if FFP_UNITS > 2
-out vec2 ffpUV2;
+out vec3 ffpUV2;
 #endif
 #if FFP_UNITS > 3
-out vec2 ffpUV3;
+out vec3 ffpUV3;
 #endif
 
 void main()
@@ -113,29 +130,37 @@ void main()
     ffpColour = colour;
 #endif
 #if FFP_UNITS > 0
-#ifdef FFP_TEXANIM0
-    ffpUV0 = ffpAnimated(FFP_UV0, FFP_TEXSCALESCROLL0, FFP_TEXROTATION0);
+#if defined(FFP_CUBE0)
+    ffpUV0 = FFP_UV0;
+#elif defined(FFP_TEXANIM0)
+    ffpUV0 = vec3(ffpAnimated(FFP_UV0, FFP_TEXSCALESCROLL0, FFP_TEXROTATION0), 0.0);
 #else
     FFP_UNIT_UV(0, FFP_UV0)
 #endif
 #endif
 #if FFP_UNITS > 1
-#ifdef FFP_TEXANIM1
-    ffpUV1 = ffpAnimated(FFP_UV1, FFP_TEXSCALESCROLL1, FFP_TEXROTATION1);
+#if defined(FFP_CUBE1)
+    ffpUV1 = FFP_UV1;
+#elif defined(FFP_TEXANIM1)
+    ffpUV1 = vec3(ffpAnimated(FFP_UV1, FFP_TEXSCALESCROLL1, FFP_TEXROTATION1), 0.0);
 #else
     FFP_UNIT_UV(1, FFP_UV1)
 #endif
 #endif
 #if FFP_UNITS > 2
-#ifdef FFP_TEXANIM2
-    ffpUV2 = ffpAnimated(FFP_UV2, FFP_TEXSCALESCROLL2, FFP_TEXROTATION2);
+#if defined(FFP_CUBE2)
+    ffpUV2 = FFP_UV2;
+#elif defined(FFP_TEXANIM2)
+    ffpUV2 = vec3(ffpAnimated(FFP_UV2, FFP_TEXSCALESCROLL2, FFP_TEXROTATION2), 0.0);
 #else
     FFP_UNIT_UV(2, FFP_UV2)
 #endif
 #endif
 #if FFP_UNITS > 3
-#ifdef FFP_TEXANIM3
-    ffpUV3 = ffpAnimated(FFP_UV3, FFP_TEXSCALESCROLL3, FFP_TEXROTATION3);
+#if defined(FFP_CUBE3)
+    ffpUV3 = FFP_UV3;
+#elif defined(FFP_TEXANIM3)
+    ffpUV3 = vec3(ffpAnimated(FFP_UV3, FFP_TEXSCALESCROLL3, FFP_TEXROTATION3), 0.0);
 #else
     FFP_UNIT_UV(3, FFP_UV3)
 #endif

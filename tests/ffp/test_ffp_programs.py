@@ -146,9 +146,10 @@ def test_rtss_stages_not_supported_are_located(compile_script, body, line, col, 
 @pytest.mark.parametrize("unit, what, line", [
     # the texture unit's line (its properties are kept without a location),
     # the texture's own line for its type
-    ("env_map cubic_reflection", "'env_map' (environment mapping other than spherical)", 8),
+    ("env_map planar", "'env_map' (planar and cubic_normal environment mapping)", 8),
+    ("texture a.png\nenv_map cubic_reflection", "'env_map cubic_reflection' on a 2d texture", 8),
     ("wave_xform scroll_x sine 0 1 0 1", "'wave_xform' (wave-driven texture transforms)", 8),
-    ("texture cube.png cubic", "a cubic texture", 10),
+    ("texture noise.dds 3d", "a 3d texture", 10),
 ])
 def test_fixed_function_features_not_emulated_are_located(compile_script, unit, what, line):
     m, p = one_pass(compile_script, "", "texture_unit\n{\n" + unit + "\n}")

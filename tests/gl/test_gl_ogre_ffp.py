@@ -28,6 +28,7 @@ CASES = [
     ("knot_TransparentBlue50.png", "knot.mesh", "Examples/TransparentBlue50",
      (0, 0, 400, 0, 0, 0), 58.0),
     ("cornell_BaseWhite.png", "cornell.mesh", "FFP/BaseWhite", (0, 5, 20, 0, 5, 0), 57.0),
+    ("knot_CubeReflection.png", "knot.mesh", "FFP/CubeReflection", (0, 60, 400, 0, 0, 0), 90.0),
 ]
 
 
