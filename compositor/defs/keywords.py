@@ -62,7 +62,8 @@ class Ctx:
     def unknown_object(self, obj: Obj, where: str, known: Iterable[str]) -> None:
         """An object class no translator knows.
 
-        As OGRE with its plugins, classes such as ``rtshader_system`` are
+        As OGRE with its plugins, classes such as ``rtshader_system`` in a
+        texture unit (in a pass it is translated) are
         tolerated: kept (as :class:`UnknownObjectDef`) and warned about, once
         per class and script. A class that is one typo away from a known one
         is an error instead.
