@@ -269,3 +269,14 @@ def test_rotate_anim_turns_about_the_centre(res):
     np.testing.assert_allclose(half, a[::-1, ::-1], atol=1e-5)
     # a quarter turn maps u to v: the texture's u ramp now runs along the rows
     assert not np.allclose(quarter, a, atol=0.05) and np.ptp(quarter[:, 8, 0]) > 0.3
+
+
+def test_many_states_at_once_compile_and_draw(res):
+    scene = _coloured_scene("FFP/Everything")
+    m = scene.meshes[0]
+    m.attributes["uv1"] = np.tile(np.array([[0.25, 0.75]], np.float32), (4, 1))
+    m.uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float32)
+    with res.compile([], (32, 32)) as g:
+        img = g.render(scene, time=1.0).image
+    centre = img[16, 16]
+    assert np.all(np.isfinite(img)) and not np.allclose(centre, scene.background, atol=1e-3)
