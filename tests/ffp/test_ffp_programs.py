@@ -158,3 +158,14 @@ def test_fixed_function_features_not_emulated_are_located(compile_script, unit, 
     assert exc.value.message == (f"{what} in a pass without programs is not supported (give "
                                  f"the pass GLSL programs)")
     assert exc.value.loc.line == line
+
+
+def test_cube_units_read_three_coordinates(compile_script):
+    m, p = one_pass(compile_script, "lighting off", "texture_unit\n{\ntexture sky.jpg cubic\n}\n"
+                    "texture_unit\n{\ntexture env.jpg cubic\nenv_map cubic_reflection\n}")
+    progs = generate(m, p)
+    v, f = progs.vertex.defines, progs.fragment.defines
+    # a sky box reads its mesh's (u, v, w); a reflection is generated per vertex
+    assert (v["FFP_UV0"], v["FFP_UV1"]) == ("uv0.xyz", "ffpCubeReflect()")
+    assert "FFP_CUBE0" in v and "FFP_ENV_CUBE" in v
+    assert f["FFP_SAMPLER0"] == f["FFP_SAMPLER1"] == "samplerCube"
