@@ -40,13 +40,14 @@ from compositor.bench.clock import TimedFrame, frame_time
 from compositor.bench.runs import interleave, median
 from compositor.errors import UsageError
 from compositor.eval.metrics import compare, prepare, rmse
+from compositor.eval.distributions import distribution_of
 from compositor.eval.records import EvalRecord
 
 if TYPE_CHECKING:
     from compositor.api import Graph, Resources
     from compositor.eval.radius import RadiusSpec
-    from compositor.graph.catalog import Catalog
-    from compositor.graph.chain import ChainLike
+    from compositor.frontend.catalog import Catalog
+    from compositor.frontend.chain import ChainLike
     from compositor.graph.model import RenderGraph
     from compositor.scene.model import Scene
 
@@ -80,7 +81,8 @@ def evaluate_images(reference: np.ndarray, rendered: Sequence[Rendered], *, scen
         m = compare(r.image, ref, mask, space=space)
         records.append(EvalRecord.from_metrics(
             r.technique, r.filter, r.gpu_ms, m, scene=scene, size=size, radius=radius,
-            rays=rays, timing=r.timing, params=dict(r.params), chain=r.chain))
+            rays=rays, timing=r.timing, params=dict(r.params), chain=r.chain,
+            distribution=distribution_of(r.technique, r.params)))
     return records
 
 

@@ -14,13 +14,13 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 from compositor.defs.slider import ParamSpec
 from compositor.errors import UsageError
-from compositor.graph.chain import ChainSpec
+from compositor.frontend.chain import ChainSpec
 from compositor.ssao.choices import (DEFAULT_FILTER, DEFAULT_TECHNIQUE, SAMPLE_PARAMS,
                                      SampleChoices, chain_name, sample_chain)
 from compositor.viewer.state import cycle
 
 if TYPE_CHECKING:
-    from compositor.graph.catalog import Catalog
+    from compositor.frontend.catalog import Catalog
     from compositor.viewer.state import ViewerState
 
 

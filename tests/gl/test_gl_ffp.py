@@ -228,8 +228,8 @@ def test_gbuffer_scheme_falls_back_to_the_gbuffer_material(res):
     # the scene's material has no GBuffer technique: the scheme's material
     # (FFP/GBuffer, as OGRE's SSAO sample hands SSAO/GBuffer out) draws it
     with res.compile(["FFP/GBuffer"], (8, 8)) as g:
-        assert [p.scheme_fallback for p in g.plan.passes if p.type == "render_scene"
-                and p.scheme == "GBuffer"] == ["FFP/GBuffer"]
+        assert [p.payload.scheme_fallback for p in g.plan.passes if p.type == "render_scene"
+                and p.payload.scheme == "GBuffer"] == ["FFP/GBuffer"]
 
 
 def test_an_unsupported_rtss_stage_is_one_located_error(glctx, tmp_path):

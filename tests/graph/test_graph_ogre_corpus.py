@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from compositor.errors import GraphError
-from compositor.graph import Catalog, build_graph
-from compositor.graph.build import BuildOptions
-from compositor.graph.model import SCENE_COMPOSITOR
+from compositor.frontend import Catalog, build_graph
+from compositor.frontend.build import BuildOptions
+from compositor.frontend.payloads import SCENE_COMPOSITOR
 from compositor.resource_groups import ResourceConfig
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
@@ -76,7 +76,7 @@ def test_hdr_logic_is_reported_and_luminance_chain_built(catalog):
 def test_mrt_scheme_of_ogre_testmrt(catalog):
     g = build_graph(catalog, ["TestMRT"], (800, 600))
     scene = next(p for p in g.live_passes if p.type == "render_scene")
-    assert scene.scheme == "MRT" and scene.mrt_mask == 0b1111
+    assert scene.payload.scheme == "MRT" and scene.mrt_mask == 0b1111
 
 
 @pytest.mark.parametrize("name, where, what", [
@@ -94,12 +94,14 @@ def test_ogre_ssao_gbuffer_gets_the_rtss_programs(catalog):
     # OGRE's SSAO G-buffer material is a pass without programs and an RTSS
     # block of scheme GBuffer: its programs are generated (compositor.ffp)
     g = build_graph(catalog, "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/NoFilter", (800, 600))
-    scene = next(p for p in g.live_passes if p.type == "render_scene" and p.scheme == "GBuffer")
-    assert scene.scheme_fallback == "SSAO/GBuffer"
-    from compositor.graph.materials import resolve_material
+    scene = next(p for p in g.live_passes if p.type == "render_scene"
+                 and p.payload.scheme == "GBuffer")
+    assert scene.payload.scheme_fallback == "SSAO/GBuffer"
+    from compositor.frontend.materials import resolve_material
     (rp,) = resolve_material(catalog, "SSAO/GBuffer", "GBuffer", None)
     fp = rp.programs["fragment"]
     assert fp.source == "FFP_fp.glsl" and fp.defn.defines["FFP_GBUFFER"] == "2"
     # NoFilter is fixed-function too: a generated quad program reading unit 0
-    nofilter = next(p for p in g.live_passes if p.material == "SSAO/Post/NoFilter")
-    assert nofilter.material_passes[0].programs["vertex"].source == "FFP_vp.glsl"
+    nofilter = next(p for p in g.live_passes if p.type == "render_quad"
+                    and p.payload.material == "SSAO/Post/NoFilter")
+    assert nofilter.payload.passes[0].programs["vertex"].source == "FFP_vp.glsl"
