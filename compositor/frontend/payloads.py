@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
 from compositor.defs.model import (CompositorDef, CompositorPassDef, CompositorTechniqueDef,
-                                   GpuProgramDef, MaterialDef, ParamDef, PassDef, TargetDef,
-                                   TechniqueDef, TextureUnitDef)
+                                   GpuProgramDef, MaterialDef, ParamDef, PassDef,
+                                   StencilPassDef, TargetDef, TechniqueDef, TextureUnitDef)
 from compositor.errors import SourceLoc
 from compositor.graph.model import LogicalTexture, PassNode, Surface, Version
 
@@ -103,6 +103,8 @@ class ScenePass:
     scheme_fallback: str | None = None
     #: What the scene's meshes are drawn with (the executor asks it at draw time).
     materials: "SceneMaterials | None" = None
+    #: The ``pass stencil`` in force (the last one before it in its target).
+    stencil: StencilPassDef | None = None
 
     def describe(self, node: PassNode) -> dict[str, Any]:
         return {"scheme": self.scheme or "Default", "scheme_fallback": self.scheme_fallback,
@@ -119,9 +121,50 @@ class QuadPass:
     passes: list[ResolvedPass] = field(default_factory=list)
     quad_normals: str = ""
     identifier: int = 0
+    #: The ``pass stencil`` in force (the last one before it in its target).
+    stencil: StencilPassDef | None = None
 
     def describe(self, node: PassNode) -> dict[str, Any]:
         return {"material": self.material}
+
+
+@dataclass
+class ComputePass:
+    """``pass compute``: dispatches of the material's compute programs.
+
+    Texture units with ``unordered_access_mip`` are images the programs load
+    and store (a read and a partial write of the surface bound to them);
+    the others are sampled (reads). The target is not rendered into."""
+
+    defn: CompositorPassDef | None
+    target_def: TargetDef | None
+    material: str = ""
+    passes: list[ResolvedPass] = field(default_factory=list)
+    thread_groups: tuple[int, int, int] = (1, 1, 1)
+    thread_groups_loc: SourceLoc | None = None
+
+    @staticmethod
+    def is_image(u: UnitBinding) -> bool:
+        return u.defn is not None and getattr(u.defn, "unordered_access_mip", None) is not None
+
+    def describe(self, node: PassNode) -> dict[str, Any]:
+        return {"material": self.material, "thread_groups": list(self.thread_groups)}
+
+
+@dataclass
+class StencilPass:
+    """``pass stencil``: the stencil state of the later passes of its target
+    (their payloads carry it; ``check off`` turns the test off)."""
+
+    defn: StencilPassDef
+
+    @property
+    def stencil(self) -> StencilPassDef:
+        return self.defn
+
+    def describe(self, node: PassNode) -> dict[str, Any]:
+        d = self.defn
+        return {"check": d.check, "comp_func": d.comp_func, "ref_value": d.ref_value}
 
 
 # --------------------------------------------------------------------------

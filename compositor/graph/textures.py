@@ -27,6 +27,16 @@ class SurfaceFactory:
         self.surfaces.append(s)
         return s
 
+    def add_stencil(self, tex: LogicalTexture, fmt: PixelFormat) -> Surface:
+        """``tex``'s depth surface in ``fmt``, a format that keeps stencil: added,
+        or the depth-only one made depth-stencil (the target has stencil passes)."""
+        if tex.depth is None:
+            tex.depth = self.make(tex, DEPTH, fmt)
+        elif tex.depth.desc.storage != fmt.storage:
+            tex.depth.format = fmt
+            tex.depth.desc = TextureDesc(tex.width, tex.height, fmt.storage, fmt.bytes_per_texel)
+        return tex.depth
+
     def add_depth(self, tex: LogicalTexture, default: PixelFormat) -> Surface:
         """``tex``'s depth surface, made with its declared depth format or
         ``default`` if it has none yet."""

@@ -18,8 +18,8 @@ import pytest
 
 from compositor.defs.model import MaterialDef
 from compositor.resource_groups import ResourceConfig, default_resources_cfg
-from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, expand_includes
-from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES
+from ssao_harness import KERNEL_FILES, REPO, SHADER_DIR, TEXTURE_DIR, shader_source
+from ssao_techniques import FILTER_DEFAULTS, FILTERS, TECHNIQUES, material_vector
 
 SCRIPT_DIR = REPO / "materials" / "SSAO"
 SAMPLE_TECHNIQUES = list(TECHNIQUES)
@@ -38,9 +38,9 @@ def _mine(path: str) -> bool:
     return Path(path).resolve().is_relative_to(SCRIPT_DIR)
 
 
-def _uniforms(source: str) -> dict[str, str]:
-    """uniform name -> GLSL type, from a shader's text (includes expanded)."""
-    source = expand_includes(source)
+def _uniforms(file: str) -> dict[str, str]:
+    """uniform name -> GLSL type, from a shader's text as the executor loads it."""
+    source = shader_source(file)
     return {m.group(2): m.group(1)
             for m in re.finditer(r"^\s*uniform\s+(\w+)\s+(\w+)\s*;", source, re.M)}
 
@@ -72,7 +72,7 @@ def test_every_program_source_exists_and_names_real_uniforms(library):
     for prog in programs:
         src = SHADER_DIR / prog.source
         assert src.is_file(), f"{prog.name}: source {prog.source} not in shaders/SSAO"
-        uniforms = _uniforms(src.read_text())
+        uniforms = _uniforms(prog.source)
         for p in prog.default_params:
             assert p.name in uniforms, f"{prog.name}: {p.name} is not a uniform of {src.name}"
             if p.kind == "named" and p.type == "int":
@@ -88,12 +88,15 @@ def test_samplers_follow_texture_units(library):
                 ref = ps.programs.get("fragment")
                 assert ref is not None, mat.name
                 prog = library.programs[ref.name]
-                samplers = {n for n, t in _uniforms((SHADER_DIR / prog.source).read_text()).items()
+                samplers = {n for n, t in _uniforms(prog.source).items()
                             if t.startswith("sampler")}
                 bound = {p.name: p.values[0] for p in prog.default_params
                          if p.kind == "named" and p.name in samplers}
                 assert set(bound) == samplers, f"{mat.name}: unbound {samplers - set(bound)}"
                 assert sorted(bound.values()) == list(range(len(ps.texture_units))), mat.name
+
+
+_GLSL_TYPE = {"float": "float", "float2": "vec2", "float3": "vec3", "float4": "vec4"}
 
 
 def test_material_params_name_real_uniforms(library):
@@ -104,11 +107,12 @@ def test_material_params_name_real_uniforms(library):
                     if ref.name.startswith("Ogre/"):
                         continue
                     prog = library.programs[ref.name]
-                    uniforms = _uniforms((SHADER_DIR / prog.source).read_text())
+                    uniforms = _uniforms(prog.source)
                     for p in ref.params:
                         assert p.name in uniforms, f"{mat.name}: {p.name} not in {prog.source}"
-                        assert uniforms[p.name] == "float", \
-                            f"{mat.name}: slider {p.name} should be a float uniform"
+                        # sliders are floats; a per-pass constant (cDirection) may be a vector
+                        assert uniforms[p.name] == _GLSL_TYPE[p.type], \
+                            f"{mat.name}: {p.name} is {p.type}, the shader's {uniforms[p.name]}"
 
 
 def test_texture_files_exist(library):
@@ -138,7 +142,8 @@ def test_kernel_textures_are_the_ones_the_tests_bind(library):
 
 def _material_params(library, material: str) -> dict[str, float]:
     ps = library.materials[material].techniques[0].passes[0]
-    return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params}
+    return {p.name: float(p.values[0]) for p in ps.programs["fragment"].params
+            if p.type == "float"}
 
 
 #: The uniforms each shader test binds from the materials (names only: the
@@ -189,6 +194,10 @@ def test_filter_defaults_match(library):
             pytest.approx(FILTER_DEFAULTS["CrossBilateralFilter"])
     assert set(FILTER_DEFAULTS["CrossBilateralFilter"]) == {"cPhotometricExponent",
                                                             "cSpatialSigma"}
+    # one program for both passes: the materials set its direction
+    for axis, direction in (("X", (1.0, 0.0)), ("Y", (0.0, 1.0))):
+        assert material_vector(f"SSAO/HorizonBased/CrossBilateralFilter/{axis}",
+                               "cDirection") == direction
 
 
 def test_sample_reference_defaults(library):
@@ -288,3 +297,89 @@ def test_chain_runs_in_the_executor(executor_resources, chain):
     assert open_ >= 0.98
     r, c = pixel_of(CORNELL_CAMERA, 96, 72, (-4.8, 0.2, -4.8))     # floor / back / left corner
     assert ao[r - 1:r + 2, c - 2:c + 2].mean() < open_ - 0.005
+
+
+def _fragment_params(library, material: str) -> dict:
+    ps = library.materials[material].techniques[0].passes[0]
+    return {p.name: p for p in ps.programs["fragment"].params if p.kind == "named"}
+
+
+def test_the_scripts_are_written_with_the_language(library):
+    """Every technique derives from the abstract SSAO/Technique (imported
+    from SSAO.material): its G-buffer units come first, from there."""
+    text = {p.name: p.read_text() for p in SCRIPT_DIR.glob("*.material")}
+    for name in SAMPLE_TECHNIQUES:
+        if name == "UnsharpMask":
+            continue
+        mat = library.materials[f"SSAO/{name}"]
+        units = mat.techniques[0].passes[0].texture_units
+        assert [u.name for u in units[:2]] == ["normal_depth", "view_depth"], name
+        assert [(u.compositor_ref.texture, u.compositor_ref.mrt) for u in units[:2]] == \
+            [("mrt", 0), ("mrt", 2)], name
+    # no script but the bases spells out a G-buffer unit
+    spelled = [n for n, t in text.items() if "content_type compositor SSAO/GBuffer mrt" in t]
+    assert spelled == ["SSAO.material"]
+    assert "SSAO/Technique" not in library.materials     # abstract: never a material
+
+
+def test_sliders_survive_inheritance(library):
+    """The cross bilateral passes inherit their parameters (and their //!
+    declarations) from the abstract SSAO/Post/CrossBilateralFilter; the
+    techniques' radius lines get their values from SSAO/Technique's variables."""
+    base_line = next(i for i, ln in enumerate(
+        (SCRIPT_DIR / "SSAOPost.material").read_text().splitlines(), 1)
+        if "abstract material SSAO/Post/CrossBilateralFilter" in ln)
+    for axis in "XY":
+        params = _fragment_params(library, f"SSAO/HorizonBased/CrossBilateralFilter/{axis}")
+        for name, label in (("cPhotometricExponent", "photometric exponent"),
+                            ("cSpatialSigma", "spatial sigma (px)")):
+            slider = params[name].slider
+            assert slider is not None and slider.label == label, (axis, name)
+            assert slider.loc.file.endswith("SSAOPost.material") and slider.loc.line > base_line
+    sigma = _fragment_params(library, "SSAO/HorizonBased/CrossBilateralFilter/Y")["cSpatialSigma"]
+    assert sigma.slider.lo == 0.25 and sigma.slider.hi == 16.0 and sigma.values == (3.0,)
+    for name in ("Crytek", "HemisphereMC", "GTAO"):
+        radius = _fragment_params(library, f"SSAO/{name}")["cSampleLengthWorldSpace"]
+        assert radius.values == (2.0,) and radius.slider.label == "world-space length"
+
+
+def test_the_compositors_derive_from_abstract_bases(library):
+    """Every technique compositor is SSAO/Technique's target with its own
+    material (set $material), every one-pass filter and debug view
+    SSAO/OutputQuad's: the same compiled compositor as one written out."""
+    text = (SCRIPT_DIR / "SSAO.compositor").read_text() + \
+        (SCRIPT_DIR / "SSAOPost.compositor").read_text()
+    assert text.count("material SSAO/BackgroundMask") == 2    # the base's, the bilateral's
+    for name in SAMPLE_TECHNIQUES:
+        if name == "UnsharpMask":
+            continue
+        comp = library.compositors[f"SSAO/{name}"]
+        (target,) = [t for t in comp.techniques[0].targets if t.output == "occlusion"]
+        assert [p.material for p in target.passes] == ["SSAO/BackgroundMask", f"SSAO/{name}"]
+    for name in ("Post/NoFilter", "Post/BoxFilter", "ShowDepth"):
+        out = library.compositors[f"SSAO/{name}"].techniques[0].output_target
+        assert [p.material for p in out.passes] == [f"SSAO/{name}"]
+    assert "SSAO/Technique" not in library.compositors
+
+
+#: Top-level classes of OGRE 1.x's material and compositor scripts that the
+#: sample uses (abstract passes, texture units and materials are OGRE's too).
+_OGRE_TOP = {"material", "compositor", "vertex_program", "fragment_program", "pass",
+             "texture_unit"}
+
+
+def test_the_ogre_scripts_stay_in_ogres_language():
+    """The .material and .compositor files use OGRE's language only (import,
+    set, abstract, inheritance, its object classes): chains and their
+    templates are our own class and live in SSAO.chain."""
+    for path in sorted(SCRIPT_DIR.glob("*.material")) + sorted(SCRIPT_DIR.glob("*.compositor")):
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            code = line.split("//", 1)[0]
+            assert "<" not in code and " each " not in f" {code.strip()} ", f"{path.name}:{n}"
+            m = re.match(r"(abstract\s+)?(\w+)\s", code)
+            if m and m.group(2) not in ("import", "set"):
+                assert m.group(2) in _OGRE_TOP, f"{path.name}:{n}: {m.group(2)}"
+            if code.startswith("import "):
+                # OGRE's form: import NAME from FILE, a file of the same group
+                assert re.fullmatch(r"import \S+ from [\w.]+\s*", code), f"{path.name}:{n}"
+                assert (SCRIPT_DIR / code.split()[-1]).is_file(), f"{path.name}:{n}"

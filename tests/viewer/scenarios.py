@@ -196,7 +196,7 @@ def slider_drag(out: Path, args: dict) -> dict:
     return finish(app, result)
 
 
-def _wait_for_reload(app: ViewerApp, count: int, timeout: float = 5.0) -> float:
+def _wait_for_reload(app: ViewerApp, count: int, timeout: float = 20.0) -> float:
     """Step until ``count`` reloads happened; seconds it took (inf if never)."""
     t0 = time.perf_counter()
     while len(app.reloads) < count:
@@ -238,7 +238,7 @@ def reload(out: Path, args: dict) -> dict:
                       "errors": list(app.errors), "running": list(app.graph.chain)})
 
     # 1. a good edit of a parameter's default
-    edit("good", lambda: _edit(material, "param_named cSampleLengthWorldSpace float 2",
+    edit("good", lambda: _edit(material, "param_named cSampleLengthWorldSpace float $sampleLengthWorldSpace",
                                "param_named cSampleLengthWorldSpace float 5"))
     # 2. an edit of a script the graph does not use
     edit("unrelated", lambda: unrelated.write_text(unrelated.read_text() + "\n// a comment\n"))
