@@ -41,8 +41,11 @@ ALLOWED: dict[str, set[str]] = {
     "graph": {"errors"},
     # OGRE's front end of the frame graph: compositor definitions -> graph passes
     # (chains, materials and programs resolved, files found, payloads);
-    # textures: a texture unit naming a texture made by code.
-    "frontend": {"errors", "resource_groups", "defs", "library", "graph", "textures"},
+    # textures: a texture unit naming a texture made by code; ffp: the programs
+    # of a pass without any (frontend/materials.py).
+    "frontend": {"errors", "resource_groups", "defs", "library", "graph", "textures", "ffp"},
+    # fixed-function and RTSS programs from pass definitions: data only, no GL
+    "ffp": {"errors", "defs", "resource_groups"},
     # GL. frontend: the payload types its pass recorders read, the catalog's
     # file lookup (shader sources and images of resolved passes); textures: the
     # pixels of a unit's generated texture. Issue 11 still has to cut

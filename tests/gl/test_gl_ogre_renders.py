@@ -11,9 +11,9 @@ the day one starts working the test says so.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
-
 import pytest
 
 from compositor.errors import CompositorError
@@ -38,17 +38,18 @@ FROM_THE_SAMPLE = {"HDR": "logic", "Gaussian Blur": "logic", "Halftone": "textur
 
 #: Compositors with no full-screen quad (nothing in them runs OGRE's quad
 #: programs, so nothing decides the v convention): OGRE's Compute, whose one
-#: pass is a compute dispatch.
-NO_QUAD = {"Compute"}
+#: pass is a compute dispatch, and SSAO/GBuffer, a scene pass into an MRT.
+NO_QUAD = {"Compute", "SSAO/GBuffer"}
 
 #: compositor -> (error text that blocks it, which item of issue 12 lifts it).
 FAILS = {
-    "SSAO/GBuffer": ("fixed-function passes are not supported",
-                     "the RTSS G-buffer, item 1"),
     "DeferredShading/GBuffer": ("unknown compositor 'DeferredShading/GBuffer'",
                                 "its scripts are not in ../shared/ogre-scripts"),
+    # The G-buffer (OGRE's RTSS, compositor.ffp) builds; what stops the chain
+    # is that OGRE's SSAO sample GLSL (CrytekFP.glsl, CrossBilateralFilter*FP.glsl)
+    # is in neither ../shared/ogre-media nor Debian's OGRE.
     "SSAO/GBuffer,SSAO/Crytek,SSAO/Post/CrossBilateralFilter": (
-        "fixed-function passes are not supported", "the RTSS G-buffer, item 1"),
+        "program source 'CrytekFP.glsl' not found", "OGRE's SSAO sample shaders are missing"),
 }
 
 
@@ -187,3 +188,61 @@ def test_ogre_compute_compositor_builds_and_says_why_its_dispatch_is_culled(ogre
         image = g.render(ogre_scene("Compat/White"), time=0.0).image
     plain = next(e for e in ENTRIES if e["compositor"] is None)
     assert psnr(image, reference(plain["file"])) > MATCH_DB
+
+
+GBUFFER_VIEWS = Path(__file__).resolve().parents[1] / "data" / "ogre-gbuffer"
+
+
+@pytest.fixture(scope="module")
+def gbuffer_res(glctx):
+    from compositor.api import Resources
+    from compositor.resource_groups import ResourceConfig
+    from ogre_scene import MEDIA, SCENE_SCRIPTS
+    cfg = ResourceConfig.parse(MEDIA / "resources.cfg")
+    cfg.groups["General"].add_location("FileSystem", SCENE_SCRIPTS)
+    cfg.groups["General"].add_location("FileSystem", GBUFFER_VIEWS)
+    res = Resources(cfg, context=glctx)
+    yield res
+    res.release()
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+@pytest.mark.parametrize("gbuffer, view, floor", [
+    ("SSAO/GBuffer", "Normals", None), ("SSAO/GBuffer", "Depth", None),
+    ("SSAO/GBuffer", "ViewPos", None),
+    # the depth layout's window depth, its last decimals magnified: 1 pixel by 1/255
+    ("GBufferCheck/DepthNormal", "ClipDepth", 95.0),
+    ("GBufferCheck/DepthNormal", "Normal", None),
+    ("GBufferCheck/Colour", "DiffuseSpecular", None)])
+def test_ogres_gbuffer_layouts_are_what_ogres_rtss_writes(gbuffer_res, gbuffer, view, floor):
+    """OGRE's SSAO/GBuffer (rtshader_system lighting_stage gbuffer
+    normal_viewdepth viewpos) and G-buffers of OGRE 1.12's other layouts
+    (depth normal, diffuse_specular), compositor.ffp here, against OGRE 1.12's
+    own RTSS, one layout at a time (tests/data/ogre-gbuffer): every pixel
+    (where ``floor`` is None) or above ``floor`` dB."""
+    from PIL import Image
+    with gbuffer_res.compile([gbuffer, f"GBufferCheck/{view}"], (320, 240)) as g:
+        image = g.render(ogre_scene("Compat/White"), time=0.0).image
+    expected = np.asarray(Image.open(GBUFFER_VIEWS / f"cornell_{view}.png").convert("RGB"),
+                          np.float64) / 255.0
+    got = psnr(image, expected)
+    assert got == float("inf") if floor is None else got > floor, f"{got:.2f} dB"
+
+
+@pytest.mark.skipif(not ENTRIES, reason=f"OGRE's renders are not at {RENDERS}")
+@pytest.mark.parametrize("chain", [
+    "SSAO/GBuffer,SSAO/ShowNormals,SSAO/Post/NoFilter",
+    "SSAO/GBuffer,SSAO/ShowNormals,SSAO/Post/NoFilter,SSAO/Post/Modulate"])
+def test_ogres_fixed_function_ssao_post_materials(gbuffer_res, chain):
+    """OGRE's own SSAO chain pieces that are fixed-function (SSAO/Post/NoFilter,
+    SSAO/Post/Modulate: no programs, OGRE's RTSS draws them) after OGRE's
+    G-buffer and SSAO/ShowNormals (its GLSL, which ../shared lacks, stood in
+    for by tests/data/ogre-gbuffer/ShowNormalsFP.glsl), against OGRE 1.12's
+    renders of the same chains: every pixel."""
+    from PIL import Image
+    with gbuffer_res.compile(chain.split(","), (320, 240)) as g:
+        image = g.render(ogre_scene("Compat/White"), time=0.0).image
+        assert g.warnings == []
+    name = "cornell_" + "_".join(c.rsplit("/", 1)[-1] for c in chain.split(",")[1:]) + ".png"
+    expected = np.asarray(Image.open(GBUFFER_VIEWS / name).convert("RGB"), np.float64) / 255.0
+    assert psnr(image, expected) == float("inf")
