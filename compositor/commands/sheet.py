@@ -46,7 +46,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--reference", action="store_true",
                    help="add the ray-traced reference AO as a last column")
     p.add_argument("--radius", type=float, default=None, metavar="R",
-                   help="reference radius (default: cSampleLengthWorldSpace, 2)")
+                   help="reference radius (default: the materials' cSampleLengthWorldSpace)")
     p.add_argument("--rays", type=int, default=256, metavar="N",
                    help="reference rays per pixel (default 256)")
     p.add_argument("-o", "--output", metavar="FILE", type=Path, required=True,
@@ -63,8 +63,8 @@ def run(args: argparse.Namespace) -> int:
 
     from compositor.commands._common import parse_sets, parse_size, resources_from_args
     from compositor.scene.args import scene_from_args
-    from compositor.ssao.chains import grid, parameter_values
-    from compositor.ssao.sheet import REFERENCE, make_sheet
+    from compositor.ssao.chains import grid
+    from compositor.ssao.sheet import REFERENCE, make_sheet, reference_radius
 
     check(args.output, (".png",))
     if args.reference:
@@ -75,9 +75,6 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--rays must be at least 1")
     size = parse_size(args.size)
     sets = parse_sets(args.sets)
-    radius = args.radius
-    if radius is None:
-        radius = parameter_values(sets).get("cSampleLengthWorldSpace", 2.0)
     args.resources = Path(args.resources) if args.resources else None
     args.location = [Path(p) for p in args.location]
     res = resources_from_args(args)
@@ -95,6 +92,8 @@ def run(args: argparse.Namespace) -> int:
         if args.reference:
             from compositor.eval.reference import bake_reference
 
+            radius = (args.radius if args.radius is not None
+                      else reference_radius(res.catalog, sets))
             if not (radius > 0.0):
                 raise UsageError(f"--radius must be positive, got {radius}")
             if say:

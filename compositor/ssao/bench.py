@@ -185,9 +185,10 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
             geo = z[(z > 0) & np.isfinite(z)]
             depth_median = float(np.median(geo)) if geo.size else 1.0
             view = View(size[1], scene.camera.fovy, depth_median)
-            own = {pf.key: pf for pf in _declared(technique_fetches, cell.technique, params,
-                                                  view)}
-            post = {pf.key: pf for pf in _declared(filter_fetches, cell.filter, params)}
+            own = {pf.key: pf for pf in _declared(technique_fetches, cell.technique,
+                                                  res.catalog, params, view)}
+            post = {pf.key: pf for pf in _declared(filter_fetches, cell.filter, res.catalog,
+                                                   params)}
             declared = {**own, **post}
             floors = FloorBench(res.context, size, images)
             floor_passes = {k: floors.floor(pf, pf.target_format or output_format)

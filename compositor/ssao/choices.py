@@ -156,6 +156,26 @@ def sample_default(catalog: Catalog, uniform: str) -> float:
     return spec.default_uniform
 
 
+def material_defaults(catalog: Catalog, material: str) -> dict[str, float]:
+    """The scalar ``param_named`` floats a material binds, as the executor
+    applies them (each fragment and vertex program's defaults, then the
+    material's own values): the one place the sample's defaults live. A
+    material the catalog lacks has none."""
+    mat = catalog.materials.get(material)
+    out: dict[str, float] = {}
+    if mat is None:
+        return out
+    for tech in mat.techniques[:1]:
+        for p in tech.passes:
+            for ref in p.programs.values():
+                prog = catalog.programs.get(ref.name)
+                for param in (prog.default_params if prog else []) + list(ref.params):
+                    if (param.kind == "named" and param.type == "float"
+                            and len(param.values) == 1):
+                        out[param.name] = float(param.values[0])
+    return out
+
+
 # --------------------------------------------------------------------------
 # techniques, filters, views found in the scripts
 # --------------------------------------------------------------------------

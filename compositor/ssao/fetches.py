@@ -44,6 +44,8 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from compositor.errors import UsageError
+from compositor.frontend.catalog import Catalog
+from compositor.ssao.choices import material_defaults
 
 #: Texture roles and the pixel format each has in the sample.
 FORMATS = {
@@ -59,14 +61,29 @@ FORMATS = {
 #: Footprint patterns the fetch-floor shader knows (FetchFloorFP.glsl).
 PATTERNS = ("point", "disk", "rays", "diamond", "line_x", "line_y", "box", "tile")
 
-#: The sample's material defaults (materials/SSAO/*.material), which follow the
-#: OGRE sample's sliders; --set values override them.
-DEFAULTS: dict[str, float] = {
-    "cSampleInScreenspace": 0.0, "cSampleLengthScreenSpace": 0.06,
-    "cSampleLengthWorldSpace": 2.0, "cSampleLengthExponent": 1.0, "cSampleCount": 32.0,
-    "cNumDirections": 4.0, "cNumSteps": 7.0, "cKernelSize": 3.0, "cKernelWidthBias": 1.0,
-    "CREASE_RINGS": 2.0,
-}
+#: CreaseShadingFP.glsl's ``#define CREASE_RINGS`` when no material sets it: a
+#: compile-time define of the shader, not a material parameter.
+CREASE_RINGS = 2
+
+#: The materials whose parameters a technique's passes bind (later ones win:
+#: UnsharpMask's two passes share ``cKernelWidthBias``).
+_MATERIALS = {"UnsharpMask": ("SSAO/UnsharpMask/GaussianBlurX", "SSAO/UnsharpMask")}
+
+
+def declared_defaults(catalog: Catalog, materials: tuple[str, ...]) -> dict[str, float]:
+    """The parameter values ``materials`` bind in ``catalog``: the defaults
+    live only in the materials (materials/SSAO/*.material)."""
+    out: dict[str, float] = {}
+    for m in materials:
+        out.update(material_defaults(catalog, m))
+    return out
+
+
+def _value(params: Mapping[str, float], name: str) -> float:
+    if name not in params:
+        raise UsageError(f"no value for '{name}': the fetch declaration reads it from its "
+                         f"material, which sets none (add a param_named {name} line)")
+    return float(params[name])
 
 
 @dataclass(frozen=True)
@@ -133,18 +150,19 @@ class PassFetches:
 
 
 def _count(params: Mapping[str, float], name: str, default: int, hi: int) -> int:
-    """A count uniform as the shaders read it: 0 (unset) is the default."""
-    v = float(params.get(name, default))
+    """A count uniform as the shaders read it: 0 (or NaN) falls back to the
+    shader's own ``default``, as the GLSL guard does."""
+    v = _value(params, name)
     if not math.isfinite(v) or v <= 0.5:
         return default
     return max(1, min(hi, int(v + 0.5)))
 
 
 def _radius_px(params: Mapping[str, float], view: View) -> float:
-    if float(params.get("cSampleInScreenspace", 0.0)) > 0.5:
-        r = float(params.get("cSampleLengthScreenSpace", 0.06)) * view.height
+    if _value(params, "cSampleInScreenspace") > 0.5:
+        r = _value(params, "cSampleLengthScreenSpace") * view.height
     else:
-        r = view.pixels(float(params.get("cSampleLengthWorldSpace", 2.0)))
+        r = view.pixels(_value(params, "cSampleLengthWorldSpace"))
     diagonal = view.height * 2.0
     return max(0.0, min(r, diagonal)) if math.isfinite(r) else 0.0
 
@@ -156,11 +174,16 @@ def _mask(compositor: str) -> PassFetches:
 MASK_MATERIAL = "SSAO/BackgroundMask"
 
 
-def technique_fetches(technique: str, params: Mapping[str, float] | None = None,
+def technique_fetches(technique: str, catalog: Catalog,
+                      params: Mapping[str, float] | None = None,
                       view: View | None = None) -> list[PassFetches]:
     """The passes of ``SSAO/<technique>`` with their fetches, for the
-    parameter values ``params`` (material defaults for the rest)."""
-    passes = _technique_passes(technique, params, view)
+    parameter values ``params`` (``catalog``'s material values for the rest)."""
+    if technique not in TECHNIQUES:
+        raise UsageError(f"no fetch declaration for technique '{technique}'; known: "
+                         + ", ".join(TECHNIQUES))
+    defaults = declared_defaults(catalog, _MATERIALS.get(technique, (f"SSAO/{technique}",)))
+    passes = _technique_passes(technique, {**defaults, **(params or {})}, view)
     comp = f"SSAO/{technique}"
     for pf in passes:
         pf.compositor = comp
@@ -170,16 +193,16 @@ def technique_fetches(technique: str, params: Mapping[str, float] | None = None,
     return passes
 
 
-def _technique_passes(technique: str, params: Mapping[str, float] | None,
+def _technique_passes(technique: str, p: Mapping[str, float],
                       view: View | None) -> list[PassFetches]:
-    p = {**DEFAULTS, **(params or {})}
     view = view or View(600, 45.0, 20.0)
-    r = _radius_px(p, view)
+    # CreaseShading and UnsharpMask have no sample radius (their materials set none)
+    r = 0.0 if technique in ("CreaseShading", "UnsharpMask") else _radius_px(p, view)
     normal = Fetch("normal", 1)
     if technique == "HemisphereMC":
         n = _count(p, "cSampleCount", 32, 256)
-        march = int(round(float(p.get("cMarchSteps", 0.0)))) if math.isfinite(
-            float(p.get("cMarchSteps", 0.0))) else 0
+        m = _value(p, "cMarchSteps")
+        march = int(round(m)) if math.isfinite(m) else 0
         march = max(0, min(16, march))
         f = [normal, Fetch("depth", 1), Fetch("depth", n * max(march, 1), "disk", r, True)]
         if n != 32 or march:
@@ -214,14 +237,14 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
             f.append(Fetch("kernel", n, "point"))
         return [PassFetches("SSAO/Volumetric", f)]
     if technique == "CreaseShading":
-        rings = max(1, min(7, int(p.get("CREASE_RINGS", 2))))
-        spacing = max(0.0, min(64.0, float(p.get("cKernelSize", 3.0))))
+        rings = max(1, min(7, int(p.get("CREASE_RINGS", CREASE_RINGS))))
+        spacing = max(0.0, min(64.0, _value(p, "cKernelSize")))
         n = 4 * rings * (rings + 1)
         return [PassFetches("SSAO/CreaseShading", [normal, Fetch("depth", 1),
                                                    Fetch("depth", n, "diamond",
                                                          2.0 * rings * spacing)])]
     if technique == "UnsharpMask":
-        spacing = max(0.0, min(16.0, float(p.get("cKernelWidthBias", 1.0))))
+        spacing = max(0.0, min(16.0, _value(p, "cKernelWidthBias")))
         return [PassFetches("SSAO/UnsharpMask/GaussianBlurX",
                             [Fetch("depth", 19, "line_x", 9.0 * spacing)]),
                 # the vertical blur and the darkening in one pass
@@ -231,8 +254,10 @@ def _technique_passes(technique: str, params: Mapping[str, float] | None,
                      + ", ".join(TECHNIQUES))
 
 
-def filter_fetches(filter: str, params: Mapping[str, float] | None = None) -> list[PassFetches]:
-    """The passes of ``SSAO/Post/<filter>`` with their fetches."""
+def filter_fetches(filter: str, catalog: Catalog,
+                   params: Mapping[str, float] | None = None) -> list[PassFetches]:
+    """The passes of ``SSAO/Post/<filter>`` with their fetches (parameters
+    ``params``, ``catalog``'s material values for the rest)."""
     comp = f"SSAO/Post/{filter}"
     if filter == "NoFilter":
         return [PassFetches("SSAO/Post/NoFilter", [Fetch("occlusion", 1)], None, comp)]
@@ -248,7 +273,8 @@ def filter_fetches(filter: str, params: Mapping[str, float] | None = None) -> li
         f = [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
              Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)]
         # the normal edge (on by default) reads every tap's normal too
-        if float((params or {}).get("cNormalTolerance", 0.1)) > 0.0:
+        p = {**declared_defaults(catalog, (comp,)), **(params or {})}
+        if _value(p, "cNormalTolerance") > 0.0:
             f.append(Fetch("normal", 25, "box", 2.0))
         return [PassFetches("SSAO/Post/EdgeAwareFilter", f, None, comp)]
     if filter == "CrossBilateralFilter":
@@ -272,9 +298,11 @@ TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseSha
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
 
 
-def chain_fetches(technique: str, filter: str, params: Mapping[str, float] | None = None,
+def chain_fetches(technique: str, filter: str, catalog: Catalog,
+                  params: Mapping[str, float] | None = None,
                   view: View | None = None) -> dict[tuple[str, str], PassFetches]:
     """Every quad pass of the chain ``SSAO/GBuffer -> technique -> filter``,
     by (compositor, material)."""
-    passes = technique_fetches(technique, params, view) + filter_fetches(filter, params)
+    passes = (technique_fetches(technique, catalog, params, view)
+              + filter_fetches(filter, catalog, params))
     return {pf.key: pf for pf in passes}

@@ -21,6 +21,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from compositor.errors import UsageError
+from compositor.frontend.catalog import Catalog
 from compositor.scene.model import Scene
 from compositor.ssao.chains import Cell
 
@@ -50,6 +51,17 @@ class SheetImage:
         left = ROW_LABEL_WIDTH + MARGIN + c * (w + MARGIN)
         top = 2 * LABEL_HEIGHT + MARGIN + r * (h + MARGIN)
         return left, top, left + w, top + h
+
+
+def reference_radius(catalog: Catalog, sets: Sequence[tuple[str, Any]] = ()) -> float:
+    """The radius the reference column is baked with when none is given: a
+    ``--set cSampleLengthWorldSpace``, else the materials' world-space sample
+    length (their one default, the OGRE sample's slider)."""
+    from compositor.ssao.chains import parameter_values
+    from compositor.ssao.choices import sample_default
+
+    given = parameter_values(sets).get("cSampleLengthWorldSpace")
+    return given if given is not None else sample_default(catalog, "cSampleLengthWorldSpace")
 
 
 def _to_rgb(image: np.ndarray) -> np.ndarray:

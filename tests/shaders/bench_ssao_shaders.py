@@ -39,7 +39,7 @@ from ssao_harness import (KERNEL_FILES, QUAD_VS, ShaderRunner,  # noqa: E402
                           Texture, camera_uniforms, depth_texture, kernel_texture,
                           shader_source)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
-from ssao_techniques import FILTER_DEFAULTS, TECHNIQUES  # noqa: E402
+from ssao_techniques import FILTER_DEFAULTS, TECHNIQUES, catalog  # noqa: E402
 
 #: Each pass here -> the material whose fetches compositor.ssao.fetches declares.
 MATERIALS = {
@@ -146,10 +146,10 @@ def main(argv: list[str] | None = None) -> int:
     view = View(h, CORNELL_CAMERA.fovy, float(np.median(z[hit])))
     declared = {pf.material: pf for t in ("Crytek", "HemisphereMC", "HorizonBased",
                                           "Volumetric", "CreaseShading", "UnsharpMask")
-                for pf in technique_fetches(t, view=view)}
+                for pf in technique_fetches(t, catalog(), view=view)}
     declared.update({pf.material: pf for f in ("BoxFilter", "SmartBoxFilter",
                                                "CrossBilateralFilter")
-                     for pf in filter_fetches(f)})
+                     for pf in filter_fetches(f, catalog())})
     floors = FloorBench(glctx, (w, h), {"normal": nd, "depth": z, "occlusion": occ.data})
     records = []
     for name, p in passes.items():

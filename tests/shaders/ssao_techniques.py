@@ -27,6 +27,15 @@ def _library():
 
 
 @functools.lru_cache(maxsize=None)
+def catalog():
+    """The project's scripts as the front end sees them (what the fetch
+    declarations read the materials' defaults from)."""
+    from compositor.frontend.catalog import Catalog
+
+    return Catalog(_library())
+
+
+@functools.lru_cache(maxsize=None)
 def material_params(material: str) -> dict[str, float]:
     """The scalar ``param_named`` values (the settings) a material's fragment
     program reference sets, in its order (what the executor binds over the

@@ -5,11 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from compositor.api import Resources
 from compositor.errors import UsageError
 from compositor.ssao.fetches import (FORMATS, View, chain_fetches, filter_fetches,
                                      technique_fetches)
 from compositor.ssao.floor import FloorBench, floor_defines, floor_source
 from ssao_run import FILTERS, TECHNIQUES
+
+
+CATALOG = Resources.from_cfg().catalog
 
 
 def _by_material(passes):
@@ -18,11 +22,11 @@ def _by_material(passes):
 
 def _main(technique, params=None, view=None):
     """The technique's own pass (after its background mask)."""
-    return _by_material(technique_fetches(technique, params, view))[f"SSAO/{technique}"]
+    return _by_material(technique_fetches(technique, CATALOG, params, view))[f"SSAO/{technique}"]
 
 
 def test_default_counts_are_the_shaders():
-    t = {n: technique_fetches(n) for n in TECHNIQUES}
+    t = {n: technique_fetches(n, CATALOG) for n in TECHNIQUES}
     hmc = _main("HemisphereMC")
     assert (hmc.count("normal"), hmc.count("depth"), hmc.count("kernel")) == (1, 33, 0)
     cry = _main("Crytek")
@@ -46,7 +50,7 @@ def test_default_counts_are_the_shaders():
     # the vertical blur and the darkening in one pass
     assert (um["SSAO/UnsharpMask"].count("blur"), um["SSAO/UnsharpMask"].count("depth")) == \
         (19, 1)
-    f = {n: filter_fetches(n) for n in FILTERS}
+    f = {n: filter_fetches(n, CATALOG) for n in FILTERS}
     assert f["NoFilter"][0].total == 1 and f["BoxFilter"][0].total == 25
     assert f["SmartBoxFilter"][0].count("depth") == 26
     cbf = _by_material(f["CrossBilateralFilter"])
@@ -70,7 +74,7 @@ def test_formats_are_the_scripts(res):
                             ("SSAO/GBuffer", "scene"), ("SSAO/UnsharpMask", "blurX"),
                             ("SSAO/Post/CrossBilateralFilter", "accessibility")}
     for name in TECHNIQUES:
-        for pf in technique_fetches(name):
+        for pf in technique_fetches(name, CATALOG):
             assert pf.target_format == FORMATS["occlusion"], (name, pf.material)
 
 
@@ -103,9 +107,9 @@ def test_footprints_follow_the_radius():
 
 def test_unknown_names_are_usage_errors():
     with pytest.raises(UsageError, match="MyTechnique"):
-        technique_fetches("MyTechnique")
+        technique_fetches("MyTechnique", CATALOG)
     with pytest.raises(UsageError, match="MyFilter"):
-        filter_fetches("MyFilter")
+        filter_fetches("MyFilter", CATALOG)
 
 
 def test_floor_defines():
@@ -133,7 +137,7 @@ def test_every_declared_pass_has_a_working_floor(glctx, technique):
               "occlusion": np.full((h, w), 0.5, np.float32)}
     # what one fetch sums: every channel of RGBA, red of a one-channel texture
     per_fetch = {"normal": 1.0, "depth": 2.0, "occlusion": 0.5, "blur": 2.0}
-    passes = list(chain_fetches(technique, "CrossBilateralFilter").values())
+    passes = list(chain_fetches(technique, "CrossBilateralFilter", CATALOG).values())
     checked = 0
     with FloorBench(glctx, (w, h), images) as bench:
         for pf in passes:
