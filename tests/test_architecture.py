@@ -48,9 +48,9 @@ ALLOWED: dict[str, set[str]] = {
     "ffp": {"errors", "defs", "resource_groups"},
     # GL. frontend: the payload types its pass recorders read, the catalog's
     # file lookup (shader sources and images of resolved passes); textures: the
-    # pixels of a unit's generated texture. Issue 11 still has to cut
-    # gl/textures.py reading resource_groups itself.
-    "gl": {"errors", "compat", "cachedir", "memory", "defs", "resource_groups", "graph",
+    # pixels of a unit's generated texture. No resource_groups: gl reads the
+    # files the front end resolved and asks the catalog which are its own.
+    "gl": {"errors", "compat", "cachedir", "memory", "defs", "graph",
            "frontend", "scene", "textures"},
     "scene": {"errors", "compat", "resource_groups"},
     # compositor logic (OGRE's CompositorLogic/Listener): hooked to an executor;

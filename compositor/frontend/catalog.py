@@ -13,7 +13,7 @@ from typing import Any, Mapping
 
 from compositor.errors import ResourceNotFound, SourceLoc
 from compositor.library import KINDS, Kind, Library
-from compositor.resource_groups import ResourceFile, ResourceGroup
+from compositor.resource_groups import ResourceFile, ResourceGroup, data_root
 
 #: OGRE's group whose resources are looked up in every group.
 AUTODETECT_GROUP = "Autodetect"
@@ -115,6 +115,16 @@ class Catalog:
     def has_file(self, name: str, group: str) -> bool:
         return any(self.groups[g].exists(name) for g in self._search_order(group)
                    if g in self.groups)
+
+    @staticmethod
+    def is_own_shader(rf: ResourceFile) -> bool:
+        """Whether a file found here is one of the project's own shaders
+        (``shaders/`` of its data root), which follow GL's v convention
+        (:func:`compositor.gl.convention.uses_ogre_convention`); a zip member
+        or a copy elsewhere is not."""
+        if rf.path is None:
+            return False
+        return (data_root() / "shaders").resolve() in rf.path.resolve().parents
 
     # -- schemes -----------------------------------------------------------
     def scheme_fallback(self, scheme: str) -> str | None:

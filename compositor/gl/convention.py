@@ -24,8 +24,6 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
     culling swapped, as OGRE's GL3+ does, and quads are OGRE's (corners at
     +-1, ``uv0`` with v = 0 at the top). In GL's convention (v = 0 at the
     bottom row) the quad is one full-screen triangle, which measures faster."""
-    from compositor.resource_groups import data_root
-    own = (data_root() / "shaders").resolve()
     for p in graph.live_passes:
         if p.kind != "render_quad":
             continue
@@ -39,7 +37,7 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
                 text = rf.read_text()
             except (CompositorError, OSError, UnicodeDecodeError):
                 continue
-            if rf.path is not None and own in rf.path.resolve().parents:
+            if catalog.is_own_shader(rf):
                 continue                 # the project's own shaders: GL's convention
             code = _COMMENTS.sub(" ", text)
             if _DECLARES_VERTEX.search(code) and not _GL_PRAGMA.search(code):

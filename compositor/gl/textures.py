@@ -23,6 +23,7 @@ would otherwise make them incomplete in GL.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import moderngl
 import numpy as np
@@ -34,14 +35,28 @@ from compositor.frontend.cubemaps import CUBE_SUFFIXES, cube_face_files  # noqa:
 from compositor.gl.rawgl import RawGL
 from compositor.gl.tracker import ObjectTracker
 from compositor.gl.dds import DDSError, is_dds, read_dds
-from compositor.resource_groups import ResourceFile
+
+
+class ImageFile(Protocol):
+    """An image file as the front end resolves it (``resource_groups.ResourceFile``
+    does): gl reads what it is handed and never looks a file up itself."""
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def display(self) -> str: ...
+
+    def read_bytes(self) -> bytes: ...
+
+    def digest(self) -> str: ...
 
 
 class ImageError(CompositorError):
     """An image file that Pillow cannot read."""
 
 
-def decode_texture(rf: ResourceFile, loc: SourceLoc | None = None) -> tuple[str, np.ndarray]:
+def decode_texture(rf: ImageFile, loc: SourceLoc | None = None) -> tuple[str, np.ndarray]:
     """(kind, pixels) of an image file: ``2d`` H x W x C, ``3d`` D x H x W x C,
     ``cube`` 6 x H x W x C (uint8, uint16 or float32), top row first."""
     data = rf.read_bytes()
@@ -54,7 +69,7 @@ def decode_texture(rf: ResourceFile, loc: SourceLoc | None = None) -> tuple[str,
     return "2d", decode_image(rf, loc, data)
 
 
-def decode_image(rf: ResourceFile, loc: SourceLoc | None = None, data: bytes | None = None
+def decode_image(rf: ImageFile, loc: SourceLoc | None = None, data: bytes | None = None
                  ) -> np.ndarray:
     """Pixels as H x W x C (uint8, uint16 or float32), top row first."""
     import io
@@ -147,7 +162,7 @@ class ImageCache:
         self._cache: dict[tuple, CachedImage] = {}
         self._idle: dict[tuple, None] = {}
 
-    def get(self, rf: ResourceFile | list[ResourceFile], loc: SourceLoc | None = None,
+    def get(self, rf: ImageFile | list[ImageFile], loc: SourceLoc | None = None,
             mipmaps: bool = True, texture_type: str = "2d") -> CachedImage:
         """The texture of an image file for a unit of ``texture_type``
         (``1d``/``2d``, ``3d``, ``cubic``); a list of six files is a cube's
@@ -170,7 +185,7 @@ class ImageCache:
         return ci
 
     @staticmethod
-    def _decode(files: list[ResourceFile], loc: SourceLoc | None, texture_type: str
+    def _decode(files: list[ImageFile], loc: SourceLoc | None, texture_type: str
                 ) -> tuple[str, np.ndarray]:
         want = {"3d": "3d", "cubic": "cube"}.get(texture_type, "2d")
         if len(files) == 6:

@@ -127,8 +127,6 @@ def test_quad_normals_of_ogres_quad_are_far_corner_rays(make_resources, through_
 
 def test_a_project_shader_keeps_gls_convention_without_the_pragma(make_resources, tmp_path,
                                                                   monkeypatch):
-    import importlib
-    resources_module = importlib.import_module("compositor.resource_groups")
     (tmp_path / "shaders").mkdir()
     (tmp_path / "shaders" / "plain_vp.glsl").write_text(
         "#version 330 core\nuniform mat4 worldViewProj;\nin vec4 vertex;\nin vec2 uv0;\n"
@@ -141,7 +139,8 @@ def test_a_project_shader_keeps_gls_convention_without_the_pragma(make_resources
                          locations=[tmp_path / "shaders", tmp_path])
     with res.compile(["S"], (W, H)) as g:
         assert g.executor.ogre_v                   # outside the project: OGRE's
-    monkeypatch.setattr(resources_module, "data_root", lambda: tmp_path)
+    # the catalog answers which shaders are the project's own
+    monkeypatch.setattr("compositor.frontend.catalog.data_root", lambda: tmp_path)
     with res.compile(["S"], (W, H)) as g:
         assert not g.executor.ogre_v               # the project's own shaders/: GL's
 
