@@ -26,14 +26,11 @@
 // fragment, interleaved over the 4x4 tile.
 // Default 4 directions x 7 steps = 28 samples (seed Table 1).
 //
-// Two forms of one estimator. Compiled as it is, the shader is the plain
-// nested loops: N_d directions turned by the pixel's angle, N_s steps each.
-// With SSAO_UNROLLED 1 (the program's preprocessor_defines, what the sample
-// runs) the default 4 x 7 is written out and runs with no branch, each step
-// one R32F fetch of surface 2 and about 35 operations; other counts add the
-// nested loops, whose trip counts are 0 by default (llvmpipe runs every side
-// of every branch, so a fast path cannot be chosen by an if). Both give the
-// same occlusion (tests/shaders/test_ssao_unrolled.py).
+// One form, the plain nested loops: N_d directions turned by the pixel's
+// angle, N_s steps each, each step one R32F fetch of surface 2. A written-out
+// 4 x 7 form (SSAO_UNROLLED) measured slower on llvmpipe than these loops
+// (plain/unrolled 0.77-0.78 at 800x600, tests/shaders/bench_ssao_forms.py
+// before it was removed), so only the loops remain.
 //
 // Guards: background / invalid centre -> 1; bad normal -> toward the eye,
 // normals facing away mirrored; the step length is at least one pixel and the
@@ -45,10 +42,6 @@
 // that distance (SSAO_DEPTH_EPSILON); degenerate slice (n perpendicular to
 // it) -> tangent angle 0; counts clamped (directions 1..32, steps 1..64,
 // 0 = unset -> 4 and 7); output NaN -> 1, else clamped to [0, 1].
-
-#ifndef SSAO_UNROLLED
-#define SSAO_UNROLLED 0
-#endif
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -64,8 +57,8 @@ out vec4 fragColour;
 
 #define MAX_DIRECTIONS 32
 #define MAX_STEPS 64
-#define FAST_DIRECTIONS 4
-#define FAST_STEPS 7
+#define DEFAULT_DIRECTIONS 4
+#define DEFAULT_STEPS 7
 const float TWO_PI = 6.28318530718;
 const float HALF_PI = 1.57079632679;
 
@@ -142,24 +135,6 @@ void marchStep(float j, Slice s, inout float sinPrev, inout float ao)
     sinPrev = rises ? sinH : sinPrev;
 }
 
-#if SSAO_UNROLLED
-// The default direction: 7 steps written out.
-float fastDirection(vec2 dir)
-{
-    Slice s = slice(dir);
-    float sinPrev = s.sinPrev;
-    float ao = 0.0;
-    marchStep(0.0, s, sinPrev, ao);
-    marchStep(1.0, s, sinPrev, ao);
-    marchStep(2.0, s, sinPrev, ao);
-    marchStep(3.0, s, sinPrev, ao);
-    marchStep(4.0, s, sinPrev, ao);
-    marchStep(5.0, s, sinPrev, ao);
-    marchStep(6.0, s, sinPrev, ao);
-    return ao * s.weight;
-}
-#endif
-
 void main()
 {
     SurfacePoint s = surfacePoint();     // before any branch: it takes derivatives
@@ -186,21 +161,18 @@ void main()
     // the screen diagonal
     float radiusPx = min(r / (z * gFootprint), length(gViewport));
     int nDirs = cNumDirections > 0.5 ? clamp(int(cNumDirections + 0.5), 1, MAX_DIRECTIONS)
-                                     : FAST_DIRECTIONS;
-    int nSteps = cNumSteps > 0.5 ? clamp(int(cNumSteps + 0.5), 1, MAX_STEPS) : FAST_STEPS;
+                                     : DEFAULT_DIRECTIONS;
+    int nSteps = cNumSteps > 0.5 ? clamp(int(cNumSteps + 0.5), 1, MAX_STEPS) : DEFAULT_STEPS;
 
     // The texture's rotation a lies in [0, pi/2), one period of 4 directions:
-    // the default 4 directions are (cos a, sin a) and its quarter turns, read
-    // as they are. Other counts stretch a to the period 2 pi / N_d of their
+    // the default 4 directions are a and its quarter turns. Other counts stretch a to the period 2 pi / N_d of their
     // direction set, so that fewer directions are still turned uniformly.
     // (Wrap addressing: texel (x & 3, y & 3) at uv = fragCoord / 4.)
     vec3 rnd = textureLod(sRand, gl_FragCoord.xy * 0.25, 0.0).xyz;
     vec2 cs = max(rnd.xy * 2.0 - 1.0, vec2(0.0));   // a in [0, pi/2]: the first quadrant
     float cl2 = dot(cs, cs);
-    vec2 d0 = cl2 > 1.0e-6 ? cs * inversesqrt(cl2) : vec2(1.0, 0.0);
     gJitter = clamp(rnd.z, 0.0, 1.0);
 
-#if !SSAO_UNROLLED
     // AO = (1/N_d) sum over directions of the horizon's rises, N_s steps each
     gStepPx = max(radiusPx / float(nSteps), 1.0);
     // (atan(0, 0) is undefined: a texel with no rotation turns by 0)
@@ -216,31 +188,6 @@ void main()
         occlusion += ao * s.weight;
     }
     occlusion /= float(nDirs);
-#else
-    bool fast = nDirs == FAST_DIRECTIONS && nSteps == FAST_STEPS;
-    // default: 4 directions a quarter turn apart, 7 steps each
-    gStepPx = max(radiusPx / float(FAST_STEPS), 1.0);
-    float occlusion = fastDirection(d0) + fastDirection(vec2(-d0.y, d0.x))
-                    + fastDirection(-d0) + fastDirection(vec2(d0.y, -d0.x));
-    occlusion /= float(FAST_DIRECTIONS);
-
-    // other counts: nested loops, 0 trips by default (everything they need
-    // is computed inside, so the default pays for one masked iteration only)
-    float other = 0.0;
-    int loops = fast ? 0 : nDirs;
-    for (int k = 0; k < loops; ++k) {
-        gStepPx = max(radiusPx / float(nSteps), 1.0);
-        float a = (cl2 > 1.0e-6 ? fastAtanQuarter(cs) : 0.0) * 4.0 / float(nDirs);
-        vec2 dk = fastCosSin(a + float(k) * (TWO_PI / float(nDirs)));
-        Slice s = slice(dk);
-        float sinPrev = s.sinPrev;
-        float ao = 0.0;
-        for (int j = 0; j < nSteps; ++j)
-            marchStep(float(j), s, sinPrev, ao);
-        other += ao * s.weight;
-    }
-    occlusion = fast ? occlusion : other / float(nDirs);
-#endif
     float result = saneAO(1.0 - occlusion);
     fragColour = vec4(result, result, result, 1.0);
 }

@@ -180,18 +180,6 @@ vec2 fastCosSin(float x)
     return vec2(c * cs, s);
 }
 
-// atan2(y, x) for x, y >= 0 (the first quadrant, [0, pi/2]); |error| < 2e-4;
-// (0, 0) gives 0.
-float fastAtanQuarter(vec2 v)
-{
-    float lo = min(v.x, v.y);
-    float hi = max(v.x, v.y);
-    float t = hi > 0.0 ? lo / hi : 0.0;
-    float t2 = t * t;
-    float a = t * (0.99931617 + t2 * (-0.32228243 + t2 * (0.14902187 - t2 * 0.040856)));
-    return v.y > v.x ? 1.57079633 - a : a;
-}
-
 // Orthonormal tangent frame around unit n (Duff et al. 2017, branchless ONB).
 void tangentFrame(vec3 n, out vec3 t, out vec3 b)
 {

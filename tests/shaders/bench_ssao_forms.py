@@ -31,7 +31,8 @@ from ssao_harness import (KERNEL_FILES, QUAD_VS, REPO, SHADER_DIR, camera_unifor
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import TECHNIQUES  # noqa: E402
 
-SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "HorizonBased", "CreaseShading")
+#: HorizonBased has one form since its plain loops measured faster (docs/ssao.md).
+SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "CreaseShading")
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$', re.M)
 
 

@@ -1,6 +1,6 @@
 """The seed techniques' two forms of one estimator agree.
 
-HemisphereMC, Volumetric, Crytek, HorizonBased and CreaseShading read as the papers when
+HemisphereMC, Volumetric, Crytek and CreaseShading read as the papers when
 compiled as they are (the plain loop over the samples); their programs set
 ``SSAO_UNROLLED 1`` (materials/SSAO/*.material), the llvmpipe-fast
 specialisation: the default sample set unrolled over constants, plus the
@@ -18,8 +18,9 @@ most 0.5% of the pixels differing by more than 1e-3, none by more than four
 samples' worth. Measured here (llvmpipe, 160x120): with the defaults every
 pixel agrees to 2e-5 (HemisphereMC and Volumetric to 3e-7); off the fast path
 HemisphereMC (fastExp2 against pow lengths) flips one sample in 0.06% of the
-pixels and HorizonBased 0.02%, Volumetric and Crytek run the same loop in
-both forms and agree exactly.
+pixels, Volumetric and Crytek run the same loop in both forms and agree
+exactly. HorizonBased has one form, the plain loops (its written-out form
+measured slower on llvmpipe, docs/ssao.md), which its program compiles.
 """
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ from ssao_harness import shader_source
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room
 from ssao_techniques import TECHNIQUES, run_technique
 
-SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "HorizonBased", "CreaseShading")
+SEEDS = ("HemisphereMC", "Volumetric", "Crytek", "CreaseShading")
 SIZE = (160, 120)
 
 #: Settings off each technique's fast path: the unrolled form runs its
@@ -39,7 +40,6 @@ OFF_FAST_PATH = {
     "HemisphereMC": {"cSampleCount": 24.0, "cSampleLengthExponent": 2.0},
     "Volumetric": {"cSampleCount": 48.0},
     "Crytek": {"cSampleCount": 20.0, "cIterativeScaling": 1.0},
-    "HorizonBased": {"cNumDirections": 6.0, "cNumSteps": 5.0},
     # its ring count is compile-time: another spacing, still the written-out rings
     "CreaseShading": {"cKernelSize": 5.0},
 }
@@ -71,8 +71,6 @@ def _agree(fast: np.ndarray, plain: np.ndarray, samples: int) -> None:
 
 def _samples(name: str, settings: dict) -> int:
     params = {**TECHNIQUES[name].params, **settings}
-    if name == "HorizonBased":
-        return int(params["cNumDirections"] * params["cNumSteps"])
     if name == "CreaseShading":
         return 24
     return int(params["cSampleCount"])
@@ -84,6 +82,8 @@ def test_the_scripts_compile_the_unrolled_form_and_the_shader_alone_the_plain_on
         assert "#define SSAO_UNROLLED 1" in shader_source(fragment), name
         plain = shader_source(fragment, {"SSAO_UNROLLED": 0})
         assert "#define SSAO_UNROLLED 0" in plain and "#define SSAO_UNROLLED 1" not in plain
+    # HorizonBased's program compiles its one form, with no define left to set
+    assert "#define SSAO_UNROLLED" not in shader_source(TECHNIQUES["HorizonBased"].fragment)
 
 
 @pytest.mark.parametrize("scene", ["room", "spheres"])
