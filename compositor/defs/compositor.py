@@ -450,7 +450,7 @@ def translate_target(obj: Obj, ctx: Ctx, where: str) -> TargetDef | None:
             if ps is not None:
                 tgt.passes.append(ps)
         else:
-            ctx.unknown_object(c, f"target of {where}", TARGET.objects)
+            ctx.unknown_object(c, f"target of {where}", TARGET.objects, plugins=False)
     return tgt
 
 
@@ -476,7 +476,7 @@ def translate_technique(obj: Obj, ctx: Ctx, compositor: str) -> CompositorTechni
             else:
                 tech.targets.append(tgt)
         else:
-            ctx.unknown_object(c, f"technique of {where}", TECHNIQUE.objects)
+            ctx.unknown_object(c, f"technique of {where}", TECHNIQUE.objects, plugins=False)
     if output is not None:
         tech.targets.append(output)
     _check_names(tech, ctx)

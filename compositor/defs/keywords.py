@@ -59,19 +59,31 @@ class Ctx:
                 notes: Sequence[str] = ()) -> None:
         self.rep.warning(node.loc(tok), message, notes)
 
-    def unknown_object(self, obj: Obj, where: str, known: Iterable[str]) -> None:
+    def unknown_object(self, obj: Obj, where: str, known: Iterable[str],
+                       plugins: bool = True) -> None:
         """An object class no translator knows.
 
         As OGRE with its plugins, classes such as ``rtshader_system`` in a
         texture unit (in a pass it is translated) are
         tolerated: kept (as :class:`UnknownObjectDef`) and warned about, once
         per class and script. A class that is one typo away from a known one
-        is an error instead.
+        is an error instead, and so is any unknown class where no plugin adds
+        any (``plugins=False``: compositor techniques and targets).
         """
         from compositor.defs.model import UnknownObjectDef
+        known = tuple(known)
         hint = did_you_mean(obj.cls, known)
         if hint:
             self.error(obj, f"unknown object '{show(obj.cls)}' in {where}{hint}")
+            return
+        if not plugins:
+            # No OGRE plugin adds objects here and OGRE's compiler rejects them
+            # ("token is not recognized"); kept as a warning, a one-line block such
+            # as `target_output { input none pass render_quad {...} }` (read as an
+            # object 'input') would lose its passes and render black.
+            expected = ", ".join(f"'{k}'" for k in known)
+            self.error(obj, f"unknown object '{show(obj.cls)}' in {where}: expected a "
+                            f"property or {expected} (each property on a line of its own)")
             return
         if self.out is not None:
             self.out.unknown.append(UnknownObjectDef(obj.cls, obj.name, self.origin, obj.loc(),

@@ -171,6 +171,28 @@ def test_compositor_errors(compile_script, messages):
         "'buffers' has no effect on a render_quad pass (it is for clear passes); ignored"]
 
 
+def test_unknown_object_in_a_target_or_technique_is_an_error(compile_script, messages):
+    # A one-line block reads `input none pass render_quad {...}` as an object
+    # 'input': OGRE's compiler rejects it ("not recognized"), and kept as a
+    # warning it would cost the target its passes and render black.
+    lib = compile_script("""compositor C
+{
+    technique
+    {
+        target_output { input none pass render_quad { material M } }
+        shadow_thing { }
+    }
+}
+""", "c.compositor")
+    assert messages(lib) == [
+        "unknown object 'input' in target of compositor 'C': expected a property or 'pass' "
+        "(each property on a line of its own)",
+        "unknown object 'shadow_thing' in technique of compositor 'C': expected a property or "
+        "'target', 'target_output' (each property on a line of its own)"]
+    assert (lib.errors[0].line, lib.errors[0].column) == (5, 25)
+    assert messages(lib, "warning") == []
+
+
 def test_a_technique_without_output_has_none(compile_script):
     lib = compile_script("compositor C { technique {\n texture t target_width target_height "
                          "PF_R8\n target t { }\n} }", "c.compositor")
