@@ -108,6 +108,20 @@ class PreparedPass:
                     w(zero)
         self.cp.owner = self.token
 
+    def bind(self, values: list, frame_number: int) -> None:
+        """Make this pass's uniforms and samplers current: its constants if another
+        pass's are in the program, its auto constants once per frame."""
+        cp = self.cp
+        if cp.owner is not self.token:
+            self.write_constants()
+        if cp.auto_pass is not self or cp.auto_frame != frame_number:
+            for w, i in self.autos:
+                w(values[i])
+            cp.auto_pass = self
+            cp.auto_frame = frame_number
+        for unit, s in self.samplers:
+            s.use(unit)
+
     def retoken(self) -> None:
         key = tuple(c[1] for c in self.constants)
         self.token = self.cp.tokens.setdefault(key, key)

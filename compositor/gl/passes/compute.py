@@ -64,17 +64,7 @@ def record_compute(p: PassNode, pc: PassContext) -> Record:
         values = fs.auto_values
         fnum = fs.frame_number
         for d in dispatches:
-            pp = d.pp
-            cp = pp.cp
-            if cp.owner is not pp.token:
-                pp.write_constants()
-            if cp.auto_pass is not pp or cp.auto_frame != fnum:
-                for w, i in pp.autos:
-                    w(values[i])
-                cp.auto_pass = pp
-                cp.auto_frame = fnum
-            for unit, s in pp.samplers:
-                s.use(unit)
+            d.pp.bind(values, fnum)
             for unit, tex, level in d.images:
                 tex.bind_to_image(unit, read=True, write=True, level=level)
             d.shader.run(x, y, z)

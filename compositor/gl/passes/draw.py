@@ -36,16 +36,6 @@ def draw_run(f: Fbo, rec: Record, pc: PassContext) -> Callable[[], None]:
                 # moderngl (5.13) applies a colour mask set on the bound
                 # framebuffer only at its next use()
                 fbo.use()
-            pp = d.pp
-            cp = pp.cp
-            if cp.owner is not pp.token:
-                pp.write_constants()
-            if cp.auto_pass is not pp or cp.auto_frame != fnum:
-                for w, i in pp.autos:
-                    w(values[i])
-                cp.auto_pass = pp
-                cp.auto_frame = fnum
-            for unit, s in pp.samplers:
-                s.use(unit)
+            d.pp.bind(values, fnum)
             d.vao.render(d.mode)
     return run
