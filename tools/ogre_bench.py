@@ -31,6 +31,9 @@ import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from ogre_reference import light_scene  # noqa: E402  (Debian's Python runs these tools)
+
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent.parent / "shared" if not (ROOT.parent / "shared").is_dir() else ROOT.parent / "shared"
 TECHNIQUES = ["HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "UnsharpMask",
@@ -189,13 +192,7 @@ def ogre_main(job_file: Path) -> int:
     shadergen.addSceneManager(scn)
     handler = SchemeHandler()
     Ogre.MaterialManager.getSingleton().addListener(handler)
-    scn.setAmbientLight(Ogre.ColourValue(0.2, 0.2, 0.2))
-    light = scn.createLight()
-    light.setType(Ogre.Light.LT_DIRECTIONAL)
-    light.setDiffuseColour(Ogre.ColourValue(0.8, 0.8, 0.8))
-    ln = scn.getRootSceneNode().createChildSceneNode()
-    ln.attachObject(light)
-    ln.setDirection(Ogre.Vector3(0.3, -0.5, -1.0), Ogre.Node.TS_WORLD)
+    light_scene(Ogre, scn)
     folder = Path(job["folder"])
     for i, m in enumerate(job["meshes"]):
         vb = (folder / f"m{i}.v").read_bytes()

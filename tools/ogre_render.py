@@ -25,6 +25,9 @@ import os
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from ogre_reference import light_scene  # noqa: E402  (Debian's Python runs these tools)
+
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = next((p / "shared" for p in (ROOT.parent, ROOT.parent.parent)
                if (p / "shared").is_dir()), ROOT.parent / "shared")
@@ -96,13 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     Ogre.RTShader.ShaderGenerator.getSingleton().addSceneManager(scn)
     handler = SchemeHandler()
     Ogre.MaterialManager.getSingleton().addListener(handler)
-    scn.setAmbientLight(Ogre.ColourValue(0.2, 0.2, 0.2))
-    light = scn.createLight()
-    light.setType(Ogre.Light.LT_DIRECTIONAL)
-    light.setDiffuseColour(Ogre.ColourValue(0.8, 0.8, 0.8))
-    ln = scn.getRootSceneNode().createChildSceneNode()
-    ln.attachObject(light)
-    ln.setDirection(Ogre.Vector3(0.3, -0.5, -1.0), Ogre.Node.TS_WORLD)
+    light_scene(Ogre, scn)
     ent = scn.createEntity(args.mesh)
     if args.material:
         ent.setMaterialName(args.material)
