@@ -43,6 +43,10 @@ DEBUG_PREFIX = "SSAO/Show"
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
               "UnsharpMask", "GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
+#: Other implementations of CrossBilateralFilter (compute dispatches, issue 14):
+#: the same picture, in the chain template so that evaluate and bench compare
+#: them; not swept again where FILTERS is (the picture is the same).
+FILTER_FORMS = ("CrossBilateralFilterCS", "CrossBilateralFilterBlockCS")
 DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
 
 DEFAULT_TECHNIQUE = "HemisphereMC"
@@ -219,7 +223,7 @@ class SampleChoices:
                     techniques.append(tail)
                 elif tail.count("/") == 1 and not tail.startswith("GBuffer/"):
                     variants.append(tail)
-        return cls(_ordered(techniques, TECHNIQUES), _ordered(filters, FILTERS),
+        return cls(_ordered(techniques, TECHNIQUES), _ordered(filters, FILTERS + FILTER_FORMS),
                    _ordered(views, DEBUG_VIEWS), GBUFFER in catalog.compositors,
                    MODULATE in catalog.compositors,
                    # a variant names its technique last; other helpers

@@ -32,8 +32,10 @@ vec3 gBilateral;     // (a, b.x, b.y): n_c . viewRay(centre + o) = a + o . b
 float gCentreNP;     // n_c . p_c
 float gAlpha;        // cPhotometricExponent, guarded
 
-// Set the range term's centre: pixel depth z (valid) and stored normal n.
-void setupBilateral(float z, vec3 n)
+// Set the range term's centre: the pixel (window position of its centre),
+// its depth z (valid) and stored normal n. A compute shader has no
+// gl_FragCoord, so it names the pixel (SSAO_COMPUTE).
+void setupBilateralAt(vec2 pixel, float z, vec3 n)
 {
     float n2 = dot(n, n);
     bool ok = n2 > 1.0e-12 && n2 < 1.0e38;
@@ -41,11 +43,15 @@ void setupBilateral(float z, vec3 n)
     ok = false;
 #endif
     n = ok ? n * inversesqrt(n2) : vec3(0.0, 0.0, -1.0);
-    float a = dot(n, viewRay(gl_FragCoord.xy));
+    float a = dot(n, viewRay(pixel));
     gBilateral = vec3(a, n.xy * gRayScale);
     gCentreNP = a * z;
     gAlpha = clamp(isnan(cPhotometricExponent) ? 10.0 : cPhotometricExponent, 0.0, 64.0);
 }
+
+#ifndef SSAO_COMPUTE
+void setupBilateral(float z, vec3 n) { setupBilateralAt(gl_FragCoord.xy, z, n); }
+#endif
 
 // log2 of the photometric weight of a tap o pixels away with depth zs, or
 // -1e30 (weight 0) when the tap is no surface.

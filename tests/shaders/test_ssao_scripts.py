@@ -81,11 +81,13 @@ def test_every_program_source_exists_and_names_real_uniforms(library):
 
 def test_samplers_follow_texture_units(library):
     """Sampler ``param_named sX int N`` binds unit N: every sampler of a
-    program is bound, to distinct units, each of which the material's pass has."""
+    program is bound, to distinct units, each of which the material's pass has;
+    a compute program's image (``unordered_access_mip``) is bound at its unit's
+    index (``layout(binding = N)``), as the executor binds it."""
     for mat in _my_materials(library):
         for tech in mat.techniques:
             for ps in tech.passes:
-                ref = ps.programs.get("fragment")
+                ref = ps.programs.get("fragment") or ps.programs.get("compute")
                 assert ref is not None, mat.name
                 prog = library.programs[ref.name]
                 samplers = {n for n, t in _uniforms(prog.source).items()
@@ -93,7 +95,14 @@ def test_samplers_follow_texture_units(library):
                 bound = {p.name: p.values[0] for p in prog.default_params
                          if p.kind == "named" and p.name in samplers}
                 assert set(bound) == samplers, f"{mat.name}: unbound {samplers - set(bound)}"
-                assert sorted(bound.values()) == list(range(len(ps.texture_units))), mat.name
+                images = [i for i, tu in enumerate(ps.texture_units)
+                          if tu.unordered_access_mip is not None]
+                assert sorted(bound.values()) == [i for i in range(len(ps.texture_units))
+                                                  if i not in images], mat.name
+                bindings = [int(b) for b in re.findall(r"layout\(binding = (\d+)[^)]*\)\s*"
+                                                       r"(?:writeonly\s+)?uniform\s+image2D",
+                                                       shader_source(prog.source))]
+                assert bindings == images, mat.name
 
 
 _GLSL_TYPE = {"float": "float", "float2": "vec2", "float3": "vec3", "float4": "vec4"}
@@ -364,8 +373,8 @@ def test_the_compositors_derive_from_abstract_bases(library):
 
 #: Top-level classes of OGRE 1.x's material and compositor scripts that the
 #: sample uses (abstract passes, texture units and materials are OGRE's too).
-_OGRE_TOP = {"material", "compositor", "vertex_program", "fragment_program", "pass",
-             "texture_unit"}
+_OGRE_TOP = {"material", "compositor", "vertex_program", "fragment_program", "compute_program",
+             "pass", "texture_unit"}
 
 
 def test_the_ogre_scripts_stay_in_ogres_language():

@@ -12,9 +12,9 @@ from compositor.defs.model import CompositorDef
 from compositor.frontend.catalog import Catalog
 from compositor.library import Library
 from compositor.defs.slider import guessed_spec as generic_spec
-from compositor.ssao.choices import (EXTRA_PARAMS, FILTERS, GBUFFER, MODULATE, PARAMS, TECHNIQUES,
-                                    SampleChoices, sample_chain, sample_default, sample_specs,
-                                    spec_for, split_chain)
+from compositor.ssao.choices import (EXTRA_PARAMS, FILTER_FORMS, FILTERS, GBUFFER, MODULATE,
+                                    PARAMS, TECHNIQUES, SampleChoices, sample_chain,
+                                    sample_default, sample_specs, spec_for, split_chain)
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
 
@@ -29,7 +29,7 @@ def catalog() -> Catalog:
 def test_the_projects_scripts_hold_the_whole_sample(catalog):
     c = SampleChoices.from_catalog(catalog)
     assert c.techniques == list(TECHNIQUES)
-    assert c.filters == list(FILTERS)
+    assert c.filters == list(FILTERS) + list(FILTER_FORMS)
     assert c.debug_views == ["ShowDepth", "ShowNormals", "ShowViewPos"]
     assert c.usable and c.has_modulate
 

@@ -40,3 +40,15 @@ def test_cornell_golden(compositor_render, golden_image, technique, filter):
     ao = np.ascontiguousarray(img[..., 0])
     assert np.all(np.isfinite(ao)) and ao.min() >= 0.0 and ao.max() <= 1.0
     golden_image.check(ao, **TOLERANCES[filter])
+
+
+@pytest.mark.parametrize("form", ["CrossBilateralFilterCS", "CrossBilateralFilterBlockCS"])
+@pytest.mark.parametrize("technique", TECHNIQUES)
+def test_cornell_golden_of_the_compute_filters(compositor_render, golden_image, technique, form):
+    """The cross-bilateral filter's compute forms make its picture: they are
+    held to its golden images (test_ssao_filter_compute.py holds them to the
+    fragment form itself)."""
+    img = compositor_render(chain_of(technique, form), SIZE, sample="cornell")
+    ao = np.ascontiguousarray(img[..., 0])
+    golden_image.check(ao, basename=f"test_cornell_golden_{technique}_CrossBilateralFilter_",
+                       **TOLERANCES["CrossBilateralFilter"])
