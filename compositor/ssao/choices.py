@@ -43,10 +43,11 @@ DEBUG_PREFIX = "SSAO/Show"
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
               "UnsharpMask", "GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
 FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
-#: Other implementations of CrossBilateralFilter (compute dispatches, issue 14):
-#: the same picture, in the chain template so that evaluate and bench compare
-#: them; not swept again where FILTERS is (the picture is the same).
-FILTER_FORMS = ("CrossBilateralFilterCS", "CrossBilateralFilterBlockCS")
+#: Issue 14's cross-bilateral filters besides the sample's: its compute forms
+#: (the same picture) and a 7-tap kernel (docs/ssao.md); in the chain template,
+#: so that evaluate and bench compare them, but not swept again where FILTERS is.
+FILTER_VARIANTS = ("CrossBilateralFilter7", "CrossBilateralFilterCS",
+                   "CrossBilateralFilterBlockCS")
 DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
 
 DEFAULT_TECHNIQUE = "HemisphereMC"
@@ -223,7 +224,7 @@ class SampleChoices:
                     techniques.append(tail)
                 elif tail.count("/") == 1 and not tail.startswith("GBuffer/"):
                     variants.append(tail)
-        return cls(_ordered(techniques, TECHNIQUES), _ordered(filters, FILTERS + FILTER_FORMS),
+        return cls(_ordered(techniques, TECHNIQUES), _ordered(filters, FILTERS + FILTER_VARIANTS),
                    _ordered(views, DEBUG_VIEWS), GBUFFER in catalog.compositors,
                    MODULATE in catalog.compositors,
                    # a variant names its technique last; other helpers

@@ -13,11 +13,15 @@
 // where dz (world units) is the distance of the tap's surface point from the
 // centre's tangent plane, |n_c . (p_s - p_c)| (SSAOBilateral.glsl): zero on
 // any plane, however slanted, and the depth step at an edge seen face on.
-// Define SSAO_FILTER_DEPTH_DIFFERENCE for the plain |z_s - z_c| instead.
+// Define SSAO_FILTER_DEPTH_DIFFERENCE for the plain |z_s - z_c| instead,
+// SSAO_CBF_RADIUS (3 to 6, default 6) for a kernel of 2 r + 1 taps
+// (SSAO/Post/CrossBilateralFilter7: r = 3, sigma 2).
 // Run X then Y: the pair is the usual separable approximation of the 2D
 // bilateral (exact for the spatial part, approximate for the range part).
-// The 4x4 interleaving pattern on a plane is attenuated to about 1e-5 of its
-// amplitude at sigma = 3 (a Gaussian's response at frequency 1/4).
+// The 4x4 interleaving pattern on a plane is attenuated to 0.7% of its
+// amplitude at frequency 1/4 and 1.2% at 1/2 by the 13 taps at sigma = 3 (an
+// untruncated Gaussian's 1e-5 is cut short by the truncation); the 7-tap
+// kernel at sigma 2 leaves 4.6% and 4.3%.
 //
 // Depths are G-buffer surface 2's (one float per tap), the centre's normal
 // surface 0's. Speed (llvmpipe): 13 taps written out, each two R32F fetches,
@@ -31,6 +35,10 @@
 // the depth difference; alpha clamped to [0, 64], sigma to [0.25, 64]
 // (0 = unset -> 3); the centre tap has weight 1, so the sum never vanishes;
 // output clamped to [0, 1].
+
+#ifndef SSAO_CBF_RADIUS
+#define SSAO_CBF_RADIUS 6
+#endif
 
 #include "SSAOCommon.glsl"
 #include "SSAOBilateral.glsl"
@@ -60,8 +68,27 @@ void main()
 #define TAP(k) { vec2 o = dir * k; vec2 uv = uv0 + k * stepUv; \
         float w = fastExp2(k * k * spatial + logPhotometric(o, textureLod(sDepth, uv, 0.0).r)); \
         sum += w * textureLod(sAccessibility, uv, 0.0).r; wsum += w; }
-    TAP(-6.0) TAP(-5.0) TAP(-4.0) TAP(-3.0) TAP(-2.0) TAP(-1.0) TAP(0.0)
-    TAP(1.0) TAP(2.0) TAP(3.0) TAP(4.0) TAP(5.0) TAP(6.0)
+    // in the order of the full kernel whatever the radius, so that the
+    // default sums as it always has
+#if SSAO_CBF_RADIUS >= 6
+    TAP(-6.0)
+#endif
+#if SSAO_CBF_RADIUS >= 5
+    TAP(-5.0)
+#endif
+#if SSAO_CBF_RADIUS >= 4
+    TAP(-4.0)
+#endif
+    TAP(-3.0) TAP(-2.0) TAP(-1.0) TAP(0.0) TAP(1.0) TAP(2.0) TAP(3.0)
+#if SSAO_CBF_RADIUS >= 4
+    TAP(4.0)
+#endif
+#if SSAO_CBF_RADIUS >= 5
+    TAP(5.0)
+#endif
+#if SSAO_CBF_RADIUS >= 6
+    TAP(6.0)
+#endif
 #undef TAP
     // the centre tap has weight 1 when the centre is a surface
     float ao = validDepth(zc) ? sum / wsum : centreAO;

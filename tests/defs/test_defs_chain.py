@@ -157,13 +157,13 @@ def test_the_ssao_chains_come_from_templates():
     ssao = {n: c for n, c in lib.chains.items() if c.origin.endswith("SSAO.chain")}
     techniques = {n.split("/")[1] for n in ssao if n.count("/") == 2 and "GBuffer" not in n}
     filters = {n.split("/")[2] for n in ssao if n.count("/") == 2 and "GBuffer" not in n}
-    assert len(techniques) == 9 and len(filters) == 7
+    assert len(techniques) == 9 and len(filters) == 8
     for t in techniques:
         for f in filters:
             assert ssao[f"SSAO/{t}/{f}"].enabled == ["SSAO/GBuffer", f"SSAO/{t}",
                                                      f"SSAO/Post/{f}"]
             assert ssao[f"SSAO/{t}/{f}"].entries[-1].compositor == "SSAO/Post/Modulate"
-    assert len(ssao) == 9 * 7 + 3 + 1
+    assert len(ssao) == 9 * 8 + 3 + 1
 
 
 def test_a_template_error_in_an_imported_base_is_located_in_its_file(make_group):

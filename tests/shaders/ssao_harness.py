@@ -70,14 +70,17 @@ def _catalog():
 @functools.lru_cache(maxsize=None)
 def _program_of(file: str) -> tuple[str, str]:
     """(program name, stage) of the script program whose source is ``file``:
-    its ``preprocessor_defines`` come with it (the first by name when several
-    programs share a source)."""
+    its ``preprocessor_defines`` come with it. When several programs share a
+    source, the one with the fewest defines, then the first by name: a
+    variant's program adds defines to the form the tests hold (e.g.
+    SSAO/Post/CrossBilateralFilter7_fp's SSAO_CBF_RADIUS=3; a test asks for
+    it by passing the define)."""
     catalog = _catalog()
-    found = sorted((name, d.stage) for name, d in catalog.programs.items()
+    found = sorted((len(d.defines), name, d.stage) for name, d in catalog.programs.items()
                    if getattr(d, "source", None) == file)
     if not found:
         raise ShaderCompileError(f"no program of the resource group has source {file}")
-    return found[0]
+    return found[0][1:]
 
 
 def shader_source(file: str, defines: Mapping[str, object] | None = None) -> str:

@@ -112,6 +112,37 @@ def test_bilateral_attenuates_tile_pattern_on_planes(runner, gb, plane, slanted)
     assert residual < 0.01 * amplitude
 
 
+def _gaussian_rows_then_columns(img: np.ndarray, radius: int, sigma: float) -> np.ndarray:
+    """The separable Gaussian of 2 radius + 1 taps, X then Y, normalised
+    (the bilateral's weights where every photometric weight is 1)."""
+    k = np.arange(-radius, radius + 1)
+    w = np.exp(-k * k / (2.0 * sigma * sigma))
+    w /= w.sum()
+    x = sum(wi * np.roll(img, -ki, axis=1) for ki, wi in zip(k, w))
+    return sum(wi * np.roll(x, -ki, axis=0) for ki, wi in zip(k, w))
+
+
+@pytest.mark.parametrize("radius, sigma", [(3, 2.0), (4, 3.0), (5, 3.0), (6, 3.0)])
+def test_bilateral_radius_on_a_facing_plane_is_the_gaussian(runner, plane, radius, sigma):
+    """SSAO_CBF_RADIUS r (SSAO/Post/CrossBilateralFilter7: 3, sigma 2) is a
+    kernel of 2 r + 1 taps: on a plane facing the camera every photometric
+    weight is 1, so the filter is the truncated Gaussian (to fastExp2's
+    1.5e-4). What is left of the 4x4 pattern is the truncated Gaussian's
+    response at frequencies 1/4 and 1/2: 4.6% and 4.3% for 7 taps at sigma 2,
+    0.7% and 1.2% for 13 at sigma 3; the largest pixel error over the tile's
+    range here 1.9% and 0.3%."""
+    occ, tile = tile_pattern(SIZE[::-1])
+    out = run_filter(runner, "CrossBilateralFilter", occ, plane,
+                     defines={"SSAO_CBF_RADIUS": radius}, cSpatialSigma=sigma)
+    expected = _gaussian_rows_then_columns(occ.astype(np.float64), radius, sigma)
+    ok = _interior(_eroded(plane.hit, radius), radius)
+    assert ok.sum() > 500
+    np.testing.assert_allclose(_interior(out, radius)[ok], _interior(expected, radius)[ok],
+                               atol=1e-3)
+    residual = np.abs(_interior(out, radius)[ok] - tile.mean()).max() / np.ptp(tile)
+    assert residual < (0.02 if radius == 3 else 0.015)
+
+
 def test_depth_difference_variant_stops_at_slanted_planes(runner, slanted):
     """The seed's plain depth difference (SSAO_FILTER_DEPTH_DIFFERENCE) reads a
     steep plane as a run of depth steps and leaves its noise in place; the

@@ -12,8 +12,8 @@ from compositor.defs.model import CompositorDef
 from compositor.frontend.catalog import Catalog
 from compositor.library import Library
 from compositor.defs.slider import guessed_spec as generic_spec
-from compositor.ssao.choices import (EXTRA_PARAMS, FILTER_FORMS, FILTERS, GBUFFER, MODULATE,
-                                    PARAMS, TECHNIQUES, SampleChoices, sample_chain,
+from compositor.ssao.choices import (EXTRA_PARAMS, FILTER_VARIANTS, FILTERS, GBUFFER,
+                                    MODULATE, PARAMS, TECHNIQUES, SampleChoices, sample_chain,
                                     sample_default, sample_specs, spec_for, split_chain)
 
 from shared_paths import SHARED  # noqa: E402  (../shared beside the checkout)
@@ -29,7 +29,7 @@ def catalog() -> Catalog:
 def test_the_projects_scripts_hold_the_whole_sample(catalog):
     c = SampleChoices.from_catalog(catalog)
     assert c.techniques == list(TECHNIQUES)
-    assert c.filters == list(FILTERS) + list(FILTER_FORMS)
+    assert c.filters == list(FILTERS) + list(FILTER_VARIANTS)
     assert c.debug_views == ["ShowDepth", "ShowNormals", "ShowViewPos"]
     assert c.usable and c.has_modulate
 
@@ -117,8 +117,14 @@ def test_sliders_have_the_ogre_samples_ranges_and_defaults(SPECS):
         assert p.hi == pytest.approx(math.pi / 2 if hi == "pi/2" else float(hi)), p.uniform
 
 
+#: Defaults a filter variant changes, being what makes it the variant: the
+#: 7-tap cross-bilateral kernel's narrower Gaussian.
+VARIANT_DEFAULTS = {("SSAO/Post/CrossBilateralFilter7", "cSpatialSigma"): 2.0}
+
+
 def test_the_scripts_defaults_are_the_ogre_samples(catalog, SPECS):
-    """Every sample uniform a material sets starts at the OGRE sample's default."""
+    """Every sample uniform a material sets starts at the OGRE sample's default
+    (or its variant's, VARIANT_DEFAULTS)."""
     seen = set()
     for material in catalog.materials.values():
         if not material.name.startswith("SSAO/"):
@@ -131,7 +137,10 @@ def test_the_scripts_defaults_are_the_ogre_samples(catalog, SPECS):
                         if spec is None or param.kind != "named":
                             continue
                         seen.add(param.name)
-                        assert param.values[0] == pytest.approx(spec.default_uniform), \
+                        base = material.name.rsplit("/", 1)[0] \
+                            if material.name.endswith(("/X", "/Y")) else material.name
+                        expected = VARIANT_DEFAULTS.get((base, param.name), spec.default_uniform)
+                        assert param.values[0] == pytest.approx(expected), \
                             f"{material.name}: {param.name}"
     ogre = {p.uniform for p in PARAMS}
     assert ogre <= seen, f"sliders no script sets: {sorted(ogre - seen)}"

@@ -30,9 +30,11 @@ TOLERANCES = {
     "CrossBilateralFilter": dict(max_error=0.03, percentile=99.5, percentile_error=0.01,
                                  mean_error=1e-3),
 }
+# 7 x 7 weighted pixels dilute a flip less than 13 x 13, still far below 0.03
+TOLERANCES["CrossBilateralFilter7"] = TOLERANCES["CrossBilateralFilter"]
 
 
-@pytest.mark.parametrize("filter", ["NoFilter", "CrossBilateralFilter"])
+@pytest.mark.parametrize("filter", ["NoFilter", "CrossBilateralFilter", "CrossBilateralFilter7"])
 @pytest.mark.parametrize("technique", TECHNIQUES)
 def test_cornell_golden(compositor_render, golden_image, technique, filter):
     img = compositor_render(chain_of(technique, filter), SIZE, sample="cornell")
