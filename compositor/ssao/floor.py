@@ -14,6 +14,7 @@ as the executor expects it (samplers cleared, the home framebuffer bound).
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -52,6 +53,20 @@ _TARGETS = {"PF_FLOAT32_R": (1, "f4"), "PF_FLOAT32_GR": (2, "f4"),
             "PF_FLOAT32_RGBA": (4, "f4"), "PF_FLOAT16_RGBA": (4, "f2"),
             "PF_FLOAT16_R": (1, "f2"), "PF_BYTE_RGBA": (4, "f1"), "PF_A8R8G8B8": (4, "f1"),
             "PF_R8G8B8A8": (4, "f1")}
+
+
+_INCLUDE = re.compile(r'^[ \t]*#include[ \t]+"([^"]+)"[ \t]*$', re.M)
+
+
+def _with_includes(path: Path, seen: frozenset[str] = frozenset()) -> str:
+    """The text of a shader of the sample with its includes (files beside it)
+    inlined, as the program loader does: the mask shader reads the depth
+    through the G-buffer's decode API, and this context compiles it without
+    the loader (no resource group here)."""
+    def inline(m: re.Match) -> str:
+        name = m.group(1)
+        return "" if name in seen else _with_includes(path.parent / name, seen | {name})
+    return _INCLUDE.sub(inline, path.read_text())
 
 
 def shader_path() -> Path:
@@ -214,7 +229,7 @@ class FloorBench:
         self._mask = ctx.depth_texture(self.size)
         colour = ctx.texture(self.size, 1, dtype="f4")
         fbo = ctx.framebuffer([colour], self._mask)
-        src = (data_root() / "shaders" / "SSAO" / "BackgroundMaskFP.glsl").read_text()
+        src = _with_includes(data_root() / "shaders" / "SSAO" / "BackgroundMaskFP.glsl")
         prog = ctx.program(vertex_shader=_QUAD_VS, fragment_shader=src)
         prog["sDepth"].value = 0
         w, h = self.size

@@ -17,14 +17,14 @@
 // Guards: NaN, Inf or non-positive depth is background (nothing to compute:
 // the technique writes 1 there anyway).
 
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
-uniform vec4 cViewportSize;          // viewport_size (w, h, 1/w, 1/h)
+#include "SSAOCommon.glsl"
+#include "SSAOSurfaceDepth.glsl"
 
 out vec4 fragColour;
 
 void main()
 {
-    float z = textureLod(sDepth, gl_FragCoord.xy * cViewportSize.zw, 0.0).r;
+    float z = gbufferViewDepth(gl_FragCoord.xy * cViewportSize.zw);
     fragColour = vec4(1.0);
     gl_FragDepth = (z > 0.0 && z < 1.0e30) ? 1.0 : 0.0;
 }

@@ -66,7 +66,7 @@ float gEps2;         // (depth precision)^2: closer neighbours are the pixel its
 float creaseAt(vec2 o)
 {
     vec2 uv = gUv + o * gStepUv;
-    float zq = textureLod(sDepth, uv, 0.0).r;
+    float zq = gbufferViewDepth(uv);
     vec3 delta = pixelCentreRay(uv) * zq - gP;
     float len2 = dot(delta, delta);
     float invLen = inversesqrt(len2);

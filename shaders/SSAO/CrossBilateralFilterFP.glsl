@@ -33,11 +33,10 @@
 // output clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
 
 uniform sampler2D sAccessibility;    // occlusion (X pass) or the X pass's result (Y pass)
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: the centre's normal
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
 uniform vec2 cDirection;             // (1, 0) or (0, 1)
 uniform float cSpatialSigma;         // pixels, default 3
 
@@ -47,9 +46,9 @@ void main()
 {
     setupCamera();
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
-    float zc = textureLod(sDepth, uv0, 0.0).r;
+    float zc = gbufferViewDepth(uv0);
     float centreAO = textureLod(sAccessibility, uv0, 0.0).r;
-    setupBilateral(zc, textureLod(sNormalDepth, uv0, 0.0).xyz);
+    setupBilateral(zc, gbufferNormal(uv0));
     vec2 dir = abs(cDirection.y) > abs(cDirection.x) ? vec2(0.0, 1.0) : vec2(1.0, 0.0);
     float sigma = cSpatialSigma > 0.0 ? clamp(cSpatialSigma, 0.25, 64.0) : 3.0;
     // exp(-k^2 / (2 sigma^2)) = exp2(k^2 * spatial)
@@ -58,7 +57,7 @@ void main()
     float sum = 0.0;
     float wsum = 0.0;
 #define TAP(k) { vec2 o = dir * k; vec2 uv = uv0 + k * stepUv; \
-        float w = fastExp2(k * k * spatial + logPhotometric(o, textureLod(sDepth, uv, 0.0).r)); \
+        float w = fastExp2(k * k * spatial + logPhotometric(o, gbufferViewDepth(uv))); \
         sum += w * textureLod(sAccessibility, uv, 0.0).r; wsum += w; }
     TAP(-6.0) TAP(-5.0) TAP(-4.0) TAP(-3.0) TAP(-2.0) TAP(-1.0) TAP(0.0)
     TAP(1.0) TAP(2.0) TAP(3.0) TAP(4.0) TAP(5.0) TAP(6.0)

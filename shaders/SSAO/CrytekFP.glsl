@@ -127,7 +127,7 @@ float sampleA(vec3 dir, float l)
     vec3 hdir = dir * vec3(gUvScale, -1.0);
     vec3 h = gH + (hdir + gHpl * k) * l;
     vec2 uv = h.xy * (1.0 / h.z) + 0.5;
-    float zq = textureLod(sDepth, uv, 0.0).r;
+    float zq = gbufferViewDepth(uv);
     // signed distance of the sample above the tangent plane (normal n) through
     // the visible surface q at its pixel: > 0 in front of the surface
     vec2 cell = floor(uv * gViewport);

@@ -24,12 +24,12 @@
 #extension GL_ARB_texture_gather : require
 
 uniform sampler2D sOcclusionHalf;    // the half-resolution occlusion, from `input 0`
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z, 0 = background
 uniform float cDepthSharpness;       // relative depth difference that halves a weight: 1 / this
 
 out vec4 fragColour;
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurfaceDepth.glsl"
 
 // One tap: the bilinear weight times the depth weight of a low sample at
 // view depth zq, against the pixel's depth z.
@@ -43,7 +43,7 @@ void main()
 {
     setupCamera();
     vec2 uv = gl_FragCoord.xy * gInvViewport;
-    float z = textureLod(sDepth, uv, 0.0).r;
+    float z = gbufferViewDepth(uv);
     // the low samples' centres sit at full-resolution coordinates 2i + 1
     vec2 lowPos = (gl_FragCoord.xy - 1.0) * 0.5;
     vec2 base = floor(lowPos);
@@ -56,10 +56,10 @@ void main()
     // each low sample's depth: the full-resolution texel it was computed at
     vec2 d = 2.0 * gInvViewport;
     vec2 uv00 = (2.0 * base + 1.5) * gInvViewport;
-    float z00 = textureLod(sDepth, uv00, 0.0).r;
-    float z10 = textureLod(sDepth, uv00 + vec2(d.x, 0.0), 0.0).r;
-    float z01 = textureLod(sDepth, uv00 + vec2(0.0, d.y), 0.0).r;
-    float z11 = textureLod(sDepth, uv00 + d, 0.0).r;
+    float z00 = gbufferViewDepth(uv00);
+    float z10 = gbufferViewDepth(uv00 + vec2(d.x, 0.0));
+    float z01 = gbufferViewDepth(uv00 + vec2(0.0, d.y));
+    float z11 = gbufferViewDepth(uv00 + d);
     float sharp = max(cDepthSharpness, 0.0);
     vec4 w = vec4(tapWeight((1.0 - f.x) * f.y, z01, z, sharp),
                   tapWeight(f.x * f.y, z11, z, sharp),

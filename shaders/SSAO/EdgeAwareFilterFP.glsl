@@ -41,11 +41,10 @@
 // occlusion tap gives 1; output clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
 
 uniform sampler2D sOcclusion;
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: the centre's normal
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
 uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit (the material's)
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
@@ -56,9 +55,9 @@ void main()
 {
     setupCamera();
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
-    float zc = textureLod(sDepth, uv0, 0.0).r;
+    float zc = gbufferViewDepth(uv0);
     float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
-    vec3 ncRaw = textureLod(sNormalDepth, uv0, 0.0).xyz;
+    vec3 ncRaw = gbufferNormal(uv0);
     setupBilateral(zc, ncRaw);
     // the normal edge: a tap whose stored normal turns from the centre's by
     // more than cos^-1(1 - 1.25 t) gets weight 0, by less than cos^-1(1 - t/4)
@@ -80,12 +79,12 @@ void main()
     // tap (dx, dy) with box weight wb: the plane distance of its point, the
     // edge weight, and the tap
 #define TAP(dx, dy, wb) { vec2 o = vec2(dx, dy); vec2 uv = uv0 + o * gInvViewport; \
-        float zs = textureLod(sDepth, uv, 0.0).r; \
+        float zs = gbufferViewDepth(uv); \
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
         w = isnan(w) ? 0.0 : w; \
-        if (useNormals) { vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz; \
+        if (useNormals) { vec3 ns = gbufferNormal(uv); \
             float n2 = dot(ns, ns); \
             float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
                              0.0, 1.0); \

@@ -17,8 +17,7 @@
 // to [0, 16] (0 = all taps on the pixel: no blur, no darkening).
 
 #include "SSAOCommon.glsl"
-
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
+#include "SSAOSurfaceDepth.glsl"
 
 out vec4 fragColour;
 
@@ -26,7 +25,7 @@ out vec4 fragColour;
 
 float blurInputDepth(vec2 uv)
 {
-    float z = textureLod(sDepth, uv, 0.0).r;
+    float z = gbufferViewDepth(uv);
     return validDepth(z) ? z : gFar;
 }
 

@@ -93,7 +93,7 @@ float occlusionAt(vec3 k, float f)
     vec3 h = gH + gHt * (k.x * f) + gHb * (k.y * f) + gHn * (k.z * f);
     vec2 uv = h.xy * (1.0 / h.z) + 0.5;
     // off screen: the border reads 0, background, i.e. no occluder known
-    float zq = textureLod(sDepth, uv, 0.0).r;
+    float zq = gbufferViewDepth(uv);
     // the visible surface there, q = (pixel-centre ray) * zq, occludes when
     // it is in front of the sample and above p's tangent plane
     // (n . q > n . p + margin); a sample behind the eye has h.z < 0 and

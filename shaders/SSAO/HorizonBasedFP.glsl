@@ -115,7 +115,7 @@ void marchStep(float j, Slice s, inout float sinPrev, inout float ao)
 {
     // the pixel the step lands in, its centre's texture coordinates and view ray
     vec2 cell = floor(s.cellStart + j * s.cellStep) + 0.5;
-    float zq = textureLod(sDepth, cell * gInvViewport, 0.0).r;
+    float zq = gbufferViewDepth(cell * gInvViewport);
     vec3 H = viewRay(cell) * zq - gP;
     float h2 = dot(H, H);
     float invH = inversesqrt(h2);

@@ -119,8 +119,8 @@ vec4 slicePoint(vec2 offsetPx, out vec3 ns)
     vec2 pos = gl_FragCoord.xy + offsetPx;
     vec2 cell = floor(pos) + 0.5;
     vec2 uv = cell * gInvViewport;
-    float zq = textureLod(sDepth, uv, 0.0).r;
-    ns = textureLod(sNormalDepth, uv, 0.0).xyz;
+    float zq = gbufferViewDepth(uv);
+    ns = gbufferNormal(uv);
     vec3 s = viewRay(cell) * zq;
     vec3 ray = viewRay(pos);
     float denom = dot(ns, ray);

@@ -1,14 +1,36 @@
 // SSAOSurface.glsl: the G-buffer point under a fragment, read the one way
 // every SSAO technique reads it (include after SSAOCommon.glsl).
 //
+// The decode API (gbufferViewDepth, gbufferViewPosition, gbufferDistance in
+// SSAOSurfaceDepth.glsl, which shaders that read no normal include alone;
+// gbufferNormal here) is the only code that knows the G-buffer's layout:
+// every technique, filter and debug view reads the G-buffer through it, so
+// that the layout (the formats of SSAO/GBuffer's mrt, GBufferFP.glsl's
+// encoding) changes here and nowhere else (tests/shaders/test_ssao_gbuffer_api.py
+// fails on a shader that samples the normal surface itself).
+//
 // Depth comes from the one-float surface 2 (the cheapest fetch on a software
 // rasteriser), the stored normal from surface 0; the position is rebuilt from
 // the depth along the pixel's view ray, and the face normal from its
 // screen-space derivatives. surfacePoint() must run before any non-uniform
 // branch: derivatives are undefined in divergent control flow.
 
+#ifndef SSAO_SURFACE_GLSL
+#define SSAO_SURFACE_GLSL
+
+// ---- decode API: call setupCamera() first; uv addresses a texel (NEAREST) --
+
+#include "SSAOSurfaceDepth.glsl"
+
 uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz, depth w
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z, 0 = background
+
+// The view-space normal as stored at uv: unit length facing the eye where
+// there is geometry. Only meaningful where gbufferViewDepth(uv) is valid
+// (a reader must not tell background by its normal), and may be zero or
+// not finite in a broken G-buffer: readers guard it (facingNormal).
+vec3 gbufferNormal(vec2 uv) { return textureLod(sNormalDepth, uv, 0.0).xyz; }
+
+// ---- the point under the fragment --------------------------------------
 
 struct SurfacePoint {
     vec2 uv;         // the fragment's texture coordinate
@@ -23,8 +45,8 @@ SurfacePoint surfacePoint()
     setupCamera();
     SurfacePoint s;
     s.uv = gl_FragCoord.xy * gInvViewport;
-    s.z = textureLod(sDepth, s.uv, 0.0).r;
-    s.stored = textureLod(sNormalDepth, s.uv, 0.0).xyz;
+    s.z = gbufferViewDepth(s.uv);
+    s.stored = gbufferNormal(s.uv);
     s.p = viewRay(gl_FragCoord.xy) * s.z;
     s.face = cross(dFdx(s.p), dFdy(s.p));
     return s;
@@ -43,3 +65,5 @@ bool shadingPoint(SurfacePoint sp, out float r, out vec3 v, out vec3 n)
     n = facingNormal(sp.stored, v, sp.face);
     return true;
 }
+
+#endif

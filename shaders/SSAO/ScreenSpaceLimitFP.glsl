@@ -59,8 +59,8 @@ bool behindSurface(vec3 q, float thick)
                     && all(lessThan(uv, vec2(1.0)));
     vec2 cell = floor(uv * gViewport) + 0.5;
     vec2 tuv = cell * gInvViewport;
-    float zs = textureLod(sDepth, tuv, 0.0).r;
-    vec3 ns = textureLod(sNormalDepth, tuv, 0.0).xyz;
+    float zs = gbufferViewDepth(tuv);
+    vec3 ns = gbufferNormal(tuv);
     vec3 s = viewRay(cell) * zs;
     // the tap's plane along q's view ray (z = -1 parametrisation)
     vec3 ray = q / max(zq, 1.0e-30);

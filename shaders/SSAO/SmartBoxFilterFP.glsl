@@ -24,11 +24,10 @@
 // so the sum never vanishes; output clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
 
 uniform sampler2D sOcclusion;
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: the centre's normal
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
 
 out vec4 fragColour;
 
@@ -36,15 +35,15 @@ void main()
 {
     setupCamera();
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
-    float zc = textureLod(sDepth, uv0, 0.0).r;
+    float zc = gbufferViewDepth(uv0);
     float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
-    setupBilateral(zc, textureLod(sNormalDepth, uv0, 0.0).xyz);
+    setupBilateral(zc, gbufferNormal(uv0));
     float sum = 0.0;
     float wsum = 0.0;
     // tap (dx, dy): box weight (1/2 at the ends, as log2) times the
     // photometric weight, one fastExp2
 #define TAP(dx, dy, lbox) { vec2 o = vec2(dx, dy); vec2 uv = uv0 + o * gInvViewport; \
-        float w = fastExp2(lbox + logPhotometric(o, textureLod(sDepth, uv, 0.0).r)); \
+        float w = fastExp2(lbox + logPhotometric(o, gbufferViewDepth(uv))); \
         sum += w * textureLod(sOcclusion, uv, 0.0).r; wsum += w; }
 #define ROW(dy, ly) TAP(-2.0, dy, ly - 1.0) TAP(-1.0, dy, ly) TAP(0.0, dy, ly) \
         TAP(1.0, dy, ly) TAP(2.0, dy, ly - 1.0)

@@ -35,9 +35,9 @@
 // used as read.
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurfaceDepth.glsl"
 
 uniform sampler2D sBlurX;            // the horizontal pass's blurred depth (one float)
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform float cLambda;               // 0..10, default 5
 
 out vec4 fragColour;
@@ -52,7 +52,7 @@ void main()
 {
     setupCamera();
     vec2 uv = gl_FragCoord.xy * gInvViewport;
-    float z = textureLod(sDepth, uv, 0.0).r;
+    float z = gbufferViewDepth(uv);
     float blurred = gaussianBlur();
     float lambda = isnan(cLambda) ? 0.0 : cLambda;
     // relative difference, less the float rounding of a 19x19 weighted sum,

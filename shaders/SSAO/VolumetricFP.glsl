@@ -78,7 +78,7 @@ float freeChord(vec2 xy, float h)
 {
     vec3 hs = gHc + gHt * xy.x + gHb * xy.y;     // the disk point (its depth is hs.z)
     vec2 uv = hs.xy * (1.0 / hs.z) + 0.5;
-    float zq = textureLod(sDepth, uv, 0.0).r;
+    float zq = gbufferViewDepth(uv);
     // position of the surface along the chord, 0 = near end, 2h = far end
     float along = clamp((zq - hs.z) * gInvRdz + h, 0.0, 2.0 * h);
     vec2 cell = floor(uv * gViewport);

@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from ssao_harness import SHADER_DIR, shader_source
+from ssao_harness import SHADER_DIR, camera_uniforms, depth_texture, shader_source
 from ssao_scenes import CORNELL_CAMERA, facing_plane, render, room
 
 FRAGMENTS = sorted(p.name for p in SHADER_DIR.glob("*FP.glsl") if p.name != "GBufferFP.glsl")
@@ -166,9 +166,19 @@ def test_kernel_include_matches_the_textures():
 # Debug views
 # --------------------------------------------------------------------------
 
+def _gbuffer_units(runner, shader, gbuf, normal_depth=None, view_depth=None) -> dict:
+    """The G-buffer surfaces, as ShowGBuffer.material binds them, that
+    ``shader`` samples (which ones is SSAOSurface.glsl's business)."""
+    units = {"sNormalDepth": gbuf.normal_depth if normal_depth is None else normal_depth,
+             "sDepth": depth_texture(gbuf.view_depth() if view_depth is None else view_depth)}
+    prog = runner.program(shader)
+    return {name: tex for name, tex in units.items() if name in prog}
+
+
 def test_show_normals(runner):
     gbuf = render(CORNELL_CAMERA, 64, 48, room())
-    out = runner.run("ShowNormalsFP.glsl", gbuf.size, {"sNormalDepth": gbuf.normal_depth})
+    out = runner.run("ShowNormalsFP.glsl", gbuf.size, _gbuffer_units(runner, "ShowNormalsFP.glsl", gbuf),
+                     camera_uniforms(gbuf.camera, *gbuf.size))
     np.testing.assert_allclose(out[gbuf.hit][:, :3],
                                gbuf.normal_depth[gbuf.hit][:, :3] * 0.5 + 0.5, atol=1e-6)
     assert np.all(out[~gbuf.hit] == [0.0, 0.0, 0.0, 1.0])
@@ -176,35 +186,41 @@ def test_show_normals(runner):
 
 def test_show_depth(runner):
     gbuf = render(CORNELL_CAMERA, 64, 48, room())
-    out = runner.run("ShowDepthFP.glsl", gbuf.size, {"sNormalDepth": gbuf.normal_depth},
-                     {"cDepthScale": 10.0})
+    out = runner.run("ShowDepthFP.glsl", gbuf.size, _gbuffer_units(runner, "ShowDepthFP.glsl", gbuf),
+                     {**camera_uniforms(gbuf.camera, *gbuf.size), "cDepthScale": 10.0})
     np.testing.assert_allclose(out[..., 0], np.clip(gbuf.normal_depth[..., 3] * 10.0, 0, 1),
-                               atol=1e-6)
+                               atol=1e-5)
     assert np.all(out[~gbuf.hit][:, :3] == 0.0)
 
 
 def test_show_view_pos(runner):
+    """The position the techniques see: rebuilt from the depth surface."""
     gbuf = render(CORNELL_CAMERA, 64, 48, room())
-    out = runner.run("ShowViewPosFP.glsl", gbuf.size, {"sViewPos": gbuf.position},
-                     {"cPositionScale": 0.05})
+    out = runner.run("ShowViewPosFP.glsl", gbuf.size,
+                     _gbuffer_units(runner, "ShowViewPosFP.glsl", gbuf),
+                     {**camera_uniforms(gbuf.camera, *gbuf.size), "cPositionScale": 0.05})
     expected = np.clip(0.5 + 0.5 * gbuf.position[..., :3] * 0.05, 0, 1)
-    np.testing.assert_allclose(out[gbuf.hit][:, :3], expected[gbuf.hit], atol=1e-6)
+    np.testing.assert_allclose(out[gbuf.hit][:, :3], expected[gbuf.hit], atol=1e-5)
     assert np.all(out[~gbuf.hit][:, :3] == 0.0)
 
 
-@pytest.mark.parametrize("shader,sampler,marker", [
-    ("ShowDepthFP.glsl", "sNormalDepth", (1.0, 0.0, 0.0)),
-    ("ShowNormalsFP.glsl", "sNormalDepth", (1.0, 0.0, 1.0)),
-    ("ShowViewPosFP.glsl", "sViewPos", (1.0, 0.0, 1.0)),
+@pytest.mark.parametrize("shader,broken,marker", [
+    ("ShowDepthFP.glsl", "depth", (1.0, 0.0, 0.0)),
+    ("ShowNormalsFP.glsl", "normal", (1.0, 0.0, 1.0)),
+    ("ShowNormalsFP.glsl", "depth", (1.0, 0.0, 1.0)),
+    ("ShowViewPosFP.glsl", "depth", (1.0, 0.0, 1.0)),
 ])
-def test_debug_views_mark_broken_pixels(runner, shader, sampler, marker):
+def test_debug_views_mark_broken_pixels(runner, shader, broken, marker):
     gbuf = render(CORNELL_CAMERA, 64, 48, facing_plane())
-    data = (gbuf.normal_depth if sampler == "sNormalDepth" else gbuf.position).copy()
+    nd, z = gbuf.normal_depth.copy(), gbuf.view_depth().copy()
+    data = nd if broken == "normal" else z
     data[10, 10] = np.nan
     data[20, 20] = np.inf
-    out = runner.run(shader, gbuf.size, {sampler: data},
-                     {"cDepthScale": 10.0} if "Depth" in shader else
-                     ({"cPositionScale": 0.05} if "ViewPos" in shader else {}))
+    units = _gbuffer_units(runner, shader, gbuf, nd, z)
+    out = runner.run(shader, gbuf.size, units,
+                     {**camera_uniforms(gbuf.camera, *gbuf.size),
+                      **({"cDepthScale": 10.0} if "Depth" in shader else
+                         ({"cPositionScale": 0.05} if "ViewPos" in shader else {}))})
     np.testing.assert_array_equal(out[10, 10, :3], marker)
     np.testing.assert_array_equal(out[20, 20, :3], marker)
     assert np.all(np.isfinite(out))

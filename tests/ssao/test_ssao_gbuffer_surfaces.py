@@ -45,8 +45,11 @@ def test_chains_allocate_only_what_they_read(res, technique):
         assert needed == [normal, False, True], (filter, needed)
 
 
-def test_show_view_pos_allocates_only_positions(res):
-    assert _mrt_surfaces(res.plan("SSAO/GBuffer/ShowViewPos", (64, 48))) == [False, True, False]
+@pytest.mark.parametrize("view", ["ShowViewPos", "ShowDepth"])
+def test_position_and_distance_views_allocate_only_depth(res, view):
+    """Positions and distances are rebuilt from the depth, as the techniques
+    rebuild them: no view needs the position surface."""
+    assert _mrt_surfaces(res.plan(f"SSAO/GBuffer/{view}", (64, 48))) == [False, False, True]
 
 
 def test_front_faces_win_depth_ties(res, cornell):
