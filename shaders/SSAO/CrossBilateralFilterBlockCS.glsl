@@ -30,11 +30,10 @@
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
 
 uniform sampler2D sAccessibility;    // occlusion (X) or the X dispatch's result (Y)
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: the centre's normal
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
 uniform vec2 cDirection;             // (1, 0) or (0, 1)
 uniform float cSpatialSigma;         // pixels, default 3
 layout(binding = 3, r32f) writeonly uniform image2D iFiltered;
@@ -72,14 +71,14 @@ void main()
         // written out: Mesa keeps a loop of this size a loop, and a window
         // indexed by a loop counter lives in memory, not registers
 #define LOAD(i) { vec2 uv = uv0 + float(i - 6) * stepUv; \
-            A[i] = textureLod(sAccessibility, uv, 0.0).r; Z[i] = textureLod(sDepth, uv, 0.0).r; }
+            A[i] = textureLod(sAccessibility, uv, 0.0).r; Z[i] = gbufferViewDepth(uv); }
         LOAD(0) LOAD(1) LOAD(2) LOAD(3) LOAD(4) LOAD(5) LOAD(6) LOAD(7) LOAD(8) LOAD(9)
         LOAD(10) LOAD(11) LOAD(12) LOAD(13) LOAD(14) LOAD(15) LOAD(16) LOAD(17) LOAD(18) LOAD(19)
 #undef LOAD
 #define TAP(j, k) { float w = fastExp2(k * k * spatial + logPhotometric(dir * k, Z[j + 6 + int(k)])); \
             sum += w * A[j + 6 + int(k)]; wsum += w; }
 #define PIXEL(j) { ivec2 p = p0 + j * along; float zc = Z[j + 6]; \
-            setupBilateralAt(vec2(p) + 0.5, zc, textureLod(sNormalDepth, uv0 + float(j) * stepUv, 0.0).xyz); \
+            setupBilateralAt(vec2(p) + 0.5, zc, gbufferNormal(uv0 + float(j) * stepUv)); \
             float sum = 0.0; float wsum = 0.0; \
             TAP(j, -6.0) TAP(j, -5.0) TAP(j, -4.0) TAP(j, -3.0) TAP(j, -2.0) TAP(j, -1.0) TAP(j, 0.0) \
             TAP(j, 1.0) TAP(j, 2.0) TAP(j, 3.0) TAP(j, 4.0) TAP(j, 5.0) TAP(j, 6.0) \

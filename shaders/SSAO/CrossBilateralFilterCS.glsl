@@ -27,11 +27,10 @@
 layout(local_size_x = 64, local_size_y = 4, local_size_z = 1) in;
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
 
 uniform sampler2D sAccessibility;    // occlusion (X) or the X dispatch's result (Y)
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: the centre's normal
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z
 uniform vec2 cDirection;             // (1, 0) or (0, 1)
 uniform float cSpatialSigma;         // pixels, default 3
 layout(binding = 3, r32f) writeonly uniform image2D iFiltered;
@@ -73,15 +72,14 @@ void main()
         for (int i = lx; i < SPAN; i += TILE) {
             vec2 uv = (vec2((start - APRON + i) * along + line * across) + 0.5) * gInvViewport;
             shA[ly][i] = textureLod(sAccessibility, uv, 0.0).r;
-            shZ[ly][i] = textureLod(sDepth, uv, 0.0).r;
+            shZ[ly][i] = gbufferViewDepth(uv);
         }
         barrier();
 
         ivec2 p = (start + lx) * along + line * across;
         int c = lx + APRON;
         float zc = shZ[ly][c];
-        // the G-buffer's normal, surface 0's xyz
-        setupBilateralAt(vec2(p) + 0.5, zc, textureLod(sNormalDepth, (vec2(p) + 0.5) * gInvViewport, 0.0).xyz);
+        setupBilateralAt(vec2(p) + 0.5, zc, gbufferNormal((vec2(p) + 0.5) * gInvViewport));
         float sum = 0.0;
         float wsum = 0.0;
 #define TAP(k) { float w = fastExp2(k * k * spatial + logPhotometric(dir * k, shZ[ly][c + int(k)])); \

@@ -31,6 +31,8 @@ uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz, depth w
 vec3 gbufferNormal(vec2 uv) { return textureLod(sNormalDepth, uv, 0.0).xyz; }
 
 // ---- the point under the fragment --------------------------------------
+// (a compute shader, SSAO_COMPUTE, has no fragment: it uses the API above)
+#ifndef SSAO_COMPUTE
 
 struct SurfacePoint {
     vec2 uv;         // the fragment's texture coordinate
@@ -65,5 +67,6 @@ bool shadingPoint(SurfacePoint sp, out float r, out vec3 v, out vec3 n)
     n = facingNormal(sp.stored, v, sp.face);
     return true;
 }
+#endif
 
 #endif

@@ -92,7 +92,8 @@ def _gbuffer_surface_units(library):
     for mat in library.materials.values():
         for tech in mat.techniques:
             for ps in tech.passes:
-                ref = ps.programs.get("fragment")
+                # a compute pass's program reads the G-buffer as well
+                ref = ps.programs.get("fragment") or ps.programs.get("compute")
                 for i, tu in enumerate(ps.texture_units):
                     cref = tu.compositor_ref if tu.content_type == "compositor" else None
                     if cref is not None and cref.compositor == "SSAO/GBuffer" \
@@ -107,7 +108,7 @@ def test_materials_bind_the_gbuffer_to_the_decode_api(library):
     position surface (every reader rebuilds it from the depth)."""
     seen = 0
     for name, ps, ref, unit, mrt in _gbuffer_surface_units(library):
-        assert ref is not None, f"{name}: a G-buffer unit without a fragment program"
+        assert ref is not None, f"{name}: a G-buffer unit without a fragment or compute program"
         prog = library.programs[ref.name]
         samplers = {p.values[0]: p.name for p in list(prog.default_params) + list(ref.params)
                     if p.kind == "named" and p.type == "int"}

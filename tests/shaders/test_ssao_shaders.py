@@ -11,8 +11,10 @@ from ssao_harness import SHADER_DIR, camera_uniforms, depth_texture, shader_sour
 from ssao_scenes import CORNELL_CAMERA, facing_plane, render, room
 
 FRAGMENTS = sorted(p.name for p in SHADER_DIR.glob("*FP.glsl") if p.name != "GBufferFP.glsl")
-#: Stages (a #version line first) and includes (shared code, no #version).
-STAGES = sorted(p.name for p in SHADER_DIR.glob("*.glsl") if p.name.endswith(("FP.glsl", "VP.glsl")))
+#: Stages (a #version line first: fragment, vertex and compute programs) and
+#: includes (shared code, no #version).
+STAGES = sorted(p.name for p in SHADER_DIR.glob("*.glsl")
+                if p.name.endswith(("FP.glsl", "VP.glsl", "CS.glsl")))
 INCLUDES = sorted(p.name for p in SHADER_DIR.glob("*.glsl") if p.name not in STAGES)
 #: Shaders that rebuild positions from the depth surface: they must use the
 #: shared conventions of SSAOCommon.glsl, not copies.
@@ -29,6 +31,8 @@ VARIANTS = {
     "SSAO_FILTER_DEPTH_DIFFERENCE": [1],
     # the plain estimator and the fast form (test_ssao_unrolled compares them)
     "SSAO_UNROLLED": [0, 1],
+    # the cross-bilateral kernel's half width (SSAO/Post/CrossBilateralFilter7: 3)
+    "SSAO_CBF_RADIUS": [3, 4, 5],
 }
 
 #: The paper each technique's header must cite (by first author).
@@ -60,7 +64,9 @@ def _header(name: str) -> str:
 def test_every_shader_is_glsl_330_core():
     assert len(STAGES) >= 18
     for name in STAGES:
-        assert (SHADER_DIR / name).read_text().splitlines()[0] == "#version 330 core", name
+        # compute programs are GL 4.3's
+        version = "#version 430 core" if name.endswith("CS.glsl") else "#version 330 core"
+        assert (SHADER_DIR / name).read_text().splitlines()[0] == version, name
 
 
 @pytest.mark.parametrize("name", INCLUDES)
