@@ -22,6 +22,9 @@ Questions:
   addressing (the edge-aware filters bind the occlusion with border 0).
 * ``red``: what an RG32F occlusion costs the filters that read red only
   (NoFilter's 1 fetch, BoxFilter's 25), written to RGBA8 as the output.
+* ``compute``: the bilateral's 13 taps in a fragment pass against compute
+  dispatches: fetching every tap, reading a tile from shared memory, and
+  8 pixels per invocation from a window in registers (issue 14).
 
 Not a test: nothing here asserts a speed.
 """
@@ -29,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 
 import moderngl
@@ -144,8 +148,59 @@ def cases_red() -> Cases:
     }
 
 
+_CS_HEAD = """#version 430 core
+layout(local_size_x = {lx}, local_size_y = {ly}) in;
+#define BLOCK {block}
+uniform sampler2D sA;
+uniform vec2 cInv;
+layout(binding = 0, r32f) writeonly uniform image2D img;
+"""
+
+
+def _compute(lx: int, ly: int, body: str, block: int = 1, shared: str = "") -> str:
+    return (_CS_HEAD.format(lx=lx, ly=ly, block=block) + shared
+            + "void main() {\n" + body + "}\n")
+
+
+def cases_compute() -> Cases:
+    """The cross-bilateral filter's 13 taps of R32F along x: a fragment pass
+    against compute dispatches (64x4 invocations) fetching each tap, reading
+    it from a tile loaded once into shared memory (76x4 texels, a barrier),
+    and filtering 8 pixels per invocation from a 20-texel window in
+    registers (20 fetches for 8 pixels)."""
+    ks = range(-6, 7)
+    frag = [f"acc += textureLod(sA, uv0 + vec2({k}.0, 0.0) * cInv, 0.0).r;" for k in ks]
+    at = "    ivec2 p = ivec2(gl_GlobalInvocationID.xy); vec2 uv0 = (vec2(p) + 0.5) * cInv;\n"
+    fetch = at + "    float acc = 0.0;\n" + "".join(
+        f"    acc += textureLod(sA, uv0 + vec2({k}.0, 0.0) * cInv, 0.0).r;\n" for k in ks) \
+        + "    imageStore(img, p, vec4(acc));\n"
+    tile = ("    int lx = int(gl_LocalInvocationID.x), ly = int(gl_LocalInvocationID.y);\n"
+            "    int x0 = int(gl_WorkGroupID.x) * 64 - 6;\n"
+            "    int y = int(gl_WorkGroupID.y) * 4 + ly;\n"
+            "    for (int i = lx; i < 76; i += 64)\n"
+            "        sh[ly][i] = textureLod(sA, (vec2(x0 + i, y) + 0.5) * cInv, 0.0).r;\n"
+            "    barrier();\n"
+            "    float acc = 0.0;\n"
+            + "".join(f"    acc += sh[ly][lx + 6 + ({k})];\n" for k in ks)
+            + "    imageStore(img, ivec2(x0 + 6 + lx, y), vec4(acc));\n")
+    loads = "".join(f"    v[{i}] = textureLod(sA, uv0 + vec2({i - 6}.0, 0.0) * cInv, 0.0).r;\n"
+                    for i in range(20))
+    outs = "".join("    { float acc = 0.0;" + "".join(f" acc += v[{j + 6 + k}];" for k in ks)
+                   + f" imageStore(img, p + ivec2({j}, 0), vec4(acc)); }}\n" for j in range(8))
+    block = ("    ivec2 p = ivec2(gl_GlobalInvocationID.xy) * ivec2(8, 1);\n"
+             "    vec2 uv0 = (vec2(p) + 0.5) * cInv;\n    float v[20];\n" + loads + outs)
+    return {
+        "fragment: 13 taps": (_shader(frag), {"sA": (1, False)}, 1),
+        "compute: 13 fetched taps": (_compute(64, 4, fetch), {"sA": (1, False)}, 1),
+        "compute: 13 taps from shared memory": (
+            _compute(64, 4, tile, shared="shared float sh[4][76];\n"), {"sA": (1, False)}, 1),
+        "compute: blocks of 8 from registers": (_compute(8, 8, block, block=8),
+                                                {"sA": (1, False)}, 1),
+    }
+
+
 QUESTIONS = {"pair": cases_pair, "linear": cases_linear, "address": cases_address,
-             "red": cases_red}
+             "red": cases_red, "compute": cases_compute}
 
 
 class _Case:
@@ -153,7 +208,15 @@ class _Case:
                  target_comps: int, rng: np.random.Generator) -> None:
         w, h = size
         self.ctx = ctx
-        self.prog = ctx.program(vertex_shader=_VS, fragment_shader=source)
+        self.compute = "local_size_x" in source
+        if self.compute:
+            # as many groups as cover the target, each invocation BLOCK pixels wide
+            lx, ly = (int(v) for v in re.findall(r"local_size_[xy] = (\d+)", source))
+            block = int(re.search(r"#define BLOCK (\d+)", source).group(1))
+            self.groups = (-(-w // (lx * block)), -(-h // ly), 1)
+            self.prog = ctx.compute_shader(source)
+        else:
+            self.prog = ctx.program(vertex_shader=_VS, fragment_shader=source)
         self.prog["cInv"].value = (1.0 / w, 1.0 / h)
         self.textures = []
         self.samplers = []
@@ -171,12 +234,15 @@ class _Case:
         # 4 components: RGBA8, as the chain's output; else float
         self.target = ctx.texture((w, h), target_comps, dtype="f1" if target_comps == 4 else "f4")
         self.fbo = ctx.framebuffer([self.target])
-        self.vao = ctx.vertex_array(self.prog, [])
+        self.vao = None if self.compute else ctx.vertex_array(self.prog, [])
 
     def ms(self) -> float:
         ctx = self.ctx
         for unit, smp in enumerate(self.samplers):
             smp.use(unit)
+        if self.compute:
+            self.target.bind_to_image(0, read=False, write=True)
+            return finished_ms(ctx, lambda: self.prog.run(*self.groups))
         self.fbo.use()
         return finished_ms(ctx, lambda: self.vao.render(moderngl.TRIANGLES, vertices=3))
 
@@ -184,7 +250,8 @@ class _Case:
         for unit, smp in enumerate(self.samplers):
             smp.clear(unit)
         for obj in [self.vao, self.fbo, self.target, self.prog] + self.samplers + self.textures:
-            obj.release()
+            if obj is not None:
+                obj.release()
 
 
 def measure(glctx, size, question: str, repeat: int) -> dict[str, float]:
