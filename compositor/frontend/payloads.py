@@ -37,6 +37,9 @@ class ResolvedProgram:
     #: default_params of the program followed by the ref's params (later wins).
     params: list[ParamDef] = field(default_factory=list)
     ref_loc: SourceLoc | None = None
+    #: Made for a pass without programs (:mod:`compositor.ffp`), as OGRE's
+    #: RTSS makes them: they see what OGRE's own programs see (v = 0 at the top).
+    generated: bool = False
 
 
 @dataclass

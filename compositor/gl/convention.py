@@ -15,9 +15,11 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
     reads the quad's ``vertex``, is not one of the project's own shaders
     (``shaders/`` of the package) and does not declare
     ``#pragma compositor_convention(gl)`` (the project's quad programs declare
-    it, so copies of them elsewhere keep GL's convention too). OGRE's own quad
-    programs, and any written for OGRE, run unchanged and see what OGRE gives
-    them.
+    it, so copies of them elsewhere keep GL's convention too); or is generated
+    for a pass without programs (OGRE's RTSS makes those in OGRE, so an image
+    on a fixed-function quad is upright in a graph of such quads alone).
+    OGRE's own quad programs, and any written for OGRE, run unchanged and see
+    what OGRE gives them.
 
     In OGRE's convention every render target except the output is stored top
     row first: passes into them get a projection with y negated and their
@@ -31,6 +33,8 @@ def uses_ogre_convention(graph: RenderGraph, catalog: Catalog) -> bool:
             prog = rp.programs.get("vertex")
             if prog is None:
                 continue
+            if prog.generated:
+                return True              # OGRE's RTSS made it: OGRE's convention
             try:
                 rf = catalog.find_file(prog.source, prog.group, prog.defn.loc,
                                        what="program source")

@@ -59,3 +59,17 @@ def test_fixed_function_material_looks_as_ogre_draws_it(res, ref, mesh, material
     expected = np.asarray(Image.open(REFS / ref).convert("RGB"), np.float64) / 255.0
     got = psnr(image, expected)
     assert got > floor, f"{ref}: {got:.2f} dB (floor {floor} dB)"
+
+
+@pytest.mark.skipif(not (MEDIA / "models").is_dir(), reason=f"OGRE's media are not at {MEDIA}")
+def test_a_graph_of_generated_quads_alone_shows_an_image_as_ogre_does(res):
+    # FFP/ShowUpQuad's only pass is a fixed-function render_quad of an image
+    # that says which way is up: OGRE draws it upright (v = 0 at the top)
+    from PIL import Image
+    cam = Camera(position=(0, 5, 20), target=(0, 5, 0), fovy=45, near=0.1, far=400)
+    scene = load_mesh(MEDIA / "models" / "cornell.mesh", cam, material="FFP/BaseWhite")
+    with res.compile(["FFP/ShowUpQuad"], SIZE) as g:
+        image = g.render(scene, time=0.0).image
+    expected = np.asarray(Image.open(REFS / "quad_ShowUp.png").convert("RGB"),
+                          np.float64) / 255.0
+    np.testing.assert_array_equal(np.round(image[..., :3] * 255), np.round(expected * 255))
