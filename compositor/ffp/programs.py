@@ -80,6 +80,10 @@ class FfpPrograms:
 
     vertex: GpuProgramDef
     fragment: GpuProgramDef
+    #: The texture units whose texel the fragment stage reads: a unit whose
+    #: colour and alpha operations take only manual colours, the diffuse,
+    #: specular or current colour samples nothing, and needs no texture.
+    samples: frozenset[int] = frozenset()
 
 
 def shader_group() -> ResourceGroup:
@@ -169,8 +173,11 @@ def generate(material: MaterialDef, p: PassDef, scheme: str = "") -> FfpPrograms
         raise _unsupported(name, f"{len(units)} texture units (at most {MAX_UNITS})",
                            units[MAX_UNITS].loc)
     uv_sets = 0
+    samples = set()
     for k, tu in enumerate(units):
         uv_sets = max(uv_sets, _unit(name, k, tu, vdefs, fdefs, vparams, fparams) + 1)
+        if f"FFP_SAMPLER{k}" in fdefs:
+            samples.add(k)
     for d in (vdefs, fdefs):
         d["FFP_UNITS"] = str(len(units))
     vdefs["FFP_UV_SETS"] = str(uv_sets)
@@ -187,7 +194,8 @@ def generate(material: MaterialDef, p: PassDef, scheme: str = "") -> FfpPrograms
         GpuProgramDef(f"{tag}_vp", "vertex", ("glsl",), source=VERTEX_SOURCE,
                       default_params=vparams, defines=vdefs, origin=origin, loc=p.loc),
         GpuProgramDef(f"{tag}_fp", "fragment", ("glsl",), source=FRAGMENT_SOURCE,
-                      default_params=fparams, defines=fdefs, origin=origin, loc=p.loc))
+                      default_params=fparams, defines=fdefs, origin=origin, loc=p.loc),
+        frozenset(samples))
 
 
 def _check_pass_state(p: PassDef, material: str) -> None:
@@ -300,8 +308,20 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
     fdefs[f"FFP_MANUAL1_{k}"] = _vec4(manual1)
     fdefs[f"FFP_MANUAL2_{k}"] = _vec4(manual2)
     fdefs[f"FFP_FACTOR{k}"] = _vec4(factor)
-    fparams.append(_named(f"ffpTex{k}", "int", (k,), loc))
+    if _reads_texel(cop, c1, c2) or _reads_texel(aop, a1, a2):
+        fparams.append(_named(f"ffpTex{k}", "int", (k,), loc))
+    else:
+        # nothing of the texel is used: no sampler, so a unit without a
+        # texture (manual colours only) is no missing texture
+        del fdefs[f"FFP_SAMPLER{k}"]
+        fdefs[f"FFP_LOOKUP{k}"] = "ffpNoTexel"
     return tu.tex_coord_set
+
+
+def _reads_texel(op: str, src1: str, src2: str) -> bool:
+    """Whether a colour or alpha operation of a unit uses its texel."""
+    used = {"source1": (src1,), "source2": (src2,)}.get(op, (src1, src2))
+    return "src_texture" in used or op == "blend_texture_alpha"
 
 
 def _op_ex(values: tuple[str, ...]) -> tuple[str, str, str, tuple[float, ...]]:

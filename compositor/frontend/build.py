@@ -481,8 +481,10 @@ class _Emitter:
             if len(rp.units) > self.limits.max_texture_units:
                 raise GraphError(f"material '{material}' uses {len(rp.units)} texture units; "
                                  f"this GL has {self.limits.max_texture_units}", rp.defn.loc)
+            fragment = rp.programs.get("fragment")
+            sampled = fragment.samples if fragment is not None else None
             for u in rp.units:
-                if u.kind == "none":
+                if u.kind == "none" and (sampled is None or u.unit in sampled):
                     what = ("is an image with no texture (stores into it are lost)"
                             if ComputePass.is_image(u) else "has no texture (it samples black)")
                     self._ignored(f"material '{material}': texture unit {u.unit} {what}", u.loc)

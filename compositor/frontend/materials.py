@@ -107,7 +107,8 @@ def _generated(catalog: Catalog, material: MaterialDef, p: PassDef, scheme: str
     if ffp.FFP_GROUP not in catalog.groups:
         catalog.groups[ffp.FFP_GROUP] = ffp.shader_group()
     return {d.stage: ResolvedProgram(d.stage, d, d.name, d.source or "", ffp.FFP_GROUP,
-                                     list(d.default_params), p.loc, generated=True)
+                                     list(d.default_params), p.loc, generated=True,
+                                     samples=progs.samples)
             for d in (progs.vertex, progs.fragment)}
 
 

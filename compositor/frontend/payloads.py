@@ -40,6 +40,9 @@ class ResolvedProgram:
     #: Made for a pass without programs (:mod:`compositor.ffp`), as OGRE's
     #: RTSS makes them: they see what OGRE's own programs see (v = 0 at the top).
     generated: bool = False
+    #: The texture units a generated program reads; None: any (GLSL of a
+    #: script, whose reads are not worked out).
+    samples: frozenset[int] | None = None
 
 
 @dataclass

@@ -130,6 +130,9 @@ vec4 ffpLookup2D(sampler2D s, vec3 uv)
     return texture(s, uv.xy);
 }
 
+// A unit whose operations use nothing of its texel has no sampler.
+#define ffpNoTexel(s, uv) vec4(0.0)
+
 vec4 ffpStage(int cop, int cs1, int cs2, int aop, int as1, int as2, vec4 texel, vec4 current,
               vec4 diffuse, vec4 specular, vec4 manual1, vec4 manual2, vec2 factor)
 {
@@ -143,19 +146,27 @@ vec4 ffpStage(int cop, int cs1, int cs2, int aop, int as1, int as2, vec4 texel, 
 }
 
 #if FFP_UNITS > 0
+#ifdef FFP_SAMPLER0
 uniform FFP_SAMPLER0 ffpTex0;
+#endif
 in vec3 ffpUV0;
 #endif
 #if FFP_UNITS > 1
+#ifdef FFP_SAMPLER1
 uniform FFP_SAMPLER1 ffpTex1;
+#endif
 in vec3 ffpUV1;
 #endif
 #if FFP_UNITS > 2
+#ifdef FFP_SAMPLER2
 uniform FFP_SAMPLER2 ffpTex2;
+#endif
 in vec3 ffpUV2;
 #endif
 #if FFP_UNITS > 3
+#ifdef FFP_SAMPLER3
 uniform FFP_SAMPLER3 ffpTex3;
+#endif
 in vec3 ffpUV3;
 #endif
 

@@ -280,3 +280,10 @@ def test_many_states_at_once_compile_and_draw(res):
         img = g.render(scene, time=1.0).image
     centre = img[16, 16]
     assert np.all(np.isfinite(img)) and not np.allclose(centre, scene.background, atol=1e-3)
+
+
+def test_a_unit_of_manual_colours_needs_no_texture(res):
+    # no texture and no --allow-ignored: the unit samples nothing
+    img = quad(res, "FFP/ManualOnly")
+    np.testing.assert_allclose(img, np.broadcast_to((1.0, 0.5, 0.25, 0.75), img.shape),
+                               atol=1e-6)
