@@ -42,6 +42,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--size", default="800x600")
     ap.add_argument("--chain", default="", help="compositors, comma-separated")
     ap.add_argument("--location", action="append", default=[], type=Path)
+    ap.add_argument("--time", type=float, default=None,
+                    help="the controllers' time at the frame written (seconds; frozen at 0 "
+                         "for 0): animated textures at a fixed time")
+    ap.add_argument("--shader-cache", type=Path, default=None,
+                    help="write the programs OGRE's RTSS generates into this folder")
+    ap.add_argument("--fog", default="",
+                    help="scene fog MODE,R,G,B,DENSITY,START,END (MODE linear|exp|exp2)")
     ap.add_argument("-o", "--output", type=Path, required=True)
     args = ap.parse_args(argv)
     import Ogre
@@ -97,9 +104,25 @@ def main(argv: list[str] | None = None) -> int:
     win.resize(w, h)
     scn = root.createSceneManager()
     Ogre.RTShader.ShaderGenerator.getSingleton().addSceneManager(scn)
+    if args.shader_cache:
+        args.shader_cache.mkdir(parents=True, exist_ok=True)
+        Ogre.RTShader.ShaderGenerator.getSingleton().setShaderCachePath(
+            str(args.shader_cache.resolve()) + "/")
     handler = SchemeHandler()
     Ogre.MaterialManager.getSingleton().addListener(handler)
     light_scene(Ogre, scn)
+    if args.fog:
+        mode, *v = args.fog.split(",")
+        r, g, b, density, start, end = (float(x) for x in v)
+        modes = {"linear": Ogre.FOG_LINEAR, "exp": Ogre.FOG_EXP, "exp2": Ogre.FOG_EXP2}
+        scn.setFog(modes[mode], Ogre.ColourValue(r, g, b), density, start, end)
+    controllers = Ogre.ControllerManager.getSingleton()
+    if args.time is not None:
+        # a first frame at time 0 loads the materials (their controllers
+        # start then), one frame steps the controllers by --time, and the
+        # frames after it stand still, so the image read back (the window's
+        # last or last-but-one frame) is at --time exactly
+        controllers.setTimeFactor(0.0)
     ent = scn.createEntity(args.mesh)
     if args.material:
         ent.setMaterialName(args.material)
@@ -122,7 +145,12 @@ def main(argv: list[str] | None = None) -> int:
     for name in filter(None, args.chain.split(",")):
         cm.addCompositor(vp, name)
         cm.setCompositorEnabled(vp, name, True)
-    for _ in range(3):
+    for frame in range(4 if args.time else 3):
+        if args.time and frame == 1:
+            controllers.setFrameDelay(args.time)
+        elif args.time and frame == 2:
+            controllers.setFrameDelay(0.0)
+            controllers.setTimeFactor(0.0)
         root.renderOneFrame()
     args.output.parent.mkdir(parents=True, exist_ok=True)
     win.writeContentsToFile(str(args.output))

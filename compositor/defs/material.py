@@ -180,6 +180,14 @@ def _check_wave(p: Prop, c: Ctx) -> None:
     check_numbers(2)(p, c)
 
 
+def _wave_xform(t: TextureUnitDef, p: Prop, c: Ctx) -> None:
+    # OGRE adds one effect per line (a later line of the same transform type
+    # replaces the earlier): all are kept, six values each, in script order
+    _check_wave(p, c)
+    t.attributes["wave_xform"] = (t.attributes.get("wave_xform", ())
+                                  + tuple(v.value for v in p.values))
+
+
 TEXTURE_UNIT = KeywordTable("texture_unit", {
     **SAMPLER_KEYWORDS,
     "texture": Keyword(_texture, 1, 5, "FILE [TYPE] [MIPMAPS] [PIXEL_FORMAT] [gamma]"),
@@ -202,7 +210,7 @@ TEXTURE_UNIT = KeywordTable("texture_unit", {
     "rotate": keep(1, 1, "DEGREES", check_numbers()),
     "rotate_anim": keep(1, 1, "TURNS_PER_SECOND", check_numbers()),
     "scale": keep(2, 2, "U V", check_numbers()),
-    "wave_xform": keep(6, 6, "TYPE WAVE BASE FREQUENCY PHASE AMPLITUDE", _check_wave),
+    "wave_xform": Keyword(_wave_xform, 6, 6, "TYPE WAVE BASE FREQUENCY PHASE AMPLITUDE"),
     "transform": keep(16, 16, "16 numbers", check_numbers()),
     "unordered_access_mip": Keyword(_unordered_access_mip, 1, 1, "MIP"),
 }, objects=("texture_source",))

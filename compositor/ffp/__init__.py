@@ -12,7 +12,7 @@ states is one program text, compiled once by the executor's program cache.
 What it does not emulate is an :class:`Unsupported` naming the property at
 its script line.
 """
-from compositor.ffp.programs import (FFP_GROUP, FfpPrograms, Unsupported, generate,
+from compositor.ffp.programs import (FFP_GROUP, FfpPrograms, Unsupported, anim_frames, generate,
                                      shader_group)
 
-__all__ = ["FFP_GROUP", "FfpPrograms", "Unsupported", "generate", "shader_group"]
+__all__ = ["FFP_GROUP", "FfpPrograms", "Unsupported", "anim_frames", "generate", "shader_group"]

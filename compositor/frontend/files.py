@@ -11,6 +11,7 @@ from typing import Iterator, Mapping
 from compositor.defs.model import MaterialDef, TextureUnitDef
 from compositor.errors import ResourceNotFound, ScriptError, SourceLoc
 from compositor.frontend.catalog import Catalog
+from compositor.ffp.programs import anim_frames
 from compositor.frontend.cubemaps import cube_face_files
 # the languages the executor runs: OGRE never opens the source of a program
 # whose language its render system does not support (an HLSL one on GL)
@@ -42,7 +43,7 @@ def missing_files(libraries: Mapping[str, Library],
                 faces = None
                 if unit.texture_type == "cubic":       # as the graph looks them up
                     faces = cube_face_files(unit)
-                for name in faces or [unit.texture]:
+                for name in faces or anim_frames(unit) or [unit.texture]:
                     out.extend(_check(catalog, seen, name, group,
                                       "cube map face" if faces else "texture", loc))
     return result

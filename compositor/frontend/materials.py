@@ -19,6 +19,7 @@ from typing import Callable
 from compositor.defs.model import (GpuProgramDef, MaterialDef, PassDef, ProgramRefDef,
                                    TechniqueDef, TextureUnitDef)
 from compositor import textures as generated_textures
+from compositor.ffp.programs import anim_frames
 from compositor.errors import GraphError, ResourceNotFound, SourceLoc
 from compositor.frontend.catalog import Catalog
 from compositor.frontend.cubemaps import cube_face_files
@@ -108,7 +109,7 @@ def _generated(catalog: Catalog, material: MaterialDef, p: PassDef, scheme: str
         catalog.groups[ffp.FFP_GROUP] = ffp.shader_group()
     return {d.stage: ResolvedProgram(d.stage, d, d.name, d.source or "", ffp.FFP_GROUP,
                                      list(d.default_params), p.loc, generated=True,
-                                     samples=progs.samples)
+                                     samples=progs.samples, frames=progs.frames)
             for d in (progs.vertex, progs.fragment)}
 
 
@@ -190,6 +191,12 @@ def resolve_material(catalog: Catalog, name: str, scheme: str, loc: SourceLoc | 
         rp = ResolvedPass(material, tech, i, p, progs)
         for unit, tu in enumerate(p.texture_units):
             rp.units.append(_resolve_unit(catalog, material, unit, tu, group, resolve_ref))
+        fragment = progs.get("fragment")
+        for k, name in fragment.frames if fragment is not None else ():
+            # an animated texture's later frames, each on a unit of its own
+            tu = replace(p.texture_units[k], attributes={}, texture=name)
+            rp.units.append(_resolve_unit(catalog, material, len(rp.units), tu, group,
+                                          resolve_ref))
         out.append(rp)
     return out
 
@@ -209,6 +216,9 @@ def _resolve_unit(catalog: Catalog, material: MaterialDef, unit: int, tu: Textur
                   group: str, resolve_ref: CompositorRefResolver | None) -> UnitBinding:
     if tu.sampler_ref:
         tu = _with_sampler(catalog, material, tu)
+    frames = anim_frames(tu)
+    if frames:
+        tu = replace(tu, texture=frames[0])     # OGRE's first frame (NAME_0.EXT)
     if tu.content_type == "compositor":
         if resolve_ref is None:
             raise GraphError(f"material '{material.name}' samples a compositor texture, which "

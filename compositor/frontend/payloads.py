@@ -43,6 +43,9 @@ class ResolvedProgram:
     #: The texture units a generated program reads; None: any (GLSL of a
     #: script, whose reads are not worked out).
     samples: frozenset[int] | None = None
+    #: A generated program's animated-texture frames beyond the first, as
+    #: (unit, file): bound in order to the texture units after the pass's own.
+    frames: tuple[tuple[int, str], ...] = ()
 
 
 @dataclass

@@ -63,6 +63,7 @@ class FrameValues:
     frame_time: float = 0.0
     light: object = None           # compositor.scene.model.Light
     ambient: tuple[float, float, float] = (0.2, 0.2, 0.2)
+    fog: object = None             # compositor.scene.model.Fog
     _cache: dict = field(default_factory=dict)
 
     def matrices(self, aspect: float) -> tuple[np.ndarray, np.ndarray]:
@@ -190,6 +191,15 @@ def _cycle(key: AutoKey, default: float) -> float:
     return x if x > 0 else default
 
 
+def _fog_params(fog) -> tuple[float, float, float, float]:
+    """OGRE's ``fog_params``: density, start, end, 1 / (end - start) (0 when
+    start = end)."""
+    if fog is None:
+        return (0.001, 0.0, 1.0, 1.0)
+    span = fog.end - fog.start
+    return (fog.density, fog.start, fog.end, 1.0 / span if span else 0.0)
+
+
 def _cam(key: AutoKey, f: FrameValues):
     return f.camera
 
@@ -223,6 +233,8 @@ _FRAME: dict[str, Callable[[AutoKey, FrameValues], object]] = {
     "frame_time": lambda k, f: f.frame_time * (k.extra[0] if k.extra else 1.0),
     "fps": lambda k, f: 1.0 / f.frame_time if f.frame_time > 0 else 0.0,
     "ambient_light_colour": lambda k, f: _colour(f.ambient),
+    "fog_colour": lambda k, f: _colour(f.fog.colour if f.fog is not None else (1, 1, 1)),
+    "fog_params": lambda k, f: _fog_params(f.fog),
     "light_position": lambda k, f: _light_position(k, f, False),
     "light_position_object_space": lambda k, f: _light_position(k, f, False),
     "light_position_view_space": lambda k, f: _light_position(k, f, True),

@@ -182,7 +182,8 @@ class Executor:
         self._last_frame_t = now
         fv = FrameValues(camera, time=(now - self._t0) if time_s is None else float(time_s),
                          frame_time=frame_time, light=getattr(scene, "light", None),
-                         ambient=tuple(getattr(scene, "ambient", (0.2, 0.2, 0.2))))
+                         ambient=tuple(getattr(scene, "ambient", (0.2, 0.2, 0.2))),
+                         fog=getattr(scene, "fog", None))
         fs = self._frame
         fs.background = tuple(scene.background)
         fs.auto_values = self.autos.compute(fv)

@@ -96,12 +96,17 @@ class SceneDraws:
             full = (1 << n) - 1
             defines = ({"COMPOSITOR_MRT_MASK": str(p.mrt_mask)}
                        if n > 1 and p.mrt_mask != full else None)
+            fog = _FOG_MODES.get(getattr(getattr(scene, "fog", None), "mode", "none"), 0)
+            if fog:
+                # the scene's fog mode picks the fog formula of generated
+                # programs, as OGRE's RTSS bakes the scene manager's mode in
+                defines = {**(defines or {}), "COMPOSITOR_FOG_MODE": str(fog)}
             stencil = renderstate.stencil_state(sp.stencil) if sp.stencil is not None else None
             for mi, mesh in enumerate(scene.meshes):
                 material = self._material(scene, mesh.name, mesh.material, p)
                 geometry = pc.geometry("scene", p)
-                key = (material, sp.scheme, p.mrt_mask if defines else -1, target, has_depth,
-                       geometry)
+                key = (material, sp.scheme, p.mrt_mask if defines else -1, fog, target,
+                       has_depth, geometry)
                 passes = cache.get(key)
                 if passes is None:
                     passes = []
@@ -151,6 +156,12 @@ class SceneDraws:
         self._scene_key = None
 
 
+#: Scene fog modes, as compositor/ffp and shaders/FFP code them (FFP_FOG_MODE).
+_FOG_MODES = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
+
+
 def scene_key(scene: Scene) -> tuple:
-    """Changes when meshes are added, removed, replaced or re-materialed."""
-    return tuple((id(m), id(m.vertices), m.material) for m in scene.meshes)
+    """Changes when meshes are added, removed, replaced or re-materialed, or
+    the fog mode changes."""
+    return (tuple((id(m), id(m.vertices), m.material) for m in scene.meshes),
+            getattr(getattr(scene, "fog", None), "mode", "none"))

@@ -55,6 +55,21 @@ class Light:
     specular: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
+@dataclass(frozen=True)
+class Fog:
+    """The scene's fog, as OGRE's SceneManager::setFog: passes without
+    programs blend towards ``colour`` by the distance from the eye (``linear``
+    from ``start`` to ``end``, ``exp`` and ``exp2`` by ``density``), unless
+    their ``fog_override`` says otherwise. Read by the auto constants
+    ``fog_colour`` and ``fog_params``."""
+
+    mode: Literal["none", "linear", "exp", "exp2"] = "none"
+    colour: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    density: float = 0.001
+    start: float = 0.0
+    end: float = 1.0
+
+
 @dataclass
 class Scene:
     name: str
@@ -64,6 +79,7 @@ class Scene:
     source: str = ""              # file it came from, for messages and cache keys
     light: Light = field(default_factory=Light)
     ambient: tuple[float, float, float] = (0.2, 0.2, 0.2)
+    fog: Fog = field(default_factory=Fog)
     #: What loading left out on purpose (an OGRE mesh's skeleton), for listings.
     notes: list[str] = field(default_factory=list)
 

@@ -10,8 +10,9 @@
 //    added after texturing); without lighting, white (or the vertex colour);
 // 2. each texture unit combines its texel with that colour (colour_op,
 //    colour_op_ex, alpha_op_ex);
-// 3. alpha_rejection discards;
-// 4. a G-buffer pass (rtshader_system lighting_stage gbuffer) writes its
+// 3. fog (fog_override, or the scene's) blends towards the fog colour;
+// 4. alpha_rejection discards;
+// 5. a G-buffer pass (rtshader_system lighting_stage gbuffer) writes its
 //    layouts instead of the colour.
 
 #ifdef FFP_VIEW_SPACE
@@ -124,10 +125,22 @@ vec4 ffpSource(int src, vec4 texel, vec4 current, vec4 diffuse, vec4 specular, v
 // and FFP_FACTORk (colour, alpha), as OGRE's RTSS writes them into its code.
 #define FFP_APPLY_UNIT(k, lookup) { vec4 t = lookup(ffpTex##k, ffpUV##k); current = ffpStage(FFP_OP##k, t, current, diffuse, specular, FFP_MANUAL1_##k, FFP_MANUAL2_##k, FFP_FACTOR##k.xy); }
 
-// 2D units read (u, v) of their coordinate; cube units all three.
+// 1D units read u of their coordinate (a 1D image is a 2D texture of one
+// row here: its first, as OGRE's 1D texture of it), 2D units (u, v); 3D and
+// cube units all three.
+vec4 ffpLookup1D(sampler2D s, vec3 uv)
+{
+    return texture(s, vec2(uv.x, 0.5 / float(textureSize(s, 0).y)));
+}
+
 vec4 ffpLookup2D(sampler2D s, vec3 uv)
 {
     return texture(s, uv.xy);
+}
+
+vec4 ffpLookup3D(sampler3D s, vec3 uv)
+{
+    return texture(s, uv);
 }
 
 // A unit whose operations use nothing of its texel has no sampler.
@@ -145,29 +158,91 @@ vec4 ffpStage(int cop, int cs1, int cs2, int aop, int as1, int as2, vec4 texel, 
     return vec4(c.rgb, a.a);
 }
 
+// anim_texture: frame i > 0 of unit k is the sampler ffpTexk_i (bound by
+// the front end to a texture unit after the pass's own), frame 0 the unit's
+// own; the frame shown is OGRE's texture animator's,
+// int(frames x wrap(t / duration)).
+#ifdef FFP_FRAME_TIME
+uniform float ffpFrameTime;             // time
+#define FFP_FRAME_SAMPLER(k, i) uniform sampler2D ffpTex##k##_##i;
+#define FFP_FRAME_CASE(k, i) if (frame == i) return texture(ffpTex##k##_##i, uv.xy);
+int ffpFrame(float seconds, int frames)
+{
+    float x = ffpFrameTime / seconds;
+    return int((x - floor(x)) * float(frames)) % frames;
+}
+#endif
+
 #if FFP_UNITS > 0
 #ifdef FFP_SAMPLER0
 uniform FFP_SAMPLER0 ffpTex0;
 #endif
 in vec3 ffpUV0;
+#ifdef FFP_FRAMES0
+FFP_FRAME_SAMPLERS0
+vec4 ffpLookupFrames0(sampler2D s, vec3 uv)
+{
+    int frame = ffpFrame(FFP_FRAMETIME0, FFP_FRAMES0);
+    FFP_FRAME_CASES0
+    return texture(s, uv.xy);
+}
+#endif
 #endif
 #if FFP_UNITS > 1
 #ifdef FFP_SAMPLER1
 uniform FFP_SAMPLER1 ffpTex1;
 #endif
 in vec3 ffpUV1;
+#ifdef FFP_FRAMES1
+FFP_FRAME_SAMPLERS1
+vec4 ffpLookupFrames1(sampler2D s, vec3 uv)
+{
+    int frame = ffpFrame(FFP_FRAMETIME1, FFP_FRAMES1);
+    FFP_FRAME_CASES1
+    return texture(s, uv.xy);
+}
+#endif
 #endif
 #if FFP_UNITS > 2
 #ifdef FFP_SAMPLER2
 uniform FFP_SAMPLER2 ffpTex2;
 #endif
 in vec3 ffpUV2;
+#ifdef FFP_FRAMES2
+FFP_FRAME_SAMPLERS2
+vec4 ffpLookupFrames2(sampler2D s, vec3 uv)
+{
+    int frame = ffpFrame(FFP_FRAMETIME2, FFP_FRAMES2);
+    FFP_FRAME_CASES2
+    return texture(s, uv.xy);
+}
+#endif
 #endif
 #if FFP_UNITS > 3
 #ifdef FFP_SAMPLER3
 uniform FFP_SAMPLER3 ffpTex3;
 #endif
 in vec3 ffpUV3;
+#ifdef FFP_FRAMES3
+FFP_FRAME_SAMPLERS3
+vec4 ffpLookupFrames3(sampler2D s, vec3 uv)
+{
+    int frame = ffpFrame(FFP_FRAMETIME3, FFP_FRAMES3);
+    FFP_FRAME_CASES3
+    return texture(s, uv.xy);
+}
+#endif
+#endif
+
+#ifdef FFP_FOG_SCENE
+uniform vec4 ffpFogColour;              // fog_colour
+#ifdef COMPOSITOR_FOG_MODE
+#define FFP_FOG_MODE COMPOSITOR_FOG_MODE
+#define FFP_FOG_COLOUR ffpFogColour
+#endif
+#endif
+#if defined(FFP_FOG_MODE) && FFP_FOG_MODE > 0
+in float ffpFogFactor;                  // 1: no fog (FFP_vp.glsl)
 #endif
 
 #if FFP_GBUFFER > 0
@@ -258,6 +333,10 @@ void main()
     FFP_APPLY_UNIT(3, FFP_LOOKUP3)
 #endif
     current.rgb += specular.rgb;
+#if defined(FFP_FOG_MODE) && FFP_FOG_MODE > 0
+    // after texturing and specular, as OGRE's FFP_Lerp of its fog stage
+    current = mix(FFP_FOG_COLOUR, current, ffpFogFactor);
+#endif
 #ifdef FFP_ALPHA_PASSES
     if (!FFP_ALPHA_PASSES(current.a))
         discard;

@@ -85,9 +85,12 @@ def test_colour_ops_and_their_codes(compile_script):
     assert f.defines["FFP_OP2"] == "12, 1, 4, 1, 1, 4"
     assert f.defines["FFP_FACTOR2"] == "vec4(0.25, 0, 0, 0)"
     assert f.defines["FFP_MANUAL2_2"] == "vec4(0.1, 0.2, 0.3, 0.5)"
-    # samplers are the only parameters: nothing a user would take for a setting
-    assert params(f) == {f"ffpTex{k}": ("int", (k,)) for k in range(3)}
-    assert progs.vertex.defines["FFP_UV2"] == "uv1.xy" and progs.vertex.defines["FFP_UV_SETS"] == "2"
+    # samplers are the only named parameters: nothing a user would take for a
+    # setting (the scene fog's colour is an auto constant)
+    named = {q.name: (q.type, q.values) for q in f.default_params if q.kind == "named"}
+    assert named == {f"ffpTex{k}": ("int", (k,)) for k in range(3)}
+    assert params(f)["ffpFogColour"] == ("fog_colour", ())
+    assert progs.vertex.defines["FFP_UV2"] == "vec3(uv1.xy, 0.0)" and progs.vertex.defines["FFP_UV_SETS"] == "2"
 
 
 def test_alpha_rejection_becomes_a_discard_test(compile_script):
@@ -146,10 +149,13 @@ def test_rtss_stages_not_supported_are_located(compile_script, body, line, col, 
 @pytest.mark.parametrize("unit, what, line", [
     # the texture unit's line (its properties are kept without a location),
     # the texture's own line for its type
-    ("env_map planar", "'env_map' (planar and cubic_normal environment mapping)", 8),
+    ("texture ramp.png 1d\nenv_map planar", "'env_map planar' on a 1d texture", 8),
     ("texture a.png\nenv_map cubic_reflection", "'env_map cubic_reflection' on a 2d texture", 8),
-    ("wave_xform scroll_x sine 0 1 0 1", "'wave_xform' (wave-driven texture transforms)", 8),
-    ("texture noise.dds 3d", "a 3d texture", 10),
+    ("texture a.png\nenv_map cubic_normal", "'env_map cubic_normal' on a 2d texture", 8),
+    ("unordered_access_mip 0", "'unordered_access_mip' (unordered access)", 8),
+    ("texture layers.dds 2darray", "a 2darray texture", 10),
+    ("texture a.png\nwave_xform scale_x sine 1 1 0 1\ntransform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1",
+     "'transform' with scroll_anim, rotate_anim or wave_xform", 8),
 ])
 def test_fixed_function_features_not_emulated_are_located(compile_script, unit, what, line):
     m, p = one_pass(compile_script, "", "texture_unit\n{\n" + unit + "\n}")
@@ -169,3 +175,62 @@ def test_cube_units_read_three_coordinates(compile_script):
     assert (v["FFP_UV0"], v["FFP_UV1"]) == ("uv0.xyz", "ffpCubeReflect()")
     assert "FFP_CUBE0" in v and "FFP_ENV_CUBE" in v
     assert f["FFP_SAMPLER0"] == f["FFP_SAMPLER1"] == "samplerCube"
+
+
+def test_wave_xform_lines_one_per_transform_type(compile_script):
+    m, p = one_pass(compile_script, "lighting off", "texture_unit\n{\ntexture a.png\n"
+                    "wave_xform scale_x sine 1 2 0 3\nwave_xform scroll_y square 0 1 0.5 1\n"
+                    "wave_xform scale_x triangle 0.5 0.25 0.1 0.2\n}")
+    v = generate(m, p).vertex.defines
+    # OGRE's setTransformAnimation replaces the earlier scale_x wave: two waves,
+    # (transform, waveform, base, frequency) and (phase, amplitude) columns
+    assert v["FFP_TEXWAVE_A0"] == ("mat4(1, 2, 0, 1, 2, 1, 0.5, 0.25, "
+                                   "-1, 0, 0, 0, -1, 0, 0, 0)")
+    assert v["FFP_TEXWAVE_B0"].startswith("mat4(0.5, 1, 0, 0, 0.1, 0.2, 0, 0,")
+    assert "FFP_TEXANIM0" in v and params(generate(m, p).vertex)["ffpTime"][0] == "time"
+
+
+def test_anim_texture_frames_as_ogre_names_them(compile_script):
+    from compositor.ffp import anim_frames
+    m, p = one_pass(compile_script, "lighting off",
+                    "texture_unit\n{\nanim_texture walk.png 3 1.5\n}\n"
+                    "texture_unit\n{\nanim_texture a.png b.jpg 2\n}")
+    short, long_ = p.texture_units
+    assert anim_frames(short) == ("walk_0.png", "walk_1.png", "walk_2.png")
+    assert anim_frames(long_) == ("a.png", "b.jpg")
+    progs = generate(m, p)
+    # frames after the first bind the units after the pass's own two
+    assert progs.frames == ((0, "walk_1.png"), (0, "walk_2.png"), (1, "b.jpg"))
+    fp = params(progs.fragment)
+    assert (fp["ffpTex0_1"], fp["ffpTex0_2"], fp["ffpTex1_1"]) == (
+        ("int", (2,)), ("int", (3,)), ("int", (4,)))
+    f = progs.fragment.defines
+    assert (f["FFP_FRAMES0"], f["FFP_FRAMETIME0"], f["FFP_FRAMES1"]) == ("3", "1.5", "2")
+    assert progs.samples == {0, 1, 2, 3, 4}
+
+
+def test_anim_texture_of_no_duration_shows_its_first_frame(compile_script):
+    m, p = one_pass(compile_script, "lighting off",
+                    "texture_unit\n{\nanim_texture walk.png 3 0\n}")
+    progs = generate(m, p)
+    # OGRE makes no animator for a duration of 0
+    assert progs.frames == () and "FFP_FRAMES0" not in progs.fragment.defines
+
+
+def test_fog_override_and_scene_fog(compile_script):
+    m, p = one_pass(compile_script, "fog_override true exp2 0.1 0.2 0.3 0.02 0 0")
+    progs = generate(m, p)
+    v, f = progs.vertex.defines, progs.fragment.defines
+    assert v["FFP_FOG_MODE"] == f["FFP_FOG_MODE"] == "3"
+    assert f["FFP_FOG_COLOUR"] == "vec4(0.1, 0.2, 0.3, 1)"
+    assert v["FFP_FOG_PARAMS"] == "vec4(0.02, 0, 0, 0)"
+    assert "FFP_FOG_SCENE" not in v
+    # 'fog_override true' alone: no fog, whatever the scene's
+    m, p = one_pass(compile_script, "fog_override true")
+    progs = generate(m, p)
+    assert not {"FFP_FOG_MODE", "FFP_FOG_SCENE"} & set(progs.fragment.defines)
+    # no override: the scene's fog, through OGRE's auto constants
+    m, p = one_pass(compile_script, "")
+    progs = generate(m, p)
+    assert "FFP_FOG_SCENE" in progs.vertex.defines
+    assert params(progs.vertex)["ffpFogParams"][0] == "fog_params"

@@ -255,8 +255,9 @@ def test_scroll_anim_moves_with_time(res):
         still = g.render(time=0.0).image.astype(np.float64)
         later = g.render(time=1.5).image.astype(np.float64)
     np.testing.assert_allclose(still, tex(_a()), atol=1e-6)
-    # -0.5 per second for 1.5 s: -0.75, wrapped to one period: u - 0.75 (12 texels)
-    np.testing.assert_allclose(later, np.roll(tex(_a()), 12, axis=1), atol=1e-6)
+    # -0.5 per second for 1.5 s: OGRE's scroller sets a scroll of wrap(+0.75)
+    # (it negates the speed: the image moves the way the speed says), u + 0.75
+    np.testing.assert_allclose(later, np.roll(tex(_a()), -12, axis=1), atol=1e-6)
 
 
 def test_rotate_anim_turns_about_the_centre(res):
