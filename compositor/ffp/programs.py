@@ -301,8 +301,10 @@ def _unit(material: str, k: int, tu: TextureUnitDef, vdefs: dict, fdefs: dict,
     ttype = tu.texture_type if tu.content_type != "compositor" else "2d"
     if tu.texture and ttype not in _SAMPLERS:
         raise _unsupported(material, f"a {ttype} texture", tu.texture_loc or loc)
-    cube = ttype == "cubic"
     env = tu.attributes.get("env_map", ("off",))[0]
+    if not tu.texture and tu.content_type == "named" and env.startswith("cubic"):
+        ttype = "cubic"        # a cube map assigned by code (OGRE's Examples/DynamicCubeMap)
+    cube = ttype == "cubic"
     if env != "off" and (env.startswith("cubic")) != cube:
         raise _unsupported(material, f"'env_map {env}' on a {'cubic' if cube else ttype} "
                                      f"texture", loc)

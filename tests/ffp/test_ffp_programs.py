@@ -234,3 +234,12 @@ def test_fog_override_and_scene_fog(compile_script):
     progs = generate(m, p)
     assert "FFP_FOG_SCENE" in progs.vertex.defines
     assert params(progs.vertex)["ffpFogParams"][0] == "fog_params"
+
+
+def test_a_cube_environment_map_without_texture_is_a_cube_unit(compile_script):
+    # OGRE's Examples/DynamicCubeMap: its sample assigns a cube render texture
+    m, p = one_pass(compile_script, "", "texture_unit\n{\ntex_address_mode clamp\n"
+                    "env_map cubic_reflection\n}")
+    progs = generate(m, p)
+    assert progs.fragment.defines["FFP_SAMPLER0"] == "samplerCube"
+    assert progs.vertex.defines["FFP_UV0"] == "ffpCubeReflect()"
