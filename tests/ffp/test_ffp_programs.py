@@ -243,3 +243,11 @@ def test_a_cube_environment_map_without_texture_is_a_cube_unit(compile_script):
     progs = generate(m, p)
     assert progs.fragment.defines["FFP_SAMPLER0"] == "samplerCube"
     assert progs.vertex.defines["FFP_UV0"] == "ffpCubeReflect()"
+
+
+def test_too_many_frames_is_located_at_the_texture(compile_script):
+    m, p = one_pass(compile_script, "", "texture_unit\n{\nanim_texture walk.png 17 2\n}")
+    with pytest.raises(Unsupported) as exc:
+        generate(m, p)
+    assert exc.value.message.startswith("'anim_texture' of 17 frames (at most 16)")
+    assert (exc.value.loc.line, exc.value.loc.column) == (10, 14)

@@ -288,3 +288,10 @@ def test_a_unit_of_manual_colours_needs_no_texture(res):
     img = quad(res, "FFP/ManualOnly")
     np.testing.assert_allclose(img, np.broadcast_to((1.0, 0.5, 0.25, 0.75), img.shape),
                                atol=1e-6)
+
+
+def test_a_wave_through_scale_zero_draws_finite_coordinates(res):
+    with res.compile(["FFP/WaveZeroScale"], (W, H)) as g:
+        img = g.render(time=0.7).image.astype(np.float64)
+    assert np.isfinite(img).all()
+    np.testing.assert_allclose(img, tex(_a()), atol=1e-6)
