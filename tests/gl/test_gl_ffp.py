@@ -255,8 +255,9 @@ def test_scroll_anim_moves_with_time(res):
         still = g.render(time=0.0).image.astype(np.float64)
         later = g.render(time=1.5).image.astype(np.float64)
     np.testing.assert_allclose(still, tex(_a()), atol=1e-6)
-    # -0.5 per second for 1.5 s: -0.75, wrapped to one period: u - 0.75 (12 texels)
-    np.testing.assert_allclose(later, np.roll(tex(_a()), 12, axis=1), atol=1e-6)
+    # -0.5 per second for 1.5 s: OGRE's scroller sets a scroll of wrap(+0.75)
+    # (it negates the speed: the image moves the way the speed says), u + 0.75
+    np.testing.assert_allclose(later, np.roll(tex(_a()), -12, axis=1), atol=1e-6)
 
 
 def test_rotate_anim_turns_about_the_centre(res):
@@ -280,3 +281,17 @@ def test_many_states_at_once_compile_and_draw(res):
         img = g.render(scene, time=1.0).image
     centre = img[16, 16]
     assert np.all(np.isfinite(img)) and not np.allclose(centre, scene.background, atol=1e-3)
+
+
+def test_a_unit_of_manual_colours_needs_no_texture(res):
+    # no texture and no --allow-ignored: the unit samples nothing
+    img = quad(res, "FFP/ManualOnly")
+    np.testing.assert_allclose(img, np.broadcast_to((1.0, 0.5, 0.25, 0.75), img.shape),
+                               atol=1e-6)
+
+
+def test_a_wave_through_scale_zero_draws_finite_coordinates(res):
+    with res.compile(["FFP/WaveZeroScale"], (W, H)) as g:
+        img = g.render(time=0.7).image.astype(np.float64)
+    assert np.isfinite(img).all()
+    np.testing.assert_allclose(img, tex(_a()), atol=1e-6)
