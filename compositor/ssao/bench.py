@@ -215,10 +215,14 @@ def run_bench(res, scene: Scene, cells: Sequence[Cell], size: tuple[int, int], *
             for name, ms in passes.items():
                 key = key_of.get(name)
                 if key not in declared:
-                    # a technique's variant (SSAO/HalfRes/<T>) declares no
-                    # fetches: its passes still count as the technique's time
+                    # a technique's variant (SSAO/HalfRes/<T>) or a filter's
+                    # (the compute forms: their dispatches are no quad
+                    # passes) declares no fetches: its passes still count as
+                    # the technique's or the filter's time
                     if key is not None and key[0] == f"SSAO/{cell.technique}":
                         sums["own"][0] += ms
+                    elif key is not None and key[0] == f"SSAO/Post/{cell.filter}":
+                        sums["post"][0] += ms
                     continue
                 fetch_by_pass[name] = declared[key].total
                 floor_by_pass[name] = median(floor_ms[key])

@@ -232,6 +232,20 @@ def test_a_half_resolution_variant_counts_its_passes(res, cornell):
     assert rec.technique_ms > 0 and rec.ratio is None
 
 
+def test_a_compute_filter_counts_its_passes(res, cornell):
+    """A filter without fetch declarations (the cross-bilateral filter's
+    compute form: two dispatches and a copy) gets no floor, but its time is
+    the sum of its own passes, not zero."""
+    (cell,) = grid(res.catalog, "Crytek", "CrossBilateralFilterBlockCS")
+    rep = run_bench(res, cornell, [cell], (64, 48), frames=2)
+    (rec,) = rep.records
+    own = [ms for name, ms in rec.passes.items()
+           if name.startswith("SSAO/Post/CrossBilateralFilterBlockCS:")]
+    assert len(own) == 3
+    assert rec.filter_ms == pytest.approx(sum(own))
+    assert rec.filter_ms > 0 and rec.filter_ratio is None
+
+
 @pytest.mark.parametrize("scene", ["cornell", "cathedral"])
 def test_the_ogre_plain_scene_baselines_load(scene):
     """tools/ogre_bench.py's plain-scene files: the scene, size and OGRE's
