@@ -22,6 +22,7 @@ SSAO/Post/NoFilter         occlusion 1
 SSAO/Post/BoxFilter        occlusion 25
 SSAO/Post/SmartBoxFilter   normal 1, depth 26, occlusion 26
 CrossBilateralFilter X, Y  normal 1, depth 14, occlusion (or the X result) 14
+CrossBilateralFilter7 X, Y normal 1, depth 8, occlusion (or the X result) 8
 SSAO/BackgroundMask        depth 1
 SSAO/Post/Modulate         two RGBA8 fetches
 =========================  ==========================================================
@@ -277,13 +278,16 @@ def filter_fetches(filter: str, catalog: Catalog,
         if _value(p, "cNormalTolerance") > 0.0:
             f.append(Fetch("normal", 25, "box", 2.0))
         return [PassFetches("SSAO/Post/EdgeAwareFilter", f, None, comp)]
-    if filter == "CrossBilateralFilter":
+    if filter in ("CrossBilateralFilter", "CrossBilateralFilter7"):
         out = [_mask(comp)]
+        wide = filter == "CrossBilateralFilter"
+        material, radius = ("SSAO/HorizonBased/CrossBilateralFilter", 6) if wide else \
+            ("SSAO/Post/CrossBilateralFilter7", 3)
         for axis, pattern in (("X", "line_x"), ("Y", "line_y")):
-            out.append(PassFetches(f"SSAO/HorizonBased/CrossBilateralFilter/{axis}",
+            out.append(PassFetches(f"{material}/{axis}",
                                    [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
-                                    Fetch("depth", 13, pattern, 6.0),
-                                    Fetch("occlusion", 13, pattern, 6.0)],
+                                    Fetch("depth", 2 * radius + 1, pattern, float(radius)),
+                                    Fetch("occlusion", 2 * radius + 1, pattern, float(radius))],
                                    "PF_FLOAT32_R" if axis == "X" else None, comp,
                                    masked=axis == "X"))
         return out
@@ -295,7 +299,8 @@ MODULATE = PassFetches("SSAO/Post/Modulate", [Fetch("scene", 2)], None, "SSAO/Po
 #: What this module declares (the sample's own techniques and filters).
 TECHNIQUES = ("HemisphereMC", "Crytek", "HorizonBased", "Volumetric", "CreaseShading",
               "UnsharpMask", "GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
-FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter")
+FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "EdgeAwareFilter",
+           "CrossBilateralFilter7")
 
 
 def chain_fetches(technique: str, filter: str, catalog: Catalog,

@@ -57,6 +57,10 @@ def test_default_counts_are_the_shaders():
     x, y = (cbf[f"SSAO/HorizonBased/CrossBilateralFilter/{a}"] for a in "XY")
     assert [x.count("occlusion"), y.count("occlusion")] == [14, 14]
     assert x.masked and not y.masked and "SSAO/BackgroundMask" in cbf
+    # the 7-tap kernel (a filter variant, declared here too)
+    cbf7 = _by_material(filter_fetches("CrossBilateralFilter7", CATALOG))
+    x7, y7 = (cbf7[f"SSAO/Post/CrossBilateralFilter7/{a}"] for a in "XY")
+    assert [x7.count("occlusion"), y7.count("depth")] == [8, 8] and x7.masked
 
 
 def test_formats_are_the_scripts(res):
