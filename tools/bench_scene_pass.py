@@ -7,15 +7,19 @@ The pass of SSAO/GBuffer (materials/SSAO/GBuffer.material: front faces, then
 back faces pushed back by a depth bias) drawn with the scene's meshes, in
 variants that each change one thing (shaders/Bench/ScenePass*.glsl):
 
-- ``base``: the project's layout: RGBA32F normal + |p|/far and R32F view
-  depth, 8-float interleaved vertices (uv padded), 32-bit indices, colour
-  and depth cleared
+- ``base``: the layout before issue 14: RGBA32F normal + |p|/far and R32F
+  view depth, 8-float interleaved vertices (uv padded), 32-bit indices,
+  colour and depth cleared (``oct_rg16f`` is the project's layout since)
 - ``vertex_only``: the same draws with the rasteriser discarding (vertex work)
 - ``depth_only``: depth and no colour output (vertex work and rasterisation)
 - ``one_pass``: both faces in one draw (cull none) instead of two
-- ``idx16_stride24``: 16-bit indices where a mesh fits, 6-float vertices
+- ``idx16_stride24``: 16-bit indices where a mesh fits, 6-float vertices;
+  ``stride24``: 6-float vertices alone (no uv in the buffer: what the
+  G-buffer draw reads), ``oct_stride24``: that with ``oct_rg16f``
 - ``normal_f16``: surface 0 in RGBA16F
-- ``oct_rg16f``: the normal octahedron-encoded in RG16F (4 bytes, no |p|/far)
+- ``oct_rg16f``: the normal octahedron-encoded in RG16F (4 bytes, no |p|/far);
+  ``oct_rg16``: the same in RG16 unsigned normalised (PF_SHORT_GR), ``oct_rg8``:
+  in RG8 (PF_RG8, 2 bytes)
 - ``depth_varying``: 4 interpolated floats (depth, normal) instead of 6
 - ``no_colour_clear``: only depth cleared (the scene covers the frame)
 - ``prepass``: a depth-only pre-pass, then the G-buffer with depth_func <=
@@ -66,7 +70,8 @@ class Experiment:
         self.meshes = scene.meshes
         self.buffers = {(uv, i16): self._buffers(uv, i16) for uv in (True, False)
                         for i16 in (True, False)}
-        self.targets = {fmt: self._target(*fmt) for fmt in (("f4", 4), ("f2", 4), ("f2", 2))}
+        self.targets = {fmt: self._target(*fmt) for fmt in (("f4", 4), ("f2", 4), ("f2", 2),
+                                                               ("nu2", 2), ("f1", 2))}
         d = ctx.depth_texture(size)
         self.depth_target = ctx.framebuffer(depth_attachment=d)
 
@@ -114,6 +119,7 @@ def variants(ex: Experiment) -> dict:
     """name -> (vaos, framebuffer, mode, clear colour); mode: two, one, discard, pre."""
     base = ex.program({})
     oct_ = ex.program({"OCT_NORMALS": "1"})
+    oct_unorm = ex.program({"OCT_NORMALS": "1", "OCT_UNORM": "1"})
     dv = ex.program({"DEPTH_VARYING": "1"})
     depth = ex.program({"DEPTH_ONLY": "1"})
     f32, f16, rg = ex.targets[("f4", 4)], ex.targets[("f2", 4)], ex.targets[("f2", 2)]
@@ -123,8 +129,12 @@ def variants(ex: Experiment) -> dict:
         "depth_only": (ex.vaos(depth, False, True), ex.depth_target, "two", False),
         "one_pass": (ex.vaos(base, True, False), f32, "one", True),
         "idx16_stride24": (ex.vaos(base, False, True), f32, "two", True),
+        "stride24": (ex.vaos(base, False, False), f32, "two", True),
+        "oct_stride24": (ex.vaos(oct_, False, False), rg, "two", True),
         "normal_f16": (ex.vaos(base, True, False), f16, "two", True),
         "oct_rg16f": (ex.vaos(oct_, True, False), rg, "two", True),
+        "oct_rg16": (ex.vaos(oct_unorm, True, False), ex.targets[("nu2", 2)], "two", True),
+        "oct_rg8": (ex.vaos(oct_unorm, True, False), ex.targets[("f1", 2)], "two", True),
         "depth_varying": (ex.vaos(dv, True, False), f32, "two", True),
         "no_colour_clear": (ex.vaos(base, True, False), f32, "two", False),
         "prepass": (ex.vaos(base, False, True), f16, "pre", False),

@@ -2,7 +2,8 @@
 // tools/bench_scene_pass.py: the G-buffer's fragment stage in the layouts
 // the experiment compares; the normal rule is GBufferFP.glsl's.
 //   default:         surface 0 RGBA (normal, |p| / far), surface 1 R32F depth
-//   OCT_NORMALS:     surface 0 RG (the normal octahedron-encoded), no |p| / far
+//   OCT_NORMALS:     surface 0 RG (the normal octahedron-encoded), no |p| / far;
+//                    OCT_UNORM: mapped to [0, 1] for an unsigned normalised target
 //   DEPTH_VARYING:   the position rebuilt from the depth along the pixel's ray
 //   DEPTH_ONLY:      no colour output (what the vertex work and rasteriser cost)
 
@@ -45,6 +46,9 @@ void main()
 #ifdef OCT_NORMALS
     vec2 e = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
     oNormal = n.z >= 0.0 ? e : (1.0 - abs(e.yx)) * sign(e);
+#ifdef OCT_UNORM
+    oNormal = oNormal * 0.5 + 0.5;
+#endif
 #else
     oNormalDepth = vec4(n, length(p) / farClipDistance);
 #endif
