@@ -54,7 +54,7 @@ def test_the_tutorial_runs(tmp_path):
 
     graph = outputs["compositor graph"][0].stdout
     assert "culled Ogre/Scene:output#1:render_scene->SSAO/GBuffer:scene" in graph
-    assert "MRT mask 0x1" in graph and "SSAO/GBuffer:mrt.1" in graph
+    assert "MRT mask 0x5" in graph and "SSAO/GBuffer:mrt.1" in graph
     render = outputs["compositor render"][0].stdout
     assert "Tutorial/Edges:output#0:render_quad" in render
 

@@ -1,15 +1,21 @@
 #version 330 core
-// SSAO/GBuffer_fp: writes the SSAO sample's G-buffer (three float surfaces).
+// SSAO/GBuffer_fp: writes the SSAO sample's G-buffer.
 //
-//   surface 0: view-space unit normal (xyz), linear depth (w) =
-//              length(view-space position) / far_clip_distance
-//   surface 1: view-space position (xyz), w = 1
+//   surface 0: view-space unit normal, octahedron-encoded in two halves
+//              (PF_FLOAT16_GR, SSAOOctahedral.glsl): 4 bytes a pixel instead
+//              of the 16 of an RGBA32F normal (issue 14: the scene pass
+//              measured 0.62-0.68x on the Cornell box, docs/ssao.md)
+//   surface 1: view-space position (xyz), w = 1: for users' scripts of the
+//              OGRE sample's layout only; no pass of the sample reads it, so
+//              the frame graph never allocates it for them
 //   surface 2: view depth z = -p.z, world units (PF_FLOAT32_R): what the
-//              techniques and filters sample, one float per fetch
+//              techniques and filters sample, one float per fetch, and what
+//              positions and distances are rebuilt from
 //
-// The target is cleared to (0, 0, 0, 0), so w == 0 (surfaces 0 and 1) and
-// z == 0 (surface 2) mark "no geometry"; every written w and z is > 0
-// (guarded below).
+// The target is cleared to 0, so z == 0 (surface 2) marks "no geometry";
+// every written z is > 0 (guarded below). Readers decode the surfaces
+// through SSAOSurface.glsl only; a normal is not a background marker (the
+// cleared (0, 0) decodes to +z).
 //
 // COMPOSITOR_MRT_MASK (bit i = surface i is read by some later pass) is
 // inserted by the executor after #version when a surface is unused; the work
@@ -27,24 +33,24 @@
 //   not finite is replaced by the face normal. Interpolated normals at
 //   silhouettes may still lean slightly away from the eye; they are mirrored
 //   onto the eye's side of the view plane, which changes them continuously.
-// - Depth w is kept strictly positive (a fragment at the eye would otherwise
+// - Depth z is kept strictly positive (a fragment at the eye would otherwise
 //   read as background) and the position is written as given.
 
 #ifndef COMPOSITOR_MRT_MASK
 #define COMPOSITOR_MRT_MASK 7
 #endif
 
+#include "SSAOOctahedral.glsl"
+
 in vec3 oViewPos;
 in vec3 oViewNormal;
 
-uniform float farClipDistance;      // far_clip_distance
-
-layout(location = 0) out vec4 oNormalDepth;
+layout(location = 0) out vec2 oNormal;
 layout(location = 1) out vec4 oPosition;
 layout(location = 2) out float oViewDepth;
 
 // Smallest depth written: keeps geometry distinguishable from the cleared
-// background (w == 0) even for a fragment at the eye; far below any real
+// background (z == 0) even for a fragment at the eye; far below any real
 // depth (float32 normals: 1.2e-38 is the smallest normal number).
 const float MIN_DEPTH = 1.0e-30;
 
@@ -76,11 +82,9 @@ void main()
 {
     vec3 p = oViewPos;
 #if (COMPOSITOR_MRT_MASK & 1)
-    float far = farClipDistance > 0.0 ? farClipDistance : 1.0;
-    float depth = max(length(p) / far, MIN_DEPTH);
-    oNormalDepth = vec4(viewerFacingNormal(p), depth);
+    oNormal = octEncode(viewerFacingNormal(p));
 #else
-    oNormalDepth = vec4(0.0);
+    oNormal = vec2(0.0);
 #endif
 #if (COMPOSITOR_MRT_MASK & 2)
     oPosition = vec4(p, 1.0);

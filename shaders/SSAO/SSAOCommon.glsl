@@ -9,8 +9,8 @@
 // the guards (validDepth, facingNormal, sampleRadius, saneAO), the tangent
 // frame and the 4x4 interleaving rotation (tileRotation).
 //
-// G-buffer (docs/ssao.md): surface 0 = view-space unit normal (xyz) and
-// length(p) / far (w); surface 1 = view-space position; surface 2 =
+// G-buffer (docs/ssao.md; read only through SSAOSurface.glsl's decode API):
+// surface 0 = view-space unit normal, octahedron-encoded; surface 2 =
 // PF_FLOAT32_R view depth z = -p.z in world units. All cleared to 0, so a
 // depth of 0 is background. Techniques read the normal of their own pixel
 // from surface 0 and every depth from surface 2: one float per fetch, the
@@ -66,7 +66,7 @@ vec2 gTanHalf;       // (tan(fovx/2), tan(fovy/2))
 vec2 gRayScale;      // viewRay(pixel).xy = pixel * gRayScale + gRayBias
 vec2 gRayBias;
 vec2 gUvScale;       // projectToUv: uv = (s.xy / -s.z) * gUvScale + 0.5
-float gFar;          // far clip distance (surface 0's w = distance / gFar)
+float gFar;          // far clip distance (gbufferDistance = distance / gFar)
 float gFootprint;    // a pixel's size at view depth 1
 
 // Everything here runs per pixel (a software rasteriser has no per-draw

@@ -21,14 +21,16 @@
 // ---- decode API: call setupCamera() first; uv addresses a texel (NEAREST) --
 
 #include "SSAOSurfaceDepth.glsl"
+#include "SSAOOctahedral.glsl"
 
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normal xyz, depth w
+uniform sampler2D sNormalDepth;      // G-buffer surface 0: the octahedron-encoded normal
 
-// The view-space normal as stored at uv: unit length facing the eye where
+// The view-space normal stored at uv: unit length, facing the eye where
 // there is geometry. Only meaningful where gbufferViewDepth(uv) is valid
-// (a reader must not tell background by its normal), and may be zero or
-// not finite in a broken G-buffer: readers guard it (facingNormal).
-vec3 gbufferNormal(vec2 uv) { return textureLod(sNormalDepth, uv, 0.0).xyz; }
+// (background decodes to +z: a reader must not tell background by its
+// normal); zero where the stored pair is NaN, which readers replace
+// (facingNormal, setupBilateral).
+vec3 gbufferNormal(vec2 uv) { return octDecode(textureLod(sNormalDepth, uv, 0.0).rg); }
 
 // ---- the point under the fragment --------------------------------------
 

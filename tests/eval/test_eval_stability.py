@@ -354,7 +354,7 @@ def test_radius_spec_params():
 # -- script variants ------------------------------------------------------------
 
 def test_float16_variant_is_derived_from_the_real_gbuffer(res):
-    from compositor.eval.variants import FLOAT16_DEPTH_EPSILON, float16_gbuffer, \
+    from compositor.eval.variants import FLOAT16_DEPTH_EPSILON, FLOAT16_OF, float16_gbuffer, \
         variant_resources
 
     lib = res.libraries["General"]
@@ -364,8 +364,9 @@ def test_float16_variant_is_derived_from_the_real_gbuffer(res):
     new = next(t for t in half.compositors["SSAO/GBuffer"].techniques[0].textures
                if t.name == "mrt")
     assert len(new.formats) == len(mrt.formats) >= 2
-    assert all(f.startswith("PF_FLOAT32") for f in mrt.formats)         # untouched
-    assert [f.replace("FLOAT16", "FLOAT32") for f in new.formats] == list(mrt.formats)
+    assert any(f.startswith("PF_FLOAT32") for f in mrt.formats)         # untouched
+    assert list(new.formats) == [FLOAT16_OF.get(f, f) for f in mrt.formats]
+    assert not any(f.startswith("PF_FLOAT32") for f in new.formats)
     assert new.loc == mrt.loc and new.scope == mrt.scope
     prog = half.programs["SSAO/Crytek_fp"]
     assert prog.defines["SSAO_DEPTH_EPSILON"] == FLOAT16_DEPTH_EPSILON

@@ -57,8 +57,8 @@ def test_a_frame_keeps_its_graph(res, scene):
     frame = res.compile(CHAIN, SIZE, keep=["mrt"]).render(scene)
     gc.collect()
     res.compile("SSAO/GBuffer,SSAO/ShowDepth", SIZE).release()    # collects the orphans
-    normals = frame.texture("mrt", 0)
-    assert normals.shape == (SIZE[1], SIZE[0], 4) and np.isfinite(normals).all()
+    normals = frame.texture("mrt", 0)          # two halves: the encoded normal
+    assert normals.shape == (SIZE[1], SIZE[0], 2) and np.isfinite(normals).all()
 
 
 def test_with_releases_at_once(res, scene):

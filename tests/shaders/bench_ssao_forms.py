@@ -27,7 +27,7 @@ from compositor.bench.runs import interleave, medians  # noqa: E402
 
 from bench_ssao_shaders import Pass  # noqa: E402
 from ssao_harness import (KERNEL_FILES, QUAD_VS, REPO, SHADER_DIR, camera_uniforms,  # noqa: E402
-                          depth_texture, kernel_texture, shader_source)
+                          depth_texture, kernel_texture, normal_texture, shader_source)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import TECHNIQUES  # noqa: E402
 
@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
           + (f"{'fast/before':>12s}" if args.before else "") + f"{'plain/fast':>11s}")
     for name in SEEDS:
         tech = TECHNIQUES[name]
-        tex = {"sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
+        tex = {"sNormalDepth": normal_texture(gbuf.normal_depth), "sDepth": depth_texture(gbuf.view_depth())}
         if tech.kernel_sampler:
             tex[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
         uniforms = {**cam, **tech.params}

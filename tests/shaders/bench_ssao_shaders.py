@@ -35,7 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from compositor.bench.clock import finished_ms  # noqa: E402
 from compositor.bench.runs import interleave, median  # noqa: E402
 
-from ssao_harness import (KERNEL_FILES, QUAD_VS, ShaderRunner,  # noqa: E402
+from ssao_harness import (KERNEL_FILES, QUAD_VS, ShaderRunner, normal_texture,  # noqa: E402
                           Texture, camera_uniforms, depth_texture, kernel_texture,
                           shader_source)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
@@ -107,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     ctx = glctx.ctx
     gbuf = render(CORNELL_CAMERA, w, h, room() + [Sphere((2.0, 1.5, 1.0), 1.5)])
     cam = camera_uniforms(CORNELL_CAMERA, w, h)
-    nd = gbuf.normal_depth
+    nd = normal_texture(gbuf.normal_depth)
     z = gbuf.view_depth()
     depth = depth_texture(z)
     occ = Texture(np.random.default_rng(0).random((h, w)).astype(np.float32), address="clamp")

@@ -158,6 +158,23 @@ def depth_texture(depth: np.ndarray) -> Texture:
     return Texture(depth, address="border")
 
 
+def normal_texture(normals: np.ndarray) -> Texture:
+    """G-buffer surface 0 as GBufferFP.glsl writes it and the materials bind
+    it (clamp): the normals of ``normals[..., :3]`` octahedron-encoded
+    (compositor.ssao.gbuffer) in half floats. A zero or non-finite normal,
+    which the layout cannot hold, becomes the NaN pair that gbufferNormal
+    reads as the zero vector: the broken normal every reader guards."""
+    from compositor.ssao.gbuffer import encode_normals
+
+    n = np.asarray(normals, dtype=np.float64)[..., :3]
+    with np.errstate(invalid="ignore", over="ignore"):
+        n2 = np.sum(n * n, axis=-1, keepdims=True)
+    broken = ~(np.isfinite(n2) & (n2 > 0.0))
+    with np.errstate(invalid="ignore"):
+        e = np.where(broken, np.nan, encode_normals(np.where(broken, 0.0, n)))
+    return Texture(np.ascontiguousarray(e.astype(np.float16)), address="clamp")
+
+
 class ShaderRunner:
     """Compiles the sample's fragment shaders and runs them on arrays."""
 
@@ -309,9 +326,11 @@ def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int
                       defines: Mapping[str, object] | None = None,
                       clear_depth: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Draw ``meshes`` ((vertices, normals, faces) in world space) with the
-    G-buffer programs, both faces, depth-tested, into the three float32
-    surfaces cleared to 0. Returns (surface 0, surface 1) as (H, W, 4) and
-    surface 2 (the view depth) as (H, W), row 0 at the top.
+    G-buffer programs, both faces, depth-tested, into the three surfaces of
+    SSAO/GBuffer's formats, cleared to 0. Returns surface 0 (the encoded
+    normal, (H, W, 2); compositor.ssao.gbuffer.decode_normals reads it),
+    surface 1 (H, W, 4) and surface 2 (the view depth) as (H, W), float32,
+    row 0 at the top.
 
     The auto parameters are computed as the executor does: world = identity,
     so worldview = the camera's view matrix, worldviewproj = proj * view,
@@ -332,11 +351,9 @@ def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int
             continue
         # GL matrices are column-major: upload the transpose of the row-major array
         prog[name].write(np.ascontiguousarray(m.T, dtype=np.float32).tobytes())
-    if "farClipDistance" in prog:
-        prog["farClipDistance"].value = float(camera.far)
-
-    targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
-    targets.append(ctx.texture((width, height), 1, dtype="f4"))
+    # SSAO/GBuffer's PF_FLOAT16_GR, PF_FLOAT32_RGBA, PF_FLOAT32_R
+    layout = ((2, "f2"), (4, "f4"), (1, "f4"))
+    targets = [ctx.texture((width, height), comps, dtype=dt) for comps, dt in layout]
     depth = ctx.depth_renderbuffer((width, height))
     fbo = ctx.framebuffer(color_attachments=targets, depth_attachment=depth)
     vaos, buffers = [], []
@@ -358,10 +375,11 @@ def rasterise_gbuffer(runner: ShaderRunner, camera: Camera, size: tuple[int, int
             vaos.append(vao)
             buffers += [vbo, nbo, ibo]
         out = []
-        for i, comps in enumerate((4, 4, 1)):
-            raw = fbo.read(components=comps, attachment=i, dtype="f4")
-            img = np.frombuffer(raw, dtype=np.float32).reshape(height, width, comps)[::-1]
-            out.append(img.copy() if comps > 1 else img[..., 0].copy())
+        for i, (comps, dt) in enumerate(layout):
+            raw = fbo.read(components=comps, attachment=i, dtype=dt)
+            img = np.frombuffer(raw, dtype=np.float16 if dt == "f2" else np.float32)
+            img = img.reshape(height, width, comps)[::-1].astype(np.float32)
+            out.append(img if comps > 1 else img[..., 0].copy())
         err = ctx.error
         if err != "GL_NO_ERROR":
             raise AssertionError(f"G-buffer pass: GL error {err}")

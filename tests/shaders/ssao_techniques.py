@@ -14,7 +14,7 @@ from typing import Iterator
 import numpy as np
 
 from ssao_harness import (KERNEL_FILES, ShaderRunner, Texture, camera_uniforms, depth_texture,
-                          kernel_texture)
+                          kernel_texture, normal_texture)
 from ssao_scenes import GBuffer
 
 
@@ -111,7 +111,8 @@ def run_technique(runner: ShaderRunner, name: str, gbuf: GBuffer,
         out = run_unsharp_mask(runner, gbuf, params, cam, defines)
     else:
         textures: dict[str, Texture | np.ndarray] = {
-            "sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
+            "sNormalDepth": normal_texture(gbuf.normal_depth),
+            "sDepth": depth_texture(gbuf.view_depth())}
         if tech.kernel_sampler:
             textures[tech.kernel_sampler] = kernel_texture(KERNEL_FILES[name])
         if name == "VisibilityBitmaskBackFaces":
@@ -200,7 +201,7 @@ def run_filter(runner: ShaderRunner, name: str, occlusion: np.ndarray, gbuf: GBu
     view = {"cViewportSize": cam["cViewportSize"]}
     # the depth-difference variant reads no normal: the sampler is not in the program
     normals = {} if defines and "SSAO_FILTER_DEPTH_DIFFERENCE" in defines else \
-        {"sNormalDepth": gbuf.normal_depth}
+        {"sNormalDepth": normal_texture(gbuf.normal_depth)}
     if name == "NoFilter":
         out = runner.run("NoFilterFP.glsl", size, {"sOcclusion": occ}, view, defines)
     elif name == "BoxFilter":

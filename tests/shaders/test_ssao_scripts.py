@@ -230,7 +230,7 @@ def test_compositors_have_ogre_names(library):
 def test_gbuffer_layout(library):
     tech = library.compositors["SSAO/GBuffer"].techniques[0]
     tex = {t.name: t for t in tech.textures}
-    assert tex["mrt"].formats == ("PF_FLOAT32_RGBA", "PF_FLOAT32_RGBA", "PF_FLOAT32_R")
+    assert tex["mrt"].formats == ("PF_FLOAT16_GR", "PF_FLOAT32_RGBA", "PF_FLOAT32_R")
     assert tex["occlusion"].formats == ("PF_FLOAT32_R",)
     assert tex["scene"].formats == ("PF_BYTE_RGBA",)
     assert all(t.scope == "chain" for t in tex.values())

@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from ssao_harness import SHADER_DIR, camera_uniforms, depth_texture, shader_source
+from ssao_harness import SHADER_DIR, camera_uniforms, depth_texture, normal_texture, shader_source
 from ssao_scenes import CORNELL_CAMERA, facing_plane, render, room
 
 FRAGMENTS = sorted(p.name for p in SHADER_DIR.glob("*FP.glsl") if p.name != "GBufferFP.glsl")
@@ -169,7 +169,8 @@ def test_kernel_include_matches_the_textures():
 def _gbuffer_units(runner, shader, gbuf, normal_depth=None, view_depth=None) -> dict:
     """The G-buffer surfaces, as ShowGBuffer.material binds them, that
     ``shader`` samples (which ones is SSAOSurface.glsl's business)."""
-    units = {"sNormalDepth": gbuf.normal_depth if normal_depth is None else normal_depth,
+    units = {"sNormalDepth": normal_texture(gbuf.normal_depth if normal_depth is None
+                                             else normal_depth),
              "sDepth": depth_texture(gbuf.view_depth() if view_depth is None else view_depth)}
     prog = runner.program(shader)
     return {name: tex for name, tex in units.items() if name in prog}

@@ -7,24 +7,30 @@ import pytest
 
 from compositor.eval.primary import primary_hits
 from compositor.eval.raycast import RayScene
+from compositor.ssao.gbuffer import decode_normals
 from ssao_run import GBUFFER, TECHNIQUES, chain_of, render
 
 
 def test_three_surfaces_agree(res, cornell):
-    """Surface 0's w is |p| / far, surface 1 is p, surface 2 is -p.z;
-    background is 0 in all three."""
+    """Surface 0 is the octahedron-encoded unit normal, surface 1 is p,
+    surface 2 is -p.z; background is 0 in all three. The normal of a point
+    of the Cornell box's walls is one of the room's axes (in view space:
+    the camera looks down -z, unrotated)."""
     size = (160, 120)
     _, (s0, s1, s2) = render(res, "SSAO/HemisphereMC/NoFilter", size, cornell,
                              textures=[(GBUFFER, 0), (GBUFFER, 1), (GBUFFER, 2)])
-    assert s2.shape == (120, 160, 1)
+    assert s0.shape == (120, 160, 2) and s2.shape == (120, 160, 1)
     z = s2[..., 0]
-    geo = s0[..., 3] > 0
+    geo = s1[..., 3] > 0
     assert 0.3 < geo.mean() < 1.0
     np.testing.assert_array_equal(z > 0, geo)
     np.testing.assert_allclose(z[geo], -s1[geo][:, 2], rtol=1e-6)
-    far = cornell.camera.far
-    np.testing.assert_allclose(s0[geo][:, 3] * far, np.linalg.norm(s1[geo][:, :3], axis=1),
-                               rtol=1e-5)
+    n = decode_normals(s0[geo])
+    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-6)
+    # facing the eye: towards it from the point
+    assert np.all(np.einsum("ij,ij->i", n, -s1[geo][:, :3]) > 0)
+    axis = np.abs(n).max(axis=1) > 1.0 - 2e-3
+    assert axis.mean() > 0.7        # walls, floor, ceiling and the block; not the sphere
     assert np.all(s0[~geo] == 0) and np.all(s1[~geo] == 0) and np.all(z[~geo] == 0)
 
 
@@ -77,7 +83,7 @@ def test_front_faces_win_depth_ties(res, cornell):
     ray_normal[rows, cols] = hits.normal @ view.T
     ray_depth[rows, cols] = hits.depth
     z = s2[..., 0]
-    n = s0[..., :3]
+    n = decode_normals(s0)
     both = hits.mask & (z > 0)
     same = both & (np.abs(z - ray_depth) <= 1e-3 * ray_depth) & \
         (np.einsum("ijk,ijk->ij", n, ray_normal) > 0.9)

@@ -119,18 +119,23 @@ def test_modulate_darkens_the_lit_scene(res, cornell, technique):
 
 @pytest.mark.parametrize("view", DEBUG_VIEWS)
 def test_debug_views_run(res, cornell, nave, view):
+    from compositor.ssao.gbuffer import decode_normals
+
     for scene in (cornell, nave):
-        img, (n,) = render(res, f"SSAO/GBuffer/{view}", (64, 48), scene,
-                           textures=[("SSAO/GBuffer:mrt", 0)])
+        img, (e, pos) = render(res, f"SSAO/GBuffer/{view}", (64, 48), scene,
+                               textures=[("SSAO/GBuffer:mrt", 0), ("SSAO/GBuffer:mrt", 1)])
         _check_range(img[..., :3])
-        geometry = n[..., 3] > 0
+        geometry = pos[..., 3] > 0
         assert geometry.any()
         assert np.all(img[~geometry][:, :3] == 0.0), "background must be black"
         if view == "ShowNormals":
-            np.testing.assert_allclose(img[geometry][:, :3], n[geometry][:, :3] * 0.5 + 0.5,
-                                       atol=1e-6)
+            n = decode_normals(e[geometry])
+            np.testing.assert_allclose(img[geometry][:, :3], n * 0.5 + 0.5, atol=1e-6)
         elif view == "ShowDepth":
-            np.testing.assert_allclose(img[geometry][:, 0],
-                                       np.clip(n[geometry][:, 3] * 10.0, 0, 1), atol=1e-6)
+            dist = np.linalg.norm(pos[geometry][:, :3], axis=1) / scene.camera.far
+            np.testing.assert_allclose(img[geometry][:, 0], np.clip(dist * 10.0, 0, 1),
+                                       atol=1e-5)
         else:
-            assert img[geometry][:, :3].max() > 0.0
+            np.testing.assert_allclose(
+                img[geometry][:, :3], np.clip(0.5 + 0.5 * pos[geometry][:, :3] * 0.05, 0, 1),
+                atol=1e-5)
