@@ -10,13 +10,30 @@ Needs Debian's OGRE (``apt-get install python3-ogre-1.12 xvfb``: the bindings
 are for /usr/bin/python3) and runs it under ``xvfb-run``. Two processes: this
 one (the project's venv) writes the scene's meshes as flat binary arrays, a
 child ``/usr/bin/python3`` (this file with ``--ogre``) builds them as OGRE
-meshes (ManualObject), with OGRE's built-in BaseWhite as the plain scene
-does here, and for the plain scene and every technique x filter of the
-sample renders warm-up frames, then ``--frames`` frames each wall-clock timed
-around ``renderOneFrame`` (the swap to the Xvfb window waits for llvmpipe to
-finish the frame); medians. The G-buffer is OGRE's: its run-time shader
-system's ``gbuffer normal_viewdepth viewpos`` (scheme GBuffer), as the
-sample's C++ hands it to every object through handleSchemeNotFound.
+meshes (ManualObject) and for the plain scene and every technique x filter of
+the sample renders warm-up frames, then ``--frames`` frames each wall-clock
+timed; medians. The G-buffer is OGRE's: its run-time shader system's
+``gbuffer normal_viewdepth viewpos`` (scheme GBuffer), as the sample's C++
+hands it to every object through handleSchemeNotFound.
+
+What one frame is (``--present``):
+
+- ``finish`` (the default): the window's viewport rendered without the swap
+  (``RenderWindow.update(false)``, between the frame-started and frame-ended
+  events ``renderOneFrame`` fires) and ``glFinish``: the GPU has finished the
+  frame and nothing is read back or shown, which is what one of our frames is
+  (``Graph.render``: its passes, then ``ctx.finish()``, no read-back).
+- ``swap``: ``renderOneFrame``, whose buffer swap to the Xvfb window waits for
+  llvmpipe to finish the frame and then copies it to the X server: a present
+  our offscreen frames do not pay.
+
+The plain scene's materials are what ours draws: a mesh whose material is
+BaseWhite gets OGRE's built-in BaseWhite (back faces culled, OGRE's default);
+a mesh whose material's first pass samples a texture (the cathedral's
+Cathedral/Stone) gets BaseWhite with that texture in a unit (same file,
+addressing and filtering; its ``uv0``), lit and modulated by OGRE's run-time
+shader system as a fixed-function pass. Before this the floor was drawn
+untextured, which is less work than ours does.
 """
 from __future__ import annotations
 
@@ -42,19 +59,42 @@ FILTERS = ["NoFilter", "CrossBilateralFilter"]
 
 
 # -- the project's side ------------------------------------------------------
+def mesh_texture(catalog, material: str) -> dict | None:
+    """The texture unit the first pass of ``material`` samples (its file,
+    addressing and filtering), None for an untextured material."""
+    try:
+        mat = catalog.get("material", material)
+    except Exception:                    # unknown: drawn with BaseWhite, as OGRE does
+        return None
+    if mat is None or not mat.techniques or not mat.techniques[0].passes:
+        return None
+    for tu in mat.techniques[0].passes[0].texture_units:
+        if tu.content_type == "named" and tu.texture:
+            rf = catalog.find_file(tu.texture, catalog.group_of_material(material))
+            return {"file": str(rf.path), "address": tu.address_mode[0],
+                    "filtering": list(tu.filtering)}
+    return None
+
+
 def export_scene(sample: str, folder: Path) -> dict:
     sys.path.insert(0, str(ROOT))
     import numpy as np
 
+    from compositor.api import Resources
     from compositor.scene.presets import load_sample
 
     scene = load_sample(sample)
     meshes = []
+    with Resources.from_cfg() as res:
+        textures = {m.material: mesh_texture(res.catalog, m.material) for m in scene.meshes}
     for i, m in enumerate(scene.meshes):
-        v = np.concatenate([m.vertices, m.normals], axis=1).astype("<f4")
+        tex = textures[m.material] if m.uvs is not None else None
+        cols = [m.vertices, m.normals] + ([m.uvs] if tex else [])
+        v = np.concatenate(cols, axis=1).astype("<f4")
         (folder / f"m{i}.v").write_bytes(v.tobytes())
         (folder / f"m{i}.i").write_bytes(np.ascontiguousarray(m.faces, dtype="<u4").tobytes())
-        meshes.append({"name": m.name, "vertices": len(m.vertices), "faces": len(m.faces)})
+        meshes.append({"name": m.name, "vertices": len(m.vertices), "faces": len(m.faces),
+                       "texture": tex})
     c = scene.camera
     return {"scene": scene.name, "triangles": scene.triangle_count, "meshes": meshes,
             "camera": {"position": list(map(float, c.position)),
@@ -70,6 +110,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--size", default="800x600")
     ap.add_argument("--frames", type=int, default=15)
     ap.add_argument("--warmup", type=int, default=5)
+    ap.add_argument("--present", choices=["finish", "swap"], default="finish",
+                    help="end each frame with glFinish and no swap (as ours), or with "
+                         "renderOneFrame's swap to the window (see above)")
     ap.add_argument("--techniques", default=",".join(TECHNIQUES))
     ap.add_argument("--filters", default=",".join(FILTERS))
     ap.add_argument("--ogre-media", type=Path, default=None,
@@ -87,7 +130,8 @@ def main(argv: list[str] | None = None) -> int:
         job = export_scene(args.sample, folder)
         w, h = (int(x) for x in args.size.lower().split("x"))
         job.update({"folder": str(folder), "size": [w, h], "frames": args.frames,
-                    "warmup": args.warmup, "media": str(SHARED / "ogre-media"),
+                    "warmup": args.warmup, "present": args.present,
+                    "media": str(SHARED / "ogre-media"),
                     "scripts": str(SHARED / "ogre-scripts"),
                     "sample_media": str(args.ogre_media) if args.ogre_media else None,
                     "cells": [[t, f] for t in args.techniques.split(",") if t
@@ -109,13 +153,18 @@ def main(argv: list[str] | None = None) -> int:
     load = os.getloadavg()
     what = ("the original SSAO sample's scripts" if job["cells"] else
             "the plain scene only (no compositor), every mesh drawn with OGRE's built-in "
-            "BaseWhite (back faces culled, as OGRE's default)")
+            "BaseWhite (back faces culled, as OGRE's default), a textured material's mesh "
+            "with its texture in a unit of it")
+    ends = ("each frame ended with glFinish, no swap, no read-back"
+            if args.present == "finish" else "each frame renderOneFrame with its swap")
     out = {"label": f"OGRE 1.12 (Debian's python3-ogre-1.12), {what}, scene {job['scene']} "
                     f"({job['triangles']} triangles), {w}x{h}, Mesa llvmpipe under Xvfb, "
-                    f"whole frames wall clock, medians of {args.frames}",
+                    f"whole frames wall clock ({ends}), medians of {args.frames}",
            "measured": datetime.datetime.now().isoformat(timespec="minutes"),
            "how": f"python tools/ogre_bench.py --sample {args.sample} --size {args.size} "
-                  f"--frames {args.frames}; load average after {load[0]:.1f}",
+                  f"--frames {args.frames} --present {args.present}; load average after "
+                  f"{load[0]:.1f}",
+           "present": args.present,
            "scene": job["scene"], "size": [w, h],
            "baseline": {"frame_ms": result["plain"]},
            "records": [{"technique": t, "filter": f, "frame_ms": ms}
@@ -133,6 +182,26 @@ def main(argv: list[str] | None = None) -> int:
 
 
 # -- OGRE's side (/usr/bin/python3, Debian's bindings) -------------------------
+_FILTERING = {"none": "FO_NONE", "point": "FO_POINT", "linear": "FO_LINEAR",
+              "anisotropic": "FO_ANISOTROPIC"}
+_ADDRESS = {"wrap": "TAM_WRAP", "clamp": "TAM_CLAMP", "mirror": "TAM_MIRROR",
+            "border": "TAM_BORDER"}
+
+
+def textured_material(Ogre, name: str, tex: dict) -> str:
+    """BaseWhite with ``tex`` in a texture unit: OGRE's fixed-function
+    modulate of the lit colour by the texture, as our textured lit material."""
+    mat = Ogre.MaterialManager.getSingleton().getByName("BaseWhite").clone(name)
+    path = Path(tex["file"])
+    Ogre.ResourceGroupManager.getSingleton().addResourceLocation(
+        str(path.parent), "FileSystem", Ogre.RGN_DEFAULT)
+    tu = mat.getTechnique(0).getPass(0).createTextureUnitState(path.name)
+    tu.setTextureAddressingMode(getattr(Ogre.TextureUnitState, _ADDRESS[tex["address"]]))
+    mn, mg, mp = (getattr(Ogre, _FILTERING[f]) for f in tex["filtering"])
+    tu.setTextureFiltering(mn, mg, mp)
+    return name
+
+
 def ogre_main(job_file: Path) -> int:
     import Ogre
     import Ogre.Bites
@@ -197,11 +266,15 @@ def ogre_main(job_file: Path) -> int:
     for i, m in enumerate(job["meshes"]):
         vb = (folder / f"m{i}.v").read_bytes()
         ib = (folder / f"m{i}.i").read_bytes()
+        tex = m.get("texture")
         mo = scn.createManualObject(f"mesh{i}")
-        mo.begin("BaseWhite", Ogre.RenderOperation.OT_TRIANGLE_LIST)
-        for k, vals in enumerate(struct.iter_unpack("<6f", vb)):
+        mo.begin(textured_material(Ogre, f"bench/Textured{i}", tex) if tex else "BaseWhite",
+                 Ogre.RenderOperation.OT_TRIANGLE_LIST)
+        for vals in struct.iter_unpack("<8f" if tex else "<6f", vb):
             mo.position(vals[0], vals[1], vals[2])
             mo.normal(vals[3], vals[4], vals[5])
+            if tex:
+                mo.textureCoord(vals[6], vals[7])
         for a, b, c in struct.iter_unpack("<3I", ib):
             mo.triangle(a, b, c)
         mo.end()
@@ -222,13 +295,28 @@ def ogre_main(job_file: Path) -> int:
     vp.setBackgroundColour(Ogre.ColourValue(*job["background"][:3]))
     cm = Ogre.CompositorManager.getSingleton()
 
+    if job.get("present", "finish") == "finish":
+        import ctypes
+
+        # OGRE's context is current on this thread: GL's own finish is the end
+        # of a frame as ours ends (RenderSystem has no finish of its own)
+        gl_finish = ctypes.CDLL("libGL.so.1").glFinish
+
+        def one_frame() -> None:
+            root._fireFrameStarted()
+            win.update(False)
+            gl_finish()
+            root._fireFrameEnded()
+    else:
+        one_frame = root.renderOneFrame
+
     def frames() -> float:
         for _ in range(job["warmup"]):
-            root.renderOneFrame()
+            one_frame()
         ts = []
         for _ in range(job["frames"]):
             t = time.perf_counter()
-            root.renderOneFrame()
+            one_frame()
             ts.append((time.perf_counter() - t) * 1e3)
         return round(statistics.median(ts), 2)
 

@@ -1,0 +1,137 @@
+"""Benchmark: our plain scene (no compositor) against OGRE 1.12's, interleaved.
+
+    .venv/bin/python tools/bench_plain.py --sample cathedral [--rounds 5] \\
+        [--frames 15] [--size 800x600] [--present finish] [--baseline FILE] [--json]
+
+Each round times ``--frames`` frames of ours (after warm-up), then runs
+``tools/ogre_bench.py`` once (a fresh OGRE process, the plain scene only,
+``--frames`` frames after its warm-up), then the next round starts with ours
+again: ours / OGRE / ours / OGRE, so that a change in the shared machine's
+load falls on both. Printed: each side's median frame of each round, the
+median over rounds, and the median of the rounds' ours / OGRE ratios.
+
+What a frame is, on each side (the same work, ended the same way):
+
+- ours: ``Graph.render`` of the empty chain, 8-bit RGBA output as a window's:
+  the clear, the scene's draws (one per mesh and material pass), then
+  ``ctx.finish()``; nothing is read back (``Frame.image`` is not touched).
+- OGRE's: ``--present finish`` (the default) the viewport rendered without the
+  swap, then ``glFinish``; ``--present swap`` ``renderOneFrame``, whose swap to
+  the Xvfb window also copies the frame to the X server (see ogre_bench.py).
+
+The scene's materials are the same on both sides: BaseWhite, back faces
+culled (ours where the mesh's winding agrees with its normals,
+:mod:`compositor.scene.winding`), and the cathedral floor's stone texture.
+
+``--baseline FILE`` also writes OGRE's figures of this run (the median of its
+rounds) as a baseline file ``compositor bench --baseline`` reads.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def ours_round(graph, scene, frames: int) -> float:
+    times = []
+    for _ in range(frames):
+        times.append(graph.render(scene).frame_ms)
+    return statistics.median(times)
+
+
+def ogre_round(sample: str, size: str, frames: int, present: str) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "ogre.json"
+        r = subprocess.run([sys.executable, str(ROOT / "tools" / "ogre_bench.py"),
+                            "--sample", sample, "--size", size, "--techniques", "",
+                            "--frames", str(frames), "--present", present, "-o", str(out)],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if not out.is_file():
+            raise SystemExit(f"tools/ogre_bench.py failed (exit {r.returncode}):\n"
+                             + r.stderr[-2000:])
+        return json.loads(out.read_text())
+
+
+def main(argv: list[str] | None = None) -> int:
+    from compositor.api import Resources
+    from compositor.argtypes import parse_size
+    from compositor.bench.output import load_average, print_json
+    from compositor.scene.presets import load_sample
+
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sample", default="cornell")
+    ap.add_argument("--size", default="800x600")
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--frames", type=int, default=15)
+    ap.add_argument("--present", choices=["finish", "swap"], default="finish")
+    ap.add_argument("--baseline", type=Path, default=None,
+                    help="write OGRE's medians of this run here as a baseline file")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    w, h = parse_size(args.size)
+    scene = load_sample(args.sample)
+    load_before = load_average()
+    ours, ogre = [], []
+    ogre_doc: dict = {}
+    with Resources.from_cfg() as res:
+        graph = res.compile("", (w, h), timing="off", output_format="PF_BYTE_RGBA")
+        try:
+            for _ in range(5):               # warm-up: first draws compile, upload
+                graph.render(scene)
+            for _ in range(args.rounds):
+                ours.append(ours_round(graph, scene, args.frames))
+                ogre_doc = ogre_round(args.sample, args.size, args.frames, args.present)
+                ogre.append(ogre_doc["baseline"]["frame_ms"])
+        finally:
+            graph.release()
+    load_after = load_average()
+    ratios = [a / b for a, b in zip(ours, ogre)]
+    result = {"scene": scene.name, "triangles": scene.triangle_count, "size": [w, h],
+              "frames": args.frames, "rounds": args.rounds, "present": args.present,
+              "load_average": [round(load_before, 1), round(load_after, 1)],
+              "ours_ms": [round(x, 2) for x in ours], "ogre_ms": [round(x, 2) for x in ogre],
+              "ours_median_ms": round(statistics.median(ours), 2),
+              "ogre_median_ms": round(statistics.median(ogre), 2),
+              "ratio_median": round(statistics.median(ratios), 3),
+              "ratios": [round(x, 3) for x in ratios]}
+    if args.baseline is not None:
+        doc = dict(ogre_doc)
+        doc["measured"] = datetime.datetime.now().isoformat(timespec="minutes")
+        doc["how"] = (f"python tools/bench_plain.py --sample {args.sample} --size {args.size} "
+                      f"--rounds {args.rounds} --frames {args.frames} --present {args.present}"
+                      f": the median of {args.rounds} OGRE runs of {args.frames} frames each, "
+                      f"alternating with ours (ours {result['ours_median_ms']} ms, ratio "
+                      f"{result['ratio_median']}); load average {load_before:.1f} -> "
+                      f"{load_after:.1f}")
+        doc["baseline"] = {"frame_ms": result["ogre_median_ms"]}
+        doc["rounds_ms"] = result["ogre_ms"]
+        args.baseline.parent.mkdir(parents=True, exist_ok=True)
+        args.baseline.write_text(json.dumps(doc, indent=1) + "\n")
+    if args.json:
+        print_json(result)
+        return 0
+    print(f"{scene.name} ({scene.triangle_count} triangles) {w}x{h}, plain scene: "
+          f"{args.rounds} rounds ours / OGRE ({args.present}), medians of {args.frames} "
+          f"frames each; load average {load_before:.1f} -> {load_after:.1f}")
+    print(f"{'round':>5s} {'ours ms':>8s} {'OGRE ms':>8s} {'ratio':>6s}")
+    for i, (a, b) in enumerate(zip(ours, ogre)):
+        print(f"{i:5d} {a:8.2f} {b:8.2f} {a / b:6.2f}")
+    print(f"{'med':>5s} {result['ours_median_ms']:8.2f} {result['ogre_median_ms']:8.2f} "
+          f"{result['ratio_median']:6.2f}  (median of the rounds' ratios)")
+    if args.baseline is not None:
+        print(f"wrote {args.baseline}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
