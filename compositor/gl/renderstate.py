@@ -91,6 +91,19 @@ def with_stencil(state: "RenderState", stencil: StencilState | None) -> "RenderS
     return got
 
 
+_WITHOUT_CULLING: dict["RenderState", "RenderState"] = {}
+
+
+def without_culling(state: "RenderState") -> "RenderState":
+    """``state`` drawing both faces; one object per state, as :func:`with_stencil`."""
+    if not state.flags & moderngl.CULL_FACE:
+        return state
+    got = _WITHOUT_CULLING.get(state)
+    if got is None:
+        got = _WITHOUT_CULLING[state] = replace(state, flags=state.flags & ~moderngl.CULL_FACE)
+    return got
+
+
 @dataclass(frozen=True)
 class RenderState:
     flags: int

@@ -20,6 +20,15 @@ one that does not know it works unchanged.
 
 Passes sharing a material, scheme, mask, target size and geometry share the
 prepared material passes; vertex arrays are shared per mesh and program.
+
+Face culling: a material pass's ``cull_hardware`` is honoured as OGRE does
+(``clockwise``, OGRE's default, culls back faces) on a mesh whose winding
+agrees with its normals (:func:`compositor.scene.winding.winding_agrees`).
+A mesh whose winding does not is drawn with both faces by a technique whose
+passes all cull the same side, so that it keeps the faces its normals light
+instead of showing holes; a technique that draws the two sides itself (the
+G-buffer's front pass, then its back pass pushed back by a depth bias)
+draws every mesh as it says.
 """
 from __future__ import annotations
 
@@ -33,7 +42,8 @@ from compositor.gl.passes.context import PassContext
 from compositor.gl.passes.registry import Draw, Record
 from compositor.gl.prepare import PreparedPass
 from compositor.graph.model import PassNode
-from compositor.scene.model import Scene
+from compositor.scene.model import Mesh, Scene
+from compositor.scene.winding import winding_agrees
 
 #: OGRE's main render queue, where every mesh of a scene is.
 RENDER_QUEUE_MAIN = 50
@@ -83,6 +93,14 @@ class SceneDraws:
         self._meshes = [MeshBuffers(pc.ctx, pc.tracker, m) for m in scene.meshes]
         cache: dict[tuple, list[PreparedPass]] = {}
         vaos: dict[tuple, moderngl.VertexArray] = {}
+        agreement: dict[int, bool] = {}
+
+        def agrees(mi: int, mesh: Mesh) -> bool:
+            # once per mesh and scene, only for meshes a culling pass draws
+            if mi not in agreement:
+                agreement[mi] = winding_agrees(mesh)
+            return agreement[mi]
+
         for rec in self._records:
             p = rec.node
             rec.draws = []
@@ -112,6 +130,7 @@ class SceneDraws:
                         pc.overrides.apply(pp)
                         passes.append(pp)
                     cache[key] = passes
+                both_faces = _culls_one_side(passes) and not agrees(mi, mesh)
                 for pp in passes:
                     vkey = (mi, id(pp.cp))
                     vao = vaos.get(vkey)
@@ -119,7 +138,8 @@ class SceneDraws:
                         vao = self._meshes[mi].vertex_array(pp.cp.program, pp.cp.attributes)
                         vaos[vkey] = vao
                         self._vaos.append(vao)
-                    state = renderstate.with_stencil(pp.state, stencil)
+                    state = renderstate.without_culling(pp.state) if both_faces else pp.state
+                    state = renderstate.with_stencil(state, stencil)
                     rec.draws.append(Draw(pp, vao, state,
                                           (state.colour_mask, state.depth_mask)))
         self._scene_ref = weakref.ref(scene)
@@ -149,6 +169,14 @@ class SceneDraws:
             rec.draws = []
         self._scene_ref = None
         self._scene_key = None
+
+
+def _culls_one_side(passes: list[PreparedPass]) -> bool:
+    """Every pass culls, and all cull the same side (a technique that draws
+    a mesh's two sides in passes of its own does not)."""
+    sides = {pp.state.cull_face if pp.state.flags & moderngl.CULL_FACE else None
+             for pp in passes}
+    return len(sides) == 1 and None not in sides
 
 
 def scene_key(scene: Scene) -> tuple:

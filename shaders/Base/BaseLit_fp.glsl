@@ -5,9 +5,10 @@
 // auto constants the executor fills from the scene's light:
 // lightPosition = light_position_view_space (for a directional light: the
 // direction towards the light, w = 0; for a point light: its position,
-// w = 1). Normals are turned towards the viewer, because meshes from files
-// come with either winding and the material draws both faces; a zero or
-// non-finite normal falls back to the face normal from derivatives.
+// w = 1). Normals are turned towards the viewer: a mesh whose winding
+// disagrees with its normals is drawn with both faces (compositor/gl/
+// scenedraws.py), and interpolated normals turn away near silhouettes; a
+// zero or non-finite normal falls back to the face normal from derivatives.
 
 uniform vec4 ambientLight;            // ambient_light_colour
 uniform vec4 lightDiffuse;            // light_diffuse_colour 0

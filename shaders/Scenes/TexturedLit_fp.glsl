@@ -1,8 +1,8 @@
 #version 330 core
 // Cathedral/TexturedLit_fp: ambient plus one light, Lambert, on a textured
 // surface (the lit scene SSAO/Post/Modulate darkens). The light is the
-// scene's, as in Base/Lit_fp; normals are turned towards the viewer because
-// the material draws both faces.
+// scene's, as in Base/Lit_fp; normals are turned towards the viewer as
+// there (both faces of a mesh whose winding disagrees, silhouettes).
 
 uniform sampler2D sDiffuse;
 uniform vec4 ambientLight;            // ambient_light_colour

@@ -3,6 +3,8 @@ built-in BaseWhite (no script of OGRE's media defines it), and a scene's
 material names mapped to script materials by name."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import trimesh
@@ -11,6 +13,11 @@ from graph_defs import material, named, simple_scene
 from compositor.builtin import BUILTIN_GROUP
 from compositor.scene.load import load_mesh
 from ogre_scene import MEDIA, ogre_resources, ogre_scene, psnr, reference
+
+
+#: OGRE 1.12's render of cornell.mesh with its built-in BaseWhite (README there)
+OGRE_BASEWHITE = (Path(__file__).resolve().parents[1] / "data" / "ogre-basewhite"
+                  / "cornell_BaseWhite_800x600.png")
 
 
 @pytest.fixture
@@ -31,8 +38,20 @@ def test_cornell_mesh_with_builtin_basewhite_looks_as_ogre_draws_it(glctx, media
             frame = g.render(scene)
             assert g.executor.scene_warnings == []
             image = frame.image
-        # measured 68.2 dB: OGRE's BaseWhite under its RTSS and ours agree
-        assert psnr(image, reference("none.png")) > 45.0
+        # OGRE's own BaseWhite (tests/data/ogre-basewhite): both cull back
+        # faces; measured 68.2 dB, one pixel of an edge column differs
+        from PIL import Image
+        own = np.asarray(Image.open(OGRE_BASEWHITE).convert("RGB"), dtype=np.float64) / 255.0
+        assert psnr(image, own) > 60.0
+        # none.png draws Compat/White, both faces: it has the one column of a
+        # grazing back face of the tall block that OGRE's BaseWhite culls, and
+        # so does this
+        none = reference("none.png")
+        differ = np.abs(np.round(np.clip(image[..., :3], 0, 1) * 255)
+                        - np.round(none * 255)).max(axis=2) > 0
+        own_differ = np.abs(np.round(own * 255) - np.round(none * 255)).max(axis=2) > 0
+        assert own_differ.sum() > 100
+        assert (differ & own_differ).sum() >= own_differ.sum() - 2
     finally:
         res.release()
 

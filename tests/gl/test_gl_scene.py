@@ -156,3 +156,50 @@ def test_default_camera_comes_from_the_scene(make_resources):
         small = g.render(scene, far_away).image
     assert not np.allclose(near, scene.background)
     np.testing.assert_allclose(small[2, 8], scene.background, atol=1e-7)
+
+
+def _behind(material: str = "BaseWhite") -> Scene:
+    """simple_scene seen from behind (the camera at z = -5)."""
+    scene = simple_scene(material)
+    scene.camera = scene.camera.with_(position=(0.0, 0.0, -5.0))
+    return scene
+
+
+def test_basewhite_culls_the_back_of_a_mesh_whose_winding_agrees(make_resources):
+    # OGRE's BaseWhite culls back faces: a square seen from behind is not drawn
+    res = make_resources()
+    scene = _behind()
+    img, _ = render(res, [], (16, 16), scene)
+    np.testing.assert_allclose(img[8, 8], scene.background, atol=1e-7)
+
+
+def test_a_mesh_whose_winding_disagrees_is_drawn_with_both_faces(make_resources):
+    # normals towards -z, faces counter-clockwise towards +z: culling would
+    # drop the side its normals light, so both faces are drawn, lit
+    res = make_resources()
+    for scene in (simple_scene(), _behind()):
+        scene.meshes[0].normals[:] = (0.0, 0.0, -1.0)
+        img, _ = render(res, [], (16, 16), scene)
+        assert not np.allclose(img[8, 8, :3], scene.background[:3])
+        assert np.all(img[8, 8, :3] >= np.array(scene.ambient) - 1e-5)
+
+
+def test_a_technique_drawing_both_sides_itself_is_not_changed(make_resources):
+    # one pass culling back faces (green), one culling front faces (red): a
+    # mesh whose winding disagrees keeps the material's culling, so from the
+    # front only green is drawn and from behind only red
+    from compositor.defs.model import TechniqueDef
+    front = material("T/TwoSide", "T/Fill_fp", vp="T/GBuf_vp", depth_check=True,
+                     depth_write=True, cull="clockwise",
+                     params=[named("colour", "float4", 0, 1, 0, 1)])
+    back = material("T/Back", "T/Fill_fp", vp="T/GBuf_vp", depth_check=True,
+                    depth_write=True, cull="anticlockwise",
+                    params=[named("colour", "float4", 1, 0, 0, 1)])
+    front.techniques = [TechniqueDef(passes=front.techniques[0].passes
+                                     + back.techniques[0].passes)]
+    res = make_resources(front)
+    for scene, colour in ((simple_scene("T/TwoSide"), [0, 1, 0, 1]),
+                          (_behind("T/TwoSide"), [1, 0, 0, 1])):
+        scene.meshes[0].normals[:] = (0.0, 0.0, -1.0)
+        img, _ = render(res, [], (16, 16), scene)
+        np.testing.assert_array_equal(img[8, 8], colour)

@@ -167,8 +167,8 @@ def base_materials() -> list[MaterialDef]:
         material("T/Viewport", "T/Viewport_fp", unit()),
         material("T/Ray", "T/Ray_fp", vp="Compositor/StdQuadRay_vp"),
         material("T/Matrix", "T/Matrix_fp"),
-        material("BaseWhite", "Base/Lit_fp", vp="Base/Lit_vp", cull="none", depth_check=True,
-                 depth_write=True),
+        material("BaseWhite", "Base/Lit_fp", vp="Base/Lit_vp", cull="clockwise",
+                 depth_check=True, depth_write=True),   # as materials/Builtin
         material("T/GBuffer", "T/GBuf_fp", vp="T/GBuf_vp", depth_check=True, depth_write=True,
                  cull="none", scheme="GBuffer"),
     ]
