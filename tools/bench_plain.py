@@ -12,9 +12,10 @@ median over rounds, and the median of the rounds' ours / OGRE ratios.
 
 What a frame is, on each side (the same work, ended the same way):
 
-- ours: ``Graph.render`` of the empty chain, 8-bit RGBA output as a window's:
-  the clear, the scene's draws (one per mesh and material pass), then
-  ``ctx.finish()``; nothing is read back (``Frame.image`` is not touched).
+- ours: ``Graph.render`` of the empty chain, 8-bit RGBA output as a window's,
+  wall-clock timed around the call: the frame's auto constants, the clear,
+  the scene's draws (one per mesh and material pass), then ``ctx.finish()``;
+  nothing is read back (``Frame.image`` is not touched).
 - OGRE's: ``--present finish`` (the default) the viewport rendered without the
   swap, then ``glFinish``; ``--present swap`` ``renderOneFrame``, whose swap to
   the Xvfb window also copies the frame to the X server (see ogre_bench.py).
@@ -35,6 +36,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,9 +44,14 @@ sys.path.insert(0, str(ROOT))
 
 
 def ours_round(graph, scene, frames: int) -> float:
+    # the wall clock around the whole call, as OGRE's frame is timed: the
+    # per-frame auto constants and the scene check are part of a frame too
+    # (Frame.frame_ms starts after them)
     times = []
     for _ in range(frames):
-        times.append(graph.render(scene).frame_ms)
+        t = time.perf_counter()
+        graph.render(scene)
+        times.append((time.perf_counter() - t) * 1e3)
     return statistics.median(times)
 
 

@@ -1,23 +1,40 @@
 #version 330 core
-// Cathedral/TexturedLit_vp: BaseWhite's vertex stage plus the texture
-// coordinate (Base/Lit_vp has none: nothing it draws samples a texture).
+// Cathedral/TexturedLit_vp: BaseWhite's per-vertex lighting (Base/Lit_vp,
+// whose comments say why per vertex and how normals are guarded) plus the
+// texture coordinate: the lit scene SSAO/Post/Modulate darkens samples a
+// texture as a user's scene does, and the fragment stage modulates it by the
+// light, as OGRE's fixed-function texture unit (colour_op modulate) does.
 
 uniform mat4 worldViewProj;           // worldviewproj_matrix
 uniform mat4 worldView;               // worldview_matrix
 uniform mat4 invTransWorldView;       // inverse_transpose_worldview_matrix
+uniform vec4 ambientLight;            // ambient_light_colour
+uniform vec4 lightDiffuse;            // light_diffuse_colour 0
+uniform vec4 lightPosition;           // light_position_view_space 0
 
 in vec4 vertex;
 in vec3 normal;
 in vec2 uv0;
 
-out vec3 oViewPos;
-out vec3 oViewNormal;
+out vec3 oLight;
 out vec2 oUv;
 
 void main()
 {
     gl_Position = worldViewProj * vertex;
-    oViewPos = (worldView * vertex).xyz;
-    oViewNormal = mat3(invTransWorldView) * normal;
+    vec3 p = (worldView * vertex).xyz;
+    float pp = dot(p, p);
+    vec3 toEye = pp > 0.0 ? -p * inversesqrt(pp) : vec3(0.0, 0.0, 1.0);
+
+    vec3 n = mat3(invTransWorldView) * normal;
+    float nn = dot(n, n);
+    n = (nn > 0.0 && !isinf(nn)) ? n * inversesqrt(nn) : toEye;   // NaN fails nn > 0
+    n = dot(n, toEye) < 0.0 ? -n : n;
+
+    vec3 l = lightPosition.xyz - p * lightPosition.w;
+    float ll = dot(l, l);
+    l = ll > 0.0 ? l * inversesqrt(ll) : vec3(0.0, 0.0, 1.0);
+
+    oLight = ambientLight.rgb + lightDiffuse.rgb * max(dot(n, l), 0.0);
     oUv = uv0;
 }

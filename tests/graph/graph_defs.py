@@ -145,13 +145,13 @@ def base_programs() -> list[GpuProgramDef]:
         program("Base/Lit_vp", "vertex", "BaseLit_vp.glsl",
                 auto("worldViewProj", "worldviewproj_matrix"),
                 auto("worldView", "worldview_matrix"),
-                auto("invTransWorldView", "inverse_transpose_worldview_matrix")),
-        program("Base/Lit_fp", "fragment", "BaseLit_fp.glsl",
+                auto("invTransWorldView", "inverse_transpose_worldview_matrix"),
                 auto("ambientLight", "ambient_light_colour"),
                 auto("lightDiffuse", "light_diffuse_colour", 0),
                 auto("lightPosition", "light_position_view_space", 0),
                 auto("surfaceAmbient", "surface_ambient_colour"),
                 auto("surfaceDiffuse", "surface_diffuse_colour")),
+        program("Base/Lit_fp", "fragment", "BaseLit_fp.glsl"),
     ]
 
 
