@@ -203,3 +203,16 @@ def test_a_technique_drawing_both_sides_itself_is_not_changed(make_resources):
         scene.meshes[0].normals[:] = (0.0, 0.0, -1.0)
         img, _ = render(res, [], (16, 16), scene)
         np.testing.assert_array_equal(img[8, 8], colour)
+
+
+@pytest.mark.parametrize("bad", [0.0, np.nan, np.inf])
+def test_basewhite_lights_zero_or_non_finite_normals_as_facing_the_viewer(make_resources, bad):
+    # lit per vertex: a vertex has no face normal to fall back to, so a broken
+    # normal is lit as the direction to the eye (here the plane's own, nearly)
+    res = make_resources()
+    good, _ = render(res, [], (32, 32), simple_scene())
+    scene = simple_scene()
+    scene.meshes[0].normals[:] = bad
+    img, _ = render(res, [], (32, 32), scene)
+    assert np.isfinite(img).all()
+    np.testing.assert_allclose(img[16, 16, :3], good[16, 16, :3], atol=0.02)
