@@ -85,21 +85,31 @@ class Camera:
     # -- frames ------------------------------------------------------------
     def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(right, up, back) unit vectors in world space; the camera looks along -back."""
-        eye = np.asarray(self.position, dtype=np.float64)
-        f = np.asarray(self.target, dtype=np.float64) - eye
-        f /= np.linalg.norm(f)
-        r = np.cross(f, np.asarray(self.up, dtype=np.float64))
-        r /= np.linalg.norm(r)
-        u = np.cross(r, f)
-        return r, u, -f
+        got = self.__dict__.get("_basis")
+        if got is None:
+            eye = np.asarray(self.position, dtype=np.float64)
+            f = np.asarray(self.target, dtype=np.float64) - eye
+            f /= np.linalg.norm(f)
+            r = np.cross(f, np.asarray(self.up, dtype=np.float64))
+            r /= np.linalg.norm(r)
+            u = np.cross(r, f)
+            got = (r, u, -f)
+            # A frame asks for the camera's frame several times (auto constants
+            # of each program, lights in view space): the camera is frozen, so
+            # it is computed once; callers get copies they may change.
+            object.__setattr__(self, "_basis", got)
+        return got[0].copy(), got[1].copy(), got[2].copy()
 
     def view_matrix(self) -> np.ndarray:
-        r, u, b = self.basis()
-        eye = np.asarray(self.position, dtype=np.float64)
-        m = np.identity(4)
-        m[0, :3], m[1, :3], m[2, :3] = r, u, b
-        m[:3, 3] = -m[:3, :3] @ eye
-        return m
+        got = self.__dict__.get("_view")
+        if got is None:
+            r, u, b = self.basis()
+            eye = np.asarray(self.position, dtype=np.float64)
+            got = np.identity(4)
+            got[0, :3], got[1, :3], got[2, :3] = r, u, b
+            got[:3, 3] = -got[:3, :3] @ eye
+            object.__setattr__(self, "_view", got)   # see basis()
+        return got.copy()
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
         """OpenGL perspective projection (gluPerspective)."""
