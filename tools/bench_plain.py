@@ -26,6 +26,20 @@ culled (ours where the mesh's winding agrees with its normals,
 
 ``--baseline FILE`` also writes OGRE's figures of this run (the median of its
 rounds) as a baseline file ``compositor bench --baseline`` reads.
+
+``--pieces`` times ours only, in variants that each take one piece away or
+put one back, interleaved frame by frame (``--frames`` rounds, forward then
+backward), each over the frame as it is:
+
+- ``both faces``: every draw without face culling (as before BaseWhite culled)
+- ``lit per fragment``: BaseWhite and the stone lit per fragment, as before
+  they lit per vertex (tools/bench_plain_materials, shaders/Bench)
+- ``untextured``: every mesh BaseWhite (no texture sampled)
+- ``unlit``: every mesh BaseWhiteNoLighting (position only, no varyings)
+- ``no meshes``: the clear, the finish and the frame's Python
+- ``issue only``: no finish: the Python and what llvmpipe does in the calling
+  thread (vertex shading, clipping, binning); rasterisation runs on its threads
+- ``read back``: the frame and ``Frame.image`` (float32 read-back)
 """
 from __future__ import annotations
 
@@ -68,6 +82,68 @@ def ogre_round(sample: str, size: str, frames: int, present: str) -> dict:
         return json.loads(out.read_text())
 
 
+PIECES = ["as is", "both faces", "lit per fragment", "untextured", "unlit", "no meshes",
+          "issue only", "read back"]
+PER_FRAGMENT = {"BaseWhite": "Bench/LitPerFragment",
+                "Cathedral/Stone": "Bench/TexturedLitPerFragment"}
+
+
+def pieces(sample: str, size: tuple[int, int], frames: int) -> dict:
+    """Medians of each variant of ``PIECES`` and their ratio to ``as is``."""
+    import dataclasses
+
+    from compositor.api import Resources
+    from compositor.bench.runs import interleave, medians
+    from compositor.gl import renderstate
+    from compositor.resource_groups import ResourceConfig, default_resources_cfg
+    from compositor.scene.presets import load_sample
+
+    scene = load_sample(sample)
+
+    def materials(pick) -> object:
+        return dataclasses.replace(scene, meshes=[dataclasses.replace(m, material=pick(m))
+                                                  for m in scene.meshes])
+
+    scenes = {"lit per fragment": materials(lambda m: PER_FRAGMENT.get(m.material, m.material)),
+              "untextured": materials(lambda m: "BaseWhite"),
+              "unlit": materials(lambda m: "BaseWhiteNoLighting"),
+              "no meshes": dataclasses.replace(scene, meshes=[])}
+    cfg = ResourceConfig.parse(default_resources_cfg())
+    cfg.groups["General"].add_location("FileSystem", ROOT / "tools" / "bench_plain_materials")
+    with Resources(cfg) as res:
+        graphs, subjects = [], {}
+        draws = 0
+        for name in PIECES:
+            g = res.compile("", size, timing="off", output_format="PF_BYTE_RGBA")
+            graphs.append(g)
+            sc = scenes.get(name, scene)
+            g.render(sc)
+            if name == "as is":
+                draws = sum(len(r.draws) for r in g.executor.records)
+            if name == "both faces":
+                for r in g.executor.records:
+                    r.draws = [dataclasses.replace(d, state=renderstate.without_culling(d.state))
+                               for d in r.draws]
+
+            def run(g=g, sc=sc, name=name) -> float:
+                t = time.perf_counter()
+                frame = g.render(sc, finish=name != "issue only")
+                if name == "read back":
+                    frame.image
+                return (time.perf_counter() - t) * 1e3
+            subjects[name] = run
+        try:
+            times = interleave(subjects, frames, warmup=2)
+        finally:
+            for g in graphs:
+                g.release()
+    med = medians(times)
+    return {"scene": scene.name, "triangles": scene.triangle_count, "meshes": len(scene.meshes),
+            "draws": draws, "frames": frames,
+            "pieces": {k: {"frame_ms": round(v, 2), "over_as_is": round(v / med["as is"], 3)}
+                       for k, v in med.items()}}
+
+
 def main(argv: list[str] | None = None) -> int:
     from compositor.api import Resources
     from compositor.argtypes import parse_size
@@ -83,9 +159,25 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--present", choices=["finish", "swap"], default="finish")
     ap.add_argument("--baseline", type=Path, default=None,
                     help="write OGRE's medians of this run here as a baseline file")
+    ap.add_argument("--pieces", action="store_true",
+                    help="time ours only, piece by piece (see above); no OGRE")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     w, h = parse_size(args.size)
+    if args.pieces:
+        load_before = load_average()
+        result = pieces(args.sample, (w, h), args.frames)
+        result["load_average"] = [round(load_before, 1), round(load_average(), 1)]
+        if args.json:
+            print_json(result)
+            return 0
+        print(f"{result['scene']} ({result['triangles']} triangles, {result['meshes']} meshes, "
+              f"{result['draws']} draws) {w}x{h}, ours piece by piece: medians of "
+              f"{args.frames} interleaved rounds; load average {result['load_average'][0]} -> "
+              f"{result['load_average'][1]}")
+        for k, v in result["pieces"].items():
+            print(f"{k:18s} {v['frame_ms']:8.2f} ms {v['over_as_is']:6.2f}")
+        return 0
     scene = load_sample(args.sample)
     load_before = load_average()
     ours, ogre = [], []
