@@ -8,7 +8,9 @@ Each round times ``--frames`` frames of ours (after warm-up), then runs
 ``--frames`` frames after its warm-up), then the next round starts with ours
 again: ours / OGRE / ours / OGRE, so that a change in the shared machine's
 load falls on both. Printed: each side's median frame of each round, the
-median over rounds, and the median of the rounds' ours / OGRE ratios.
+median over rounds, the median of the rounds' ours / OGRE ratios, and each
+side's fastest frame of all rounds (on a loaded machine the medians move with
+the other jobs; the fastest frame is the one they left alone).
 
 What a frame is, on each side (the same work, ended the same way):
 
@@ -57,7 +59,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
-def ours_round(graph, scene, frames: int) -> float:
+def ours_round(graph, scene, frames: int) -> tuple[float, float]:
+    """The median and the fastest of ``frames`` frames, in ms."""
     # the wall clock around the whole call, as OGRE's frame is timed: the
     # per-frame auto constants and the scene check are part of a frame too
     # (Frame.frame_ms starts after them)
@@ -66,7 +69,7 @@ def ours_round(graph, scene, frames: int) -> float:
         t = time.perf_counter()
         graph.render(scene)
         times.append((time.perf_counter() - t) * 1e3)
-    return statistics.median(times)
+    return statistics.median(times), min(times)
 
 
 def ogre_round(sample: str, size: str, frames: int, present: str) -> dict:
@@ -180,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     scene = load_sample(args.sample)
     load_before = load_average()
-    ours, ogre = [], []
+    ours, ogre, ours_fast, ogre_fast = [], [], [], []
     ogre_doc: dict = {}
     with Resources.from_cfg() as res:
         graph = res.compile("", (w, h), timing="off", output_format="PF_BYTE_RGBA")
@@ -188,9 +191,12 @@ def main(argv: list[str] | None = None) -> int:
             for _ in range(5):               # warm-up: first draws compile, upload
                 graph.render(scene)
             for _ in range(args.rounds):
-                ours.append(ours_round(graph, scene, args.frames))
+                med, fast = ours_round(graph, scene, args.frames)
+                ours.append(med)
+                ours_fast.append(fast)
                 ogre_doc = ogre_round(args.sample, args.size, args.frames, args.present)
                 ogre.append(ogre_doc["baseline"]["frame_ms"])
+                ogre_fast.append(ogre_doc["fastest_frame_ms"])
         finally:
             graph.release()
     load_after = load_average()
@@ -202,7 +208,12 @@ def main(argv: list[str] | None = None) -> int:
               "ours_median_ms": round(statistics.median(ours), 2),
               "ogre_median_ms": round(statistics.median(ogre), 2),
               "ratio_median": round(statistics.median(ratios), 3),
-              "ratios": [round(x, 3) for x in ratios]}
+              "ratios": [round(x, 3) for x in ratios],
+              # the fastest frame of all rounds: what a frame costs when the
+              # shared machine's other jobs leave both cores free
+              "ours_fastest_ms": round(min(ours_fast), 2),
+              "ogre_fastest_ms": round(min(ogre_fast), 2),
+              "fastest_ratio": round(min(ours_fast) / min(ogre_fast), 3)}
     if args.baseline is not None:
         doc = dict(ogre_doc)
         doc["measured"] = datetime.datetime.now().isoformat(timespec="minutes")
@@ -213,6 +224,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"{result['ratio_median']}); load average {load_before:.1f} -> "
                       f"{load_after:.1f}")
         doc["baseline"] = {"frame_ms": result["ogre_median_ms"]}
+        doc["fastest_frame_ms"] = result["ogre_fastest_ms"]
         doc["rounds_ms"] = result["ogre_ms"]
         args.baseline.parent.mkdir(parents=True, exist_ok=True)
         args.baseline.write_text(json.dumps(doc, indent=1) + "\n")
@@ -227,6 +239,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{i:5d} {a:8.2f} {b:8.2f} {a / b:6.2f}")
     print(f"{'med':>5s} {result['ours_median_ms']:8.2f} {result['ogre_median_ms']:8.2f} "
           f"{result['ratio_median']:6.2f}  (median of the rounds' ratios)")
+    print(f"{'min':>5s} {result['ours_fastest_ms']:8.2f} {result['ogre_fastest_ms']:8.2f} "
+          f"{result['fastest_ratio']:6.2f}  (the fastest frame of all rounds)")
     if args.baseline is not None:
         print(f"wrote {args.baseline}")
     return 0

@@ -167,6 +167,7 @@ def main(argv: list[str] | None = None) -> int:
            "present": args.present,
            "scene": job["scene"], "size": [w, h],
            "baseline": {"frame_ms": result["plain"]},
+           "fastest_frame_ms": result.get("fastest", {}).get("plain"),
            "records": [{"technique": t, "filter": f, "frame_ms": ms}
                        for (t, f), ms in ((tuple(k.split("/")), v)
                                           for k, v in result["cells"].items())],
@@ -310,7 +311,9 @@ def ogre_main(job_file: Path) -> int:
     else:
         one_frame = root.renderOneFrame
 
-    def frames() -> float:
+    fastest = {}
+
+    def frames(name: str = "plain") -> float:
         for _ in range(job["warmup"]):
             one_frame()
         ts = []
@@ -318,9 +321,10 @@ def ogre_main(job_file: Path) -> int:
             t = time.perf_counter()
             one_frame()
             ts.append((time.perf_counter() - t) * 1e3)
+        fastest[name] = round(min(ts), 2)
         return round(statistics.median(ts), 2)
 
-    result = {"plain": frames(), "cells": {}, "failed": []}
+    result = {"plain": frames(), "cells": {}, "failed": [], "fastest": fastest}
     for t, f in job["cells"]:
         names = ["SSAO/GBuffer", f"SSAO/{t}", f"SSAO/Post/{f}"]
         # a compositor whose materials OGRE cannot use renders nothing: its
@@ -342,7 +346,7 @@ def ogre_main(job_file: Path) -> int:
             for n in names:
                 cm.addCompositor(vp, n)
                 cm.setCompositorEnabled(vp, n, True)
-            result["cells"][f"{t}/{f}"] = frames()
+            result["cells"][f"{t}/{f}"] = frames(f"{t}/{f}")
         except Exception as exc:              # a compositor OGRE cannot build
             result["failed"].append(f"{t}/{f}: {exc}")
         finally:
