@@ -72,12 +72,13 @@ def ours_round(graph, scene, frames: int) -> tuple[float, float]:
     return statistics.median(times), min(times)
 
 
-def ogre_round(sample: str, size: str, frames: int, present: str) -> dict:
+def ogre_round(sample: str, size: str, frames: int, present: str, untextured: bool) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "ogre.json"
         r = subprocess.run([sys.executable, str(ROOT / "tools" / "ogre_bench.py"),
                             "--sample", sample, "--size", size, "--techniques", "",
-                            "--frames", str(frames), "--present", present, "-o", str(out)],
+                            "--frames", str(frames), "--present", present, "-o", str(out)]
+                           + (["--untextured"] if untextured else []),
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         if not out.is_file():
             raise SystemExit(f"tools/ogre_bench.py failed (exit {r.returncode}):\n"
@@ -162,6 +163,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--present", choices=["finish", "swap"], default="finish")
     ap.add_argument("--baseline", type=Path, default=None,
                     help="write OGRE's medians of this run here as a baseline file")
+    ap.add_argument("--untextured", action="store_true",
+                    help="both sides draw every mesh with BaseWhite: no texture sampled")
     ap.add_argument("--pieces", action="store_true",
                     help="time ours only, piece by piece (see above); no OGRE")
     ap.add_argument("--json", action="store_true")
@@ -182,6 +185,11 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{k:18s} {v['frame_ms']:8.2f} ms {v['over_as_is']:6.2f}")
         return 0
     scene = load_sample(args.sample)
+    if args.untextured:
+        import dataclasses
+
+        scene = dataclasses.replace(scene, meshes=[dataclasses.replace(m, material="BaseWhite")
+                                                   for m in scene.meshes])
     load_before = load_average()
     ours, ogre, ours_fast, ogre_fast = [], [], [], []
     ogre_doc: dict = {}
@@ -194,7 +202,8 @@ def main(argv: list[str] | None = None) -> int:
                 med, fast = ours_round(graph, scene, args.frames)
                 ours.append(med)
                 ours_fast.append(fast)
-                ogre_doc = ogre_round(args.sample, args.size, args.frames, args.present)
+                ogre_doc = ogre_round(args.sample, args.size, args.frames, args.present,
+                                      args.untextured)
                 ogre.append(ogre_doc["baseline"]["frame_ms"])
                 ogre_fast.append(ogre_doc["fastest_frame_ms"])
         finally:
@@ -203,6 +212,7 @@ def main(argv: list[str] | None = None) -> int:
     ratios = [a / b for a, b in zip(ours, ogre)]
     result = {"scene": scene.name, "triangles": scene.triangle_count, "size": [w, h],
               "frames": args.frames, "rounds": args.rounds, "present": args.present,
+              "untextured": args.untextured,
               "load_average": [round(load_before, 1), round(load_after, 1)],
               "ours_ms": [round(x, 2) for x in ours], "ogre_ms": [round(x, 2) for x in ogre],
               "ours_median_ms": round(statistics.median(ours), 2),
@@ -219,6 +229,7 @@ def main(argv: list[str] | None = None) -> int:
         doc["measured"] = datetime.datetime.now().isoformat(timespec="minutes")
         doc["how"] = (f"python tools/bench_plain.py --sample {args.sample} --size {args.size} "
                       f"--rounds {args.rounds} --frames {args.frames} --present {args.present}"
+                      f"{' --untextured' if args.untextured else ''}"
                       f": the median of {args.rounds} OGRE runs of {args.frames} frames each, "
                       f"alternating with ours (ours {result['ours_median_ms']} ms, ratio "
                       f"{result['ratio_median']}); load average {load_before:.1f} -> "
@@ -231,7 +242,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print_json(result)
         return 0
-    print(f"{scene.name} ({scene.triangle_count} triangles) {w}x{h}, plain scene: "
+    print(f"{scene.name} ({scene.triangle_count} triangles) {w}x{h}, plain scene"
+          f"{' (every mesh BaseWhite, untextured)' if args.untextured else ''}: "
           f"{args.rounds} rounds ours / OGRE ({args.present}), medians of {args.frames} "
           f"frames each; load average {load_before:.1f} -> {load_after:.1f}")
     print(f"{'round':>5s} {'ours ms':>8s} {'OGRE ms':>8s} {'ratio':>6s}")

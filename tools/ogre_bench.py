@@ -76,7 +76,7 @@ def mesh_texture(catalog, material: str) -> dict | None:
     return None
 
 
-def export_scene(sample: str, folder: Path) -> dict:
+def export_scene(sample: str, folder: Path, textures: bool = True) -> dict:
     sys.path.insert(0, str(ROOT))
     import numpy as np
 
@@ -86,9 +86,9 @@ def export_scene(sample: str, folder: Path) -> dict:
     scene = load_sample(sample)
     meshes = []
     with Resources.from_cfg() as res:
-        textures = {m.material: mesh_texture(res.catalog, m.material) for m in scene.meshes}
+        by_material = {m.material: mesh_texture(res.catalog, m.material) for m in scene.meshes}
     for i, m in enumerate(scene.meshes):
-        tex = textures[m.material] if m.uvs is not None else None
+        tex = by_material[m.material] if textures and m.uvs is not None else None
         cols = [m.vertices, m.normals] + ([m.uvs] if tex else [])
         v = np.concatenate(cols, axis=1).astype("<f4")
         (folder / f"m{i}.v").write_bytes(v.tobytes())
@@ -110,6 +110,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--size", default="800x600")
     ap.add_argument("--frames", type=int, default=15)
     ap.add_argument("--warmup", type=int, default=5)
+    ap.add_argument("--untextured", action="store_true",
+                    help="every mesh with plain BaseWhite, no texture (as before the floor's "
+                         "texture was handed to OGRE)")
     ap.add_argument("--present", choices=["finish", "swap"], default="finish",
                     help="end each frame with glFinish and no swap (as ours), or with "
                          "renderOneFrame's swap to the window (see above)")
@@ -127,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
 
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        job = export_scene(args.sample, folder)
+        job = export_scene(args.sample, folder, textures=not args.untextured)
         w, h = (int(x) for x in args.size.lower().split("x"))
         job.update({"folder": str(folder), "size": [w, h], "frames": args.frames,
                     "warmup": args.warmup, "present": args.present,
@@ -154,7 +157,9 @@ def main(argv: list[str] | None = None) -> int:
     what = ("the original SSAO sample's scripts" if job["cells"] else
             "the plain scene only (no compositor), every mesh drawn with OGRE's built-in "
             "BaseWhite (back faces culled, as OGRE's default), a textured material's mesh "
-            "with its texture in a unit of it")
+            "with its texture in a unit of it" if not args.untextured else
+            "the plain scene only (no compositor), every mesh drawn with OGRE's built-in "
+            "BaseWhite (back faces culled, as OGRE's default), no texture")
     ends = ("each frame ended with glFinish, no swap, no read-back"
             if args.present == "finish" else "each frame renderOneFrame with its swap")
     out = {"label": f"OGRE 1.12 (Debian's python3-ogre-1.12), {what}, scene {job['scene']} "
@@ -162,7 +167,8 @@ def main(argv: list[str] | None = None) -> int:
                     f"whole frames wall clock ({ends}), medians of {args.frames}",
            "measured": datetime.datetime.now().isoformat(timespec="minutes"),
            "how": f"python tools/ogre_bench.py --sample {args.sample} --size {args.size} "
-                  f"--frames {args.frames} --present {args.present}; load average after "
+                  f"--frames {args.frames} --present {args.present}"
+                  f"{' --untextured' if args.untextured else ''}; load average after "
                   f"{load[0]:.1f}",
            "present": args.present,
            "scene": job["scene"], "size": [w, h],
