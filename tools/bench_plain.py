@@ -234,6 +234,14 @@ def main(argv: list[str] | None = None) -> int:
                       f"alternating with ours (ours {result['ours_median_ms']} ms, ratio "
                       f"{result['ratio_median']}); load average {load_before:.1f} -> "
                       f"{load_after:.1f}")
+        doc["label"] = doc["label"].replace(
+            f"medians of {args.frames}",
+            f"the median of {args.rounds} runs' medians of {args.frames} frames")
+        if args.baseline.is_file():
+            # a note a person wrote on the file (what OGRE cannot run) stays
+            old = json.loads(args.baseline.read_text())
+            if "note" in old:
+                doc["note"] = old["note"]
         doc["baseline"] = {"frame_ms": result["ogre_median_ms"]}
         doc["fastest_frame_ms"] = result["ogre_fastest_ms"]
         doc["rounds_ms"] = result["ogre_ms"]
