@@ -62,10 +62,7 @@ FILTERS = ["NoFilter", "CrossBilateralFilter"]
 def mesh_texture(catalog, material: str) -> dict | None:
     """The texture unit the first pass of ``material`` samples (its file,
     addressing and filtering), None for an untextured material."""
-    try:
-        mat = catalog.get("material", material)
-    except Exception:                    # unknown: drawn with BaseWhite, as OGRE does
-        return None
+    mat = catalog.get("material", material)      # None: drawn with BaseWhite, as OGRE does
     if mat is None or not mat.techniques or not mat.techniques[0].passes:
         return None
     for tu in mat.techniques[0].passes[0].texture_units:

@@ -29,6 +29,8 @@ def test_every_declared_chain_builds(res):
 def test_basewhite_is_the_default_material(res):
     from compositor.frontend.materials import resolve_material
     passes = resolve_material(res.catalog, "BaseWhite", "", None)
-    autos = {p.auto for p in passes[0].programs["fragment"].params if p.kind == "named_auto"}
+    # lit per vertex, as OGRE's run-time shader system lights OGRE's BaseWhite
+    autos = {p.auto for p in passes[0].programs["vertex"].params if p.kind == "named_auto"}
     assert {"ambient_light_colour", "light_diffuse_colour",
             "light_position_view_space"} <= autos
+    assert passes[0].defn.cull_hardware == "clockwise"         # back faces culled, as OGRE's
