@@ -2,7 +2,7 @@
 against the hand-written GLSL of the same look, the plain scene otherwise.
 
 The project's Cornell box drawn with the project's ``BaseWhite`` (GLSL,
-materials/Builtin: ambient plus one light, both faces) and with
+materials/Builtin: ambient plus one light, lit per vertex, back faces culled) and with
 ``FFP/BaseWhite`` (tests/data/ogre-ffp: OGRE's built-in BaseWhite, an empty
 pass, whose programs are generated; back faces culled, as OGRE's default).
 Frames alternate between the two (compositor.bench's interleaved rounds),
