@@ -28,7 +28,8 @@ Groups (issue 5, "Numerical stability"):
   Volumetric), directions x steps 1 .. 256 and 2048 (HorizonBased),
   ``CREASE_RINGS`` 1 .. 7 (CreaseShading: 8 .. 224 samples), slices x steps
   (GTAO, the bitmasks) on their own tile and on the shared sequence
-  (``cSequence`` 1), EdgeAwareFilter's normal edge and linear fit at their ends.
+  (``cSequence`` 1), EdgeAwareFilter's normal edge, linear fit and radius edge at
+  their ends.
 - ``viewport``: 1x1, 3x2, 2x3 and the GL maximum width (and height), the
   other side as large as the memory budget allows (:func:`compositor.eval.stability.max_viewport`).
 - ``screen-radius``: screen-space radius 1e-4 (below a pixel) .. 10 screen
@@ -254,6 +255,11 @@ def cases() -> list[Case]:
                         requires=("cNormalTolerance", "cGradientCorrection"),
                         quick=(t, g) in ((0.0, 0.0), (1e-6, 1.0)),
                         what="EdgeAwareFilter's normal edge and linear fit at their ends"))
+    for q in (0.0, 1e-6, 1e6):
+        out.append(Case(f"edge filter: radius tolerance {q:g}", "samples", "cornell",
+                        params=(("cRadiusTolerance", q),), requires=("cRadiusTolerance",),
+                        quick=q != 0.0,
+                        what="EdgeAwareFilter's world-distance edge at its ends"))
     for m in (1, 4, 16):
         out.append(Case(f"march steps {m}", "samples", "cornell",
                         params=(("cMarchSteps", m),), requires=("cMarchSteps",),

@@ -107,6 +107,7 @@ EXTRA_PARAMS: tuple[SampleParam, ...] = (
     SampleParam("cEdgeTolerance", ("EdgeAwareFilter",), ogre=False),
     SampleParam("cNormalTolerance", ("EdgeAwareFilter",), ogre=False),
     SampleParam("cGradientCorrection", ("EdgeAwareFilter",), ogre=False),
+    SampleParam("cRadiusTolerance", ("EdgeAwareFilter",), ogre=False),
     SampleParam("cSequence", _SLICES, ogre=False),
     SampleParam("cSpatialSigma", ("CrossBilateralFilter",), ogre=False),
     SampleParam("cDepthScale", ("ShowDepth",), ogre=False),

@@ -34,10 +34,30 @@
 // +0.65, +0.16 dB at r = 0.5, 1, 2 and on the nave +0.59, +0.65, +0.40;
 // t from 0.05 to 0.2 within 0.02 dB. 25 more fetches (the taps' normals).
 //
+// cRadiusTolerance q (beyond XeGTAO; 0 = off, the material's 0.5): an edge
+// where the tap's surface point lies far from the centre's in world
+// units, relative to the AO radius r (the techniques' own, from the same
+// sample-length uniforms):
+//   w_r = clamp(1.25 - |p_s - p_c| / (q r), 0, 1).
+// Occlusion varies over the scale of r in the world, not over pixels: on a
+// wall seen at a grazing angle a pixel spans a large share of r, and the
+// profile across a crease there falls from 1 to 0.5 within 2 pixels (the
+// Cornell box at r = 0.5, 400x300: 1.0, 0.93, 0.53 on the ceiling's last
+// three rows before the back wall). The 5x5 window then mixes occlusion
+// that differs by up to 0.4, and even the linear fit reads such a convex
+// profile 0.13 too dark. The plane and normal edges let those taps through
+// (same plane, same normal); their distance in units of r does not. On a
+// wall seen face on the window spans far less than q r, and the box and
+// its tile cancellation are untouched. Measured against the reference
+// (400x300, 256 rays; tools/ao_gap_bench.py, README issue 13): GTAO 8x16
+// on the Cornell box +1.19, +0.26, -0.04 dB at r = 0.5, 1, 2 and on the
+// nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
+//
 // Guards: background centre -> its own occlusion; background, NaN or Inf
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre
 // normal falls back to the depth difference; k NaN -> 0.02, clamped to
-// [1e-4, 10]; the centre has weight 1 so the sum never vanishes; a NaN
+// [1e-4, 10]; q NaN or <= 0, or a radius that is zero, NaN or Inf -> no
+// radius edge (q clamped to 1e6); the centre has weight 1 so the sum never vanishes; a NaN
 // occlusion tap gives 1; output clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
@@ -49,6 +69,7 @@ uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (borde
 uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit (the material's)
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
+uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
 
 out vec4 fragColour;
 
@@ -69,6 +90,13 @@ void main()
     bool useNormals = nTol > 0.0 && nc2 > 0.25 && nc2 < 4.0;
     vec3 nc = useNormals ? ncRaw * inversesqrt(nc2) : vec3(0.0);
     float invNTol = useNormals ? 1.0 / nTol : 0.0;
+    // the radius edge: r from the techniques' sample-length uniforms at the
+    // centre's depth (sampleRadius: 0 where they are broken, then no edge)
+    float q = isnan(cRadiusTolerance) ? 0.0 : min(cRadiusTolerance, 1.0e6);
+    float qr = q * sampleRadius(zc);
+    bool useRadius = qr > 0.0 && qr < 1.0e30 && validDepth(zc);
+    float invQR = useRadius ? 1.0 / qr : 0.0;
+    vec3 pc = viewRay(gl_FragCoord.xy) * zc;
     float k = clamp(isnan(cEdgeTolerance) ? 0.02 : cEdgeTolerance, 1.0e-4, 10.0);
     float invTol = 1.0 / (k * max(zc, 1.0e-30));
     float sum = 0.0;
@@ -85,6 +113,9 @@ void main()
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
         w = isnan(w) ? 0.0 : w; \
+        if (useRadius) { float wr = clamp(1.25 - length(viewRay(gl_FragCoord.xy + o) * zs - pc) \
+                                          * invQR, 0.0, 1.0); \
+            w *= isnan(wr) ? 0.0 : wr; } \
         if (useNormals) { vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz; \
             float n2 = dot(ns, ns); \
             float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \

@@ -109,7 +109,8 @@ def test_edge_aware_filter_removes_the_tile_pattern_on_a_slanted_plane(runner):
     # the board faces the camera (view normal +z), the wall does not
     board_px = gbuf.hit & (gbuf.normal_depth[..., 2] > 0.999)
     occ = np.where(board_px, 0.0, pattern).astype(np.float32)
-    out = run_filter(runner, "EdgeAwareFilter", occ, gbuf)
+    # r = 20: the window spans 0.04 r of the wall, within the radius edge
+    out = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cSampleLengthWorldSpace=20.0)
     wall_px = gbuf.hit & ~board_px
     inner = np.zeros_like(wall_px)
     inner[4:-4, 4:-4] = True
