@@ -34,7 +34,22 @@
 // SSAO/VisibilityBitmaskBackFaces' render_scene of back faces): where the
 // sample's pixel has a back face behind its front face, the segment ends
 // there, the real thickness of a closed object; elsewhere (open meshes, the
-// room's walls) the constant t.
+// room's walls) the constant t. And a segment hides the part of it within
+// r of p (the reference's binary visibility within r), not the whole of it
+// when its front point is within r: seen from above, the floor beside a
+// box taller than r has every sample's front point on the box's top,
+// beyond r, while the box's inside below the top lies within r (floor at
+// 0.5r from the box: 0.20 too light before, within 0.03 of the closed form
+// after; tests/shaders/test_ssao_bitmask_back_faces.py). On the Cornell box
+// the sphere's contact shadow is that case (the sphere's lower half lies on
+// long view-ray chords that enter it high up). Against the reference
+// (EdgeAwareFilter, 400x300, 256 rays, 2x8 tile) it lifts the back-face
+// variant from 30.53, 30.84, 27.15 dB to 37.84, 36.71, 30.06 on the
+// Cornell box at r = 0.5, 1, 2, and from 25.67, 24.87, 22.75 to 27.43,
+// 25.18, 22.95 on the nave: above the constant-thickness bitmask and the
+// screen-space limit at all six. The constant-thickness technique keeps
+// the whole segment: clipped, its invented slab behind samples beyond r
+// hides what is open (Cornell r = 2: 28.23 -> 23.96 dB, shared sequence).
 // Sampling as SSAO/GTAO: 2 slices x 2 sides x 8 steps, spacing between
 // linear and quadratic (cSampleDistribution), slice rotation and step
 // jitter over the 4x4 tile (or, cSequence = 1, the shared sequence of
@@ -144,13 +159,32 @@ uint stepBits(SliceFrame f, float side, float s, float f0, float invTotal,
     bool measured = validDepth(zb) && zb > zf * (1.0 + SSAO_DEPTH_EPSILON) && zf > 0.0;
     back = measured ? zb / zf : back;
 #endif
+    bool within = dot(delta, delta) < gR * gR;
+#ifdef SSAO_BACKFACE_DEPTH
+    // the part of the segment within r of p: front + [l0, l1] (back - front),
+    // the roots of |delta + t u|^2 = r^2 (u its unit direction, t its
+    // length) clamped to the segment; in lengths, not squared lengths of
+    // the segment, so that a 1e4 |q| slab in a scene of 1e6 squares nothing
+    // past float range
+    vec3 seg = q.xyz * (back - 1.0);
+    float len = length(seg);
+    float sb = dot(delta, seg) / max(len, 1.0e-30);
+    float disc = sb * sb - (dot(delta, delta) - gR * gR);
+    float sq = sqrt(max(disc, 0.0));
+    float l0 = clamp((-sb - sq) / max(len, 1.0e-30), 0.0, 1.0);
+    float l1 = clamp((-sb + sq) / max(len, 1.0e-30), 0.0, 1.0);
+    bool inside = within || (disc > 0.0 && l1 > l0);
+    vec4 hf = sliceVector(f, delta + l0 * seg);
+    vec4 hb = sliceVector(f, delta + l1 * seg);
+#else
+    bool inside = within;
     vec4 hf = sliceVector(f, delta);
     vec4 hb = sliceVector(f, q.xyz * back - gSP);
+#endif
     float uf = sector(f, sliceAngle(f, hf), f0, invTotal);
     float ub = sector(f, sliceAngle(f, hb), f0, invTotal);
-    bool within = dot(delta, delta) < gR * gR;
     // within r, geometry, and some part of the segment above the tangent plane
-    bool hides = q.w > 0.0 && within && max(hf.w, hb.w) > 0.0 && !isnan(uf + ub);
+    bool hides = q.w > 0.0 && inside && max(hf.w, hb.w) > 0.0 && !isnan(uf + ub);
     uint bits = hides ? sectorBits(uf, ub) : 0u;
 
     vec3 e = delta - m.prevD;
@@ -170,7 +204,7 @@ uint stepBits(SliceFrame f, float side, float s, float f0, float invTotal,
     m.prevD = delta;
     m.prevN = ns;
     m.prevU = uf;
-    m.prevIn = hides && hf.w > 0.0;
+    m.prevIn = hides && within && hf.w > 0.0;
     return bits;
 }
 
