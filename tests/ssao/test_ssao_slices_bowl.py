@@ -6,7 +6,8 @@ test_bottom_of_a_hemispherical_bowl): AO = 1 - m^2, m = min(1/sqrt 2, r / 2R).
 The camera looks straight down into the bowl, which is then a height field:
 what the slices integrate is the reference's visibility. Measured (96x96,
 the 4x4 tile at the centre): with 16 slices x 32 steps and binary falloff
-both techniques are within 0.01 of it at r/R = 0.5, 1, 1.3; the defaults
+the three slice techniques (the back-face bitmask too: its segments clipped
+to r) are within 0.01 of it at r/R = 0.5, 1, 1.3; the defaults
 (2 slices x 8 steps) within 0.09, light (few steps reach the rim at r), and
 far closer than HemisphereMC (up to 0.28 light at r/R = 1.3, whose
 point samples attenuate with distance).
@@ -54,14 +55,14 @@ def _expected(r: float) -> float:
     return 1.0 - m * m
 
 
-@pytest.mark.parametrize("technique", ["GTAO", "VisibilityBitmask"])
+@pytest.mark.parametrize("technique", ["GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces"])
 @pytest.mark.parametrize("r", [0.5, 1.0, 1.3])
 def test_converged_slices_meet_the_bowl(res, bowl, technique, r):
     got = _centre(res, bowl, technique, r, {**CONVERGED, "cFalloffRange": 0.0})
     assert abs(got - _expected(r)) <= 0.01, (got, _expected(r))
 
 
-@pytest.mark.parametrize("technique", ["GTAO", "VisibilityBitmask"])
+@pytest.mark.parametrize("technique", ["GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces"])
 @pytest.mark.parametrize("r", [0.5, 1.0, 1.3])
 def test_default_slices_are_close_and_beat_hemisphere_mc(res, bowl, technique, r):
     got = _centre(res, bowl, technique, r, {})
