@@ -37,6 +37,15 @@ class ResolvedProgram:
     #: default_params of the program followed by the ref's params (later wins).
     params: list[ParamDef] = field(default_factory=list)
     ref_loc: SourceLoc | None = None
+    #: Made for a pass without programs (:mod:`compositor.ffp`), as OGRE's
+    #: RTSS makes them: they see what OGRE's own programs see (v = 0 at the top).
+    generated: bool = False
+    #: The texture units a generated program reads; None: any (GLSL of a
+    #: script, whose reads are not worked out).
+    samples: frozenset[int] | None = None
+    #: A generated program's animated-texture frames beyond the first, as
+    #: (unit, file): bound in order to the texture units after the pass's own.
+    frames: tuple[tuple[int, str], ...] = ()
 
 
 @dataclass
