@@ -49,7 +49,7 @@
 // (same plane, same normal); their distance in units of r does not. On a
 // wall seen face on the window spans far less than q r, and the box and
 // its tile cancellation are untouched. Measured against the reference
-// (400x300, 256 rays; tools/ao_gap_bench.py, README issue 13): GTAO 8x16
+// (400x300, 256 rays; tools/ao_gap_points.py, README issue 13): GTAO 8x16
 // on the Cornell box +1.19, +0.26, -0.04 dB at r = 0.5, 1, 2 and on the
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
@@ -57,8 +57,8 @@
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre
 // normal falls back to the depth difference; k NaN -> 0.02, clamped to
 // [1e-4, 10]; q NaN or <= 0, or a radius that is zero, NaN or Inf -> no
-// radius edge (q clamped to 1e6); the centre has weight 1 so the sum never vanishes; a NaN
-// occlusion tap gives 1; output clamped to [0, 1].
+// radius edge (q clamped to 1e6); the centre has weight 1 so the sum
+// never vanishes; a NaN occlusion tap gives 1; output clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"

@@ -62,10 +62,12 @@
 // tangent plane (SSAOSlices.glsl) hide nothing; angles are clamped to the
 // hemisphere [n - pi/2, n + pi/2]; a degenerate slice (|n_s| ~ 0) weighs
 // 0; a back depth that is not behind the front (open meshes, NaN) is not
-// used; thickness NaN -> 1.5, clamped to [0, 1e6] r and to 1e4 times the
-// sample's distance from the eye (the back point's angle is then infinity's
-// to 1e-4 rad, and no square overflows); counts clamped
-// (slices 1..16, steps 1..32, 0 = unset); output NaN -> 1, else in [0, 1].
+// used; a segment of zero length clips as a point and a NaN root hides
+// nothing (the sector test below); thickness NaN -> 1.5, clamped to
+// [0, 1e6] r and to 1e4 times the sample's distance from the eye (the
+// back point's angle is then infinity's to 1e-4 rad, and no square
+// overflows); counts clamped (slices 1..16, steps 1..32, 0 = unset);
+// output NaN -> 1, else in [0, 1].
 
 #ifndef SSAO_VISIBILITY_BITMASK_GLSL
 #define SSAO_VISIBILITY_BITMASK_GLSL
