@@ -145,13 +145,13 @@ def base_programs() -> list[GpuProgramDef]:
         program("Base/Lit_vp", "vertex", "BaseLit_vp.glsl",
                 auto("worldViewProj", "worldviewproj_matrix"),
                 auto("worldView", "worldview_matrix"),
-                auto("invTransWorldView", "inverse_transpose_worldview_matrix")),
-        program("Base/Lit_fp", "fragment", "BaseLit_fp.glsl",
+                auto("invTransWorldView", "inverse_transpose_worldview_matrix"),
                 auto("ambientLight", "ambient_light_colour"),
                 auto("lightDiffuse", "light_diffuse_colour", 0),
                 auto("lightPosition", "light_position_view_space", 0),
                 auto("surfaceAmbient", "surface_ambient_colour"),
                 auto("surfaceDiffuse", "surface_diffuse_colour")),
+        program("Base/Lit_fp", "fragment", "BaseLit_fp.glsl"),
     ]
 
 
@@ -167,8 +167,8 @@ def base_materials() -> list[MaterialDef]:
         material("T/Viewport", "T/Viewport_fp", unit()),
         material("T/Ray", "T/Ray_fp", vp="Compositor/StdQuadRay_vp"),
         material("T/Matrix", "T/Matrix_fp"),
-        material("BaseWhite", "Base/Lit_fp", vp="Base/Lit_vp", cull="none", depth_check=True,
-                 depth_write=True),
+        material("BaseWhite", "Base/Lit_fp", vp="Base/Lit_vp", cull="clockwise",
+                 depth_check=True, depth_write=True),   # as materials/Builtin
         material("T/GBuffer", "T/GBuf_fp", vp="T/GBuf_vp", depth_check=True, depth_write=True,
                  cull="none", scheme="GBuffer"),
     ]
