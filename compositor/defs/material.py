@@ -37,8 +37,8 @@ from compositor.defs.keywords import (BadValue, Ctx, Keyword, KeywordTable, bool
                                       check_choice, check_numbers, choice, colour, enum, flag,
                                       index, integer, keep, number, string)
 from compositor.defs import pixel_formats
-from compositor.defs.model import (CompositorTextureRef, MaterialDef, PassDef, RtssDef,
-                                   RtssPropDef, TechniqueDef, TextureUnitDef)
+from compositor.defs.model import (CompositorTextureRef, MaterialDef, PassDef, ProgramRefDef,
+                                   RtssDef, RtssPropDef, TechniqueDef, TextureUnitDef)
 from compositor.defs.program import (PROGRAM_CLASSES, PROGRAM_REF_CLASSES, translate_program,
                                      translate_program_ref)
 from compositor.defs.sampler import COMPARE_FUNCTIONS, SAMPLER_KEYWORDS
@@ -453,9 +453,34 @@ def translate_rtshader(obj: Obj, ctx: Ctx, ps: PassDef) -> None:
             ctx.error(c, f"'rtshader_system' takes properties, not a '{c.cls}' object")
 
 
+def _warn_lost_own_ref(ps: PassDef, own_refs: dict[str, Obj], node: Obj,
+                       ref: ProgramRefDef, ctx: Ctx) -> None:
+    """Warn when a base's program reference lands after the pass's own one.
+
+    OGRE's overlay inserts a base child after the last derived child that
+    overrides an earlier base child, so a derived pass that overrides a named
+    texture unit the base declares before its program reference keeps the
+    base's program (checked against OGRE 1.12): legal, and nearly always a
+    mistake that renders with the wrong shader.
+    """
+    if not node.inherited:
+        own_refs[ref.stage] = node
+        return
+    own = own_refs.pop(ref.stage, None)
+    if own is None or own.name == node.name:
+        return
+    loc = node.loc(node.name_tok)
+    ctx.warning(own, f"{own.cls} '{own.name}' has no effect: inheritance places the base's "
+                     f"{node.cls} '{node.name}' ({loc}) after it, because this pass "
+                     f"overrides an object the base declares before that reference "
+                     f"(OGRE resolves it the same way); write the overriding objects "
+                     f"before the {own.cls}", own.name_tok)
+
+
 def translate_pass(obj: Obj, ctx: Ctx, material: str) -> PassDef:
     ps = PassDef(name=obj.name, loc=obj.loc(obj.name_tok))
     where = f"pass of material '{material}'"
+    own_refs: dict[str, Obj] = {}        # stage -> the pass's own reference
     for c in obj.children:
         if isinstance(c, Prop):
             PASS.apply(ps, c, ctx)
@@ -470,6 +495,7 @@ def translate_pass(obj: Obj, ctx: Ctx, material: str) -> PassDef:
             if ref is not None:
                 # a later reference replaces an earlier one (that is how a
                 # derived material swaps its base's program)
+                _warn_lost_own_ref(ps, own_refs, c, ref, ctx)
                 ps.programs[ref.stage] = ref
         elif cls in PROGRAM_CLASSES:
             # a program declared inside a pass is also used by it (OGRE 1.12)

@@ -456,7 +456,9 @@ def overlay(src: Obj, dest: Obj, rep: Reporter) -> None:
             overlay(base, target, rep)
             insert_at = _index_of(kids, target) + 1
         else:
-            kids.insert(insert_at, base.clone(dest))
+            copy = base.clone(dest)
+            copy.inherited = True
+            kids.insert(insert_at, copy)
             insert_at += 1
 
 

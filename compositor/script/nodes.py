@@ -95,7 +95,7 @@ class Obj:
 
     __slots__ = ("head", "base_toks", "children", "src", "lbrace", "rbrace",
                  "cls", "cls_tok", "name", "name_tok", "values", "abstract",
-                 "variables", "overrides", "parent", "resolved")
+                 "variables", "overrides", "parent", "resolved", "inherited")
 
     def __init__(self, head: list[Token], base_toks: list[Token], children: list["Node"],
                  src: Source, lbrace: Token, rbrace: Token) -> None:
@@ -118,6 +118,10 @@ class Obj:
         self.overrides: list[Node] = []
         self.parent: Obj | None = None
         self.resolved = False
+        #: Copied into its object from a base by inheritance (not written
+        #: there): lets a translator say when a base's copy, placed after the
+        #: object's own child by OGRE's overlay order, silently replaces it.
+        self.inherited = False
 
     def loc(self, tok: Token | None = None) -> SourceLoc:
         return self.src.loc_of(self.cls_tok if tok is None else tok)
@@ -165,6 +169,7 @@ class Obj:
         c.overrides = []
         c.parent = parent
         c.resolved = False
+        c.inherited = self.inherited
         kids: list[Node] = []
         for k in self.children:
             kids.append(k.clone(c) if isinstance(k, Obj) else k)

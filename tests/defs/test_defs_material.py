@@ -215,3 +215,47 @@ def test_rtshader_system_is_kept_per_scheme(compile_script, messages):
     assert [(p.name, p.values) for p in gb.properties] == [
         ("lighting_stage", ("gbuffer", "normal_viewdepth", "viewpos")), ("light_count", ("1",))]
     assert gb.properties[0].loc.column == 5 and default.properties[0].values == ("per_pixel",)
+
+
+_INHERITED_REF = """
+fragment_program A_fp glsl { source a.glsl }
+fragment_program B_fp glsl { source b.glsl }
+abstract material Root { technique { pass { texture_unit occ { } } } }
+abstract material Base : Root { technique { pass { fragment_program_ref A_fp { } } } }
+material Late : Base
+{
+ technique
+ {
+  pass
+  {
+   %s
+  }
+ }
+}
+"""
+
+
+def test_base_program_ref_placed_after_the_own_one_is_warned(compile_script, messages):
+    """OGRE's overlay puts the base's ``fragment_program_ref A_fp`` after
+    the derived pass's ``texture_unit occ`` (which overrides the base's), so
+    the derived pass's own ``B_fp`` written before it is replaced: OGRE 1.12
+    itself keeps A_fp (checked with Debian's python3-ogre-1.12:
+    ``Pass.getFragmentProgramName()``). We keep OGRE's result and say so."""
+    lib = compile_script(_INHERITED_REF % "fragment_program_ref B_fp { }\n   texture_unit occ { }")
+    ps = lib.materials["Late"].techniques[0].passes[0]
+    assert ps.programs["fragment"].name == "A_fp"
+    (w,) = messages(lib, "warning")
+    assert w.startswith("fragment_program_ref 'B_fp' has no effect: inheritance places the "
+                        "base's fragment_program_ref 'A_fp' (test.material:5:")
+    (d,) = [d for d in lib.diagnostics if d.severity == "warning"]
+    assert (d.line, d.column) == (12, 25)          # at the lost reference's name
+
+
+def test_own_program_ref_written_after_the_override_wins_quietly(compile_script, messages):
+    for body in ("texture_unit occ { }\n   fragment_program_ref B_fp { }",
+                 "fragment_program_ref B_fp { }",
+                 "fragment_program_ref A_fp { }\n   texture_unit occ { }"):
+        lib = compile_script(_INHERITED_REF % body)
+        ps = lib.materials["Late"].techniques[0].passes[0]
+        assert ps.programs["fragment"].name == ("A_fp" if "A_fp" in body else "B_fp"), body
+        assert messages(lib, None) == [], body
