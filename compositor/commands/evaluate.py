@@ -220,7 +220,7 @@ def run(args: argparse.Namespace) -> int:
         if techniques is None:
             techniques = [] if args.chain else list(choices.techniques)
         asked = parse_names(args.filters, "--filters")
-        filters = asked or list(choices.filters)
+        filters = asked or choices.picture_filters
         if args.tune_filter is None:
             # Tuned with a filter the user did not ask for, the tuned row would not
             # compare with the rows beside it.

@@ -85,7 +85,8 @@ def run(args: argparse.Namespace) -> int:
         "  " + " ".join(f"{n}={v}" for n, v in sets) if sets else "")
     progress = sys.stderr.isatty() if args.progress is None else args.progress
     with res:
-        cells = grid(res.catalog, args.techniques, args.filters, args.modulate)
+        cells = grid(res.catalog, args.techniques, args.filters, args.modulate,
+                     pictures=True)
         say = ((lambda label: print(f"  {label} ...", file=sys.stderr, flush=True))
                if progress else None)
         reference = None

@@ -138,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
     with res:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques") or list(choices.techniques)
-        filters = parse_names(args.filters, "--filters") or list(choices.filters)
+        filters = parse_names(args.filters, "--filters") or choices.picture_filters
         with open_runner(args.scheduler) as runner:
             result = run_sweep(res, chosen, techniques, filters, settings,
                                log=log if progress else None, runner=runner,

@@ -55,15 +55,18 @@ def _pick(given: str | None, known: Sequence[str], what: str,
 
 
 def grid(catalog: Catalog, techniques: str | None = None, filters: str | None = None,
-         modulate: bool = False) -> list[Cell]:
+         modulate: bool = False, pictures: bool = False) -> list[Cell]:
     """Every technique x filter cell (subsets: comma-separated names), in the
     sample's order, each with its chain (the declared one when the scripts
-    have it)."""
+    have it). ``pictures``: by default only filters whose pictures differ
+    (``SampleChoices.picture_filters``)."""
     from compositor.ssao.choices import sample_chain
 
     choices = _choices(catalog)
     ts = _pick(techniques, choices.techniques, "technique", choices.variants)
     fs = _pick(filters, choices.filters, "filter")
+    if pictures and not filters:
+        fs = choices.picture_filters
     if modulate and not choices.has_modulate:
         raise UsageError("--modulate: the scripts have no SSAO/Post/Modulate")
     return [Cell(t, f, sample_chain(catalog, t, f, modulate)) for t in ts for f in fs]

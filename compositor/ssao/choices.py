@@ -48,6 +48,13 @@ FILTERS = ("NoFilter", "BoxFilter", "SmartBoxFilter", "CrossBilateralFilter", "E
 #: so that evaluate and bench compare them, but not swept again where FILTERS is.
 FILTER_VARIANTS = ("CrossBilateralFilter7", "CrossBilateralFilterCS",
                    "CrossBilateralFilterBlockCS")
+#: Filters that compute another filter's picture, bit for bit (tested,
+#: tests/ssao/test_ssao_filter_compute.py): the default sets of evaluate,
+#: sheet and stability leave them out, as their error and their numbers are
+#: their twin's; bench and the viewer offer them, where their speed is the
+#: point. Named with --filters, any command runs them.
+SAME_PICTURE = {"CrossBilateralFilterCS": "CrossBilateralFilter",
+                "CrossBilateralFilterBlockCS": "CrossBilateralFilter"}
 DEBUG_VIEWS = ("ShowDepth", "ShowNormals", "ShowViewPos")
 
 DEFAULT_TECHNIQUE = "HemisphereMC"
@@ -231,6 +238,12 @@ class SampleChoices:
                    # a variant names its technique last; other helpers
                    # (SSAO/Limit/DepthMarch) are no technique's variant
                    sorted(v for v in variants if v.rpartition("/")[2] in techniques))
+
+    @property
+    def picture_filters(self) -> list[str]:
+        """The filters whose pictures differ: :attr:`filters` without a form
+        of a filter that is also there (:data:`SAME_PICTURE`)."""
+        return [f for f in self.filters if SAME_PICTURE.get(f) not in self.filters]
 
     @property
     def usable(self) -> bool:

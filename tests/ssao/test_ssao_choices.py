@@ -12,6 +12,7 @@ from compositor.defs.model import CompositorDef
 from compositor.frontend.catalog import Catalog
 from compositor.library import Library
 from compositor.defs.slider import guessed_spec as generic_spec
+from compositor.ssao.chains import grid
 from compositor.ssao.choices import (EXTRA_PARAMS, FILTER_VARIANTS, FILTERS, GBUFFER,
                                     MODULATE, PARAMS, TECHNIQUES, SampleChoices, sample_chain,
                                     sample_default, sample_specs, spec_for, split_chain)
@@ -32,6 +33,26 @@ def test_the_projects_scripts_hold_the_whole_sample(catalog):
     assert c.filters == list(FILTERS) + list(FILTER_VARIANTS)
     assert c.debug_views == ["ShowDepth", "ShowNormals", "ShowViewPos"]
     assert c.usable and c.has_modulate
+
+
+def test_forms_of_a_filter_leave_the_picture_sets(catalog):
+    """The compute forms draw CrossBilateralFilter's picture: evaluate,
+    sheet and stability skip them unless named; bench and the viewer keep them."""
+    c = SampleChoices.from_catalog(catalog)
+    assert c.picture_filters == [f for f in c.filters
+                                 if f not in ("CrossBilateralFilterCS",
+                                              "CrossBilateralFilterBlockCS")]
+    assert "CrossBilateralFilter7" in c.picture_filters
+    assert {cell.filter for cell in grid(catalog, "Crytek", pictures=True)} == \
+        set(c.picture_filters)
+    assert {cell.filter for cell in grid(catalog, "Crytek")} == set(c.filters)
+    assert [cell.filter for cell in grid(catalog, "Crytek", "CrossBilateralFilterCS",
+                                         pictures=True)] == ["CrossBilateralFilterCS"]
+    # a form whose twin is not in the scripts is a picture of its own
+    lib = Library()
+    for name in ("SSAO/GBuffer", "SSAO/Crytek", "SSAO/Post/CrossBilateralFilterCS"):
+        lib.compositors[name] = CompositorDef(name)
+    assert SampleChoices.from_catalog(Catalog(lib)).picture_filters == ["CrossBilateralFilterCS"]
 
 
 def test_a_users_compositors_join_the_lists():
