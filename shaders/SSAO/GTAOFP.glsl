@@ -102,11 +102,11 @@ float gBoundary;                 // r (1 - falloff range): where weights reach 1
 // falloff) on a side whose open horizon has cosine lowCos.
 float horizonOf(SliceFrame f, vec3 delta, float valid, float lowCos)
 {
-    vec4 h = sliceVector(f, delta);
-    float cosH = dot(h.xyz, gSV) * inversesqrt(dot(h.xyz, h.xyz));
+    vec2 ch = sliceCosine(f, delta);
+    float cosH = ch.x;
     float dist = length(vec3(delta.xy, delta.z * gThin));
     float w = clamp(dist * gFalloffMul + gFalloffAdd, 0.0, 1.0) * valid;
-    w = h.w > 0.0 ? w : 0.0;
+    w = ch.y > 0.0 ? w : 0.0;
     w = isnan(cosH) ? 0.0 : w;
     return mix(lowCos, isnan(cosH) ? lowCos : cosH, w);
 }
@@ -124,36 +124,44 @@ float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
     vec3 prevD = vec3(0.0);
     vec3 prevN = vec3(0.0);
     float prevIn = 0.0;          // 1: the previous step was geometry within r
-    vec3 edge = vec3(0.0);       // the last plane's point at r (p->x)
+    vec3 edgeIn = vec3(0.0);     // the last pair of steps that left r on a plane
+    vec3 edgeOut = vec3(0.0);
     float edgeOk = 0.0;
     float r2 = gBoundary * gBoundary;
+    float invSteps = 1.0 / float(steps);
     for (int j = 0; j < steps; ++j) {
-        float t = (float(j) + gJitter) / float(steps);
+        float t = (float(j) + gJitter) * invSteps;
         float s = t * (1.0 - gQuad + gQuad * t);
         vec3 ns;
         vec4 q = slicePoint(f.dir * (side * (s * gSRadiusPx + 1.3)), ns);
         vec3 d = q.xyz - gSP;
         hc = max(hc, horizonOf(f, d, q.w, lowCos));
-        // the plane between the previous step and this one, out to r (the
-        // stored normals are unit: no lengths needed)
+        // the plane between the previous step and this one (the stored
+        // normals are unit: |prevN . e| < 0.05 |e|, squared, no lengths)
         vec3 e = d - prevD;
-        float a = dot(e, e);
-        float b = dot(prevD, e);
-        float c = dot(prevD, prevD) - r2;
-        float lam = (-b + sqrt(max(b * b - a * c, 0.0))) / max(a, 1.0e-30);
-        bool coplanar = abs(dot(prevN, e)) < 0.05 * sqrt(a) && dot(prevN, ns) > 0.95;
+        float en = dot(prevN, e);
+        bool coplanar = en * en < 0.0025 * dot(e, e) && dot(prevN, ns) > 0.95;
         float dd = dot(d, d);
-        bool leaves = prevIn > 0.0 && q.w > 0.0 && dd >= r2 && coplanar && lam >= 0.0
-                      && lam <= 1.0;
-        edge = leaves ? prevD + lam * e : edge;
+        bool leaves = prevIn > 0.0 && q.w > 0.0 && dd >= r2 && coplanar;
+        // only the pair is kept: where the plane crosses r is solved once
+        // after the march, not per step
+        edgeIn = leaves ? prevD : edgeIn;
+        edgeOut = leaves ? d : edgeOut;
         edgeOk = leaves ? 1.0 : edgeOk;
         prevIn = q.w > 0.0 && dd < r2 ? 1.0 : 0.0;
         prevD = d;
         prevN = ns;
     }
+    // |edgeIn + lam e| = r: edgeIn lies within r and edgeOut beyond, so the
+    // larger root lies in [0, 1] (clamped against rounding)
+    vec3 e = edgeOut - edgeIn;
+    float a = dot(e, e);
+    float b = dot(edgeIn, e);
+    float c = dot(edgeIn, edgeIn) - r2;
+    float lam = clamp((-b + sqrt(max(b * b - a * c, 0.0))) / max(a, 1.0e-30), 0.0, 1.0);
     // one horizon for the side's last plane edge (one per step would double
     // the march's arithmetic for the rare step that leaves r on a plane)
-    return max(hc, horizonOf(f, edge, edgeOk, lowCos));
+    return max(hc, horizonOf(f, edgeIn + lam * e, edgeOk, lowCos));
 }
 
 // The slice's visibility from its two horizon cosines.

@@ -126,7 +126,9 @@ vec4 slicePoint(vec2 offsetPx, out vec3 ns)
     float denom = dot(ns, ray);
     float n2 = dot(ns, ns);
     float lam = dot(ns, s) / denom;
-    bool plane = n2 > 0.5 && n2 < 2.0 && abs(denom) > 0.0523 * sqrt(n2 * dot(ray, ray))
+    // within 3 degrees of edge-on: |denom| < sin(3 deg) |ns| |ray|, squared
+    // (no square root per step)
+    bool plane = n2 > 0.5 && n2 < 2.0 && denom * denom > 0.0027353 * n2 * dot(ray, ray)
                  && lam > 0.5 * zq && lam < 2.0 * zq;
     return vec4(plane ? ray * lam : s, validDepth(zq) ? 1.0 : 0.0);
 }
@@ -141,6 +143,21 @@ vec4 sliceVector(SliceFrame f, vec3 delta)
 {
     float height = (dot(delta, gSN) - gSNoise) * f.invLen2 * f.projLen;
     return vec4(f.T * dot(delta, f.T) + f.projN * (height * f.invLen2 * f.projLen), height);
+}
+
+// sliceVector's cosine from V without the vector: T and projN / projLen are
+// an orthonormal pair of the slice (T = cos n D - sin n V, projN / projLen
+// = cos n V + sin n D), so p->s mapped is (run, height) in that pair and
+// its cosine from V is (height cos n - run sin n) / |(run, height)|: two
+// dot products instead of sliceVector's four and a vec3 built per sample.
+// .y is the height (sliceVector's .w); .x the cosine, NaN for a zero
+// offset (callers drop it), 0 where projLen ~ 0 (sliceVector's too).
+vec2 sliceCosine(SliceFrame f, vec3 delta)
+{
+    float run = dot(delta, f.T);
+    float height = (dot(delta, gSN) - gSNoise) * f.invLen2 * f.projLen;
+    return vec2((height * f.cosN - run * f.sinN) * inversesqrt(run * run + height * height),
+                height);
 }
 
 // The paper's inner integral: integral from 0 to h of cos(theta - n)
