@@ -88,8 +88,8 @@ out vec4 fragColour;
 
 #define MAX_SLICES 16
 #define MAX_STEPS 32
-#define FAST_SLICES 2
-#define FAST_STEPS 8
+#define DEFAULT_SLICES 2
+#define DEFAULT_STEPS 8
 
 float gFalloffMul, gFalloffAdd;  // w = clamp(dist * mul + add, 0, 1)
 float gThin;                     // 1 + thin-occluder compensation
@@ -179,16 +179,6 @@ float sliceVisibility(SliceFrame f, float cos0, float cos1, float low0, float lo
     return openVisibility(f) - f.projLen * (hidden0 + hidden1);
 }
 
-vec2 fastSlice(float phi)
-{
-    SliceFrame f = sliceFrame(fastCosSin(phi).xy);
-    // open horizons: cos(n - pi/2) on the -d side, cos(n + pi/2) on +d
-    float low0 = f.sinN, low1 = -f.sinN;
-    float c0 = sideHorizon(f, -1.0, low0, FAST_STEPS);
-    float c1 = sideHorizon(f, 1.0, low1, FAST_STEPS);
-    return vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
-}
-
 void main()
 {
     SurfacePoint sp = surfacePoint();    // before any branch: it takes derivatives
@@ -212,32 +202,26 @@ void main()
     setupSliceNoise(cSequence);
 
     int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
-                                    : FAST_SLICES;
+                                    : DEFAULT_SLICES;
     int nSteps = cStepsPerSide > 0.5 ? clamp(int(cStepsPerSide + 0.5), 1, MAX_STEPS)
-                                     : FAST_STEPS;
-    bool fast = nSlices == FAST_SLICES && nSteps == FAST_STEPS;
+                                     : DEFAULT_STEPS;
 
-    vec2 fastSum = vec2(0.0);
-    for (int k = 0; k < FAST_SLICES; ++k) {
-        vec2 noise = sliceNoise(k);
-        gJitter = noise.y;
-        fastSum += fastSlice((float(k) + noise.x) * (SLICE_PI / float(FAST_SLICES)));
-    }
-
-    // other counts: run-time loops, 0 trips by default
-    vec2 other = vec2(0.0);
-    int loops = fast ? 0 : nSlices;
-    for (int k = 0; k < loops; ++k) {
+    // Run-time loops for every count: a copy with the default counts as
+    // constants (unrolled) measured no faster on llvmpipe (1.00-1.01x), and
+    // as an unconditional fast path beside these loops it made every other
+    // count pay for both (1 x 8 cost 1.9x its own loops; docs/ssao.md).
+    vec2 sum = vec2(0.0);
+    for (int k = 0; k < nSlices; ++k) {
         vec2 noise = sliceNoise(k);
         gJitter = noise.y;
         SliceFrame f = sliceFrame(fastCosSin((float(k) + noise.x)
                                              * (SLICE_PI / float(nSlices))).xy);
+        // open horizons: cos(n - pi/2) on the -d side, cos(n + pi/2) on +d
         float low0 = f.sinN, low1 = -f.sinN;
         float c0 = sideHorizon(f, -1.0, low0, nSteps);
         float c1 = sideHorizon(f, 1.0, low1, nSteps);
-        other += vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
+        sum += vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
     }
-    vec2 sum = fast ? fastSum : other;
     // the ratio to the same slices' open visibility (see the header)
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
     fragColour = vec4(result, result, result, 1.0);
