@@ -16,12 +16,22 @@ drifts between the first and the last; this compares the few that matter.
 
     .venv/bin/python tools/ao_gap_bench.py --sample cornell --radius 1 \\
         HemisphereMC/NoFilter GTAO/EdgeAwareFilter GTAO/EdgeAwareFilter:cSequence=1 \\
-        [--frames 15] [--size 400x300] [--rays 256] [--thickness 1]
+        [--frames 15] [--size 400x300] [--rays 256] [--thickness 1] [--baselines 2] [--cpu]
+
+``--baselines N`` prints each frame's ratio to each of the first N
+configurations (HemisphereMC/NoFilter and HemisphereMC/CrossBilateralFilter,
+say: the strict and the sample's default reading of "HemisphereMC's
+default"). ``--cpu`` adds the frames' process CPU time (all threads): run
+with ``LP_NUM_THREADS=0`` and llvmpipe rasterises on the calling thread, so
+the figure is the frame's work, which other processes' load moves far less
+than a wall clock on a shared machine (it is not the latency a window sees
+on an idle one; the wall clock is printed beside it).
 """
 from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -76,6 +86,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rays", type=int, default=256)
     ap.add_argument("--thickness", type=float, default=1.0, help="the limit's, of r")
     ap.add_argument("--frames", type=int, default=15)
+    ap.add_argument("--baselines", type=int, default=1, metavar="N",
+                    help="ratios to each of the first N configurations")
+    ap.add_argument("--cpu", action="store_true",
+                    help="also time frames as process CPU time (with LP_NUM_THREADS=0)")
     args = ap.parse_args(argv)
     try:
         size = parse_size(args.size)
@@ -110,7 +124,15 @@ def main(argv: list[str] | None = None) -> int:
             graphs = [compile_(chain, params, "PF_BYTE_RGBA") for chain, params in configs]
             try:
                 # two warm-up rounds: compile variants, first draws
-                times = interleave({i: (lambda g=g: g.render(scene).frame_ms)
+                cpu: dict[int, list[float]] = {i: [] for i in range(len(graphs))}
+
+                def frame(i: int, g: object) -> float:
+                    t0 = time.process_time()
+                    ms = g.render(scene).frame_ms
+                    cpu[i].append((time.process_time() - t0) * 1e3)
+                    return ms
+
+                times = interleave({i: (lambda i=i, g=g: frame(i, g))
                                     for i, g in enumerate(graphs)}, args.frames, warmup=2)
             finally:
                 for g in graphs:
@@ -119,12 +141,23 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     med = list(medians(times).values())
+    # the interleaved rounds' warm-up frames are in cpu's lists too: drop them
+    cpu_med = [float(np.median(v[-args.frames:])) for v in cpu.values()]
+    nb = max(1, min(args.baselines, len(med)))
     print(f"{args.sample}, r = {args.radius:g}, {size[0]}x{size[1]}, {args.rays} rays; "
           f"limit (t = {args.thickness:g}r) {limit:.2f} dB; frames: medians of {args.frames} "
           f"interleaved rounds; load average {load0:.1f} -> {load_average():.1f}")
-    print(f"{'configuration':72s} {'PSNR':>6s} {'gap':>6s} {'frame ms':>9s} {'/ first':>8s}")
-    for text, s, m in zip(args.configs, scores, med):
-        print(f"{text:72s} {s:6.2f} {s - limit:+6.2f} {m:9.2f} {m / med[0]:8.2f}")
+    head = f"{'configuration':64s} {'PSNR':>6s} {'gap':>6s} {'frame ms':>9s}"
+    head += "".join(f" {'/ #' + str(b + 1):>6s}" for b in range(nb))
+    if args.cpu:
+        head += f" {'cpu ms':>8s}" + "".join(f" {'/ #' + str(b + 1):>6s}" for b in range(nb))
+    print(head)
+    for text, s, m, c in zip(args.configs, scores, med, cpu_med):
+        line = f"{text:64s} {s:6.2f} {s - limit:+6.2f} {m:9.2f}"
+        line += "".join(f" {m / med[b]:6.2f}" for b in range(nb))
+        if args.cpu:
+            line += f" {c:8.2f}" + "".join(f" {c / cpu_med[b]:6.2f}" for b in range(nb))
+        print(line)
     return 0
 
 

@@ -39,3 +39,22 @@ def test_a_bad_parameter_is_one_line(tmp_path, monkeypatch, capsys):
     assert main(["--size", "48x36", "--rays", "8", "GTAO/NoFilter:cNope=1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "cNope" in err[0]
+
+
+def test_ratios_to_two_baselines_and_cpu_time(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("COMPOSITOR_CACHE_DIR", str(tmp_path / "cache"))
+    rc = main(["--size", "48x36", "--rays", "8", "--frames", "2", "--baselines", "2", "--cpu",
+               "HemisphereMC/NoFilter", "HemisphereMC/CrossBilateralFilter", "GTAO/NoFilter"])
+    assert rc == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[1].count("/ #1") == 2 and lines[1].count("/ #2") == 2 and "cpu ms" in lines[1]
+    rows = [line.split() for line in lines[2:5]]
+    for row in rows:
+        ms, r1, r2, cpu, c1, c2 = (float(v) for v in row[3:9])
+        assert ms > 0.0 and cpu > 0.0
+        # each ratio is the row's figure over the baseline row's (both printed rounded)
+        assert r1 == pytest.approx(ms / float(rows[0][3]), rel=0.02, abs=0.01)
+        assert r2 == pytest.approx(ms / float(rows[1][3]), rel=0.02, abs=0.01)
+        assert c1 == pytest.approx(cpu / float(rows[0][6]), rel=0.02, abs=0.01)
+        assert c2 == pytest.approx(cpu / float(rows[1][6]), rel=0.02, abs=0.01)
+    assert rows[0][4] == "1.00" and rows[1][5] == "1.00" and rows[0][7] == "1.00"
