@@ -1,0 +1,92 @@
+#version 330 core
+// SSAO/Post/EdgeAwareFilterSeparable_fp: EdgeAwareFilterFP.glsl's filter as
+// two 1D passes (cDirection (1, 0), then (0, 1)), for its cost: the 2D
+// filter reads 25 taps x (depth, RGBA32F normal, occlusion) = 75 fetches a
+// pixel, about 12 ms of GTAO's 39 ms frame (CPU time, Cornell 400x300); two
+// passes of 5 taps read 30 and write one float more.
+//
+// What it computes, per pass: the 5 taps along cDirection with box weights
+// (1/2, 1, 1, 1, 1/2) -- the two passes' product is the 2D filter's 5x5
+// box with the outer ring at half weight and its corners at a quarter, so a
+// 4x4-periodic pattern on one surface still averages out exactly -- each tap
+// weighted by the 2D filter's edges against the pass's centre:
+//   w_e = clamp(1.25 - dz / (k z_c), 0, 1)    (plane distance, k = cEdgeTolerance)
+//   w_n = clamp(1.25 - (1 - n_c . n_s) / t, 0, 1)   (t = cNormalTolerance; 0: off)
+// and, with cGradientCorrection, the taps' weighted least-squares line
+// a + b x read at the centre where an edge cuts the row (on a whole row it
+// is the mean, so the pattern still cancels), kept within the taps' range.
+// On a surface with no edge within 2 pixels the result equals the 2D
+// filter's (the weights factor); across edges a diagonal tap is reached
+// through the pixel beside the centre in the second pass, so its weight is
+// the product of two edge tests, not one.
+//
+// Guards: as EdgeAwareFilterFP.glsl: background centre -> its own
+// occlusion; background, NaN or Inf taps and taps off screen (border 0)
+// get weight 0; a zero or broken centre normal drops the normal test (and
+// falls back to the depth difference for the plane distance); k NaN ->
+// 0.02, clamped to [1e-4, 10]; a line too thin to fit (a determinant below
+// 1e-3 of its scale) keeps the mean; a NaN occlusion tap gives 1; output
+// clamped to [0, 1].
+
+#include "SSAOCommon.glsl"
+#include "SSAOBilateral.glsl"
+
+uniform sampler2D sOcclusion;
+uniform sampler2D sNormalDepth;      // G-buffer surface 0: normals
+uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
+uniform vec2 cDirection;             // (1, 0): the horizontal pass, (0, 1): the vertical
+uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
+uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit
+uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
+
+out vec4 fragColour;
+
+void main()
+{
+    setupCamera();
+    vec2 uv0 = gl_FragCoord.xy * gInvViewport;
+    float zc = textureLod(sDepth, uv0, 0.0).r;
+    float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
+    vec3 ncRaw = textureLod(sNormalDepth, uv0, 0.0).xyz;
+    setupBilateral(zc, ncRaw);
+    float nTol = clamp(isnan(cNormalTolerance) ? 0.0 : cNormalTolerance, 0.0, 2.0);
+    float nc2 = dot(ncRaw, ncRaw);
+    bool useNormals = nTol > 0.0 && nc2 > 0.25 && nc2 < 4.0;
+    vec3 nc = useNormals ? ncRaw * inversesqrt(nc2) : vec3(0.0);
+    float invNTol = useNormals ? 1.0 / nTol : 0.0;
+    float k = clamp(isnan(cEdgeTolerance) ? 0.02 : cEdgeTolerance, 1.0e-4, 10.0);
+    float invTol = 1.0 / (k * max(zc, 1.0e-30));
+    vec2 dir = cDirection;
+    float sum = 0.0, wsum = 0.0, mx = 0.0, mxx = 0.0, ax = 0.0;
+    float lo = 1.0e30, hi = -1.0e30;
+    // tap t along dir with box weight wb; the normal term is a select (not
+    // a branch) with a factor of 1 where it is off
+#define TAP(t, wb) { vec2 o = dir * (t); vec2 uv = uv0 + o * gInvViewport; \
+        float zs = textureLod(sDepth, uv, 0.0).r; \
+        float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
+                       - gCentreNP); \
+        float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
+        vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz; \
+        float n2 = dot(ns, ns); \
+        float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
+                         0.0, 1.0); \
+        w *= (useNormals && n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; \
+        w = isnan(w) ? 0.0 : w; \
+        float a = textureLod(sOcclusion, uv, 0.0).r; \
+        a = isnan(a) ? 1.0 : a; \
+        sum += w * a; wsum += w; mx += w * (t); mxx += w * (t) * (t); ax += w * a * (t); \
+        lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
+    TAP(-2.0, 0.5) TAP(-1.0, 1.0) TAP(0.0, 1.0) TAP(1.0, 1.0) TAP(2.0, 0.5)
+#undef TAP
+    bool ok = validDepth(zc) && wsum > 0.0;
+    float ao = ok ? sum / wsum : centreAO;
+    // the line through the taps read at x = 0 (Cramer's rule on the 2x2
+    // normal equations); on a whole row mx = 0 and it is the mean
+    float gc = clamp(isnan(cGradientCorrection) ? 0.0 : cGradientCorrection, 0.0, 1.0);
+    float det = wsum * mxx - mx * mx;
+    float fit = (sum * mxx - ax * mx) / det;
+    bool fits = ok && det > 1.0e-3 * wsum * mxx && mxx > 0.0 && !isnan(fit) && !isinf(fit);
+    ao = fits ? mix(ao, clamp(fit, lo, hi), gc) : ao;
+    ao = saneAO(ao);
+    fragColour = vec4(ao, ao, ao, 1.0);
+}
