@@ -44,8 +44,11 @@ void main()
     setupCamera();
     vec2 uv = gl_FragCoord.xy * gInvViewport;
     float z = textureLod(sDepth, uv, 0.0).r;
-    // the low samples' centres sit at full-resolution coordinates 2i + 1
-    vec2 lowPos = (gl_FragCoord.xy - 1.0) * 0.5;
+    // low sample i holds texel 2i + 1's depth, whose centre is at fragment
+    // coordinate 2i + 1.5: a fragment there takes sample i alone (2i + 1, the
+    // corner the half-resolution fragment's centre maps to, put every sample
+    // half a pixel off its depth: -1.2 dB, HalfResFiltered/GTAO, Cornell, r = 1)
+    vec2 lowPos = (gl_FragCoord.xy - 1.5) * 0.5;
     vec2 base = floor(lowPos);
     vec2 f = lowPos - base;
     vec2 lowInv = 1.0 / vec2(textureSize(sOcclusionHalf, 0));
