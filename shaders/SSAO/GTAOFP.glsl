@@ -190,7 +190,11 @@ void main()
     }
     float z = sp.z;
     float radiusPx = min(r / (z * gFootprint), length(gViewport));
-    setupSlices(sp.p, n, radiusPx);
+    // p on the ray of the G-buffer texel its depth came from (at half
+    // resolution not the fragment's centre: slicePoint places samples so)
+    vec2 texels = vec2(textureSize(sDepth, 0));
+    vec3 p = viewRay((floor(sp.uv * texels) + 0.5) * (gViewport / texels)) * z;
+    setupSlices(p, n, radiusPx);
 
     float fr = clamp(isnan(cFalloffRange) ? 0.02 : cFalloffRange, 1.0e-4, 1.0);
     gFalloffMul = -1.0 / (fr * r);

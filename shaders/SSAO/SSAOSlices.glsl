@@ -44,6 +44,8 @@ vec3 gSV;            // unit vector towards the eye
 vec3 gSN;            // unit normal, facing the eye
 float gSNoise;       // depth precision margin at p, world units
 float gSRadiusPx;    // the radius projected at p's depth, pixels
+vec2 gSTexels;       // the G-buffer's size in texels
+vec2 gSTexelPx;      // one texel in this viewport's pixels (1 at full resolution)
 
 void setupSlices(vec3 p, vec3 n, float radiusPx)
 {
@@ -53,6 +55,8 @@ void setupSlices(vec3 p, vec3 n, float radiusPx)
     gSN = n;
     gSNoise = SSAO_DEPTH_EPSILON * dist;
     gSRadiusPx = radiusPx;
+    gSTexels = vec2(textureSize(sDepth, 0));
+    gSTexelPx = gViewport / gSTexels;
 }
 
 struct SliceFrame {
@@ -117,10 +121,13 @@ SliceFrame sliceFrame(vec2 dir)
 vec4 slicePoint(vec2 offsetPx, out vec3 ns)
 {
     vec2 pos = gl_FragCoord.xy + offsetPx;
-    vec2 cell = floor(pos) + 0.5;
-    vec2 uv = cell * gInvViewport;
+    vec2 uv = (floor(pos) + 0.5) * gInvViewport;
     float zq = textureLod(sDepth, uv, 0.0).r;
     ns = textureLod(sNormalDepth, uv, 0.0).xyz;
+    // the fetched texel's centre, in this viewport's pixels: the pixel centre
+    // at full resolution; at half resolution the G-buffer texel the fetch
+    // picked, whose ray its depth belongs to
+    vec2 cell = (floor(uv * gSTexels) + 0.5) * gSTexelPx;
     vec3 s = viewRay(cell) * zq;
     vec3 ray = viewRay(pos);
     float denom = dot(ns, ray);
