@@ -29,11 +29,10 @@
 // clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
 
 uniform sampler2D sOcclusion;
-uniform sampler2D sNormalDepth;      // G-buffer surface 0: normals
-uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z (border 0)
 uniform vec2 cDirection;             // (1, 0): the horizontal pass, (0, 1): the vertical
 uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit
@@ -45,9 +44,9 @@ void main()
 {
     setupCamera();
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
-    float zc = textureLod(sDepth, uv0, 0.0).r;
+    float zc = gbufferViewDepth(uv0);
     float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
-    vec3 ncRaw = textureLod(sNormalDepth, uv0, 0.0).xyz;
+    vec3 ncRaw = gbufferNormal(uv0);
     setupBilateral(zc, ncRaw);
     float nTol = clamp(isnan(cNormalTolerance) ? 0.0 : cNormalTolerance, 0.0, 2.0);
     float nc2 = dot(ncRaw, ncRaw);
@@ -62,11 +61,11 @@ void main()
     // tap t along dir with box weight wb; the normal term is a select (not
     // a branch) with a factor of 1 where it is off
 #define TAP(t, wb) { vec2 o = dir * (t); vec2 uv = uv0 + o * gInvViewport; \
-        float zs = textureLod(sDepth, uv, 0.0).r; \
+        float zs = gbufferViewDepth(uv); \
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
-        vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz; \
+        vec3 ns = gbufferNormal(uv); \
         float n2 = dot(ns, ns); \
         float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
                          0.0, 1.0); \

@@ -192,7 +192,7 @@ void main()
     float radiusPx = min(r / (z * gFootprint), length(gViewport));
     // p on the ray of the G-buffer texel its depth came from (at half
     // resolution not the fragment's centre: slicePoint places samples so)
-    vec2 texels = vec2(textureSize(sDepth, 0));
+    vec2 texels = gbufferSize();
     vec3 p = viewRay((floor(sp.uv * texels) + 0.5) * (gViewport / texels)) * z;
     setupSlices(p, n, radiusPx);
 

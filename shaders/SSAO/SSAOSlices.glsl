@@ -55,7 +55,7 @@ void setupSlices(vec3 p, vec3 n, float radiusPx)
     gSN = n;
     gSNoise = SSAO_DEPTH_EPSILON * dist;
     gSRadiusPx = radiusPx;
-    gSTexels = vec2(textureSize(sDepth, 0));
+    gSTexels = gbufferSize();
     gSTexelPx = gViewport / gSTexels;
 }
 
@@ -122,8 +122,8 @@ vec4 slicePoint(vec2 offsetPx, out vec3 ns)
 {
     vec2 pos = gl_FragCoord.xy + offsetPx;
     vec2 uv = (floor(pos) + 0.5) * gInvViewport;
-    float zq = textureLod(sDepth, uv, 0.0).r;
-    ns = textureLod(sNormalDepth, uv, 0.0).xyz;
+    float zq = gbufferViewDepth(uv);
+    ns = gbufferNormal(uv);
     // the fetched texel's centre, in this viewport's pixels: the pixel centre
     // at full resolution; at half resolution the G-buffer texel the fetch
     // picked, whose ray its depth belongs to

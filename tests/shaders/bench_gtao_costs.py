@@ -65,9 +65,8 @@ _FLOOR_MARCH = """{
 
 """
 _FETCHES = {
-    "fetch floor": "float zq = textureLod(sDepth, uv, 0.0).r;\n"
-                   "        vec3 ns = textureLod(sNormalDepth, uv, 0.0).xyz;",
-    "depth fetch only": "float zq = textureLod(sDepth, uv, 0.0).r; vec3 ns = vec3(0.0);",
+    "fetch floor": "float zq = gbufferViewDepth(uv); vec3 ns = gbufferNormal(uv);",
+    "depth fetch only": "float zq = gbufferViewDepth(uv); vec3 ns = vec3(0.0);",
     "no fetch": "float zq = uv.x; vec3 ns = uv.xyx;",
 }
 
