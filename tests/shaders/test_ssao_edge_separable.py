@@ -1,4 +1,4 @@
-"""SSAO/Post/EdgeAwareFilterSeparable (shaders/SSAO/EdgeAwareFilterSeparableFP.glsl):
+"""SSAO/Post/EdgeAwareFilter/Separable (shaders/SSAO/EdgeAwareFilterSeparableFP.glsl):
 EdgeAwareFilter as two 1D passes. Where no edge is within 2 pixels its weights
 factor, so it must equal the 2D filter there (measured: within 6e-8; 1e-5
 allows another compiler's rounding) and remove the 4x4 tile pattern the same
