@@ -19,7 +19,9 @@ with one part cut out, run on the analytic room with a sphere
 - ``bare horizon``: horizonOf reduced to a max of the offset.
 
 ``--before REV`` adds GTAOFP.glsl and SSAOSlices.glsl of git revision REV (other
-includes as they are now). Times are the process's CPU time around a
+includes as they are now); REV's shaders must read the G-buffer through the
+decode API (cae388e and later), or they read today's surfaces wrongly, and
+cheaply. Times are the process's CPU time around a
 finished pass unless ``--wall``: with ``LP_NUM_THREADS=0`` llvmpipe
 rasterises on this thread, so the figure is the pass's work, which other
 processes' load moves far less than a wall clock. Every round runs the
@@ -42,7 +44,7 @@ from compositor.bench.runs import interleave, medians  # noqa: E402
 
 from bench_ssao_shaders import Pass  # noqa: E402
 from ssao_harness import (QUAD_VS, REPO, SHADER_DIR, camera_uniforms,  # noqa: E402
-                          depth_texture, shader_source)
+                          depth_texture, normal_texture, shader_source)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import TECHNIQUES  # noqa: E402
 
@@ -149,7 +151,8 @@ def main(argv: list[str] | None = None) -> int:
     ctx = shared_context().ctx
     gbuf = render(CORNELL_CAMERA, w, h, room() + [Sphere((2.0, 1.5, 1.0), 1.5)])
     tech = TECHNIQUES["GTAO"]
-    tex = {"sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
+    tex = {"sNormalDepth": normal_texture(gbuf.normal_depth),
+           "sDepth": depth_texture(gbuf.view_depth())}
     uniforms = {**camera_uniforms(CORNELL_CAMERA, w, h), **tech.params, "cSequence": 1.0,
                 "cSampleInScreenspace": 0.0, "cSampleLengthWorldSpace": 1.0}
     for item in args.set:

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from ssao_harness import Texture, camera_uniforms, depth_texture
+from ssao_harness import Texture, camera_uniforms, depth_texture, normal_texture
 from ssao_scenes import Quad, render
 from ssao_techniques import material_params, material_vector, run_filter
 
@@ -23,7 +23,8 @@ def run_separable(runner, occlusion: np.ndarray, gbuf, **overrides) -> np.ndarra
     size = gbuf.size
     cam = camera_uniforms(gbuf.camera, *size)
     params = {**material_params(PASSES[0]), **overrides}
-    tex = {"sNormalDepth": gbuf.normal_depth, "sDepth": depth_texture(gbuf.view_depth())}
+    tex = {"sNormalDepth": normal_texture(gbuf.normal_depth),
+           "sDepth": depth_texture(gbuf.view_depth())}
     out = np.asarray(occlusion, dtype=np.float32)
     for direction in (material_vector(m, "cDirection") for m in PASSES):
         res = runner.run("EdgeAwareFilterSeparableFP.glsl", size,
