@@ -16,6 +16,9 @@ from ssao_techniques import material_params, material_vector, run_filter
 from compositor.scene.camera import Camera
 
 PASSES = ("SSAO/Post/EdgeAwareFilterSeparable/X", "SSAO/Post/EdgeAwareFilterSeparable/Y")
+#: The separable form has the 2D filter's plane, normal and gradient terms, not
+#: the radius edge it gained later (i13-accuracy): compared with that edge off.
+NO_RADIUS_EDGE = {"cRadiusTolerance": 0.0}
 
 
 def run_separable(runner, occlusion: np.ndarray, gbuf, **overrides) -> np.ndarray:
@@ -58,7 +61,7 @@ def test_it_equals_the_2d_filter_away_from_edges_and_cancels_the_tile(runner):
     pattern = ((xx & 3) + 4 * (yy & 3)) / 15.0
     occ = np.where(board_px, 0.0, pattern).astype(np.float32)
     sep = run_separable(runner, occ, gbuf)
-    full = run_filter(runner, "EdgeAwareFilter", occ, gbuf)
+    full = run_filter(runner, "EdgeAwareFilter", occ, gbuf, **NO_RADIUS_EDGE)
     assert np.all(np.isfinite(sep)) and sep.min() >= 0.0 and sep.max() <= 1.0
     inner = np.zeros_like(board_px)
     inner[4:-4, 4:-4] = True
@@ -80,7 +83,7 @@ def test_it_stops_at_a_crease_as_the_2d_filter_does(runner):
     up = gbuf.hit & (gbuf.normal_depth[..., 1] > 0.9)           # the floor's pixels
     occ = np.where(up, 0.2, 0.9).astype(np.float32)
     sep = run_separable(runner, occ, gbuf)
-    full = run_filter(runner, "EdgeAwareFilter", occ, gbuf)
+    full = run_filter(runner, "EdgeAwareFilter", occ, gbuf, **NO_RADIUS_EDGE)
     wall_px = gbuf.hit & ~up
     inner = np.zeros_like(up)
     inner[3:-3, 3:-3] = True

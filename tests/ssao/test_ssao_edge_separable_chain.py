@@ -1,6 +1,6 @@
 """SSAO/Post/EdgeAwareFilter/Separable through the executor: its two passes
 run as the compositor declares them and give EdgeAwareFilter's picture to
-within what two edge tests in place of one change (measured at 160x120 on
+(without its radius edge) within what two edge tests in place of one change (measured at 160x120 on
 the Cornell box, GTAO: mean difference 0.0010, 99th percentile 0.028), and
 the scripts do not count it as one of the sample's filters."""
 from __future__ import annotations
@@ -15,7 +15,9 @@ SEPARABLE = "SSAO/GBuffer,SSAO/GTAO,SSAO/Post/EdgeAwareFilter/Separable"
 
 def test_the_separable_chain_renders_the_edge_aware_picture(res, cornell):
     sep, _ = render(res, SEPARABLE, SIZE, cornell)
-    full, _ = render(res, "SSAO/GTAO/EdgeAwareFilter", SIZE, cornell)
+    # the 2D filter without the radius edge the separable form does not have
+    full, _ = render(res, "SSAO/GTAO/EdgeAwareFilter", SIZE, cornell,
+                     params={"cRadiusTolerance": 0.0})
     raw, _ = render(res, "SSAO/GTAO/NoFilter", SIZE, cornell)
     sep, full, raw = sep[..., 0], full[..., 0], raw[..., 0]
     assert np.all(np.isfinite(sep)) and sep.min() >= 0.0 and sep.max() <= 1.0
