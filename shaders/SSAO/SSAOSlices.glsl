@@ -44,6 +44,8 @@ vec3 gSV;            // unit vector towards the eye
 vec3 gSN;            // unit normal, facing the eye
 float gSNoise;       // depth precision margin at p, world units
 float gSRadiusPx;    // the radius projected at p's depth, pixels
+vec2 gSTexels;       // the G-buffer's size in texels
+vec2 gSTexelPx;      // one texel in this viewport's pixels (1 at full resolution)
 
 void setupSlices(vec3 p, vec3 n, float radiusPx)
 {
@@ -53,6 +55,8 @@ void setupSlices(vec3 p, vec3 n, float radiusPx)
     gSN = n;
     gSNoise = SSAO_DEPTH_EPSILON * dist;
     gSRadiusPx = radiusPx;
+    gSTexels = gbufferSize();
+    gSTexelPx = gViewport / gSTexels;
 }
 
 struct SliceFrame {
@@ -117,16 +121,21 @@ SliceFrame sliceFrame(vec2 dir)
 vec4 slicePoint(vec2 offsetPx, out vec3 ns)
 {
     vec2 pos = gl_FragCoord.xy + offsetPx;
-    vec2 cell = floor(pos) + 0.5;
-    vec2 uv = cell * gInvViewport;
+    vec2 uv = (floor(pos) + 0.5) * gInvViewport;
     float zq = gbufferViewDepth(uv);
     ns = gbufferNormal(uv);
+    // the fetched texel's centre, in this viewport's pixels: the pixel centre
+    // at full resolution; at half resolution the G-buffer texel the fetch
+    // picked, whose ray its depth belongs to
+    vec2 cell = (floor(uv * gSTexels) + 0.5) * gSTexelPx;
     vec3 s = viewRay(cell) * zq;
     vec3 ray = viewRay(pos);
     float denom = dot(ns, ray);
     float n2 = dot(ns, ns);
     float lam = dot(ns, s) / denom;
-    bool plane = n2 > 0.5 && n2 < 2.0 && abs(denom) > 0.0523 * sqrt(n2 * dot(ray, ray))
+    // within 3 degrees of edge-on: |denom| < sin(3 deg) |ns| |ray|, squared
+    // (no square root per step)
+    bool plane = n2 > 0.5 && n2 < 2.0 && denom * denom > 0.0027353 * n2 * dot(ray, ray)
                  && lam > 0.5 * zq && lam < 2.0 * zq;
     return vec4(plane ? ray * lam : s, validDepth(zq) ? 1.0 : 0.0);
 }
@@ -141,6 +150,21 @@ vec4 sliceVector(SliceFrame f, vec3 delta)
 {
     float height = (dot(delta, gSN) - gSNoise) * f.invLen2 * f.projLen;
     return vec4(f.T * dot(delta, f.T) + f.projN * (height * f.invLen2 * f.projLen), height);
+}
+
+// sliceVector's cosine from V without the vector: T and projN / projLen are
+// an orthonormal pair of the slice (T = cos n D - sin n V, projN / projLen
+// = cos n V + sin n D), so p->s mapped is (run, height) in that pair and
+// its cosine from V is (height cos n - run sin n) / |(run, height)|: two
+// dot products instead of sliceVector's four and a vec3 built per sample.
+// .y is the height (sliceVector's .w); .x the cosine, NaN for a zero
+// offset (callers drop it), 0 where projLen ~ 0 (sliceVector's too).
+vec2 sliceCosine(SliceFrame f, vec3 delta)
+{
+    float run = dot(delta, f.T);
+    float height = (dot(delta, gSN) - gSNoise) * f.invLen2 * f.projLen;
+    return vec2((height * f.cosN - run * f.sinN) * inversesqrt(run * run + height * height),
+                height);
 }
 
 // The paper's inner integral: integral from 0 to h of cos(theta - n)

@@ -14,6 +14,10 @@ uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z, 0 = b
 // the border's 0 off screen on units with border addressing).
 float gbufferViewDepth(vec2 uv) { return textureLod(sDepth, uv, 0.0).r; }
 
+// The G-buffer's size in texels: a half-resolution pass reads the
+// full-resolution G-buffer, whose texel centres are not its fragments'.
+vec2 gbufferSize() { return vec2(textureSize(sDepth, 0)); }
+
 // View-space position of the pixel uv falls in: its depth along the view
 // ray through that pixel's centre (where the G-buffer was rasterised).
 vec3 gbufferViewPosition(vec2 uv) { return pixelCentreRay(uv) * gbufferViewDepth(uv); }
