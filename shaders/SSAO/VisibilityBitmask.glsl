@@ -86,8 +86,8 @@ out vec4 fragColour;
 
 #define MAX_SLICES 16
 #define MAX_STEPS 32
-#define FAST_SLICES 2
-#define FAST_STEPS 8
+#define DEFAULT_SLICES 2
+#define DEFAULT_STEPS 8
 
 float gR;            // r
 float gThick;        // thickness, world units
@@ -249,25 +249,19 @@ void main()
     setupSliceNoise(cSequence);
 
     int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
-                                    : FAST_SLICES;
+                                    : DEFAULT_SLICES;
     int nSteps = cStepsPerSide > 0.5 ? clamp(int(cStepsPerSide + 0.5), 1, MAX_STEPS)
-                                     : FAST_STEPS;
-    bool fast = nSlices == FAST_SLICES && nSteps == FAST_STEPS;
+                                     : DEFAULT_STEPS;
 
+    // One run-time loop for every count, as SSAO/GTAO: an unrolled copy with
+    // the default counts ran unconditionally beside these loops, so every
+    // other count paid for both (1 x 8 cost 1.39x the default 2 x 8).
     vec2 sum = vec2(0.0);
-    for (int k = 0; k < FAST_SLICES; ++k) {
+    for (int k = 0; k < nSlices; ++k) {
         vec2 noise = sliceNoise(k);
         gJitter = noise.y;
-        sum += sliceOf((float(k) + noise.x) * (SLICE_PI / float(FAST_SLICES)), FAST_STEPS);
+        sum += sliceOf((float(k) + noise.x) * (SLICE_PI / float(nSlices)), nSteps);
     }
-    vec2 other = vec2(0.0);
-    int loops = fast ? 0 : nSlices;
-    for (int k = 0; k < loops; ++k) {
-        vec2 noise = sliceNoise(k);
-        gJitter = noise.y;
-        other += sliceOf((float(k) + noise.x) * (SLICE_PI / float(nSlices)), nSteps);
-    }
-    sum = fast ? sum : other;
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
     fragColour = vec4(result, result, result, 1.0);
 }

@@ -153,6 +153,23 @@ def test_bitmask_default_is_close(runner, corner_gbuffer):
     assert np.all(err >= -0.02) and np.all(err <= 0.06), err
 
 
+@pytest.mark.parametrize("name", ["GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces"])
+def test_unset_counts_are_the_default_counts_through_the_same_loop(runner, corner_gbuffer, name):
+    """Unset counts (0) mean 2 slices x 8 steps, run by the one run-time loop
+    that serves every count (no separate default copy: issue 13), so the
+    default and 2 x 8 set explicitly are the same picture bit for bit, and
+    another count is a different one."""
+    unset = run_technique(runner, name, corner_gbuffer, cSampleLengthWorldSpace=R,
+                          cSliceCount=0.0, cStepsPerSide=0.0)
+    explicit = run_technique(runner, name, corner_gbuffer, cSampleLengthWorldSpace=R,
+                             cSliceCount=2.0, cStepsPerSide=8.0)
+    one = run_technique(runner, name, corner_gbuffer, cSampleLengthWorldSpace=R,
+                        cSliceCount=1.0, cStepsPerSide=8.0)
+    assert unset.min() < 0.9
+    np.testing.assert_array_equal(unset, explicit)
+    assert np.abs(one - explicit).max() > 1e-2
+
+
 def test_thicker_occluders_hide_more(runner):
     """A sample hides the sectors from its front point to t behind it: a larger
     t hides a superset, so accessibility can only fall as t grows, and a thin
