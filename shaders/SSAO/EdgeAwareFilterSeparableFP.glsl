@@ -12,21 +12,28 @@
 // weighted by the 2D filter's edges against the pass's centre:
 //   w_e = clamp(1.25 - dz / (k z_c), 0, 1)    (plane distance, k = cEdgeTolerance)
 //   w_n = clamp(1.25 - (1 - n_c . n_s) / t, 0, 1)   (t = cNormalTolerance; 0: off)
+//   w_r = clamp(1.25 - |p_s - p_c| / (q r), 0, 1)   (q = cRadiusTolerance; 0: off)
 // and, with cGradientCorrection, the taps' weighted least-squares line
 // a + b x read at the centre where an edge cuts the row (on a whole row it
 // is the mean, so the pattern still cancels), kept within the taps' range.
 // On a surface with no edge within 2 pixels the result equals the 2D
 // filter's (the weights factor); across edges a diagonal tap is reached
 // through the pixel beside the centre in the second pass, so its weight is
-// the product of two edge tests, not one.
+// the product of two edge tests, not one. The radius edge (the 2D filter's,
+// r from the techniques' sample-length uniforms) is a distance, which does
+// not factor: where the whole window lies within q r / 4 of the centre
+// (full weight in both forms) the two are equal; where the window spans a
+// large share of r -- walls at a grazing angle -- a diagonal tap's weight
+// is the product of two 1D radius tests, not its own distance's.
 //
 // Guards: as EdgeAwareFilterFP.glsl: background centre -> its own
 // occlusion; background, NaN or Inf taps and taps off screen (border 0)
 // get weight 0; a zero or broken centre normal drops the normal test (and
 // falls back to the depth difference for the plane distance); k NaN ->
 // 0.02, clamped to [1e-4, 10]; a line too thin to fit (a determinant below
-// 1e-3 of its scale) keeps the mean; a NaN occlusion tap gives 1; output
-// clamped to [0, 1].
+// 1e-3 of its scale) keeps the mean; q NaN or <= 0, or a radius that is
+// zero, NaN or Inf -> no radius edge (q clamped to 1e6); a NaN occlusion
+// tap gives 1; output clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -37,6 +44,7 @@ uniform vec2 cDirection;             // (1, 0): the horizontal pass, (0, 1): the
 uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
+uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
 
 out vec4 fragColour;
 
@@ -53,13 +61,20 @@ void main()
     bool useNormals = nTol > 0.0 && nc2 > 0.25 && nc2 < 4.0;
     vec3 nc = useNormals ? ncRaw * inversesqrt(nc2) : vec3(0.0);
     float invNTol = useNormals ? 1.0 / nTol : 0.0;
+    // the radius edge as the 2D filter's (sampleRadius: 0 where the
+    // sample-length uniforms are broken, then no edge)
+    float q = isnan(cRadiusTolerance) ? 0.0 : min(cRadiusTolerance, 1.0e6);
+    float qr = q * sampleRadius(zc);
+    bool useRadius = qr > 0.0 && qr < 1.0e30 && validDepth(zc);
+    float invQR = useRadius ? 1.0 / qr : 0.0;
+    vec3 pc = viewRay(gl_FragCoord.xy) * zc;
     float k = clamp(isnan(cEdgeTolerance) ? 0.02 : cEdgeTolerance, 1.0e-4, 10.0);
     float invTol = 1.0 / (k * max(zc, 1.0e-30));
     vec2 dir = cDirection;
     float sum = 0.0, wsum = 0.0, mx = 0.0, mxx = 0.0, ax = 0.0;
     float lo = 1.0e30, hi = -1.0e30;
-    // tap t along dir with box weight wb; the normal term is a select (not
-    // a branch) with a factor of 1 where it is off
+    // tap t along dir with box weight wb; the normal and radius terms are
+    // selects (not branches) with a factor of 1 where they are off
 #define TAP(t, wb) { vec2 o = dir * (t); vec2 uv = uv0 + o * gInvViewport; \
         float zs = gbufferViewDepth(uv); \
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
@@ -70,6 +85,9 @@ void main()
         float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
                          0.0, 1.0); \
         w *= (useNormals && n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; \
+        float wr = clamp(1.25 - length(viewRay(gl_FragCoord.xy + o) * zs - pc) * invQR, \
+                         0.0, 1.0); \
+        w *= useRadius ? (isnan(wr) ? 0.0 : wr) : 1.0; \
         w = isnan(w) ? 0.0 : w; \
         float a = textureLod(sOcclusion, uv, 0.0).r; \
         a = isnan(a) ? 1.0 : a; \
