@@ -153,6 +153,15 @@ def refuse_inputs_inside(folder: str | Path, inputs: Iterable[str | Path | None]
                              f"replacing the folder would delete it: choose another folder")
 
 
+def script_files(groups: Iterable["ResourceGroup"]) -> Iterator[Path]:
+    """The script files of these resource groups (every one is compiled):
+    :func:`resource_files` narrowed to what is read whatever is drawn."""
+    from compositor.resource_groups import SCRIPT_EXTENSIONS
+    for path in resource_files(groups):
+        if path.suffix.lower() in SCRIPT_EXTENSIONS or path.suffix.lower() == ".zip":
+            yield path
+
+
 def resource_files(groups: Iterable["ResourceGroup"]) -> Iterator[Path]:
     """Every file on disk a command reading these resource groups may read:
     the files of folder locations and the zip files themselves."""

@@ -118,11 +118,14 @@ def run(args: argparse.Namespace) -> int:
     from compositor.gl.readback import save_image
     if args.frames < 1:
         raise UsageError("--frames must be at least 1")
-    from compositor.commands._output import check, refuse_inputs, resource_files
+    from compositor.commands._output import check, refuse_inputs, script_files
     check(args.output, (".png", ".npy"))
     res = resources_from_args(args)
+    # The scripts are all read; of the other files of the resource group only
+    # those the graph records (images, shaders) are, checked once it is built:
+    # an image written into a --location folder is no input of the next run.
     refuse_inputs(args.output, [res.config.path, getattr(args, "mesh", None),
-                                *resource_files(res.groups.values())])
+                                *script_files(res.groups.values())])
     scene = scene_or_empty(args)
     sets = parse_sets(args.sets)
     keep = []
@@ -134,6 +137,8 @@ def run(args: argparse.Namespace) -> int:
         graph = res.compile(chain_from_args(args, res), size_from_args(args), keep=keep,
                             timing=args.timing, output_format=args.output_format,
                             allow_ignored=args.allow_ignored)
+        from compositor.viewer.deps import graph_dependencies
+        refuse_inputs(args.output, graph_dependencies(graph.plan, scene=scene).files)
         for name, value in sets:
             graph.set_param(name, value)
         for w in () if args.quiet else graph.plan.warnings:

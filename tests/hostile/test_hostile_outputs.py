@@ -164,13 +164,88 @@ def test_dump_refuses_its_input_file_through_a_link(hostile, tmp_path):
     assert (tmp_path / "a.material").read_text() == MATERIAL
 
 
-def test_render_refuses_to_overwrite_a_texture_of_its_resources(hostile, tmp_path):
+SHOW_TEX = """
+fragment_program Mine/Show_fp glsl
+{
+    source show_fp.glsl
+}
+material Mine/Show
+{
+    technique
+    {
+        pass
+        {
+            depth_check off
+            vertex_program_ref Ogre/Compositor/StdQuad_vp { }
+            fragment_program_ref Mine/Show_fp
+            {
+                param_named tex int 0
+            }
+            texture_unit
+            {
+                texture tex.png
+            }
+        }
+    }
+}
+compositor Mine/ShowTex
+{
+    technique
+    {
+        target_output
+        {
+            input none
+            pass render_quad
+            {
+                material Mine/Show
+            }
+        }
+    }
+}
+"""
+SHOW_FP = ("#version 150\nuniform sampler2D tex;\nin vec2 oUv0;\nout vec4 c;\n"
+           "void main() { c = texture(tex, oUv0); }\n")
+
+
+def _show_tex_location(folder: Path) -> None:
+    from PIL import Image
+    folder.mkdir()
+    (folder / "show.material").write_text(SHOW_TEX)
+    (folder / "show_fp.glsl").write_text(SHOW_FP)
+    Image.new("RGB", (4, 4), (200, 30, 30)).save(folder / "tex.png")
+
+
+def test_render_refuses_to_overwrite_a_texture_it_samples(hostile, tmp_path):
     loc = tmp_path / "mine"
-    loc.mkdir()
-    before = _good_file(loc / "tex.png")
-    r = hostile("render", "--location", "mine", "--size", "16x16", "-o", "mine/tex.png")
+    _show_tex_location(loc)
+    before = _digest(loc / "tex.png")
+    r = hostile("render", "--location", "mine", "--chain", "Mine/ShowTex", "--size", "16x16",
+                "-o", "mine/tex.png")
     r.assert_clean_error("is one of this command's inputs")
     assert _digest(loc / "tex.png") == before
+
+
+def test_render_refuses_to_overwrite_a_script_of_its_resources(hostile, tmp_path):
+    loc = tmp_path / "mine"
+    _show_tex_location(loc)
+    before = _digest(loc / "show.material")
+    r = hostile("render", "--location", "mine", "--size", "16x16", "-o", "mine/show.material")
+    assert r.returncode != 0
+    assert _digest(loc / "show.material") == before
+
+
+def test_render_run_again_replaces_its_own_output_in_a_location(hostile, tmp_path):
+    """An image written into a --location folder is a file of the resource
+    group the next run reads, but nothing samples it: running the same
+    command again (a user's edit-and-look loop) replaces it."""
+    loc = tmp_path / "mine"
+    _show_tex_location(loc)
+    for _ in range(2):
+        r = hostile("render", "--location", "mine", "--chain", "Mine/ShowTex",
+                    "--size", "16x16", "-o", "mine/out.png")
+        assert r.returncode == 0, r.stderr
+    from PIL import Image
+    assert Image.open(loc / "out.png").getpixel((8, 8))[:3] == (200, 30, 30)
 
 
 def test_graph_refuses_to_overwrite_its_resources_cfg(hostile, tmp_path):
