@@ -20,6 +20,8 @@
 // or non-finite normal is lit as facing the viewer: a vertex has no face
 // normal to fall back to.
 
+#include "VertexLambert.glsl"
+
 uniform mat4 worldViewProj;           // worldviewproj_matrix
 uniform mat4 worldView;               // worldview_matrix
 uniform mat4 invTransWorldView;       // inverse_transpose_worldview_matrix
@@ -37,19 +39,8 @@ out vec4 oColour;
 void main()
 {
     gl_Position = worldViewProj * vertex;
-    vec3 p = (worldView * vertex).xyz;
-    float pp = dot(p, p);
-    vec3 toEye = pp > 0.0 ? -p * inversesqrt(pp) : vec3(0.0, 0.0, 1.0);
-
-    vec3 n = mat3(invTransWorldView) * normal;
-    float nn = dot(n, n);
-    n = (nn > 0.0 && !isinf(nn)) ? n * inversesqrt(nn) : toEye;   // NaN fails nn > 0
-    n = dot(n, toEye) < 0.0 ? -n : n;
-
-    vec3 l = lightPosition.xyz - p * lightPosition.w;
-    float ll = dot(l, l);
-    l = ll > 0.0 ? l * inversesqrt(ll) : vec3(0.0, 0.0, 1.0);
-    float lambert = max(dot(n, l), 0.0);
+    float lambert = vertexLambert(vertex, normal, worldView, invTransWorldView,
+                                   lightPosition);
 
     oColour = vec4(ambientLight.rgb * surfaceAmbient.rgb
                    + lightDiffuse.rgb * surfaceDiffuse.rgb * lambert, surfaceDiffuse.a);

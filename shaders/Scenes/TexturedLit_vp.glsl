@@ -5,6 +5,8 @@
 // texture as a user's scene does, and the fragment stage modulates it by the
 // light, as OGRE's fixed-function texture unit (colour_op modulate) does.
 
+#include "VertexLambert.glsl"
+
 uniform mat4 worldViewProj;           // worldviewproj_matrix
 uniform mat4 worldView;               // worldview_matrix
 uniform mat4 invTransWorldView;       // inverse_transpose_worldview_matrix
@@ -22,19 +24,7 @@ out vec2 oUv;
 void main()
 {
     gl_Position = worldViewProj * vertex;
-    vec3 p = (worldView * vertex).xyz;
-    float pp = dot(p, p);
-    vec3 toEye = pp > 0.0 ? -p * inversesqrt(pp) : vec3(0.0, 0.0, 1.0);
-
-    vec3 n = mat3(invTransWorldView) * normal;
-    float nn = dot(n, n);
-    n = (nn > 0.0 && !isinf(nn)) ? n * inversesqrt(nn) : toEye;   // NaN fails nn > 0
-    n = dot(n, toEye) < 0.0 ? -n : n;
-
-    vec3 l = lightPosition.xyz - p * lightPosition.w;
-    float ll = dot(l, l);
-    l = ll > 0.0 ? l * inversesqrt(ll) : vec3(0.0, 0.0, 1.0);
-
-    oLight = ambientLight.rgb + lightDiffuse.rgb * max(dot(n, l), 0.0);
+    oLight = ambientLight.rgb + lightDiffuse.rgb * vertexLambert(vertex, normal, worldView,
+                                                                 invTransWorldView, lightPosition);
     oUv = uv0;
 }
