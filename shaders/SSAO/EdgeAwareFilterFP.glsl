@@ -63,6 +63,7 @@
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
+#include "SSAOEdgeAware.glsl"
 
 uniform sampler2D sOcclusion;
 uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
@@ -80,24 +81,10 @@ void main()
     float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
     vec3 ncRaw = gbufferNormal(uv0);
     setupBilateral(zc, ncRaw);
-    // the normal edge: a tap whose stored normal turns from the centre's by
-    // more than cos^-1(1 - 1.25 t) gets weight 0, by less than cos^-1(1 - t/4)
-    // full weight (the depth edge's shape); off by default, and where the
-    // centre's normal is broken
-    float nTol = clamp(isnan(cNormalTolerance) ? 0.0 : cNormalTolerance, 0.0, 2.0);
-    float nc2 = dot(ncRaw, ncRaw);
-    bool useNormals = nTol > 0.0 && nc2 > 0.25 && nc2 < 4.0;
-    vec3 nc = useNormals ? ncRaw * inversesqrt(nc2) : vec3(0.0);
-    float invNTol = useNormals ? 1.0 / nTol : 0.0;
-    // the radius edge: r from the techniques' sample-length uniforms at the
-    // centre's depth (sampleRadius: 0 where they are broken, then no edge)
-    float q = isnan(cRadiusTolerance) ? 0.0 : min(cRadiusTolerance, 1.0e6);
-    float qr = q * sampleRadius(zc);
-    bool useRadius = qr > 0.0 && qr < 1.0e30 && validDepth(zc);
-    float invQR = useRadius ? 1.0 / qr : 0.0;
-    vec3 pc = viewRay(gl_FragCoord.xy) * zc;
-    float k = clamp(isnan(cEdgeTolerance) ? 0.02 : cEdgeTolerance, 1.0e-4, 10.0);
-    float invTol = 1.0 / (k * max(zc, 1.0e-30));
+    EdgeCentre ec = edgeCentre(zc, ncRaw, cNormalTolerance, cRadiusTolerance, cEdgeTolerance);
+    vec3 nc = ec.nc, pc = ec.pc;
+    bool useNormals = ec.useNormals, useRadius = ec.useRadius;
+    float invNTol = ec.invNTol, invQR = ec.invQR, invTol = ec.invTol;
     float sum = 0.0;
     float wsum = 0.0;
     // first and second moments of the taps' offsets, and of the occlusion

@@ -38,6 +38,7 @@
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
+#include "SSAOEdgeAware.glsl"
 
 uniform sampler2D sOcclusion;
 uniform vec2 cDirection;             // (1, 0): the horizontal pass, (0, 1): the vertical
@@ -56,20 +57,10 @@ void main()
     float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
     vec3 ncRaw = gbufferNormal(uv0);
     setupBilateral(zc, ncRaw);
-    float nTol = clamp(isnan(cNormalTolerance) ? 0.0 : cNormalTolerance, 0.0, 2.0);
-    float nc2 = dot(ncRaw, ncRaw);
-    bool useNormals = nTol > 0.0 && nc2 > 0.25 && nc2 < 4.0;
-    vec3 nc = useNormals ? ncRaw * inversesqrt(nc2) : vec3(0.0);
-    float invNTol = useNormals ? 1.0 / nTol : 0.0;
-    // the radius edge as the 2D filter's (sampleRadius: 0 where the
-    // sample-length uniforms are broken, then no edge)
-    float q = isnan(cRadiusTolerance) ? 0.0 : min(cRadiusTolerance, 1.0e6);
-    float qr = q * sampleRadius(zc);
-    bool useRadius = qr > 0.0 && qr < 1.0e30 && validDepth(zc);
-    float invQR = useRadius ? 1.0 / qr : 0.0;
-    vec3 pc = viewRay(gl_FragCoord.xy) * zc;
-    float k = clamp(isnan(cEdgeTolerance) ? 0.02 : cEdgeTolerance, 1.0e-4, 10.0);
-    float invTol = 1.0 / (k * max(zc, 1.0e-30));
+    EdgeCentre ec = edgeCentre(zc, ncRaw, cNormalTolerance, cRadiusTolerance, cEdgeTolerance);
+    vec3 nc = ec.nc, pc = ec.pc;
+    bool useNormals = ec.useNormals, useRadius = ec.useRadius;
+    float invNTol = ec.invNTol, invQR = ec.invQR, invTol = ec.invTol;
     vec2 dir = cDirection;
     float sum = 0.0, wsum = 0.0, mx = 0.0, mxx = 0.0, ax = 0.0;
     float lo = 1.0e30, hi = -1.0e30;
