@@ -120,6 +120,7 @@ EXTRA_PARAMS: tuple[SampleParam, ...] = (
     SampleParam("cNormalTolerance", ("EdgeAwareFilter",), ogre=False),
     SampleParam("cGradientCorrection", ("EdgeAwareFilter",), ogre=False),
     SampleParam("cRadiusTolerance", ("EdgeAwareFilter",), ogre=False),
+    SampleParam("cRatioOfSums", ("EdgeAwareFilter",), ogre=False),
     SampleParam("cSequence", _SLICES, ogre=False),
     SampleParam("cSpatialSigma", ("CrossBilateralFilter",), ogre=False),
     SampleParam("cDepthScale", ("ShowDepth",), ogre=False),

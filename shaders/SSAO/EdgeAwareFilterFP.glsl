@@ -70,6 +70,7 @@ uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit (the material's)
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
 uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
+uniform float cRatioOfSums;          // 1: taps weighted by the occlusion's .g (GTAO's open visibility)
 
 out vec4 fragColour;
 
@@ -78,7 +79,9 @@ void main()
     setupCamera();
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
     float zc = gbufferViewDepth(uv0);
-    float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
+    vec2 centreOcc = textureLod(sOcclusion, uv0, 0.0).rg;
+    float centreAO = centreOcc.x;
+    bool ros = ratioOfSums(cRatioOfSums, centreOcc.y);
     vec3 ncRaw = gbufferNormal(uv0);
     setupBilateral(zc, ncRaw);
     EdgeCentre ec = edgeCentre(zc, ncRaw, cNormalTolerance, cRadiusTolerance, cEdgeTolerance);
@@ -107,7 +110,8 @@ void main()
             float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
                              0.0, 1.0); \
             w *= (n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; } \
-        float a = textureLod(sOcclusion, uv, 0.0).r; \
+        vec2 ag = textureLod(sOcclusion, uv, 0.0).rg; float a = ag.x; \
+        w *= openWeight(ros, ag.y); \
         sum += w * a; wsum += w; \
         mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
         mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \

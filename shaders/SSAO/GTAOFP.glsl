@@ -71,6 +71,13 @@
 // occluder to [0, 10]; counts clamped (slices 1..16, steps 1..32, 0 =
 // unset -> the defaults), distribution to [0, 1]; output NaN -> 1, else
 // clamped to [0, 1].
+// Output (A, w, A, 1): w = sum over slices of |n_s| (cos n + n sin n) / N_s,
+// the denominator of the ratio above (mean 1 over slice angles on an open
+// plane). One slice a pixel makes A one slice's ratio, and a filter that
+// averages such ratios weighs a slice whose open visibility is small (a
+// slanted surface seen along the slice) as much as a large one; weighting
+// each tap by its w gives sum w A / sum w = sum vis / sum open over the
+// window's slices, the ratio estimator over all of them.
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -228,5 +235,10 @@ void main()
     }
     // the ratio to the same slices' open visibility (see the header)
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
-    fragColour = vec4(result, result, result, 1.0);
+    // .g: the slices' mean open visibility, the weight of this ratio in a
+    // filter that forms the ratio of its taps' sums (EdgeAwareFilter's
+    // cRatioOfSums; a one-channel occlusion texture drops it); 0 where the
+    // ratio above fell back to 1 or the sum is not finite
+    float open = sum.y > 1.0e-6 && sum.y < 1.0e30 ? sum.y / float(nSlices) : 0.0;
+    fragColour = vec4(result, open, result, 1.0);
 }

@@ -35,3 +35,20 @@ EdgeCentre edgeCentre(float zc, vec3 ncRaw, float normalTolerance, float radiusT
     e.invTol = 1.0 / (k * max(zc, 1.0e-30));
     return e;
 }
+
+// cRatioOfSums (both forms): each tap weighted by its occlusion's .g, the
+// open visibility GTAO writes beside its ratio (GTAOFP.glsl), so that the
+// filter forms sum w vis / sum w open over its taps' slices instead of the
+// mean of their ratios. On only where the option is and the centre's .g is
+// a positive finite weight: a one-channel texture reads .g = 0 there, and
+// the filter is then exactly the unweighted one. A tap's broken weight (NaN,
+// Inf, negative) counts 0.
+bool ratioOfSums(float option, float centreOpen)
+{
+    return !isnan(option) && option > 0.5 && centreOpen > 0.0 && centreOpen < 1.0e30;
+}
+
+float openWeight(bool on, float open)
+{
+    return on ? (open > 0.0 && open < 1.0e30 ? open : 0.0) : 1.0;
+}
