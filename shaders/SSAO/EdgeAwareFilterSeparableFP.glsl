@@ -46,6 +46,8 @@ uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
 uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
+uniform float cRatioOfSums;          // 1: taps weighted by the occlusion's .g (GTAO's open visibility)
+uniform float cOpenOutput;           // 1: write the open weight in .g (the horizontal pass), 0: (A, A, A, 1)
 
 out vec4 fragColour;
 
@@ -54,7 +56,10 @@ void main()
     setupCamera();
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
     float zc = gbufferViewDepth(uv0);
-    float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
+    vec2 centreOcc = textureLod(sOcclusion, uv0, 0.0).rg;
+    float centreAO = centreOcc.x;
+    bool ros = ratioOfSums(cRatioOfSums, centreOcc.y);
+    float esum = 0.0;                // the edge weights alone, for the open weight written
     vec3 ncRaw = gbufferNormal(uv0);
     setupBilateral(zc, ncRaw);
     EdgeCentre ec = edgeCentre(zc, ncRaw, cNormalTolerance, cRadiusTolerance, cEdgeTolerance);
@@ -80,7 +85,8 @@ void main()
                          0.0, 1.0); \
         w *= useRadius ? (isnan(wr) ? 0.0 : wr) : 1.0; \
         w = isnan(w) ? 0.0 : w; \
-        float a = textureLod(sOcclusion, uv, 0.0).r; \
+        vec2 ag = textureLod(sOcclusion, uv, 0.0).rg; float a = ag.x; \
+        esum += w; w *= openWeight(ros, ag.y); \
         a = isnan(a) ? 1.0 : a; \
         sum += w * a; wsum += w; mx += w * (t); mxx += w * (t) * (t); ax += w * a * (t); \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
@@ -96,5 +102,12 @@ void main()
     bool fits = ok && det > 1.0e-3 * wsum * mxx && mxx > 0.0 && !isnan(fit) && !isinf(fit);
     ao = fits ? mix(ao, clamp(fit, lo, hi), gc) : ao;
     ao = saneAO(ao);
-    fragColour = vec4(ao, ao, ao, 1.0);
+    // .g: the taps' open weight per unit of edge weight, so that a vertical
+    // pass weighting its taps by it forms the ratio of the sums over the
+    // window with this filter's own weights (sum over rows of w_y / W_y times
+    // each row's sums, W_y = the row's edge weights); 0 without the option.
+    // The vertical pass writes the filters' (A, A, A, 1).
+    float open = ros && esum > 0.0 ? wsum / esum : 0.0;
+    open = isnan(open) || isinf(open) ? 0.0 : open;
+    fragColour = vec4(ao, cOpenOutput > 0.5 ? open : ao, ao, 1.0);
 }

@@ -160,3 +160,68 @@ def test_broken_weights_count_nothing(runner):
     off = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=0.0, **PLAIN)
     assert on[r, c] == off[r, c]
     assert on[r, c + 3] != off[r, c + 3]
+
+
+# --------------------------------------------------------------------------
+# The separable form: the horizontal pass hands the rows' open weight on
+# --------------------------------------------------------------------------
+
+SEPARABLE = ("SSAO/Post/EdgeAwareFilterSeparable/X", "SSAO/Post/EdgeAwareFilterSeparable/Y")
+
+
+def run_separable(runner, occlusion: np.ndarray, gbuf, rows_channels: int,
+                  **overrides) -> np.ndarray:
+    """The two passes as a compositor runs them, the rows in a texture of
+    ``rows_channels`` channels (1: SSAO/Post/EdgeAwareFilter/Separable's, 2:
+    its RatioOfSums form's); the vertical pass's whole output (H, W, 4)."""
+    from ssao_harness import Texture
+    from ssao_techniques import material_params, material_vector
+
+    cam = camera_uniforms(gbuf.camera, *gbuf.size)
+    tex = {"sNormalDepth": normal_texture(gbuf.normal_depth),
+           "sDepth": depth_texture(gbuf.view_depth())}
+    data = np.asarray(occlusion, dtype=np.float32)
+    for material in SEPARABLE:
+        params = {**material_params(material), **overrides,
+                  "cDirection": material_vector(material, "cDirection")}
+        out = runner.run("EdgeAwareFilterSeparableFP.glsl", gbuf.size,
+                         {"sOcclusion": Texture(np.ascontiguousarray(data), address="clamp"),
+                          **tex}, {**cam, **params})
+        data = out[..., 0] if rows_channels == 1 else out[..., :2]
+    return out
+
+
+def test_the_separable_form_on_one_channel_is_exactly_as_without_the_option(runner):
+    gbuf = render(CORNELL_CAMERA, 80, 60, room())
+    occ = gtao_rgba(runner, gbuf, cSliceCount=1.0)[..., 0]
+    on = run_separable(runner, occ, gbuf, 1, cRatioOfSums=1.0)
+    off = run_separable(runner, occ, gbuf, 1, cRatioOfSums=0.0)
+    assert np.array_equal(on, off)
+    # the vertical pass writes the filters' (A, A, A, 1)
+    assert np.array_equal(on[..., 1], on[..., 0]) and np.all(on[..., 3] == 1.0)
+
+
+def test_the_separable_form_forms_the_ratio_of_the_windows_sums(runner):
+    gbuf = render(Camera(), 48, 36, facing_plane())
+    rng = np.random.default_rng(13)
+    ratio = rng.uniform(0.2, 1.0, gbuf.hit.shape).astype(np.float32)
+    weight = rng.uniform(0.1, 1.5, gbuf.hit.shape).astype(np.float32)
+    out = run_separable(runner, np.stack([ratio, weight], -1), gbuf, 2, cRatioOfSums=1.0,
+                        **PLAIN)
+    box = np.array([0.5, 1.0, 1.0, 1.0, 0.5])
+    num = np.zeros(ratio.shape)
+    den = np.zeros(ratio.shape)
+    for dy in range(-2, 3):
+        for dx in range(-2, 3):
+            b = box[dy + 2] * box[dx + 2]
+            w = np.roll(np.roll(weight, -dy, 0), -dx, 1)
+            num += b * w * np.roll(np.roll(ratio, -dy, 0), -dx, 1)
+            den += b * w
+    px = inner(gbuf)
+    # with no edge the separable weights are the 2D box's: the same ratio
+    assert np.abs(out[..., 0][px] - (num / den)[px]).max() < 2e-6
+    assert np.array_equal(out[..., 1], out[..., 0])
+    # a one-channel rows texture loses the rows' weights: another picture
+    lost = run_separable(runner, np.stack([ratio, weight], -1), gbuf, 1, cRatioOfSums=1.0,
+                         **PLAIN)
+    assert np.abs(lost[..., 0][px] - out[..., 0][px]).mean() > 1e-3

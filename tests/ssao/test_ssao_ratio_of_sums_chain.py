@@ -64,3 +64,27 @@ def test_with_one_slice_the_weighting_nears_converged_gtao(res, cornell):
     assert one_ros < 0.85 * one_mean, (one_ros, one_mean)
     two_ros, two_mean = rmse(2.0, 1.0), rmse(2.0, 0.0)
     assert abs(two_ros - two_mean) < 0.1 * two_mean, (two_ros, two_mean)
+
+
+SEPARABLE = "SSAO/GTAO/EdgeAwareFilter/Separable/RatioOfSums"
+
+
+def test_the_separable_form_without_the_weighting_is_the_separable_picture(res, cornell):
+    ros, _ = render(res, SEPARABLE, SIZE, cornell, params={"cRatioOfSums": 0.0})
+    plain, _ = render(res, "SSAO/GBuffer,SSAO/GTAO,SSAO/Post/EdgeAwareFilter/Separable", SIZE,
+                      cornell)
+    assert np.array_equal(ros[..., 0], plain[..., 0])
+
+
+def test_the_separable_form_with_one_slice_nears_converged_gtao(res, cornell):
+    size = (400, 300)
+    conv, _ = render(res, "SSAO/GTAO/NoFilter", size, cornell,
+                     params={**RADIUS, "cSliceCount": 16.0, "cStepsPerSide": 32.0})
+
+    def rmse(weighted: float) -> float:
+        img, _ = render(res, SEPARABLE, size, cornell,
+                        params={**RADIUS, "cSliceCount": 1.0, "cRatioOfSums": weighted})
+        return float(np.sqrt(np.mean((img[..., 0] - conv[..., 0]) ** 2)))
+
+    ros, mean = rmse(1.0), rmse(0.0)
+    assert ros < 0.85 * mean, (ros, mean)
