@@ -53,12 +53,32 @@
 // on the Cornell box +1.19, +0.26, -0.04 dB at r = 0.5, 1, 2 and on the
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
+// cRatioOfSums (0 = off; the material's 1 changes nothing on a one-channel
+// occlusion, which reads .g = 0): each tap weighted by its occlusion's .g,
+// GTAO's open visibility (GTAOFP.glsl's output, kept where the texture has
+// two channels: SSAO/GTAO/EdgeAwareFilter/RatioOfSums), so that the filter
+// forms sum w vis / sum w open over its taps' slices, not the mean of their
+// ratios. With one slice a pixel a ratio is one direction's, and its open
+// visibility varies with the direction on a slanted surface: the mean of
+// ratios weighs a direction that sees little of the hemisphere as much as
+// one that sees most of it. Measured against the reference (400x300, 256
+// rays, docs/ssao.md "Slices or steps"): GTAO 1 x 8 to 1 x 16 +0.3 to +2.1
+// dB on the Cornell box, 0.0 to +0.2 on the nave; at 2 slices within 0.16
+// dB (the weight's variation with the slice angle is an even harmonic, which
+// two slices a quarter turn apart cancel to first order), at 4 the same to
+// 0.01 dB. With one slice the gradient correction costs 0.04 to 1.6 dB
+// (a plane fitted to one-sided taps of one direction each extrapolates
+// their spread): cGradientCorrection 0 there.
+//
 // Guards: background centre -> its own occlusion; background, NaN or Inf
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre
 // normal falls back to the depth difference; k NaN -> 0.02, clamped to
 // [1e-4, 10]; q NaN or <= 0, or a radius that is zero, NaN or Inf -> no
 // radius edge (q clamped to 1e6); the centre has weight 1 so the sum
-// never vanishes; a NaN occlusion tap gives 1; output clamped to [0, 1].
+// never vanishes (with cRatioOfSums its open weight, which must be
+// positive and finite, else no tap is weighted by it); a tap's open weight
+// NaN, Inf or <= 0 -> weight 0; a NaN occlusion tap gives 1; output
+// clamped to [0, 1].
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"

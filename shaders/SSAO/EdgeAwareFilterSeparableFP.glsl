@@ -26,6 +26,14 @@
 // large share of r -- walls at a grazing angle -- a diagonal tap's weight
 // is the product of two 1D radius tests, not its own distance's.
 //
+// cRatioOfSums, as EdgeAwareFilterFP.glsl's: the horizontal pass weights its
+// taps by the occlusion's .g and writes, in its own .g (cOpenOutput 1), the
+// row's open weight per unit of edge weight, sum w g / sum w; the vertical
+// pass weighting its taps by that forms the ratio of the window's sums with
+// this filter's own weights (its rows texture needs two channels:
+// SSAO/Post/EdgeAwareFilter/Separable/RatioOfSums). On one-channel textures
+// both passes are exactly the filter without the option.
+//
 // Guards: as EdgeAwareFilterFP.glsl: background centre -> its own
 // occlusion; background, NaN or Inf taps and taps off screen (border 0)
 // get weight 0; a zero or broken centre normal drops the normal test (and

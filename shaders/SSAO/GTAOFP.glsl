@@ -23,7 +23,7 @@
 // ratio reads exactly 1 wherever nothing occludes and tends to the same
 // limit as the slice count grows (a ratio of two consistent estimates).
 // Horizons are clamped to the hemisphere: h0 >= n - pi/2, h1 <= n + pi/2.
-// Output A (1 = open).
+// Output A (1 = open) in .r, its open weight in .g (below, after the guards).
 //
 // Samples: step j of N_t at s = u (1 - q + q u) * R_px + 1.3 px along +-d,
 // u = (j + jitter) / N_t, q = cSampleDistribution (1 is XeGTAO's quadratic
@@ -77,7 +77,8 @@
 // averages such ratios weighs a slice whose open visibility is small (a
 // slanted surface seen along the slice) as much as a large one; weighting
 // each tap by its w gives sum w A / sum w = sum vis / sum open over the
-// window's slices, the ratio estimator over all of them.
+// window's slices, the ratio estimator over all of them (EdgeAwareFilter's
+// cRatioOfSums; measured in docs/ssao.md "Slices or steps").
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
