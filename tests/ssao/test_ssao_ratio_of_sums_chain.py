@@ -88,3 +88,17 @@ def test_the_separable_form_with_one_slice_nears_converged_gtao(res, cornell):
 
     ros, mean = rmse(1.0), rmse(0.0)
     assert ros < 0.85 * mean, (ros, mean)
+
+
+@pytest.mark.parametrize("chain", [CHAIN, SEPARABLE])
+def test_extremes_stay_finite_and_in_range(res, cornell, chain):
+    """The stability sweep runs the sample's technique x filter cells, which
+    these chains are not: their own extremes here (radius, counts, the fit)."""
+    for r in (1e-4, 1e-2, 1.0, 1e2, 1e4):
+        for slices, steps in ((1.0, 1.0), (1.0, 32.0), (16.0, 32.0)):
+            img, _ = render(res, chain, (64, 48), cornell,
+                            params={"cSampleInScreenspace": 0.0, "cSampleLengthWorldSpace": r,
+                                    "cSliceCount": slices, "cStepsPerSide": steps,
+                                    "cGradientCorrection": 0.0 if slices == 1.0 else 1.0})
+            a = img[..., 0]
+            assert np.all(np.isfinite(a)) and a.min() >= 0.0 and a.max() <= 1.0, (r, slices)
