@@ -53,8 +53,9 @@
 // on the Cornell box +1.19, +0.26, -0.04 dB at r = 0.5, 1, 2 and on the
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
-// cRatioOfSums (0 = off; the material's 1 changes nothing on a one-channel
-// occlusion, which reads .g = 0): each tap weighted by its occlusion's .g,
+// cRatioOfSums (compiled in with SSAO_RATIO_OF_SUMS=1, RatioOfSums.material;
+// 0 = off, its material's 1; nothing changes on a one-channel occlusion,
+// which reads .g = 0 at the centre): each tap weighted by its occlusion's .g,
 // GTAO's open visibility (GTAOFP.glsl's output, kept where the texture has
 // two channels: SSAO/GTAO/EdgeAwareFilter/RatioOfSums), so that the filter
 // forms sum w vis / sum w open over its taps' slices, not the mean of their
@@ -90,7 +91,7 @@ uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit (the material's)
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
 uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
-uniform float cRatioOfSums;          // 1: taps weighted by the occlusion's .g (GTAO's open visibility)
+uniform float cRatioOfSums;          // with SSAO_RATIO_OF_SUMS, 1: taps weighted by the occlusion's .g
 
 out vec4 fragColour;
 
@@ -131,7 +132,7 @@ void main()
                              0.0, 1.0); \
             w *= (n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; } \
         vec2 ag = textureLod(sOcclusion, uv, 0.0).rg; float a = ag.x; \
-        w *= openWeight(ros, ag.y); \
+        w *= OPEN_WEIGHT(ag.y); \
         sum += w * a; wsum += w; \
         mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
         mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \

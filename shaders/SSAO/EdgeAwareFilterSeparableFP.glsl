@@ -26,7 +26,8 @@
 // large share of r -- walls at a grazing angle -- a diagonal tap's weight
 // is the product of two 1D radius tests, not its own distance's.
 //
-// cRatioOfSums, as EdgeAwareFilterFP.glsl's: the horizontal pass weights its
+// cRatioOfSums, as EdgeAwareFilterFP.glsl's (compiled in with
+// SSAO_RATIO_OF_SUMS=1, RatioOfSums.material): the horizontal pass weights its
 // taps by the occlusion's .g and writes, in its own .g (cOpenOutput 1), the
 // row's open weight per unit of edge weight, sum w g / sum w; the vertical
 // pass weighting its taps by that forms the ratio of the window's sums with
@@ -54,8 +55,8 @@ uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
 uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
-uniform float cRatioOfSums;          // 1: taps weighted by the occlusion's .g (GTAO's open visibility)
-uniform float cOpenOutput;           // 1: write the open weight in .g (the horizontal pass), 0: (A, A, A, 1)
+uniform float cRatioOfSums;          // with SSAO_RATIO_OF_SUMS, 1: taps weighted by the occlusion's .g
+uniform float cOpenOutput;           // with SSAO_RATIO_OF_SUMS, 1: the open weight in .g (horizontal pass)
 
 out vec4 fragColour;
 
@@ -94,7 +95,7 @@ void main()
         w *= useRadius ? (isnan(wr) ? 0.0 : wr) : 1.0; \
         w = isnan(w) ? 0.0 : w; \
         vec2 ag = textureLod(sOcclusion, uv, 0.0).rg; float a = ag.x; \
-        esum += w; w *= openWeight(ros, ag.y); \
+        esum += w; w *= OPEN_WEIGHT(ag.y); \
         a = isnan(a) ? 1.0 : a; \
         sum += w * a; wsum += w; mx += w * (t); mxx += w * (t) * (t); ax += w * a * (t); \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
@@ -115,7 +116,11 @@ void main()
     // window with this filter's own weights (sum over rows of w_y / W_y times
     // each row's sums, W_y = the row's edge weights); 0 without the option.
     // The vertical pass writes the filters' (A, A, A, 1).
+#if SSAO_RATIO_OF_SUMS
     float open = ros && esum > 0.0 ? wsum / esum : 0.0;
     open = isnan(open) || isinf(open) ? 0.0 : open;
     fragColour = vec4(ao, cOpenOutput > 0.5 ? open : ao, ao, 1.0);
+#else
+    fragColour = vec4(ao, ao, ao, 1.0);
+#endif
 }

@@ -36,13 +36,15 @@ EdgeCentre edgeCentre(float zc, vec3 ncRaw, float normalTolerance, float radiusT
     return e;
 }
 
-// cRatioOfSums (both forms): each tap weighted by its occlusion's .g, the
-// open visibility GTAO writes beside its ratio (GTAOFP.glsl), so that the
+// cRatioOfSums (both forms, compiled in with SSAO_RATIO_OF_SUMS=1: the
+// programs of RatioOfSums.material): each tap weighted by its occlusion's .g,
+// the open visibility GTAO writes beside its ratio (GTAOFP.glsl), so that the
 // filter forms sum w vis / sum w open over its taps' slices instead of the
 // mean of their ratios. On only where the option is and the centre's .g is
 // a positive finite weight: a one-channel texture reads .g = 0 there, and
 // the filter is then exactly the unweighted one. A tap's broken weight (NaN,
-// Inf, negative) counts 0.
+// Inf, negative) counts 0. Without the define a tap's factor is the constant
+// 1 (the sample's filters: the per-tap selects cost them 2% of the frame).
 bool ratioOfSums(float option, float centreOpen)
 {
     return !isnan(option) && option > 0.5 && centreOpen > 0.0 && centreOpen < 1.0e30;
@@ -52,3 +54,13 @@ float openWeight(bool on, float open)
 {
     return on ? (open > 0.0 && open < 1.0e30 ? open : 0.0) : 1.0;
 }
+
+#ifndef SSAO_RATIO_OF_SUMS
+#define SSAO_RATIO_OF_SUMS 0
+#endif
+// a tap's factor, in main(), where `ros` is the centre's ratioOfSums()
+#if SSAO_RATIO_OF_SUMS
+#define OPEN_WEIGHT(open) openWeight(ros, open)
+#else
+#define OPEN_WEIGHT(open) 1.0
+#endif

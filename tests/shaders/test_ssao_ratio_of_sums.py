@@ -1,6 +1,7 @@
-"""GTAO's open-slice weight (its output's .g) and SSAO/Post/EdgeAwareFilter's
+"""GTAO's open-slice weight (its output's .g) and the edge-aware filters'
 cRatioOfSums, which weights each tap by it (shaders/SSAO/GTAOFP.glsl,
-EdgeAwareFilterFP.glsl, SSAOEdgeAware.glsl).
+EdgeAwareFilterFP.glsl, SSAOEdgeAware.glsl; compiled in with
+SSAO_RATIO_OF_SUMS=1, the programs of materials/SSAO/RatioOfSums.material).
 
 GTAO writes per pixel A = sum vis_k / sum open_k over its slices and
 w = sum open_k / N_s; a filter that weights each tap by w forms
@@ -8,8 +9,8 @@ sum w A / sum w = sum vis / sum open over the window, the ratio of the
 filtered sums. Held here: w is 1 on a plane facing the camera and varies
 with the slice direction on a slanted one (one slice a pixel, far less
 with two: the weight's second harmonic in the slice angle cancels over two
-slices a quarter turn apart); the filter on a one-channel occlusion is
-bit for bit the filter without the option; on a window no edge cuts it is
+slices a quarter turn apart); the filter compiled with the option, on a
+one-channel occlusion, is bit for bit the sample's filter; on a window no edge cuts it is
 the box-weighted ratio of sums; broken weights count 0.
 """
 from __future__ import annotations
@@ -17,11 +18,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from compositor.scene.camera import Camera
 from ssao_harness import camera_uniforms, depth_texture, normal_texture
 from ssao_scenes import CORNELL_CAMERA, Quad, facing_plane, render, room
-from ssao_techniques import TECHNIQUES, run_filter
+from ssao_techniques import TECHNIQUES, material_params, run_filter
+
+#: the programs of RatioOfSums.material
+ROS = {"SSAO_RATIO_OF_SUMS": 1}
+
+
+def ros_filter(runner, occlusion, gbuf, **overrides) -> np.ndarray:
+    """SSAO/Post/EdgeAwareFilter/RatioOfSums: the sample filter's parameters
+    (a test below holds the materials equal) in the program with the option."""
+    return run_filter(runner, "EdgeAwareFilter", occlusion, gbuf, defines=ROS, **overrides)
 
 #: the radius edge off its plateau nowhere on these planes (r = 20: a 5x5
 #: window spans a few hundredths of r), the gradient fit off: the filter is
@@ -91,13 +102,12 @@ def test_a_one_channel_occlusion_filters_exactly_as_without_the_option(runner):
     cam = CORNELL_CAMERA
     gbuf = render(cam, 80, 60, room())
     occ = gtao_rgba(runner, gbuf, cSliceCount=1.0)[..., 0]
-    off = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=0.0)
-    on = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=1.0)
-    assert np.array_equal(on, off)
+    off = run_filter(runner, "EdgeAwareFilter", occ, gbuf)        # the sample's program
+    assert np.array_equal(ros_filter(runner, occ, gbuf, cRatioOfSums=1.0), off)
+    assert np.array_equal(ros_filter(runner, occ, gbuf, cRatioOfSums=0.0), off)
     # and a second channel of zeros (no weight at the centre) is the same
     zeros = np.stack([occ, np.zeros_like(occ)], axis=-1)
-    assert np.array_equal(run_filter(runner, "EdgeAwareFilter", zeros, gbuf,
-                                     cRatioOfSums=1.0), off)
+    assert np.array_equal(ros_filter(runner, zeros, gbuf, cRatioOfSums=1.0), off)
 
 
 def test_the_filter_forms_the_ratio_of_the_windows_sums(runner):
@@ -106,7 +116,7 @@ def test_the_filter_forms_the_ratio_of_the_windows_sums(runner):
     ratio = rng.uniform(0.2, 1.0, gbuf.hit.shape).astype(np.float32)
     weight = rng.uniform(0.1, 1.5, gbuf.hit.shape).astype(np.float32)
     occ = np.stack([ratio, weight], axis=-1)
-    out = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=1.0, **PLAIN)
+    out = ros_filter(runner, occ, gbuf, cRatioOfSums=1.0, **PLAIN)
     box = np.array([0.5, 1.0, 1.0, 1.0, 0.5])
     box = np.outer(box, box)
     num = np.zeros_like(ratio, dtype=np.float64)
@@ -122,7 +132,7 @@ def test_the_filter_forms_the_ratio_of_the_windows_sums(runner):
     px = inner(gbuf)
     assert np.abs(out[px] - (num / den)[px]).max() < 2e-6
     # the mean of the ratios is another picture: the option does something
-    mean = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=0.0, **PLAIN)
+    mean = ros_filter(runner, occ, gbuf, cRatioOfSums=0.0, **PLAIN)
     assert np.abs(mean[px] - out[px]).mean() > 0.01
 
 
@@ -130,8 +140,8 @@ def test_a_constant_weight_changes_nothing_with_the_gradient_fit(runner):
     gbuf = slanted_wall()
     occ = gtao_rgba(runner, gbuf, cSliceCount=1.0)[..., 0]
     const = np.stack([occ, np.full_like(occ, 0.7)], axis=-1)
-    on = run_filter(runner, "EdgeAwareFilter", const, gbuf, cRatioOfSums=1.0)
-    off = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=0.0)
+    on = ros_filter(runner, const, gbuf, cRatioOfSums=1.0)
+    off = ros_filter(runner, occ, gbuf, cRatioOfSums=0.0)
     assert np.abs(on - off).max() < 1e-5
 
 
@@ -145,19 +155,19 @@ def test_broken_weights_count_nothing(runner):
         w = weight.copy()
         w[r, c + 1] = bad
         a = ratio.copy()
-        out1 = run_filter(runner, "EdgeAwareFilter", np.stack([a, w], -1), gbuf,
-                          cRatioOfSums=1.0, **PLAIN)
+        out1 = ros_filter(runner, np.stack([a, w], -1), gbuf, cRatioOfSums=1.0,
+                          **PLAIN)
         a[r, c + 1] = 1.0 - a[r, c + 1]          # the tap's own value no longer matters
-        out2 = run_filter(runner, "EdgeAwareFilter", np.stack([a, w], -1), gbuf,
-                          cRatioOfSums=1.0, **PLAIN)
+        out2 = ros_filter(runner, np.stack([a, w], -1), gbuf, cRatioOfSums=1.0,
+                          **PLAIN)
         assert np.all(np.isfinite(out1)), bad
         assert out1[r, c] == out2[r, c], bad
     # a broken weight at the centre: that pixel is filtered without weights
     w = weight.copy()
     w[r, c] = np.nan
     occ = np.stack([ratio, w], -1)
-    on = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=1.0, **PLAIN)
-    off = run_filter(runner, "EdgeAwareFilter", occ, gbuf, cRatioOfSums=0.0, **PLAIN)
+    on = ros_filter(runner, occ, gbuf, cRatioOfSums=1.0, **PLAIN)
+    off = ros_filter(runner, occ, gbuf, cRatioOfSums=0.0, **PLAIN)
     assert on[r, c] == off[r, c]
     assert on[r, c + 3] != off[r, c + 3]
 
@@ -167,26 +177,29 @@ def test_broken_weights_count_nothing(runner):
 # --------------------------------------------------------------------------
 
 SEPARABLE = ("SSAO/Post/EdgeAwareFilterSeparable/X", "SSAO/Post/EdgeAwareFilterSeparable/Y")
+SEPARABLE_ROS = ("SSAO/Post/EdgeAwareFilterSeparable/RatioOfSums/X",
+                 "SSAO/Post/EdgeAwareFilterSeparable/RatioOfSums/Y")
 
 
-def run_separable(runner, occlusion: np.ndarray, gbuf, rows_channels: int,
+def run_separable(runner, occlusion: np.ndarray, gbuf, rows_channels: int, ros: bool,
                   **overrides) -> np.ndarray:
     """The two passes as a compositor runs them, the rows in a texture of
     ``rows_channels`` channels (1: SSAO/Post/EdgeAwareFilter/Separable's, 2:
-    its RatioOfSums form's); the vertical pass's whole output (H, W, 4)."""
+    its RatioOfSums form's), ``ros``: the RatioOfSums materials and program;
+    the vertical pass's whole output (H, W, 4)."""
     from ssao_harness import Texture
-    from ssao_techniques import material_params, material_vector
+    from ssao_techniques import material_vector
 
     cam = camera_uniforms(gbuf.camera, *gbuf.size)
     tex = {"sNormalDepth": normal_texture(gbuf.normal_depth),
            "sDepth": depth_texture(gbuf.view_depth())}
     data = np.asarray(occlusion, dtype=np.float32)
-    for material in SEPARABLE:
+    for material in SEPARABLE_ROS if ros else SEPARABLE:
         params = {**material_params(material), **overrides,
                   "cDirection": material_vector(material, "cDirection")}
         out = runner.run("EdgeAwareFilterSeparableFP.glsl", gbuf.size,
                          {"sOcclusion": Texture(np.ascontiguousarray(data), address="clamp"),
-                          **tex}, {**cam, **params})
+                          **tex}, {**cam, **params}, ROS if ros else None)
         data = out[..., 0] if rows_channels == 1 else out[..., :2]
     return out
 
@@ -194,8 +207,8 @@ def run_separable(runner, occlusion: np.ndarray, gbuf, rows_channels: int,
 def test_the_separable_form_on_one_channel_is_exactly_as_without_the_option(runner):
     gbuf = render(CORNELL_CAMERA, 80, 60, room())
     occ = gtao_rgba(runner, gbuf, cSliceCount=1.0)[..., 0]
-    on = run_separable(runner, occ, gbuf, 1, cRatioOfSums=1.0)
-    off = run_separable(runner, occ, gbuf, 1, cRatioOfSums=0.0)
+    on = run_separable(runner, occ, gbuf, 1, True)
+    off = run_separable(runner, occ, gbuf, 1, False)
     assert np.array_equal(on, off)
     # the vertical pass writes the filters' (A, A, A, 1)
     assert np.array_equal(on[..., 1], on[..., 0]) and np.all(on[..., 3] == 1.0)
@@ -206,8 +219,7 @@ def test_the_separable_form_forms_the_ratio_of_the_windows_sums(runner):
     rng = np.random.default_rng(13)
     ratio = rng.uniform(0.2, 1.0, gbuf.hit.shape).astype(np.float32)
     weight = rng.uniform(0.1, 1.5, gbuf.hit.shape).astype(np.float32)
-    out = run_separable(runner, np.stack([ratio, weight], -1), gbuf, 2, cRatioOfSums=1.0,
-                        **PLAIN)
+    out = run_separable(runner, np.stack([ratio, weight], -1), gbuf, 2, True, **PLAIN)
     box = np.array([0.5, 1.0, 1.0, 1.0, 0.5])
     num = np.zeros(ratio.shape)
     den = np.zeros(ratio.shape)
@@ -222,6 +234,18 @@ def test_the_separable_form_forms_the_ratio_of_the_windows_sums(runner):
     assert np.abs(out[..., 0][px] - (num / den)[px]).max() < 2e-6
     assert np.array_equal(out[..., 1], out[..., 0])
     # a one-channel rows texture loses the rows' weights: another picture
-    lost = run_separable(runner, np.stack([ratio, weight], -1), gbuf, 1, cRatioOfSums=1.0,
-                         **PLAIN)
+    lost = run_separable(runner, np.stack([ratio, weight], -1), gbuf, 1, True, **PLAIN)
     assert np.abs(lost[..., 0][px] - out[..., 0][px]).mean() > 1e-3
+
+
+@pytest.mark.parametrize("ros, base", [
+    ("SSAO/Post/EdgeAwareFilter/RatioOfSums", "SSAO/Post/EdgeAwareFilter"),
+    ("SSAO/Post/EdgeAwareFilterSeparable/RatioOfSums/X", "SSAO/Post/EdgeAwareFilterSeparable/X"),
+    ("SSAO/Post/EdgeAwareFilterSeparable/RatioOfSums/Y", "SSAO/Post/EdgeAwareFilterSeparable/Y")])
+def test_the_ratio_of_sums_materials_keep_the_filters_parameters(ros, base):
+    """Their passes name other programs, so they inherit none of the sample
+    filters' values: they repeat them, and must repeat them all."""
+    mine = material_params(ros)
+    assert mine.pop("cRatioOfSums") == 1.0
+    mine.pop("cOpenOutput", None)
+    assert mine == material_params(base)
