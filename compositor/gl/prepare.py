@@ -13,6 +13,15 @@ Uniform names a script sets must be declared by the program's source; a
 declared uniform the GLSL compiler optimised away is skipped silently (as
 OGRE does), a name declared nowhere is an error at the parameter's line.
 
+Specialisation constants (:mod:`compositor.gl.specialize`): the uniforms a
+source's ``#pragma compositor specialize`` names and the pass's
+``param_named`` sets are compiled in as defines; ``set_param`` of one to a
+value compiled in nowhere yet swaps the pass's program for that variant
+(compiled once, then the cache's), keeping its constants and overrides, and
+tells the pass's draws (:attr:`PreparedPass.on_swap`: their vertex arrays
+name the program). A uniform only code sets (``set_uniform``, compositor
+logic) stays on the uniform path: a value a frame would be a compile a frame.
+
 A sampler uniform takes a texture unit: ``param_named src float 0.5`` on a
 ``sampler2D``, or a unit GL cannot have (-1, 10^6), is an error at the line;
 a unit in GL's range that the pass gives no texture (OGRE accepts it, and
@@ -30,7 +39,9 @@ from compositor.defs.model import ParamDef
 from compositor.errors import GraphError, SourceLoc
 from compositor.gl import autoparams
 from compositor.gl.autoparams import FrameValues, ResolvedAuto
-from compositor.gl.programs import CachedProgram, ProgramCache, load_source
+from compositor.gl.programs import CachedProgram, ProgramCache, StageSource, load_source, text_key
+from compositor.gl.specialize import check as check_pragmas
+from compositor.gl.specialize import declared_uniform, defines_for
 from compositor.gl.rawgl import RawGL
 from compositor.gl.renderstate import RenderState, state_for
 from compositor.gl.textures import make_sampler
@@ -77,6 +88,40 @@ class AutoTable:
 
 
 @dataclass(eq=False)
+class Specialisation:
+    """A pass's specialisation constants: the sources as written and which of
+    their uniforms' values are compiled in now."""
+
+    base: dict[str, StageSource]
+    #: name -> GLSL type of each uniform a pragma names.
+    types: dict[str, str]
+    #: name -> the stages whose pragmas name it (only those get its defines).
+    stages_of: dict[str, frozenset[str]]
+    #: The names whose values the pass gives (``param_named``): set_param of
+    #: one of these compiles a variant; the others stay uniforms.
+    live: frozenset[str]
+    #: name -> its defines in the program now (absent: the uniform path).
+    values: dict[str, dict[str, str]]
+    #: The key of the unspecialised program, which its variants share.
+    family: tuple
+    swap: Callable[["PreparedPass", dict[str, dict[str, str]]], None]
+
+    def stages(self, values: dict[str, dict[str, str]]) -> dict[str, StageSource]:
+        out = {}
+        for stage, src in self.base.items():
+            extra: dict[str, str] = {}
+            for name, d in sorted(values.items()):
+                if stage in self.stages_of[name]:
+                    extra.update(d)
+            out[stage] = src.specialised(extra)
+        return out
+
+
+def _no_write(data: bytes) -> None:
+    """The writer of a uniform the program compiled now does not use."""
+
+
+@dataclass(eq=False)
 class PreparedPass:
     label: str
     material: str
@@ -85,12 +130,20 @@ class PreparedPass:
     #: [writer, bytes, uniform name] per constant uniform; bytes replaced by set_param.
     constants: list[list] = field(default_factory=list)
     autos: list[tuple[Callable[[bytes], None], int]] = field(default_factory=list)
+    #: The uniform name of each entry of ``autos``.
+    auto_names: list[str] = field(default_factory=list)
     samplers: list[tuple[int, moderngl.Sampler]] = field(default_factory=list)
     #: uniform name -> index in ``constants``, for the ``param_named`` ones.
     params: dict[str, int] = field(default_factory=dict)
     uniforms: dict[str, object] = field(default_factory=dict)
     #: Image-file textures this pass holds a reference on.
     images: list = field(default_factory=list)
+    #: Its specialisation constants (None: its sources declare none).
+    spec: Specialisation | None = None
+    #: Called after set_param swapped ``cp`` for another variant: what holds
+    #: the program (a draw's vertex array, a dispatch) takes the new one.
+    on_swap: list[Callable[[], None]] = field(default_factory=list)
+    loc: SourceLoc | None = None
 
     #: Identifies the constant bytes: passes sharing a program with the same
     #: constants share a token, so switching between them writes nothing.
@@ -130,9 +183,19 @@ class PreparedPass:
         i = self.params[name]
         u = self.uniforms[name]
         try:
-            self.constants[i][1] = pack(u, value)
+            data = pack(u, value)
         except (PackError, ValueError, TypeError) as exc:
             raise GraphError(f"set_param {self.material}:{name}: {exc}") from None
+        sp = self.spec
+        if sp is not None and name in sp.live:
+            d = defines_for(name, sp.types[name], value)
+            if d != sp.values.get(name, {}):
+                values = {k: v for k, v in sp.values.items() if k != name}
+                if d:
+                    values[name] = d
+                # a compile error raises here and leaves the pass as it was
+                sp.swap(self, values)
+        self.constants[i][1] = data
         self.retoken()
         self.cp.owner = None
 
@@ -185,11 +248,17 @@ class Preparer:
                 ) -> PreparedPass:
         stages = {stage: load_source(self.catalog, prog, defines)
                   for stage, prog in rp.programs.items()}
-        cp = self.programs.get(stages, material=rp.material.name, loc=rp.defn.loc)
+        params = self._collect(rp)
+        spec = self._specialisation(stages, params, rp)
+        if spec is not None:
+            stages = spec.stages(spec.values)
+        cp = self.programs.get(stages, material=rp.material.name, loc=rp.defn.loc,
+                               family=spec.family if spec is not None else None)
         pp = PreparedPass(rp.label, rp.material.name,
-                          state_for(rp.defn, has_depth, geometry.endswith("/flip")), cp)
+                          state_for(rp.defn, has_depth, geometry.endswith("/flip")), cp,
+                          spec=spec, loc=rp.defn.loc)
         try:
-            self._params(pp, rp, geometry, target, units)
+            self._params(pp, rp, params, geometry, target, units)
             for unit, ut in enumerate(units):
                 if ut is None:
                     continue
@@ -209,8 +278,9 @@ class Preparer:
         self.programs.release(pp.cp)
 
     # ------------------------------------------------------------------
-    def _params(self, pp: PreparedPass, rp: ResolvedPass, geometry: str,
-                target: tuple[int, int], units: list[UnitTexture | None]) -> None:
+    def _collect(self, rp: ResolvedPass) -> dict[str, tuple[ParamDef, str]]:
+        """The pass's parameters by uniform name (shared ones expanded; the
+        last stage's wins) with the program that sets each."""
         params: dict[str, tuple[ParamDef, str]] = {}
         for stage in ("vertex", "geometry", "tessellation_hull", "tessellation_domain",
                       "fragment", "compute"):
@@ -224,10 +294,82 @@ class Preparer:
                                          f"parameters are for assembly programs; GLSL "
                                          f"uniforms are set by name", q.loc)
                     params[q.name] = (q, prog.defn.name)
+        return params
+
+    def _specialisation(self, stages: dict[str, StageSource],
+                        params: dict[str, tuple[ParamDef, str]],
+                        rp: ResolvedPass) -> Specialisation | None:
+        types: dict[str, str] = {}
+        stages_of: dict[str, set[str]] = {}
+        for stage, src in stages.items():
+            if not src.pragmas:
+                continue
+            for name, t in check_pragmas(src.pragmas, src.uniform_types, src.program,
+                                         rp.material.name).items():
+                types.setdefault(name, t)
+                stages_of.setdefault(name, set()).add(stage)
+        if not types:
+            return None
+        values = {}
+        live = set()
+        for name, t in types.items():
+            p = params.get(name, (None,))[0]
+            if p is not None and p.kind == "named":
+                live.add(name)
+                d = defines_for(name, t, p.values)
+                if d:
+                    values[name] = d
+        return Specialisation(stages, types, {n: frozenset(s) for n, s in stages_of.items()},
+                              frozenset(live), values, text_key(stages), self._swap)
+
+    def _swap(self, pp: PreparedPass, values: dict[str, dict[str, str]]) -> None:
+        """Give ``pp`` the variant of its program with ``values`` compiled in."""
+        sp = pp.spec
+        assert sp is not None
+        cp = self.programs.get(sp.stages(values), material=pp.material, loc=pp.loc,
+                               family=sp.family)
+        old = pp.cp
+        sp.values = values
+        if cp is old:
+            self.programs.release(cp)
+            return
+        for c in pp.constants:
+            u = cp.uniforms.get(c[2])
+            c[0] = writer(u) if u is not None else _no_write
+            if u is not None and c[2] in pp.uniforms:
+                pp.uniforms[c[2]] = u
+        pp.autos = [(writer(cp.uniforms[n]) if n in cp.uniforms else _no_write, i)
+                    for (_, i), n in zip(pp.autos, pp.auto_names)]
+        for name, (_, zero) in _SET_BY_CODE.get(old, {}).items():
+            u = cp.uniforms.get(name)
+            if u is not None:
+                _SET_BY_CODE.setdefault(cp, {})[name] = (writer(u), zero)
+        pp.cp = cp
+        pp.retoken()
+        cp.owner = None
+        cp.auto_pass = None
+        self.programs.release(old)
+        for fn in pp.on_swap:
+            fn()
+
+    def _params(self, pp: PreparedPass, rp: ResolvedPass, params: dict[str, tuple[ParamDef, str]],
+                geometry: str, target: tuple[int, int], units: list[UnitTexture | None]) -> None:
         sizes = [u.size if u is not None else None for u in units]
         cp = pp.cp
+        spec = pp.spec
         for name, (p, program) in params.items():
             u = cp.uniforms.get(name)
+            if u is None and spec is not None and p.kind == "named" and cp.declares(name):
+                # not used by this variant (its value compiled in, or a path
+                # the defines leave out): its bytes are kept for one that uses it
+                stand_in = declared_uniform(name, next(
+                    s.uniform_types[name] for s in cp.stages.values() if name in s.uniform_types))
+                if stand_in is not None:
+                    pp.uniforms[name] = stand_in
+                    pp.constants.append([_no_write, self._pack(stand_in, p.values, p.loc, name),
+                                         name])
+                    pp.params[name] = len(pp.constants) - 1
+                    continue
             if u is None:
                 if cp.declares(name):
                     continue          # declared, optimised away by the compiler
@@ -243,6 +385,7 @@ class Preparer:
                                                                truncate=True), name])
                 else:
                     pp.autos.append((writer(u), self.autos.index(ra, u)))
+                    pp.auto_names.append(name)
             else:
                 if is_sampler(u):
                     self._check_unit(p, u, program, rp, units)

@@ -8,6 +8,9 @@
   :mod:`compositor.gl.executor`) are inserted as ``#define`` lines right
   after the ``#version`` line (at the top when there is none), so a shader
   that tests them can skip work and one that does not still compiles.
+- ``#pragma compositor specialize NAME`` lines (:mod:`compositor.gl.specialize`)
+  are found here (:attr:`StageSource.pragmas`); a variant of the text with a
+  uniform's value compiled in is :meth:`StageSource.specialised`.
 - Any ``#version`` the driver accepts works; Mesa compiles ``#version 120``
   sources (``attribute``/``varying``/``gl_FragColor``) in its core context.
 - Vertex attributes are bound by OGRE's names, by moderngl when a vertex
@@ -24,6 +27,7 @@ graphs give them back.
 from __future__ import annotations
 
 import re
+import time
 from dataclasses import dataclass, field
 
 import moderngl
@@ -33,6 +37,7 @@ from compositor.frontend.catalog import Catalog
 from compositor.frontend.payloads import ResolvedProgram
 # the include rule is the front end's too (it records the files a program reads)
 from compositor.frontend.sources import MAX_EXPANDED_BYTES, expand  # noqa: F401
+from compositor.gl.specialize import Pragma, find_pragmas
 from compositor.gl.tracker import ObjectTracker
 
 _VERSION = re.compile(r"^\s*#\s*version\b")
@@ -57,6 +62,21 @@ class StageSource:
     file: str                           # its main source file (display path)
     #: Names declared with ``uniform`` in the text (active or not).
     declared_uniforms: frozenset[str] = frozenset()
+    #: name -> GLSL type of each declared uniform (``float[4]`` for arrays).
+    uniform_types: dict[str, str] = field(default_factory=dict)
+    #: The names its ``#pragma compositor specialize`` lines give.
+    pragmas: list[Pragma] = field(default_factory=list)
+    #: The expanded lines without the inserted defines, and the defines: what
+    #: :meth:`specialised` assembles again with more defines.
+    lines: list = field(default_factory=list, repr=False)
+    defines: dict[str, str] = field(default_factory=dict)
+
+    def specialised(self, extra: dict[str, str]) -> "StageSource":
+        """This stage's text with ``extra`` defines inserted beside its own."""
+        if not extra:
+            return self
+        return _assemble(self.stage, self.program, self.file, self.lines,
+                         {**self.defines, **extra}, self.pragmas)
 
     def where(self, line: int) -> tuple[str, int]:
         if 1 <= line <= len(self.origin):
@@ -65,17 +85,18 @@ class StageSource:
 
 
 _UNIFORM_DECL = re.compile(r"\buniform\s+(?:(?:lowp|mediump|highp|layout\s*\([^)]*\))\s+)*"
-                           r"\w+\s+([^;]+);")
+                           r"(\w+)\s+([^;]+);")
 
 
-def _declared_uniforms(text: str) -> frozenset[str]:
-    names = set()
+def _declared_uniforms(text: str) -> dict[str, str]:
+    names: dict[str, str] = {}
     for m in _UNIFORM_DECL.finditer(text):
-        for part in m.group(1).split(","):
-            name = part.strip().split("[")[0].split("=")[0].strip()
+        for part in m.group(2).split(","):
+            decl = part.split("=")[0].strip()
+            name = decl.split("[")[0].strip()
             if name:
-                names.add(name)
-    return frozenset(names)
+                names.setdefault(name, m.group(1) + ("[]" if "[" in decl else ""))
+    return names
 
 
 def load_source(catalog: Catalog, rp: ResolvedProgram,
@@ -84,6 +105,13 @@ def load_source(catalog: Catalog, rp: ResolvedProgram,
     rf, lines, _ = expand(catalog, rp)
     all_defines = dict(rp.defn.defines)
     all_defines.update(defines or {})
+    return _assemble(rp.stage, rp.defn.name, rf.display, lines, all_defines,
+                     find_pragmas(lines, rp.defn.name))
+
+
+def _assemble(stage: str, program: str, file: str, source: list, all_defines: dict[str, str],
+              pragmas: list[Pragma]) -> StageSource:
+    lines = list(source)
     define_lines = [(f"#define {k} {v}".rstrip(), "<defines>", 0)
                     for k, v in sorted(all_defines.items())]
     at = 0
@@ -95,8 +123,9 @@ def load_source(catalog: Catalog, rp: ResolvedProgram,
             break
     lines[at:at] = define_lines
     text = "\n".join(t for t, _, _ in lines) + "\n"
-    return StageSource(rp.stage, text, [(f, n) for _, f, n in lines], rp.defn.name,
-                       rf.display, _declared_uniforms(text))
+    types = _declared_uniforms(text)
+    return StageSource(stage, text, [(f, n) for _, f, n in lines], program, file,
+                       frozenset(types), types, pragmas, source, all_defines)
 
 
 @dataclass(eq=False)
@@ -117,6 +146,9 @@ class CachedProgram:
     #: (consecutive meshes drawn with one material pass write them once).
     auto_pass: object = None
     auto_frame: int = -1
+    #: The key of the program's unspecialised text when it is a variant of it
+    #: (values compiled in: :mod:`compositor.gl.specialize`), else None.
+    family: tuple | None = None
 
     def declares(self, name: str) -> bool:
         return any(name in s.declared_uniforms for s in self.stages.values())
@@ -126,24 +158,35 @@ class ProgramCache:
     """Compiled programs by source text, reference counted. Programs no graph
     uses are kept (the ``keep_idle`` most recently released) so that compiling
     the same chain again, or another chain sharing its programs, compiles
-    nothing."""
+    nothing. Of the variants of one program (its specialisation constants'
+    values, :mod:`compositor.gl.specialize`) at most ``keep_variants`` are
+    kept idle: dragging a slider through its values must not push every
+    other chain's programs out of the cache."""
 
     def __init__(self, ctx: moderngl.Context, tracker: ObjectTracker,
-                 keep_idle: int = 64) -> None:
+                 keep_idle: int = 64, keep_variants: int = 16) -> None:
         self.ctx = ctx
         self.tracker = tracker
         self.keep_idle = keep_idle
+        self.keep_variants = keep_variants
         self._cache: dict[tuple, CachedProgram] = {}
         self._idle: dict[tuple, None] = {}       # insertion order = release order
         self.compiled = 0
+        #: Seconds spent compiling and linking, in all (what a variant costs).
+        self.compile_s = 0.0
 
     def get(self, stages: dict[str, StageSource], material: str = "",
-            loc: SourceLoc | None = None) -> CachedProgram:
-        key = tuple(sorted((s, src.text) for s, src in stages.items()))
+            loc: SourceLoc | None = None, family: tuple | None = None) -> CachedProgram:
+        """The program of ``stages``' texts, compiled on first use; ``family``
+        is the key of the unspecialised program a variant belongs to."""
+        key = text_key(stages)
         cp = self._cache.get(key)
         if cp is None:
+            t0 = time.perf_counter()
             cp = self._compile(key, stages, material, loc)
+            self.compile_s += time.perf_counter() - t0
             self.compiled += 1
+            cp.family = family if family != key else None
             self._cache[key] = cp
         cp.refs += 1
         self._idle.pop(key, None)
@@ -153,10 +196,16 @@ class ProgramCache:
         cp.refs -= 1
         if cp.refs <= 0 and self._cache.get(cp.key) is cp:
             self._idle[cp.key] = None
+            if cp.family is not None:
+                kin = [k for k in self._idle if self._cache[k].family == cp.family]
+                for old in kin[:max(0, len(kin) - self.keep_variants)]:
+                    self._evict(old)
             while len(self._idle) > self.keep_idle:
-                old = next(iter(self._idle))
-                del self._idle[old]
-                self.tracker.release(self._cache.pop(old).program)
+                self._evict(next(iter(self._idle)))
+
+    def _evict(self, key: tuple) -> None:
+        del self._idle[key]
+        self.tracker.release(self._cache.pop(key).program)
 
     def clear(self) -> None:
         for cp in list(self._cache.values()):
@@ -191,6 +240,11 @@ class ProgramCache:
             elif isinstance(member, moderngl.Uniform):
                 cp.uniforms[name] = member
         return cp
+
+
+def text_key(stages: dict[str, StageSource]) -> tuple:
+    """What the cache knows a program by: its stages' final texts."""
+    return tuple(sorted((s, src.text) for s, src in stages.items()))
 
 
 def _shader_error(log: str, stages: dict[str, StageSource], material: str,

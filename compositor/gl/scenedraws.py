@@ -137,18 +137,27 @@ class SceneDraws:
                     cache[key] = passes
                 both_faces = _culls_one_side(passes) and not agrees(mi, mesh)
                 for pp in passes:
-                    vkey = (mi, id(pp.cp))
-                    vao = vaos.get(vkey)
-                    if vao is None:
-                        vao = self._meshes[mi].vertex_array(pp.cp.program, pp.cp.attributes)
-                        vaos[vkey] = vao
-                        self._vaos.append(vao)
                     state = renderstate.without_culling(pp.state) if both_faces else pp.state
                     state = renderstate.with_stencil(state, stencil)
-                    rec.draws.append(Draw(pp, vao, state,
-                                          (state.colour_mask, state.depth_mask)))
+                    d = Draw(pp, self._vao(vaos, mi, pp), state,
+                             (state.colour_mask, state.depth_mask))
+                    # a specialised program's new variant needs its own array
+                    pp.on_swap.append(lambda d=d, mi=mi, pp=pp, vaos=vaos: setattr(
+                        d, "vao", self._vao(vaos, mi, pp)))
+                    rec.draws.append(d)
         self._scene_ref = weakref.ref(scene)
         self._scene_key = scene_key(scene)
+
+    def _vao(self, vaos: dict, mi: int, pp: PreparedPass) -> moderngl.VertexArray:
+        # keyed by the program object, not its id: a variant given back to the
+        # cache may be freed, and a new one must not find its vertex array
+        vkey = (mi, pp.cp)
+        vao = vaos.get(vkey)
+        if vao is None:
+            vao = self._meshes[mi].vertex_array(pp.cp.program, pp.cp.attributes)
+            vaos[vkey] = vao
+            self._vaos.append(vao)
+        return vao
 
     def _material(self, scene: Scene, mesh: str, name: str, p: PassNode) -> str:
         # The front end's resolver knows the materials (frontend/scene.py).

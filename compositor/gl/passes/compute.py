@@ -55,7 +55,9 @@ def record_compute(p: PassNode, pc: PassContext) -> Record:
             else:
                 sampled.append(ut)
         pp = pc.keep(pc.preparer.prepare(rp, "quad", target, False, sampled))
-        dispatches.append(_Dispatch(pp, pp.cp.program, images))
+        d = _Dispatch(pp, pp.cp.program, images)
+        pp.on_swap.append(lambda d=d: setattr(d, "shader", d.pp.cp.program))
+        dispatches.append(d)
     fs = pc.frame
     barrier = pc.ctx.memory_barrier
     x, y, z = groups

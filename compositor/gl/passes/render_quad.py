@@ -31,7 +31,6 @@ def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
     draws = []
     integer = [s.format.name for s in p.target_texture.surfaces
                if is_integer_storage(s.desc.storage)]
-    vaos = pc.quad_vaos
     q = p.payload
     stencil = renderstate.stencil_state(q.stencil) if q.stencil is not None else None
     for rp in q.passes:
@@ -44,15 +43,26 @@ def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
                 f"pass '{p.name}' renders into {', '.join(integer)} but program "
                 f"'{frag.program}' writes no integer output (out ivec4/uvec4): GL leaves "
                 f"the values undefined", p.loc))
-        key = (id(pp.cp), q.quad_normals, aspect)
-        vao = vaos.get(key)
-        if vao is None:
-            vao = pc.quad.vertex_array(pp.cp.program, pp.cp.attributes, q.quad_normals,
-                                       aspect)
-            vaos[key] = vao
         state = renderstate.with_stencil(pp.state, stencil)
-        draws.append(Draw(pp, vao, state, (state.colour_mask, state.depth_mask), pc.quad.mode))
+        d = Draw(pp, _quad_vao(pc, pp, q.quad_normals, aspect), state,
+                 (state.colour_mask, state.depth_mask), pc.quad.mode)
+        # a vertex array names its program: a specialised program's new
+        # variant (set_param) needs its own
+        pp.on_swap.append(lambda d=d, pp=pp: setattr(
+            d, "vao", _quad_vao(pc, pp, q.quad_normals, aspect)))
+        draws.append(d)
     return draws
+
+
+def _quad_vao(pc: PassContext, pp, normals: str, aspect: float):
+    # keyed by the program object, not its id: a variant given back to the
+    # cache may be freed, and a new one must not find its vertex array
+    key = (pp.cp, normals, aspect)
+    vao = pc.quad_vaos.get(key)
+    if vao is None:
+        vao = pc.quad.vertex_array(pp.cp.program, pp.cp.attributes, normals, aspect)
+        pc.quad_vaos[key] = vao
+    return vao
 
 
 register("render_quad", record_render_quad)
