@@ -77,6 +77,7 @@
 #include "SSAOSequence.glsl"
 #include "SSAOSlices.glsl"
 
+#pragma compositor specialize cSliceCount cStepsPerSide
 uniform float cSliceCount;       // default 2 (0 = unset)
 uniform float cStepsPerSide;     // default 8 (0 = unset)
 uniform float cFalloffRange;     // fraction of r over which samples fade, default 0.02
@@ -118,51 +119,220 @@ float horizonOf(SliceFrame f, vec3 delta, float valid, float lowCos)
 // visibility within r is set by the occluder's farthest point within r,
 // which steps rarely hit (on a floor seen at a grazing angle one step spans
 // a tenth of r); between two samples of one plane the surface is known.
-float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
+// The march's state between steps (one step is marchStep, so that the
+// written-out march below and the loop share one body):
+struct March {
+    float hc;
+    vec3 prevD;
+    vec3 prevN;
+    float prevIn;          // 1: the previous step was geometry within r
+    vec3 edgeIn;           // the last pair of steps that left r on a plane
+    vec3 edgeOut;
+    float edgeOk;
+};
+
+March marchStart(float lowCos)
 {
-    float hc = lowCos;
-    vec3 prevD = vec3(0.0);
-    vec3 prevN = vec3(0.0);
-    float prevIn = 0.0;          // 1: the previous step was geometry within r
-    vec3 edgeIn = vec3(0.0);     // the last pair of steps that left r on a plane
-    vec3 edgeOut = vec3(0.0);
-    float edgeOk = 0.0;
-    float r2 = gBoundary * gBoundary;
-    float invSteps = 1.0 / float(steps);
-    for (int j = 0; j < steps; ++j) {
-        float t = (float(j) + gJitter) * invSteps;
-        float s = t * (1.0 - gQuad + gQuad * t);
-        vec3 ns;
-        vec4 q = slicePoint(f.dir * (side * (s * gSRadiusPx + 1.3)), ns);
-        vec3 d = q.xyz - gSP;
-        hc = max(hc, horizonOf(f, d, q.w, lowCos));
-        // the plane between the previous step and this one (the stored
-        // normals are unit: |prevN . e| < 0.05 |e|, squared, no lengths)
-        vec3 e = d - prevD;
-        float en = dot(prevN, e);
-        bool coplanar = en * en < 0.0025 * dot(e, e) && dot(prevN, ns) > 0.95;
-        float dd = dot(d, d);
-        bool leaves = prevIn > 0.0 && q.w > 0.0 && dd >= r2 && coplanar;
-        // only the pair is kept: where the plane crosses r is solved once
-        // after the march, not per step
-        edgeIn = leaves ? prevD : edgeIn;
-        edgeOut = leaves ? d : edgeOut;
-        edgeOk = leaves ? 1.0 : edgeOk;
-        prevIn = q.w > 0.0 && dd < r2 ? 1.0 : 0.0;
-        prevD = d;
-        prevN = ns;
-    }
+    return March(lowCos, vec3(0.0), vec3(0.0), 0.0, vec3(0.0), vec3(0.0), 0.0);
+}
+
+// The step at t in [0, 1) of the side's steps (r2: gBoundary squared).
+void marchStep(SliceFrame f, float side, float lowCos, float r2, float t, inout March m)
+{
+    float s = t * (1.0 - gQuad + gQuad * t);
+    vec3 ns;
+    vec4 q = slicePoint(f.dir * (side * (s * gSRadiusPx + 1.3)), ns);
+    vec3 d = q.xyz - gSP;
+    m.hc = max(m.hc, horizonOf(f, d, q.w, lowCos));
+    // the plane between the previous step and this one (the stored
+    // normals are unit: |prevN . e| < 0.05 |e|, squared, no lengths)
+    vec3 e = d - m.prevD;
+    float en = dot(m.prevN, e);
+    bool coplanar = en * en < 0.0025 * dot(e, e) && dot(m.prevN, ns) > 0.95;
+    float dd = dot(d, d);
+    bool leaves = m.prevIn > 0.0 && q.w > 0.0 && dd >= r2 && coplanar;
+    // only the pair is kept: where the plane crosses r is solved once
+    // after the march, not per step
+    m.edgeIn = leaves ? m.prevD : m.edgeIn;
+    m.edgeOut = leaves ? d : m.edgeOut;
+    m.edgeOk = leaves ? 1.0 : m.edgeOk;
+    m.prevIn = q.w > 0.0 && dd < r2 ? 1.0 : 0.0;
+    m.prevD = d;
+    m.prevN = ns;
+}
+
+float marchEnd(SliceFrame f, float lowCos, float r2, March m)
+{
     // |edgeIn + lam e| = r: edgeIn lies within r and edgeOut beyond, so the
     // larger root lies in [0, 1] (clamped against rounding)
-    vec3 e = edgeOut - edgeIn;
+    vec3 e = m.edgeOut - m.edgeIn;
     float a = dot(e, e);
-    float b = dot(edgeIn, e);
-    float c = dot(edgeIn, edgeIn) - r2;
+    float b = dot(m.edgeIn, e);
+    float c = dot(m.edgeIn, m.edgeIn) - r2;
     float lam = clamp((-b + sqrt(max(b * b - a * c, 0.0))) / max(a, 1.0e-30), 0.0, 1.0);
     // one horizon for the side's last plane edge (one per step would double
     // the march's arithmetic for the rare step that leaves r on a plane)
-    return max(hc, horizonOf(f, edgeIn + lam * e, edgeOk, lowCos));
+    return max(m.hc, horizonOf(f, m.edgeIn + lam * e, m.edgeOk, lowCos));
 }
+
+float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
+{
+    float r2 = gBoundary * gBoundary;
+    float invSteps = 1.0 / float(steps);
+    March m = marchStart(lowCos);
+    for (int j = 0; j < steps; ++j) {
+        marchStep(f, side, lowCos, r2, (float(j) + gJitter) * invSteps, m);
+    }
+    return marchEnd(f, lowCos, r2, m);
+}
+
+// Both counts compiled in (the executor's specialisation constants, from the
+// material's param_named or a slider; docs/architecture.md): the march
+// written out, slices and steps, by the preprocessor. llvmpipe runs a
+// run-time loop far slower than straight-line code and Mesa does not unroll
+// a body this large even at a constant count (docs/ssao.md), and an unrolled
+// copy cannot stay beside the loops (both sides of a branch run). Without
+// the defines (OGRE, or a value no literal holds) the loops above run.
+// The counts are clamped as the loop path clamps them.
+#if defined(COMPOSITOR_SPEC_cSliceCount_INT) && defined(COMPOSITOR_SPEC_cStepsPerSide_INT)
+#if COMPOSITOR_SPEC_cSliceCount_INT < 1
+#define GTAO_SLICES DEFAULT_SLICES
+#elif COMPOSITOR_SPEC_cSliceCount_INT > MAX_SLICES
+#define GTAO_SLICES MAX_SLICES
+#else
+#define GTAO_SLICES COMPOSITOR_SPEC_cSliceCount_INT
+#endif
+#if COMPOSITOR_SPEC_cStepsPerSide_INT < 1
+#define GTAO_STEPS DEFAULT_STEPS
+#elif COMPOSITOR_SPEC_cStepsPerSide_INT > MAX_STEPS
+#define GTAO_STEPS MAX_STEPS
+#else
+#define GTAO_STEPS COMPOSITOR_SPEC_cStepsPerSide_INT
+#endif
+#define GTAO_WRITTEN_OUT 1
+// What is written out, measured (docs/ssao.md, "GTAO's cost on llvmpipe";
+// tests/shaders/bench_gtao_costs.py --spec-sweep): up to 2 slices (no
+// slice loop: 1 x 8 0.89x the loop path, 2 x 8 0.97x), more in a loop of
+// constant count (3 written-out slices cost 1.07-1.13x: code size); the
+// steps a loop of constant count, since written out they cost 1.11-1.33x
+// at 8 steps (each step inlines two texture fetches' code), and only break
+// even at 1 x 4.
+#ifndef GTAO_MAX_WRITTEN_SLICES
+#define GTAO_MAX_WRITTEN_SLICES 2
+#endif
+#ifndef GTAO_MAX_WRITTEN_STEPS
+#define GTAO_MAX_WRITTEN_STEPS 0
+#endif
+
+float sideHorizonFixed(SliceFrame f, float side, float lowCos)
+{
+    float r2 = gBoundary * gBoundary;
+    March m = marchStart(lowCos);
+#if GTAO_STEPS > GTAO_MAX_WRITTEN_STEPS
+    for (int j = 0; j < GTAO_STEPS; ++j) {
+        marchStep(f, side, lowCos, r2, (float(j) + gJitter) * (1.0 / float(GTAO_STEPS)), m);
+    }
+#else
+#define GTAO_STEP(j) marchStep(f, side, lowCos, r2, (float(j) + gJitter) * (1.0 / float(GTAO_STEPS)), m)
+    GTAO_STEP(0);
+#if GTAO_STEPS > 1
+    GTAO_STEP(1);
+#endif
+#if GTAO_STEPS > 2
+    GTAO_STEP(2);
+#endif
+#if GTAO_STEPS > 3
+    GTAO_STEP(3);
+#endif
+#if GTAO_STEPS > 4
+    GTAO_STEP(4);
+#endif
+#if GTAO_STEPS > 5
+    GTAO_STEP(5);
+#endif
+#if GTAO_STEPS > 6
+    GTAO_STEP(6);
+#endif
+#if GTAO_STEPS > 7
+    GTAO_STEP(7);
+#endif
+#if GTAO_STEPS > 8
+    GTAO_STEP(8);
+#endif
+#if GTAO_STEPS > 9
+    GTAO_STEP(9);
+#endif
+#if GTAO_STEPS > 10
+    GTAO_STEP(10);
+#endif
+#if GTAO_STEPS > 11
+    GTAO_STEP(11);
+#endif
+#if GTAO_STEPS > 12
+    GTAO_STEP(12);
+#endif
+#if GTAO_STEPS > 13
+    GTAO_STEP(13);
+#endif
+#if GTAO_STEPS > 14
+    GTAO_STEP(14);
+#endif
+#if GTAO_STEPS > 15
+    GTAO_STEP(15);
+#endif
+#if GTAO_STEPS > 16
+    GTAO_STEP(16);
+#endif
+#if GTAO_STEPS > 17
+    GTAO_STEP(17);
+#endif
+#if GTAO_STEPS > 18
+    GTAO_STEP(18);
+#endif
+#if GTAO_STEPS > 19
+    GTAO_STEP(19);
+#endif
+#if GTAO_STEPS > 20
+    GTAO_STEP(20);
+#endif
+#if GTAO_STEPS > 21
+    GTAO_STEP(21);
+#endif
+#if GTAO_STEPS > 22
+    GTAO_STEP(22);
+#endif
+#if GTAO_STEPS > 23
+    GTAO_STEP(23);
+#endif
+#if GTAO_STEPS > 24
+    GTAO_STEP(24);
+#endif
+#if GTAO_STEPS > 25
+    GTAO_STEP(25);
+#endif
+#if GTAO_STEPS > 26
+    GTAO_STEP(26);
+#endif
+#if GTAO_STEPS > 27
+    GTAO_STEP(27);
+#endif
+#if GTAO_STEPS > 28
+    GTAO_STEP(28);
+#endif
+#if GTAO_STEPS > 29
+    GTAO_STEP(29);
+#endif
+#if GTAO_STEPS > 30
+    GTAO_STEP(30);
+#endif
+#if GTAO_STEPS > 31
+    GTAO_STEP(31);
+#endif
+#undef GTAO_STEP
+#endif
+    return marchEnd(f, lowCos, r2, m);
+}
+#endif
 
 // The slice's visibility from its two horizon cosines.
 float sliceVisibility(SliceFrame f, float cos0, float cos1, float low0, float low1)
@@ -177,6 +347,25 @@ float sliceVisibility(SliceFrame f, float cos0, float cos1, float low0, float lo
     float hidden0 = cos0 > low0 ? innerArc(f, f.n - SLICE_HALF_PI) - innerArc(f, h0) : 0.0;
     float hidden1 = cos1 > low1 ? innerArc(f, f.n + SLICE_HALF_PI) - innerArc(f, h1) : 0.0;
     return openVisibility(f) - f.projLen * (hidden0 + hidden1);
+}
+
+// Slice k of slices spacing apart: its visibility and its open visibility.
+// steps: the run-time count (the written-out march has its own).
+vec2 sliceSums(int k, float spacing, int steps)
+{
+    vec2 noise = sliceNoise(k);
+    gJitter = noise.y;
+    SliceFrame f = sliceFrame(fastCosSin((float(k) + noise.x) * spacing).xy);
+    // open horizons: cos(n - pi/2) on the -d side, cos(n + pi/2) on +d
+    float low0 = f.sinN, low1 = -f.sinN;
+#ifdef GTAO_WRITTEN_OUT
+    float c0 = sideHorizonFixed(f, -1.0, low0);
+    float c1 = sideHorizonFixed(f, 1.0, low1);
+#else
+    float c0 = sideHorizon(f, -1.0, low0, steps);
+    float c1 = sideHorizon(f, 1.0, low1, steps);
+#endif
+    return vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
 }
 
 void main()
@@ -205,27 +394,76 @@ void main()
 
     setupSliceNoise(cSequence);
 
+    vec2 sum = vec2(0.0);
+#ifdef GTAO_WRITTEN_OUT
+#if GTAO_SLICES > GTAO_MAX_WRITTEN_SLICES
+    // more slices than pay written out: a loop of constant count
+    for (int k = 0; k < GTAO_SLICES; ++k) {
+        sum += sliceSums(k, SLICE_PI / float(GTAO_SLICES), 0);
+    }
+#else
+#define GTAO_SLICE(k) sum += sliceSums(k, SLICE_PI / float(GTAO_SLICES), 0)
+    GTAO_SLICE(0);
+#if GTAO_SLICES > 1
+    GTAO_SLICE(1);
+#endif
+#if GTAO_SLICES > 2
+    GTAO_SLICE(2);
+#endif
+#if GTAO_SLICES > 3
+    GTAO_SLICE(3);
+#endif
+#if GTAO_SLICES > 4
+    GTAO_SLICE(4);
+#endif
+#if GTAO_SLICES > 5
+    GTAO_SLICE(5);
+#endif
+#if GTAO_SLICES > 6
+    GTAO_SLICE(6);
+#endif
+#if GTAO_SLICES > 7
+    GTAO_SLICE(7);
+#endif
+#if GTAO_SLICES > 8
+    GTAO_SLICE(8);
+#endif
+#if GTAO_SLICES > 9
+    GTAO_SLICE(9);
+#endif
+#if GTAO_SLICES > 10
+    GTAO_SLICE(10);
+#endif
+#if GTAO_SLICES > 11
+    GTAO_SLICE(11);
+#endif
+#if GTAO_SLICES > 12
+    GTAO_SLICE(12);
+#endif
+#if GTAO_SLICES > 13
+    GTAO_SLICE(13);
+#endif
+#if GTAO_SLICES > 14
+    GTAO_SLICE(14);
+#endif
+#if GTAO_SLICES > 15
+    GTAO_SLICE(15);
+#endif
+#undef GTAO_SLICE
+#endif
+#else
     int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
                                     : DEFAULT_SLICES;
     int nSteps = cStepsPerSide > 0.5 ? clamp(int(cStepsPerSide + 0.5), 1, MAX_STEPS)
                                      : DEFAULT_STEPS;
-
-    // Run-time loops for every count: a copy with the default counts as
-    // constants (unrolled) measured no faster on llvmpipe (1.00-1.01x), and
-    // as an unconditional fast path beside these loops it made every other
-    // count pay for both (1 x 8 cost 1.9x its own loops; docs/ssao.md).
-    vec2 sum = vec2(0.0);
+    // Run-time loops for any count the executor did not compile in: as an
+    // unconditional fast path beside these loops, a copy with the default
+    // counts made every other count pay for both (1 x 8 cost 1.9x its own
+    // loops; docs/ssao.md)
     for (int k = 0; k < nSlices; ++k) {
-        vec2 noise = sliceNoise(k);
-        gJitter = noise.y;
-        SliceFrame f = sliceFrame(fastCosSin((float(k) + noise.x)
-                                             * (SLICE_PI / float(nSlices))).xy);
-        // open horizons: cos(n - pi/2) on the -d side, cos(n + pi/2) on +d
-        float low0 = f.sinN, low1 = -f.sinN;
-        float c0 = sideHorizon(f, -1.0, low0, nSteps);
-        float c1 = sideHorizon(f, 1.0, low1, nSteps);
-        sum += vec2(sliceVisibility(f, c0, c1, low0, low1), openVisibility(f));
+        sum += sliceSums(k, SLICE_PI / float(nSlices), nSteps);
     }
+#endif
     // the ratio to the same slices' open visibility (see the header)
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
     fragColour = vec4(result, result, result, 1.0);

@@ -3,12 +3,16 @@ it, side by side.
 
     LP_NUM_THREADS=0 .venv/bin/python tests/shaders/bench_gtao_costs.py \\
         [--size 400x300] [--repeat 21] [--set cSliceCount=1] [--before REV] [--wall]
+        [--no-ablations] [--slice-loop]
 
 Each variant is GTAOFP.glsl as the executor compiles it (includes expanded)
 with one part cut out, run on the analytic room with a sphere
 (``bench_ssao_shaders.py``'s scene, world radius 1, the shared sequence):
 
-- ``pass``: the shader as it is;
+- ``pass``: the shader as the executor compiles it: the counts (the
+  material's, or ``--set``'s) compiled in, the march written out;
+- ``loop path``: the shader without them (OGRE's path: run-time loops);
+  the ablations below cut this one;
 - ``fetch floor``: the march keeps its step positions and both fetches per
   step (depth and normal) and drops every other operation of the step;
 - ``depth fetch only`` / ``no fetch``: the same with the normal fetch, then
@@ -44,7 +48,7 @@ from compositor.bench.runs import interleave, medians  # noqa: E402
 
 from bench_ssao_shaders import Pass  # noqa: E402
 from ssao_harness import (QUAD_VS, REPO, SHADER_DIR, camera_uniforms,  # noqa: E402
-                          depth_texture, normal_texture, shader_source)
+                          depth_texture, normal_texture, shader_source, spec_defines)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import TECHNIQUES  # noqa: E402
 
@@ -84,19 +88,20 @@ def _cut(src: str, start: str, end: str, what: str) -> tuple[int, int]:
 
 
 def variants(src: str) -> dict[str, str]:
-    """The pass and its ablations, by name."""
-    out = {"pass": src}
+    """The loop path and its ablations, by name (``src``: without the counts
+    compiled in)."""
+    out = {"loop path": src}
     a, b = _cut(src, "float sideHorizon(", "// The slice's visibility from its two horizon",
                 "fetch floor")
     a = src.index("{", a)
     for name, fetches in _FETCHES.items():
         out[name] = src[:a] + _FLOOR_MARCH.replace("FETCHES", fetches) + src[b:]
-    a, b = _cut(src, "        // the plane between the previous step and this one",
-                "        prevN = ns;\n    }", "no plane edge")
-    cut = src[:a] + src[b + len("        prevN = ns;\n"):]
-    end = "    return max(hc, horizonOf(f, edgeIn + lam * e, edgeOk, lowCos));"
+    a, b = _cut(src, "    // the plane between the previous step and this one",
+                "    m.prevN = ns;\n}", "no plane edge")
+    cut = src[:a] + src[b + len("    m.prevN = ns;\n"):]
+    end = "    return max(m.hc, horizonOf(f, m.edgeIn + lam * e, m.edgeOk, lowCos));"
     a, b = _cut(cut, "    // |edgeIn + lam e| = r", end, "no plane edge")
-    out["no plane edge"] = cut[:a] + "    return hc;\n" + cut[b + len(end):]
+    out["no plane edge"] = cut[:a] + "    return m.hc;\n" + cut[b + len(end):]
     plane = "return vec4(plane ? ray * lam : s, validDepth(zq) ? 1.0 : 0.0);"
     _cut(src, plane, plane, "pixel-centre points")
     # ns stays used, so the normal fetch stays
@@ -123,8 +128,12 @@ def source_at(rev: str) -> str:
     # the defines as today's loader inserts them: after the #version line
     now = shader_source("GTAOFP.glsl")
     head = now[:now.index("\n") + 1]
-    defines = "".join(line + "\n" for line in now.splitlines() if line.startswith("#define ")
-                      and line.split()[1] not in text)
+    inserted = []
+    for line in now.splitlines()[1:]:
+        if not line.startswith("#define "):
+            break                   # the shader's own defines follow
+        inserted.append(line)
+    defines = "".join(line + "\n" for line in inserted if line.split()[1] not in text)
     return head + defines + text[text.index("\n") + 1:]
 
 
@@ -144,6 +153,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="a uniform over the material's (cSliceCount=1, cSequence=0, ...)")
     ap.add_argument("--before", metavar="REV", help="also time GTAO as it was at git revision REV")
     ap.add_argument("--wall", action="store_true", help="wall clock instead of CPU time")
+    ap.add_argument("--no-ablations", action="store_true",
+                    help="only the pass, the loop path (and --before, --slice-loop)")
+    ap.add_argument("--slice-loop", action="store_true",
+                    help="also the steps written out with the slices a loop (what counts "
+                         "above GTAO_MAX_WRITTEN_OUT get)")
     args = ap.parse_args(argv)
     w, h = (int(v) for v in args.size.split("x"))
 
@@ -158,7 +172,18 @@ def main(argv: list[str] | None = None) -> int:
     for item in args.set:
         name, _, value = item.partition("=")
         uniforms[name] = float(value)
-    sources = variants(shader_source(tech.fragment))
+    # the pass as the executor compiles it: the counts (the material's, or
+    # --set's) compiled in (#pragma compositor specialize), the march written
+    # out; the ablations cut the loop path, which runs without the defines
+    counts = {n: uniforms[n] for n in ("cSliceCount", "cStepsPerSide")}
+    sources = {"pass": shader_source(tech.fragment, spec_defines(**counts))}
+    if not args.no_ablations:
+        sources.update(variants(shader_source(tech.fragment)))
+    else:
+        sources["loop path"] = shader_source(tech.fragment)
+    if args.slice_loop:
+        sources["slice loop"] = shader_source(tech.fragment, {**spec_defines(**counts),
+                                                              "GTAO_MAX_WRITTEN_OUT": 0})
     if args.before:
         sources[f"at {args.before}"] = source_at(args.before)
     passes = {n: Pass(ctx, QUAD_VS, s, (w, h), tex, uniforms) for n, s in sources.items()}

@@ -56,6 +56,21 @@ void main() {
 """
 
 
+def spec_defines(gltypes: Mapping[str, str] | None = None, **values: object) -> dict[str, str]:
+    """The defines the executor compiles in for uniforms a shader's ``#pragma
+    compositor specialize`` names (:func:`compositor.gl.specialize.defines_for`;
+    each ``float`` unless ``gltypes`` says otherwise)."""
+    from compositor.gl.specialize import defines_for
+
+    out: dict[str, str] = {}
+    for name, value in values.items():
+        out.update(defines_for(name, (gltypes or {}).get(name, "float"), value))
+    return out
+
+
+SPEC_PREFIX = "COMPOSITOR_SPEC_"
+
+
 class ShaderCompileError(AssertionError):
     """A shader of the sample does not compile or link on this GL."""
 
@@ -260,6 +275,8 @@ class ShaderRunner:
             gl_textures.append(t)
             samplers.append(smp)
         optional = {"cViewportSize", "cProjection", "cFov", "farClipDistance", "nearClipDistance"}
+        # a uniform whose value is compiled in may be gone, as the executor allows
+        optional |= {k[len(SPEC_PREFIX):] for k in (defines or {}) if k.startswith(SPEC_PREFIX)}
         for name, value in (uniforms or {}).items():
             if name not in prog:
                 if name in optional:
