@@ -211,7 +211,7 @@ float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
 #endif
 #define GTAO_WRITTEN_OUT 1
 // What is written out, measured (docs/ssao.md, "GTAO's cost on llvmpipe";
-// tests/shaders/bench_gtao_costs.py --spec-sweep): up to 2 slices (no
+// tests/shaders/bench_gtao_costs.py --forms): up to 2 slices (no
 // slice loop: 1 x 8 0.89x the loop path, 2 x 8 0.97x), more in a loop of
 // constant count (3 written-out slices cost 1.07-1.13x: code size); the
 // steps a loop of constant count, since written out they cost 1.11-1.33x

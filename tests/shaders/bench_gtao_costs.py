@@ -3,7 +3,7 @@ it, side by side.
 
     LP_NUM_THREADS=0 .venv/bin/python tests/shaders/bench_gtao_costs.py \\
         [--size 400x300] [--repeat 21] [--set cSliceCount=1] [--before REV] [--wall]
-        [--no-ablations] [--slice-loop]
+        [--no-ablations] [--forms]
 
 Each variant is GTAOFP.glsl as the executor compiles it (includes expanded)
 with one part cut out, run on the analytic room with a sphere
@@ -13,6 +13,9 @@ with one part cut out, run on the analytic room with a sphere
   material's, or ``--set``'s) compiled in, the march written out;
 - ``loop path``: the shader without them (OGRE's path: run-time loops);
   the ablations below cut this one;
+- ``--forms``: ``all written out`` (every slice and step) and ``constant
+  loops`` (no slice written out), GTAOFP.glsl's other forms of the compiled
+  counts;
 - ``fetch floor``: the march keeps its step positions and both fetches per
   step (depth and normal) and drops every other operation of the step;
 - ``depth fetch only`` / ``no fetch``: the same with the normal fetch, then
@@ -154,10 +157,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--before", metavar="REV", help="also time GTAO as it was at git revision REV")
     ap.add_argument("--wall", action="store_true", help="wall clock instead of CPU time")
     ap.add_argument("--no-ablations", action="store_true",
-                    help="only the pass, the loop path (and --before, --slice-loop)")
-    ap.add_argument("--slice-loop", action="store_true",
-                    help="also the steps written out with the slices a loop (what counts "
-                         "above GTAO_MAX_WRITTEN_OUT get)")
+                    help="only the pass, the loop path (and --before, --forms)")
+    ap.add_argument("--forms", action="store_true",
+                    help="also the counts compiled in with every step and slice written out, "
+                         "and with both as loops of constant count")
     args = ap.parse_args(argv)
     w, h = (int(v) for v in args.size.split("x"))
 
@@ -181,9 +184,13 @@ def main(argv: list[str] | None = None) -> int:
         sources.update(variants(shader_source(tech.fragment)))
     else:
         sources["loop path"] = shader_source(tech.fragment)
-    if args.slice_loop:
-        sources["slice loop"] = shader_source(tech.fragment, {**spec_defines(**counts),
-                                                              "GTAO_MAX_WRITTEN_OUT": 0})
+    if args.forms:
+        # the specialised path's other forms (GTAOFP.glsl's knobs)
+        spec = spec_defines(**counts)
+        sources["all written out"] = shader_source(tech.fragment, {
+            **spec, "GTAO_MAX_WRITTEN_STEPS": 32, "GTAO_MAX_WRITTEN_SLICES": 16})
+        sources["constant loops"] = shader_source(tech.fragment, {
+            **spec, "GTAO_MAX_WRITTEN_STEPS": 0, "GTAO_MAX_WRITTEN_SLICES": 0})
     if args.before:
         sources[f"at {args.before}"] = source_at(args.before)
     passes = {n: Pass(ctx, QUAD_VS, s, (w, h), tex, uniforms) for n, s in sources.items()}
