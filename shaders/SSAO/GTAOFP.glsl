@@ -211,12 +211,12 @@ float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
 #endif
 #define GTAO_WRITTEN_OUT 1
 // What is written out, measured (docs/ssao.md, "GTAO's cost on llvmpipe";
-// tests/shaders/bench_gtao_costs.py --forms): up to 2 slices (no
-// slice loop: 1 x 8 0.89x the loop path, 2 x 8 0.97x), more in a loop of
+// tests/shaders/bench_gtao_costs.py --forms): up to 2 slices (no slice
+// loop: 1 x 8 0.87x the loop path, 2 x 8 0.98x), more in a loop of
 // constant count (3 written-out slices cost 1.07-1.13x: code size); the
-// steps a loop of constant count, since written out they cost 1.11-1.33x
-// at 8 steps (each step inlines two texture fetches' code), and only break
-// even at 1 x 4.
+// steps a loop of constant count, since written out they cost 1.10-1.30x
+// (each step inlines two texture fetches' code) and break even only at
+// 1 x 4.
 #ifndef GTAO_MAX_WRITTEN_SLICES
 #define GTAO_MAX_WRITTEN_SLICES 2
 #endif
