@@ -76,6 +76,7 @@
 #include "SSAOSurface.glsl"
 #include "SSAOSlices.glsl"
 
+#pragma compositor specialize cSliceCount cStepsPerSide
 uniform float cSliceCount;           // default 2 (0 = unset)
 uniform float cStepsPerSide;         // default 8 (0 = unset)
 uniform float cThickness;            // fraction of r, default 1.5; <= 0: infinite
@@ -230,6 +231,37 @@ vec2 sliceOf(float phi, int steps)
     return vec2(open * (1.0 - float(popCount(bits)) * (1.0 / 32.0)), open);
 }
 
+// Slice k of slices spacing apart: (visibility, open visibility).
+vec2 bitmaskSlice(int k, float spacing, int steps)
+{
+    vec2 noise = sliceNoise(k);
+    gJitter = noise.y;
+    return sliceOf((float(k) + noise.x) * spacing, steps);
+}
+
+// Both counts compiled in (the executor's specialisation constants, as
+// SSAO/GTAO's; docs/ssao.md): the counts constants, one or two slices
+// written out (no slice loop; GTAO measured 3 written out dearer than a
+// loop: code size), more in a loop of constant count; the steps stay a loop
+// (GTAO's written out cost 1.10-1.30x). Clamped as the loop path clamps.
+#if defined(COMPOSITOR_SPEC_cSliceCount_INT) && defined(COMPOSITOR_SPEC_cStepsPerSide_INT)
+#if COMPOSITOR_SPEC_cSliceCount_INT < 1
+#define VB_SLICES DEFAULT_SLICES
+#elif COMPOSITOR_SPEC_cSliceCount_INT > MAX_SLICES
+#define VB_SLICES MAX_SLICES
+#else
+#define VB_SLICES COMPOSITOR_SPEC_cSliceCount_INT
+#endif
+#if COMPOSITOR_SPEC_cStepsPerSide_INT < 1
+#define VB_STEPS DEFAULT_STEPS
+#elif COMPOSITOR_SPEC_cStepsPerSide_INT > MAX_STEPS
+#define VB_STEPS MAX_STEPS
+#else
+#define VB_STEPS COMPOSITOR_SPEC_cStepsPerSide_INT
+#endif
+#define VB_COMPILED_COUNTS 1
+#endif
+
 void main()
 {
     SurfacePoint sp = surfacePoint();    // before any branch: it takes derivatives
@@ -248,20 +280,32 @@ void main()
     gQuad = clamp(isnan(cSampleDistribution) ? 0.5 : cSampleDistribution, 0.0, 1.0);
     setupSliceNoise(cSequence);
 
+    vec2 sum = vec2(0.0);
+#ifdef VB_COMPILED_COUNTS
+#if VB_SLICES > 2
+    for (int k = 0; k < VB_SLICES; ++k) {
+        sum += bitmaskSlice(k, SLICE_PI / float(VB_SLICES), VB_STEPS);
+    }
+#else
+    sum += bitmaskSlice(0, SLICE_PI / float(VB_SLICES), VB_STEPS);
+#if VB_SLICES > 1
+    sum += bitmaskSlice(1, SLICE_PI / float(VB_SLICES), VB_STEPS);
+#endif
+#endif
+#else
     int nSlices = cSliceCount > 0.5 ? clamp(int(cSliceCount + 0.5), 1, MAX_SLICES)
                                     : DEFAULT_SLICES;
     int nSteps = cStepsPerSide > 0.5 ? clamp(int(cStepsPerSide + 0.5), 1, MAX_STEPS)
                                      : DEFAULT_STEPS;
 
-    // One run-time loop for every count, as SSAO/GTAO: an unrolled copy with
-    // the default counts ran unconditionally beside these loops, so every
-    // other count paid for both (1 x 8 cost 1.39x the default 2 x 8).
-    vec2 sum = vec2(0.0);
+    // One run-time loop for any count the executor did not compile in, as
+    // SSAO/GTAO: an unrolled copy with the default counts ran
+    // unconditionally beside these loops, so every other count paid for both
+    // (1 x 8 cost 1.39x the default 2 x 8).
     for (int k = 0; k < nSlices; ++k) {
-        vec2 noise = sliceNoise(k);
-        gJitter = noise.y;
-        sum += sliceOf((float(k) + noise.x) * (SLICE_PI / float(nSlices)), nSteps);
+        sum += bitmaskSlice(k, SLICE_PI / float(nSlices), nSteps);
     }
+#endif
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
     fragColour = vec4(result, result, result, 1.0);
 }

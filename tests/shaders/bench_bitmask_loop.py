@@ -2,10 +2,11 @@
 several slice counts, side by side.
 
     LP_NUM_THREADS=0 .venv/bin/python tests/shaders/bench_bitmask_loop.py \\
-        --before REV [--size 400x300] [--repeat 21] [--slices 2,1] [--wall]
+        --before REV [--size 400x300] [--repeat 21] [--slices 2,1] [--wall] [--loops]
 
 Both variants (SSAO/VisibilityBitmask and SSAO/VisibilityBitmaskBackFaces),
-each as the executor compiles it now and with VisibilityBitmask.glsl of
+each as the executor compiles it now (the counts compiled in, ``#pragma
+compositor specialize``; ``--loops``: without them) and with VisibilityBitmask.glsl of
 revision REV (other includes as they are now), at every slice count of
 ``--slices`` (8 steps a side), on bench_gtao_costs.py's scene (the analytic room
 with a sphere, world radius 1, the shared sequence). It was written to
@@ -33,7 +34,8 @@ from compositor.bench.runs import interleave, medians  # noqa: E402
 from bench_gtao_costs import _INCLUDE, _cpu_ms  # noqa: E402
 from bench_ssao_shaders import Pass  # noqa: E402
 from ssao_harness import (QUAD_VS, REPO, SHADER_DIR, Texture,  # noqa: E402
-                          camera_uniforms, depth_texture, normal_texture, shader_source)
+                          camera_uniforms, depth_texture, normal_texture, shader_source,
+                          spec_defines)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import BACK_FACE_SLAB, TECHNIQUES  # noqa: E402
 
@@ -51,8 +53,12 @@ def source_at(fragment: str, rev: str) -> str:
     # the defines as today's loader inserts them: after the #version line
     now = shader_source(fragment)
     head = now[:now.index("\n") + 1]
-    defines = "".join(line + "\n" for line in now.splitlines() if line.startswith("#define ")
-                      and line.split()[1] not in text)
+    inserted = []
+    for line in now.splitlines()[1:]:
+        if not line.startswith("#define "):
+            break                   # the shader's own defines follow
+        inserted.append(line)
+    defines = "".join(line + "\n" for line in inserted if line.split()[1] not in text)
     return head + defines + text[text.index("\n") + 1:]
 
 
@@ -63,6 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=21)
     ap.add_argument("--slices", default="2,1", help="slice counts, 8 steps a side")
     ap.add_argument("--wall", action="store_true", help="wall clock instead of CPU time")
+    ap.add_argument("--loops", action="store_true",
+                    help="now without the counts compiled in (the run-time loops)")
     args = ap.parse_args(argv)
     w, h = (int(v) for v in args.size.split("x"))
     counts = [int(c) for c in args.slices.split(",")]
@@ -78,14 +86,17 @@ def main(argv: list[str] | None = None) -> int:
     passes = {}
     for name in ("VisibilityBitmask", "VisibilityBitmaskBackFaces"):
         tech = TECHNIQUES[name]
-        sources = {"now": shader_source(tech.fragment),
-                   f"at {args.before}": source_at(tech.fragment, args.before)}
+        old = source_at(tech.fragment, args.before)
         for n in counts:
             uniforms = {**camera_uniforms(CORNELL_CAMERA, w, h), **tech.params,
                         "cSequence": 1.0, "cSampleInScreenspace": 0.0,
                         "cSampleLengthWorldSpace": 1.0, "cSliceCount": float(n),
                         "cStepsPerSide": 8.0}
-            for label, src in sources.items():
+            # now: as the executor compiles it, the counts compiled in
+            # (#pragma compositor specialize); --loops: without them
+            now = shader_source(tech.fragment, None if args.loops else
+                                spec_defines(cSliceCount=n, cStepsPerSide=8))
+            for label, src in {"now": now, f"at {args.before}": old}.items():
                 passes[(name, n, label)] = Pass(ctx, QUAD_VS, src, (w, h), tex, uniforms)
     clock = (lambda p: finished_ms(ctx, p)) if args.wall else (lambda p: _cpu_ms(ctx, p))
     # two warm-up rounds (llvmpipe compiles a program on its first draws)

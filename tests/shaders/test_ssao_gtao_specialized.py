@@ -1,5 +1,6 @@
-"""GTAO with its counts compiled in (``#pragma compositor specialize
-cSliceCount cStepsPerSide``) is the picture of its run-time loops.
+"""GTAO and the visibility bitmask with their counts compiled in (``#pragma
+compositor specialize cSliceCount cStepsPerSide``) are the pictures of their
+run-time loops.
 
 The executor compiles the material's counts in (compositor/gl/specialize.py);
 GTAOFP.glsl then writes its slices out (up to GTAO_MAX_WRITTEN_SLICES) and
@@ -85,3 +86,24 @@ def test_other_counts_are_other_pictures(runner, scenes):
     _, two = _pair(runner, scenes["spheres"], 2, 8)
     _, one = _pair(runner, scenes["spheres"], 1, 8)
     assert np.abs(one - two).max() > 1e-2
+
+
+@pytest.mark.parametrize("sequence", [0.0, 1.0])
+@pytest.mark.parametrize("slices, steps", COUNTS)
+@pytest.mark.parametrize("name", ["VisibilityBitmask", "VisibilityBitmaskBackFaces"])
+def test_the_bitmask_with_compiled_counts_is_the_loops_picture(runner, scenes, name, slices,
+                                                               steps, sequence):
+    """VisibilityBitmask.glsl (both variants) compiles its counts in the same
+    way: one or two slices written out, the steps a loop of constant count.
+    Bit for bit: a sector count changes only when a sample's sector does,
+    and the folded slice angle rounds alike here (measured: 0 everywhere)."""
+    counts = dict(cSliceCount=float(slices), cStepsPerSide=float(steps), cSequence=sequence)
+    gbuf = scenes["spheres"]
+    loop = run_technique(runner, name, gbuf, **counts)
+    fixed = run_technique(runner, name, gbuf, **counts,
+                          defines=spec_defines(cSliceCount=slices, cStepsPerSide=steps))
+    assert loop.min() < 0.9
+    np.testing.assert_array_equal(fixed, loop)
+    if (slices, steps) == (2, 8):
+        assert "#pragma compositor specialize cSliceCount cStepsPerSide" in shader_source(
+            f"{name}FP.glsl")
