@@ -39,7 +39,8 @@ from compositor.defs.model import ParamDef
 from compositor.errors import GraphError, SourceLoc
 from compositor.gl import autoparams
 from compositor.gl.autoparams import FrameValues, ResolvedAuto
-from compositor.gl.programs import CachedProgram, ProgramCache, StageSource, load_source, text_key
+from compositor.gl.programs import (CachedProgram, ProgramCache, StageSource, load_source,
+                                    text_key)
 from compositor.gl.specialize import check as check_pragmas
 from compositor.gl.specialize import declared_uniform, defines_for
 from compositor.gl.rawgl import RawGL

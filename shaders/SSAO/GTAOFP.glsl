@@ -187,13 +187,12 @@ float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
 }
 
 // Both counts compiled in (the executor's specialisation constants, from the
-// material's param_named or a slider; docs/architecture.md): the march
-// written out, slices and steps, by the preprocessor. llvmpipe runs a
-// run-time loop far slower than straight-line code and Mesa does not unroll
-// a body this large even at a constant count (docs/ssao.md), and an unrolled
-// copy cannot stay beside the loops (both sides of a branch run). Without
-// the defines (OGRE, or a value no literal holds) the loops above run.
-// The counts are clamped as the loop path clamps them.
+// material's param_named or a slider; docs/architecture.md): the counts are
+// constants and the preprocessor writes out what pays (below). A fast copy
+// cannot stay beside the loops instead: llvmpipe runs both sides of a
+// branch (docs/ssao.md). Without the defines (OGRE, or a value no literal
+// holds) the run-time loops above run. The counts are clamped as the loop
+// path clamps them.
 #if defined(COMPOSITOR_SPEC_cSliceCount_INT) && defined(COMPOSITOR_SPEC_cStepsPerSide_INT)
 #if COMPOSITOR_SPEC_cSliceCount_INT < 1
 #define GTAO_SLICES DEFAULT_SLICES
@@ -233,7 +232,8 @@ float sideHorizonFixed(SliceFrame f, float side, float lowCos)
         marchStep(f, side, lowCos, r2, (float(j) + gJitter) * (1.0 / float(GTAO_STEPS)), m);
     }
 #else
-#define GTAO_STEP(j) marchStep(f, side, lowCos, r2, (float(j) + gJitter) * (1.0 / float(GTAO_STEPS)), m)
+#define GTAO_INV_STEPS (1.0 / float(GTAO_STEPS))
+#define GTAO_STEP(j) marchStep(f, side, lowCos, r2, (float(j) + gJitter) * GTAO_INV_STEPS, m)
     GTAO_STEP(0);
 #if GTAO_STEPS > 1
     GTAO_STEP(1);

@@ -279,3 +279,31 @@ def test_a_scene_draw_swaps_its_variant_too(make_resources, tmp_path):
         g.set_param("cLevel", 2.0)
         np.testing.assert_array_equal(g.render(scene).image[4, 4], [2.0, 1.0, 2.0, 0.5])
         assert cache.compiled == compiled + 1
+
+
+def test_a_compute_dispatch_swaps_its_variant_too(glctx, tmp_path):
+    """A compute pass's dispatch holds the program it runs: the swap gives it
+    the variant (tests/data/passes' ramp with its level compiled in)."""
+    import shutil
+    from pathlib import Path
+
+    from compositor.api import Resources
+
+    data = Path(__file__).resolve().parents[1] / "data" / "passes"
+    shutil.copytree(data, tmp_path / "passes")
+    common = Path(__file__).resolve().parents[2] / "shaders" / "Common"
+    (tmp_path / "passes" / "resources.cfg").write_text(
+        f"[General]\nFileSystem=.\nFileSystem={common}\n")
+    ramp = tmp_path / "passes" / "ramp_cs.glsl"
+    text = ramp.read_text().replace("uniform float level;",
+                                    "#pragma compositor specialize level\nuniform float level;")
+    # the compiled-in value, so a dispatch with the old program would show 0.25
+    ramp.write_text(text.replace("level, 1.0));", "COMPOSITOR_SPEC_level, 1.0));"))
+    res = Resources.from_cfg(tmp_path / "passes" / "resources.cfg", context=glctx)
+    try:
+        with res.compile("Test/Compute/Ramp", (64, 32)) as g:
+            np.testing.assert_array_equal(g.render().image[..., 2], 0.25)
+            g.set_param("level", 0.75)
+            np.testing.assert_array_equal(g.render().image[..., 2], 0.75)
+    finally:
+        res.release()

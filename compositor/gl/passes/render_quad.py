@@ -5,11 +5,14 @@ from __future__ import annotations
 
 import re
 
+import moderngl
+
 from compositor.gl import renderstate
 from compositor.gl.formats import is_integer_storage
 from compositor.gl.passes.context import PassContext
 from compositor.gl.passes.draw import draw_run
 from compositor.gl.passes.registry import Draw, Record, register
+from compositor.gl.prepare import PreparedPass
 from compositor.graph.model import GraphWarning, PassNode
 
 #: A fragment output of integer type, which an integer target needs.
@@ -54,7 +57,8 @@ def _quad_draws(p: PassNode, pc: PassContext, has_depth: bool) -> list[Draw]:
     return draws
 
 
-def _quad_vao(pc: PassContext, pp, normals: str, aspect: float):
+def _quad_vao(pc: PassContext, pp: PreparedPass, normals: str,
+              aspect: float) -> moderngl.VertexArray:
     # keyed by the program object, not its id: a variant given back to the
     # cache may be freed, and a new one must not find its vertex array
     key = (pp.cp, normals, aspect)
