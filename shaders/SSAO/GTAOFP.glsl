@@ -71,8 +71,8 @@
 // occluder to [0, 10]; counts clamped (slices 1..16, steps 1..32, 0 =
 // unset -> the defaults), distribution to [0, 1]; output NaN -> 1, else
 // clamped to [0, 1].
-// Output (A, w, A, 1): w = sum over slices of |n_s| (cos n + n sin n) / N_s,
-// the denominator of the ratio above (mean 1 over slice angles on an open
+// Output (A, w, A, 1): w = sum over slices of |n_s| (cos n + n sin n), the
+// denominator of the ratio above (N_s on average over slice angles on an open
 // plane). One slice a pixel makes A one slice's ratio, and a filter that
 // averages such ratios weighs a slice whose open visibility is small (a
 // slanted surface seen along the slice) as much as a large one; weighting
@@ -474,10 +474,10 @@ void main()
 #endif
     // the ratio to the same slices' open visibility (see the header)
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
-    // .g: the slices' mean open visibility, the weight of this ratio in a
+    // .g: the slices' open visibility, the weight of this ratio in a
     // filter that forms the ratio of its taps' sums (EdgeAwareFilter's
     // cRatioOfSums; a one-channel occlusion texture drops it); 0 where the
     // ratio above fell back to 1 or the sum is not finite
-    float open = sum.y > 1.0e-6 && sum.y < 1.0e30 ? sum.y / float(nSlices) : 0.0;
+    float open = sum.y > 1.0e-6 && sum.y < 1.0e30 ? sum.y : 0.0;
     fragColour = vec4(result, open, result, 1.0);
 }

@@ -4,7 +4,7 @@ EdgeAwareFilterFP.glsl, SSAOEdgeAware.glsl; compiled in with
 SSAO_RATIO_OF_SUMS=1, the programs of materials/SSAO/RatioOfSums.material).
 
 GTAO writes per pixel A = sum vis_k / sum open_k over its slices and
-w = sum open_k / N_s; a filter that weights each tap by w forms
+w = sum open_k; a filter that weights each tap by w forms
 sum w A / sum w = sum vis / sum open over the window, the ratio of the
 filtered sums. Held here: w is 1 on a plane facing the camera and varies
 with the slice direction on a slanted one (one slice a pixel, far less
@@ -93,9 +93,10 @@ def test_the_open_weight_follows_the_slice_direction_on_a_slanted_wall(runner):
     # whole, the one along it a shortened one
     assert np.all(np.isfinite(one)) and one.min() > 0.0 and one.max() <= math.pi / 2 + 1e-4
     assert one.max() - one.min() > 0.2, (one.min(), one.max())
-    # two slices a quarter turn apart: the variation with the angle cancels
-    # to first order, and the ratio of sums is nearly the mean of ratios
-    assert two.std() < 0.2 * one.std(), (two.std(), one.std())
+    # two slices a quarter turn apart (w sums them): the variation with the
+    # angle cancels to first order, and the ratio of sums is nearly the mean
+    # of ratios
+    assert two.std() / two.mean() < 0.2 * one.std() / one.mean(), (two.std(), one.std())
 
 
 def test_a_one_channel_occlusion_filters_exactly_as_without_the_option(runner):
