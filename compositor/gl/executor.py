@@ -70,6 +70,7 @@ class Executor:
         self._t0 = time.perf_counter()
         self._last_frame_t: float | None = None
         self._frame = FrameState()
+        self._camera: Camera | None = None
         self._released = False
         self.scene = SceneDraws()
         self.records: list[Record] = []
@@ -112,6 +113,12 @@ class Executor:
     def frame_number(self) -> int:
         """The number of the next frame (frames rendered so far)."""
         return self._frame.frame_number
+
+    @property
+    def camera(self) -> Camera:
+        """The camera of the frame being rendered (after it, the last frame's;
+        before the first, the default camera)."""
+        return self._camera if self._camera is not None else Camera()
 
     @property
     def released(self) -> bool:
@@ -175,6 +182,7 @@ class Executor:
             raise GraphError("this graph was released")
         scene = scene if scene is not None else _EMPTY_SCENE
         camera = camera or scene.camera
+        self._camera = camera
         if not self.scene.current(scene):
             self.scene.prepare(scene)
         now = time.perf_counter()

@@ -9,8 +9,8 @@ from compositor.gl.executor import Executor
 from compositor.frontend.payloads import Instance, QuadPass
 from compositor.gl.prepare import PreparedPass
 from compositor.graph.model import PassNode, RenderGraph
-from compositor.logic.registry import (CompositorInstance, Listener, LogicError, TextureInfo,
-                                       get, names)
+from compositor.logic.registry import (CompositorInstance, FrameInfo, Listener, LogicError,
+                                       TextureInfo, get, names)
 
 
 class _PassMaterial:
@@ -34,9 +34,27 @@ class _PassMaterial:
 class LogicRun:
     """The listeners of one executor, called from its ``before_pass`` hook."""
 
-    def __init__(self, listeners: dict[str, tuple[str, Listener]]) -> None:
+    def __init__(self, listeners: dict[str, tuple[str, Listener]],
+                 executor: Executor | None = None) -> None:
         self.listeners = listeners
+        self.executor = executor
         self._materials: dict[int, _PassMaterial] = {}
+        #: Per instance, the number of the last frame its listener was told of.
+        self._told: dict[str, int] = {}
+        self._frame: FrameInfo | None = None
+
+    def frame(self) -> FrameInfo | None:
+        """The frame being drawn (None without an executor)."""
+        ex = self.executor
+        if ex is None:
+            return None
+        number = ex.frame_number          # the current frame's, until it ends
+        if self._frame is None or self._frame.number != number:
+            camera = ex.camera
+            w, h = ex.graph.size
+            self._frame = FrameInfo(number, camera.view_matrix(),
+                                    camera.projection_matrix(w / max(h, 1)))
+        return self._frame
 
     def before_pass(self, node: PassNode, prepared: list[PreparedPass]) -> None:
         entry = self.listeners.get(node.compositor)
@@ -45,6 +63,10 @@ class LogicRun:
                 or not prepared:
             return
         logic, listener = entry
+        frame = self.frame()
+        if frame is not None and self._told.get(node.compositor) != frame.number:
+            self._told[node.compositor] = frame.number
+            _call(logic, node, "notify_frame_started", listener.notify_frame_started, frame)
         mat = self._materials.get(node.index)
         if mat is None:
             mat = self._materials[node.index] = _PassMaterial(quad.material, prepared)
@@ -99,7 +121,7 @@ def attach(executor: Executor, graph: RenderGraph) -> LogicRun | None:
         listeners[inst.name] = (name, listener)
     if not listeners:
         return None
-    run = LogicRun(listeners)
+    run = LogicRun(listeners, executor)
     executor.before_pass = run.before_pass
     return run
 

@@ -10,6 +10,10 @@ every ``render_quad`` pass of that instance:
 - :meth:`Listener.notify_material_setup` once, before the pass first draws;
 - :meth:`Listener.notify_material_render` every frame, just before it draws.
 
+Before the first of those calls in each frame, :meth:`Listener.notify_frame_started`
+hears the frame (:class:`FrameInfo`: its number and camera), what an OGRE listener
+reads from ``Root::getNextFrameNumber`` and its viewport's camera.
+
 Both get the pass's ``identifier`` (``identifier N`` in the script, 0 if
 none) and a :class:`PassMaterial`, the pass's own copy of its material's
 parameters (OGRE clones a quad's material per pass, so two passes of one
@@ -46,6 +50,18 @@ class CompositorInstance:
     textures: dict[str, TextureInfo] = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class FrameInfo:
+    """The frame a listener is about to draw passes of."""
+
+    #: Frames the graph rendered before this one (0: its first frame).
+    number: int
+    #: The camera's world-to-view matrix, 4x4, row-major (OpenGL's view space).
+    view_matrix: Any
+    #: The camera's projection at the viewport's aspect ratio, 4x4, row-major.
+    projection_matrix: Any
+
+
 class PassMaterial(Protocol):
     """The parameters of one pass's copy of its material."""
 
@@ -68,6 +84,9 @@ class Listener:
 
     def notify_resources_created(self, instance: CompositorInstance) -> None:
         """The instance's textures exist (after every build, resizes included)."""
+
+    def notify_frame_started(self, frame: FrameInfo) -> None:
+        """Once per frame, before this instance's first pass of the frame draws."""
 
     def notify_material_setup(self, pass_id: int, material: PassMaterial) -> None:
         """Once per pass, before it first draws."""

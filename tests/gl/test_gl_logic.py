@@ -340,3 +340,27 @@ def test_overriding_a_builtin_logic_needs_replace(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 1 and "Traceback" not in err
     assert "raised ValueError: compositor logic 'HDR' is already registered" in err
+
+
+def test_a_listener_hears_each_frame_once_with_its_number_and_camera(make_resources,
+                                                                     registered):
+    from compositor.scene.camera import Camera
+
+    heard = []
+
+    class Frames(logic.Listener):
+        def notify_frame_started(self, frame):
+            heard.append(frame)
+
+    registered("Frames", lambda instance: Frames())
+    res = make_resources(*_two_pass_chain()[:1],
+                         _with_logic(_two_pass_chain()[1], "Frames"))
+    cams = [Camera(), Camera(position=(1.0, 5.0, 20.0)), Camera(fovy=60.0)]
+    with res.compile(["L"], (4, 2)) as g:
+        for cam in cams:
+            g.render(camera=cam)
+    # three passes a frame, one call a frame, before the first of them
+    assert [f.number for f in heard] == [0, 1, 2]
+    for f, cam in zip(heard, cams):
+        np.testing.assert_allclose(f.view_matrix, cam.view_matrix())
+        np.testing.assert_allclose(f.projection_matrix, cam.projection_matrix(4 / 2))
