@@ -19,11 +19,12 @@ The command line loads such a file with ``--logic FILE.py`` (or a module
 name). OGRE's Compositor sample's ``HDR`` and ``GaussianBlur`` are built in
 (:mod:`compositor.logic.ogre_sample`).
 """
-from compositor.logic.registry import (CompositorInstance, CompositorLogic, Listener,
-                                       LogicError, PassMaterial, TextureInfo, get, names,
-                                       register, unregister)
+from compositor.logic.registry import (CompositorInstance, CompositorLogic, FrameInfo,
+                                       Listener, LogicError, PassMaterial, TextureInfo, get,
+                                       names, register, unregister)
 
-__all__ = ["CompositorInstance", "CompositorLogic", "Listener", "LogicError", "PassMaterial",
-           "TextureInfo", "get", "names", "register", "unregister"]
+__all__ = ["CompositorInstance", "CompositorLogic", "FrameInfo", "Listener", "LogicError",
+           "PassMaterial", "TextureInfo", "get", "names", "register", "unregister"]
 
 from compositor.logic import ogre_sample as _ogre_sample  # noqa: E402,F401  (built-ins)
+from compositor.logic import temporal as _temporal  # noqa: E402,F401  (built-ins)

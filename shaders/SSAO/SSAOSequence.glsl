@@ -39,6 +39,20 @@ vec2 seqPixelOffset(vec2 fragCoord)
     return vec2(seqIGN(px), fract(0.5 + dot(px, SEQ_R2)));
 }
 
+// The pixel's offset o advanced to frame f (>= 0) of a spatio-temporal
+// sequence: o + f * R2, point f of the pixel's own R2 sequence, so that
+// frames 0..N-1 of one pixel are a low-discrepancy set and every frame's
+// offsets still cover a neighbourhood evenly (one shift for all pixels).
+// f * R2 is formed from f's two low bytes apart (f mod 65536): a float's
+// fraction of f * 0.75 keeps 8 bits at f ~ 65536, split it keeps 16.
+vec2 seqFrameOffset(vec2 o, float f)
+{
+    float g = mod(max(floor(f), 0.0), 65536.0);
+    float hi = floor(g * (1.0 / 256.0));
+    float lo = g - 256.0 * hi;
+    return fract(o + lo * SEQ_R2 + hi * fract(256.0 * SEQ_R2));
+}
+
 // Point i (0, 1, ...) of the shared sequence at a pixel of offset o, in [0, 1)^2.
 vec2 seqPoint(int i, vec2 o)
 {

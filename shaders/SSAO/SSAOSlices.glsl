@@ -189,9 +189,15 @@ const int SLICE_BAYER[16] = int[16](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 
 // index b gives rotation (b + 1/2) / 16 and its radical inverse (bits
 // reversed) + 1/32 the jitter, so a 4x4 tile holds 16 stratified pairs (a
 // Hammersley set) that a 4x4 box averages.
-vec2 sliceTileNoise()
+vec2 sliceTileNoise(int frame)
 {
-    int b = SLICE_BAYER[tileIndex(gl_FragCoord.xy)];
+    // frame f XORs the index with f's 4 bits reversed: still a permutation
+    // of the tile (a 4x4 box still averages all 16 pairs every frame), and
+    // frames 0, 1, 2, 3 move a pixel's rotation by 1/2, 1/4, 3/4 of the
+    // spacing: any 2^k consecutive frames from 0 are stratified. The cycle
+    // is 16 frames: the tile has 16 pairs, no more.
+    int rf = ((frame & 1) << 3) | ((frame & 2) << 1) | ((frame & 4) >> 1) | ((frame & 8) >> 3);
+    int b = SLICE_BAYER[tileIndex(gl_FragCoord.xy)] ^ rf;
     int rb = ((b & 1) << 3) | ((b & 2) << 1) | ((b & 4) >> 1) | ((b & 8) >> 3);
     return vec2((float(b) + 0.5) * (1.0 / 16.0), float(rb) * (1.0 / 16.0) + (1.0 / 32.0));
 }
@@ -204,6 +210,17 @@ vec2 sliceTileNoise()
 // for all slices: point k's own x would move each slice by up to a slice
 // spacing and let two of them nearly coincide (measured 3 dB worse
 // unfiltered on the Cornell box). NaN reads as the paper's.
+//
+// Spatio-temporal noise (cTemporalNoise >= 0.5, for a temporal accumulation
+// such as SSAO/Post/Temporal): the pairs advance with cFrameIndex (set every
+// frame by compositor_logic Temporal), so that N frames of a still pixel see
+// N different rotations and jitters: the tile's index cycles through its 16
+// values, the shared sequence's offset steps along R2 (seqFrameOffset). Off
+// by default, and frame 0 is the still picture either way. NaN, negative or
+// Inf frame indices read as frame 0.
+uniform float cTemporalNoise;    // 0: the same noise every frame (default), 1: it advances
+uniform float cFrameIndex;       // the frame number (compositor_logic Temporal)
+
 bool gSliceShared;
 vec2 gSliceTile;     // the tile's pair
 vec2 gSliceOffset;   // the pixel's offset of the shared sequence
@@ -211,8 +228,10 @@ vec2 gSliceOffset;   // the pixel's offset of the shared sequence
 void setupSliceNoise(float sequence)
 {
     gSliceShared = sequence >= 0.5;
-    gSliceTile = sliceTileNoise();
-    gSliceOffset = seqPixelOffset(gl_FragCoord.xy);
+    float frame = cTemporalNoise >= 0.5 && cFrameIndex > 0.0 && cFrameIndex < 1.0e9
+                  ? floor(cFrameIndex) : 0.0;
+    gSliceTile = sliceTileNoise(int(mod(frame, 16.0)));
+    gSliceOffset = seqFrameOffset(seqPixelOffset(gl_FragCoord.xy), frame);
 }
 
 // (rotation, jitter) of slice k, both in [0, 1).

@@ -172,7 +172,7 @@ _HARNESS_PARAMS = {
     "UnsharpMask": {"cKernelWidthBias", "cLambda"},
     "GTAO": {"cSampleInScreenspace", "cSampleLengthScreenSpace", "cSampleLengthWorldSpace",
              "cSliceCount", "cStepsPerSide", "cFalloffRange", "cThinOccluder",
-             "cSampleDistribution", "cSequence"},
+             "cSampleDistribution", "cSequence", "cTemporalNoise"},
     "VisibilityBitmask": {"cSampleInScreenspace", "cSampleLengthScreenSpace",
                           "cSampleLengthWorldSpace", "cSliceCount", "cStepsPerSide",
                           "cThickness", "cSampleDistribution", "cSequence"},
