@@ -1,0 +1,110 @@
+#version 330 core
+// SSAO/Post/Temporal_fp: temporal accumulation of the occlusion, with the
+// history reprojected by last frame's camera (the temporal half of
+// production GTAO's spatio-temporal denoising: Jimenez et al. 2016, XeGTAO).
+//
+// What it computes: this frame's accessibility a_t (sOcclusion) blended into
+// the history h reprojected to this pixel,
+//   A = h + (a_t - h) / N,   N = min(N_h + 1, cMaxFrames),
+// so that while N grows (a still camera, no cap reached) A is exactly the
+// mean of the N frames a pixel has seen; at the cap it is an exponential
+// average of weight 1 / cMaxFrames. Writes (A, N, view depth, 1): the
+// history of the next frame (SSAO/Post/Temporal copies it).
+//
+// Reprojection: p = this pixel's view-space point (its depth along its ray),
+// q = cPreviousFromCurrent p (last frame's view space; compositor_logic
+// Temporal sets the matrix), projected into last frame's pixels (the same
+// projection: a change of it is a cut). The history is read at q with
+// bilinear weights over its 4 nearest texels, each kept only if it holds a
+// history (N_h >= 1, a finite A in [0, 1], a valid depth) and its point,
+// rebuilt from its stored depth, lies on p's plane: |n_q . (h_p - q)| <
+// cPlaneTolerance * depth (n_q the normal turned into last frame's view). A
+// texel that saw another surface (a disocclusion: the wall a box uncovers)
+// fails the plane test; the kept weights are renormalised, and where none is
+// kept the pixel restarts (N = 1, A = a_t). A plane test, not a depth test:
+// on a floor seen at a grazing angle the depth between neighbouring texels
+// differs by far more than the plane distance does (zero on the plane).
+// Within 1/1024 px of a texel centre the read snaps to it, so that a still
+// camera reads its own texel alone (no drift of neighbours into the mean).
+//
+// Guards: cHistoryValid < 0.5 (the graph's first frame, a camera cut, or
+// no compositor_logic) -> restart; background -> (1, 0, 0, 1): no history,
+// and never a reprojection target; q behind the eye, NaN or Inf -> restart;
+// off-screen taps (outside last frame's viewport) -> weight 0; history
+// texels NaN, Inf, outside [0, 1], N_h < 1 or N_h > 1e6 -> weight 0; a zero
+// or NaN stored normal -> the direction to the eye (the plane test then
+// tests depth along the ray); cMaxFrames NaN or < 1 -> 32, clamped to
+// [1, 1e4]; cPlaneTolerance NaN or <= 0 -> 0.01; a_t NaN -> 1, clamped.
+
+#include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
+
+uniform sampler2D sOcclusion;        // this frame's accessibility (.r)
+uniform sampler2D sHistory;          // last frame's output: (A, N, view depth, 1)
+uniform mat4 cPreviousFromCurrent;   // this frame's view space -> last frame's
+uniform float cHistoryValid;         // 0: restart every pixel (first frame, cut)
+uniform float cMaxFrames;            // the cap on N, default 32
+uniform float cPlaneTolerance;       // plane distance allowed, of the depth, default 0.01
+
+out vec4 fragColour;
+
+// One history texel's contribution: its bilinear weight if it holds a
+// history of q's surface, else 0; .y, .z the weighted A and N.
+vec3 historyTap(vec2 texel, float w, vec3 q, vec3 nq, float tol)
+{
+    vec4 h = textureLod(sHistory, (texel + 0.5) * gInvViewport, 0.0);
+    bool inside = texel.x >= 0.0 && texel.y >= 0.0 && texel.x < gViewport.x
+                  && texel.y < gViewport.y;
+    bool held = h.r >= 0.0 && h.r <= 1.0 && h.g >= 1.0 && h.g <= 1.0e6 && validDepth(h.b);
+    vec3 hp = viewRay(texel + 0.5) * h.b;
+    float dist = abs(dot(nq, hp - q));
+    float k = inside && held && dist < tol ? w : 0.0;
+    return vec3(k, k * h.r, k * h.g);
+}
+
+void main()
+{
+    setupCamera();
+    vec2 uv = gl_FragCoord.xy * gInvViewport;
+    float z = gbufferViewDepth(uv);
+    float cur = saneAO(textureLod(sOcclusion, uv, 0.0).r);
+    if (!validDepth(z)) {
+        fragColour = vec4(1.0, 0.0, 0.0, 1.0);
+        return;
+    }
+    float cap = cMaxFrames >= 1.0 ? min(cMaxFrames, 1.0e4) : 32.0;
+    float tolRel = cPlaneTolerance > 0.0 ? min(cPlaneTolerance, 1.0e3) : 0.01;
+
+    vec3 p = viewRay(gl_FragCoord.xy) * z;
+    vec3 n = gbufferNormal(uv);
+    vec3 toEye = -p / length(p);
+    n = dot(n, n) > 0.25 ? n : toEye;          // also false for NaN
+    vec3 q = (cPreviousFromCurrent * vec4(p, 1.0)).xyz;
+    vec3 nq = mat3(cPreviousFromCurrent) * n;
+    float qz = -q.z;
+    bool reproject = cHistoryValid >= 0.5 && qz > 0.0 && qz < 1.0e30;
+
+    // last frame's pixel coordinate of q, texel centres at integers
+    vec2 at = projectToUv(q) * gViewport - 0.5;
+    vec2 near = floor(at + 0.5);
+    at = all(lessThan(abs(at - near), vec2(1.0 / 1024.0))) ? near : at;
+    vec2 base = floor(at);
+    vec2 f = at - base;
+    reproject = reproject && !any(isnan(at)) && !any(isinf(at))
+                && all(lessThan(abs(at), vec2(1.0e7)));
+    float tol = tolRel * qz;
+
+    vec3 acc = vec3(0.0);
+    if (reproject) {
+        acc += historyTap(base, (1.0 - f.x) * (1.0 - f.y), q, nq, tol);
+        acc += historyTap(base + vec2(1.0, 0.0), f.x * (1.0 - f.y), q, nq, tol);
+        acc += historyTap(base + vec2(0.0, 1.0), (1.0 - f.x) * f.y, q, nq, tol);
+        acc += historyTap(base + vec2(1.0, 1.0), f.x * f.y, q, nq, tol);
+    }
+    bool kept = acc.x > 1.0e-3;
+    float hA = kept ? acc.y / acc.x : cur;
+    float hN = kept ? acc.z / acc.x : 0.0;
+    float frames = min(hN + 1.0, cap);
+    float a = saneAO(hA + (cur - hA) / frames);
+    fragColour = vec4(a, frames, z, 1.0);
+}
