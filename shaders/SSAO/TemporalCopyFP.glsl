@@ -1,9 +1,8 @@
 #version 330 core
-// SSAO/Post/Temporal/Copy_fp: SSAO/Post/Temporal's copies of its accumulation
-// (A, N, view depth, 1): into the history it reads next frame (a texture
+// SSAO/Post/Temporal/Copy_fp: SSAO/Post/Temporal's copy of its accumulation
+// (A, N, view depth, W) into the history it reads next frame: a texture
 // cannot be read and written by one pass, and OGRE's scripts have no
-// ping-pong: OGRE's Motion Blur copies its sum back the same way), and into
-// the chain's occlusion (PF_FLOAT32_R keeps A) for the filter after it.
+// ping-pong (OGRE's Motion Blur copies its sum back the same way).
 //
 // What it computes: the source texel at this pixel, unchanged (NEAREST at
 // the pixel centre). Guards: none needed; the accumulation pass guards

@@ -8,8 +8,19 @@
 //   A = h + (a_t - h) / N,   N = min(N_h + 1, cMaxFrames),
 // so that while N grows (a still camera, no cap reached) A is exactly the
 // mean of the N frames a pixel has seen; at the cap it is an exponential
-// average of weight 1 / cMaxFrames. Writes (A, N, view depth, 1): the
+// average of weight 1 / cMaxFrames. Writes (A, N, view depth, W): the
 // history of the next frame (SSAO/Post/Temporal copies it).
+//
+// Ratio of sums (cRatioOfSums 1): a frame's A is a ratio, one slice's
+// visibility over its open visibility w (GTAO writes w in .g beside it,
+// SSAO/GTAO/OpenWeight), and the mean of such ratios over frames weighs a
+// slice whose open visibility is small as much as a large one: with one
+// slice a frame it converged 2.3 dB under the same slices taken in one
+// frame (Cornell r = 1, docs/ssao.md). So the history keeps the running means
+// S of w A and W of w, blended alike, and A = S / W: over N frames the
+// ratio of the slices' sums. With the option off, or where .g is not a
+// positive finite weight (a one-channel occlusion reads 0), w = 1 and this
+// is the plain mean above, bit for bit.
 //
 // Reprojection: p = this pixel's view-space point (its depth along its ray),
 // q = cPreviousFromCurrent p (last frame's view space; compositor_logic
@@ -31,7 +42,8 @@
 // no compositor_logic) -> restart; background -> (1, 0, 0, 1): no history,
 // and never a reprojection target; q behind the eye, NaN or Inf -> restart;
 // off-screen taps (outside last frame's viewport) -> weight 0; history
-// texels NaN, Inf, outside [0, 1], N_h < 1 or N_h > 1e6 -> weight 0; a zero
+// texels NaN, Inf, outside [0, 1], N_h < 1 or N_h > 1e6, W_h not in (0, 1e30)
+// -> weight 0; a zero
 // or NaN stored normal -> the direction to the eye (the plane test then
 // tests depth along the ray); cMaxFrames NaN or < 1 -> 32, clamped to
 // [1, 1e4]; cPlaneTolerance NaN or <= 0 -> 0.01; a_t NaN -> 1, clamped.
@@ -39,27 +51,29 @@
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
 
-uniform sampler2D sOcclusion;        // this frame's accessibility (.r)
-uniform sampler2D sHistory;          // last frame's output: (A, N, view depth, 1)
+uniform sampler2D sOcclusion;        // this frame's accessibility (.r), its weight (.g)
+uniform sampler2D sHistory;          // last frame's output: (A, N, view depth, W)
 uniform mat4 cPreviousFromCurrent;   // this frame's view space -> last frame's
 uniform float cHistoryValid;         // 0: restart every pixel (first frame, cut)
 uniform float cMaxFrames;            // the cap on N, default 32
 uniform float cPlaneTolerance;       // plane distance allowed, of the depth, default 0.01
+uniform float cRatioOfSums;          // 1: frames weighted by the occlusion's .g (GTAO's open visibility)
 
 out vec4 fragColour;
 
-// One history texel's contribution: its bilinear weight if it holds a
-// history of q's surface, else 0; .y, .z the weighted A and N.
-vec3 historyTap(vec2 texel, float w, vec3 q, vec3 nq, float tol)
+// One history texel's contribution: its bilinear weight k if it holds a
+// history of q's surface, else 0; then k S (S = A W), k N and k W.
+vec4 historyTap(vec2 texel, float w, vec3 q, vec3 nq, float tol)
 {
     vec4 h = textureLod(sHistory, (texel + 0.5) * gInvViewport, 0.0);
     bool inside = texel.x >= 0.0 && texel.y >= 0.0 && texel.x < gViewport.x
                   && texel.y < gViewport.y;
-    bool held = h.r >= 0.0 && h.r <= 1.0 && h.g >= 1.0 && h.g <= 1.0e6 && validDepth(h.b);
+    bool held = h.r >= 0.0 && h.r <= 1.0 && h.g >= 1.0 && h.g <= 1.0e6 && validDepth(h.b)
+                && h.a > 0.0 && h.a < 1.0e30;
     vec3 hp = viewRay(texel + 0.5) * h.b;
     float dist = abs(dot(nq, hp - q));
     float k = inside && held && dist < tol ? w : 0.0;
-    return vec3(k, k * h.r, k * h.g);
+    return vec4(k, k * h.r * h.a, k * h.g, k * h.a);
 }
 
 void main()
@@ -67,7 +81,9 @@ void main()
     setupCamera();
     vec2 uv = gl_FragCoord.xy * gInvViewport;
     float z = gbufferViewDepth(uv);
-    float cur = saneAO(textureLod(sOcclusion, uv, 0.0).r);
+    vec2 occ = textureLod(sOcclusion, uv, 0.0).rg;
+    float cur = saneAO(occ.x);
+    float wCur = cRatioOfSums >= 0.5 && occ.y > 0.0 && occ.y < 1.0e30 ? occ.y : 1.0;
     if (!validDepth(z)) {
         fragColour = vec4(1.0, 0.0, 0.0, 1.0);
         return;
@@ -94,7 +110,7 @@ void main()
                 && all(lessThan(abs(at), vec2(1.0e7)));
     float tol = tolRel * qz;
 
-    vec3 acc = vec3(0.0);
+    vec4 acc = vec4(0.0);
     if (reproject) {
         acc += historyTap(base, (1.0 - f.x) * (1.0 - f.y), q, nq, tol);
         acc += historyTap(base + vec2(1.0, 0.0), f.x * (1.0 - f.y), q, nq, tol);
@@ -102,9 +118,12 @@ void main()
         acc += historyTap(base + vec2(1.0, 1.0), f.x * f.y, q, nq, tol);
     }
     bool kept = acc.x > 1.0e-3;
-    float hA = kept ? acc.y / acc.x : cur;
     float hN = kept ? acc.z / acc.x : 0.0;
+    float hW = kept ? acc.w / acc.x : wCur;
+    float hS = kept ? acc.y / acc.x : cur * wCur;
     float frames = min(hN + 1.0, cap);
-    float a = saneAO(hA + (cur - hA) / frames);
-    fragColour = vec4(a, frames, z, 1.0);
+    float S = hS + (cur * wCur - hS) / frames;
+    float W = hW + (wCur - hW) / frames;
+    float a = saneAO(S / W);
+    fragColour = vec4(a, frames, z, W);
 }
