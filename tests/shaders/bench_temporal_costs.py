@@ -1,0 +1,98 @@
+"""What SSAO/Post/Temporal costs a frame, and what a change to it bought.
+
+    LP_NUM_THREADS=0 .venv/bin/python tests/shaders/bench_temporal_costs.py \\
+        [--before REV] [--sample cornell] [--size 400x300] [--frames 21]
+
+Renders, interleaved round by round (each round every graph one frame, so the
+machine's load hits them alike), GTAO 1 x 8 on the shared sequence with its
+spatio-temporal noise into NoFilter with and without SSAO/Post/Temporal
+between them: the difference is the temporal passes' cost (the accumulation,
+its background mask and its two copies). With ``--before REV`` the temporal
+chain of that revision's scripts and shaders (read with git show, as
+tests/ssao/compare_revisions.py does) renders beside this tree's. Prints
+medians of the frames' process CPU time (with ``LP_NUM_THREADS=0`` llvmpipe
+rasterises on the calling thread: the frame's work, which other processes'
+load moves less than a wall clock) and the wall clock. A figure script, not
+a test.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "tests" / "ssao"))
+
+PLAIN = "SSAO/GBuffer,SSAO/GTAO,SSAO/Post/NoFilter"
+TEMPORAL = "SSAO/GBuffer,SSAO/GTAO,SSAO/Post/Temporal,SSAO/Post/NoFilter"
+PARAMS = {"cSequence": 1.0, "cTemporalNoise": 1.0, "cSliceCount": 1.0,
+          "cSampleInScreenspace": 0.0, "cSampleLengthWorldSpace": 1.0}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--before", metavar="REV")
+    ap.add_argument("--sample", default="cornell")
+    ap.add_argument("--size", default="400x300")
+    ap.add_argument("--frames", type=int, default=21)
+    args = ap.parse_args(argv)
+    w, h = (int(v) for v in args.size.split("x"))
+
+    from compositor.api import Resources
+    from compositor.bench.output import load_average
+    from compositor.scene.presets import load_sample
+    from compare_revisions import export_revision
+
+    scene = load_sample(args.sample)
+    with tempfile.TemporaryDirectory() as tmp:
+        new = Resources.from_cfg()
+        sources = [("GTAO 1x8 + NoFilter", new, PLAIN), ("+ Temporal", new, TEMPORAL)]
+        old = None
+        if args.before:
+            export_revision(args.before, Path(tmp))
+            old = Resources.from_cfg(Path(tmp) / "resources.cfg", context=new.context)
+            sources.append((f"+ Temporal at {args.before}", old, TEMPORAL))
+        graphs = []
+        for _, res, chain in sources:
+            g = res.compile(chain, (w, h), timing="off", output_format="PF_BYTE_RGBA")
+            for k, v in PARAMS.items():
+                g.set_param(k, v)
+            graphs.append(g)
+        cpu: list[list[float]] = [[] for _ in graphs]
+        wall: list[list[float]] = [[] for _ in graphs]
+        load0 = load_average()
+        for rep in range(args.frames + 2):
+            order = list(enumerate(graphs))
+            if rep % 2:
+                order.reverse()
+            for i, g in order:
+                t0 = time.process_time()
+                ms = g.render(scene).frame_ms
+                if rep >= 2:
+                    cpu[i].append((time.process_time() - t0) * 1e3)
+                    wall[i].append(ms)
+        for g in graphs:
+            g.release()
+        if old is not None:
+            old.release()
+        new.release()
+    med_cpu = [statistics.median(c) for c in cpu]
+    med_wall = [statistics.median(c) for c in wall]
+    print(f"{args.sample}, {w}x{h}, medians of {args.frames} interleaved rounds; load average "
+          f"{load0:.1f} -> {load_average():.1f}")
+    print(f"{'chain':40s} {'cpu ms':>8s} {'wall ms':>8s} {'cpu - #1':>9s}")
+    for (label, _, _), c, m in zip(sources, med_cpu, med_wall):
+        print(f"{label:40s} {c:8.2f} {m:8.2f} {c - med_cpu[0]:9.2f}")
+    if args.before:
+        print(f"temporal passes now / at {args.before}: "
+              f"{(med_cpu[1] - med_cpu[0]) / (med_cpu[2] - med_cpu[0]):.2f} (CPU)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
