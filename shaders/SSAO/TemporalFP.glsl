@@ -8,7 +8,12 @@
 //   A = h + (a_t - h) / N,   N = min(N_h + 1, cMaxFrames),
 // so that while N grows (a still camera, no cap reached) A is exactly the
 // mean of the N frames a pixel has seen; at the cap it is an exponential
-// average of weight 1 / cMaxFrames. Writes (A, N, view depth, W): the
+// average of weight 1 / cMaxFrames. Where the history was read between
+// texels (the camera moved) the cap is cMovingFrames (default 4): a
+// bilinear read blurs, and a history kept for 32 frames and read again
+// every frame blurred contact shadows away (a slow orbit of the Cornell box,
+// 0.25 degrees a frame, frames 17-32: 31.43 dB with the cap at 32, 32.04 at
+// 4, 31.41 for one frame alone; docs/ssao.md). Writes (A, N, view depth, W): the
 // history of the next frame (SSAO/Post/Temporal copies it).
 //
 // Ratio of sums (cRatioOfSums 1): a frame's A is a ratio, one slice's
@@ -46,7 +51,7 @@
 // -> weight 0; a zero
 // or NaN stored normal -> the direction to the eye (the plane test then
 // tests depth along the ray); cMaxFrames NaN or < 1 -> 32, clamped to
-// [1, 1e4]; cPlaneTolerance NaN or <= 0 -> 0.01; a_t NaN -> 1, clamped.
+// [1, 1e4]; cMovingFrames NaN or < 1 -> 4, at most cMaxFrames; cPlaneTolerance NaN or <= 0 -> 0.01; a_t NaN -> 1, clamped.
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -56,6 +61,7 @@ uniform sampler2D sHistory;          // last frame's output: (A, N, view depth, 
 uniform mat4 cPreviousFromCurrent;   // this frame's view space -> last frame's
 uniform float cHistoryValid;         // 0: restart every pixel (first frame, cut)
 uniform float cMaxFrames;            // the cap on N, default 32
+uniform float cMovingFrames;         // the cap where the history moved, default 4
 uniform float cPlaneTolerance;       // plane distance allowed, of the depth, default 0.01
 uniform float cRatioOfSums;          // 1: frames weighted by the occlusion's .g (GTAO's open visibility)
 
@@ -103,7 +109,8 @@ void main()
     // last frame's pixel coordinate of q, texel centres at integers
     vec2 at = projectToUv(q) * gViewport - 0.5;
     vec2 near = floor(at + 0.5);
-    at = all(lessThan(abs(at - near), vec2(1.0 / 1024.0))) ? near : at;
+    bool still = all(lessThan(abs(at - near), vec2(1.0 / 1024.0)));
+    at = still ? near : at;
     vec2 base = floor(at);
     vec2 f = at - base;
     reproject = reproject && !any(isnan(at)) && !any(isinf(at))
@@ -121,7 +128,11 @@ void main()
     float hN = kept ? acc.z / acc.x : 0.0;
     float hW = kept ? acc.w / acc.x : wCur;
     float hS = kept ? acc.y / acc.x : cur * wCur;
-    float frames = min(hN + 1.0, cap);
+    // a history read between texels is a bilinear blend of them: read
+    // again every frame it blurs, the more the longer it is kept (on a slow
+    // orbit the mean of 32 frames fell to the single frame's accuracy)
+    float moving = cMovingFrames >= 1.0 ? min(cMovingFrames, cap) : min(4.0, cap);
+    float frames = min(hN + 1.0, still ? cap : moving);
     float S = hS + (cur * wCur - hS) / frames;
     float W = hW + (wCur - hW) / frames;
     float a = saneAO(S / W);

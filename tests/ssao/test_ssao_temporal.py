@@ -120,11 +120,14 @@ def test_first_frame_and_cuts_restart_the_history(res, cornell):
         assert np.array_equal(_ao(g.render(cornell)), first)
 
 
-def test_a_move_keeps_history_where_the_surface_was_seen_and_drops_it_elsewhere(res, cornell):
+@pytest.mark.parametrize("moving_cap", [None, 16.0])
+def test_a_move_keeps_history_where_the_surface_was_seen_and_drops_it_elsewhere(res, cornell,
+                                                                                moving_cap):
     a = cornell.camera
     b = _moved(a, 3.0)            # a fifth of the box's depth: the block uncovers wall
     k = 4
-    with _graph(res, TEMPORAL, keep=(ACCUM, DEPTH)) as g:
+    params = {} if moving_cap is None else {"cMovingFrames": moving_cap}
+    with _graph(res, TEMPORAL, keep=(ACCUM, DEPTH), **params) as g:
         for _ in range(k):
             fa = g.render(cornell, a)
         za = fa.texture(DEPTH, 2)[..., 0].copy()
@@ -133,8 +136,10 @@ def test_a_move_keeps_history_where_the_surface_was_seen_and_drops_it_elsewhere(
         frames = fb.texture(ACCUM)[..., 1]
     seen, unseen = _classify(a, b, za, zb)
     assert seen.sum() > 2000 and unseen.sum() > 30, (seen.sum(), unseen.sum())
-    # the history of every surface last frame saw: k frames, and this one
-    assert np.mean(frames[seen] == k + 1) > 0.99
+    # the history of every surface last frame saw: k frames and this one, up
+    # to the cap where the history moved (cMovingFrames, default 4)
+    expected = min(k + 1, 4.0 if moving_cap is None else moving_cap)
+    assert np.mean(frames[seen] == expected) > 0.99
     # disoccluded (the wall the box uncovers) and entering from off screen: restart
     assert np.mean(frames[unseen] == 1.0) > 0.99
     # and little else restarts (silhouettes' pixels, which neither class holds)
