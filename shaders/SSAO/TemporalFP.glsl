@@ -20,7 +20,7 @@
 // visibility over its open visibility w (GTAO writes w in .g beside it,
 // SSAO/GTAO/OpenWeight), and the mean of such ratios over frames weighs a
 // slice whose open visibility is small as much as a large one: with one
-// slice a frame it converged 2.3 dB under the same slices taken in one
+// slice a frame, 32 frames converged 2.3 dB under 16 slices taken in one
 // frame (Cornell r = 1, docs/ssao.md). So the history keeps the running means
 // S of w A and W of w, blended alike, and A = S / W: over N frames the
 // ratio of the slices' sums. With the option off, or where .g is not a
