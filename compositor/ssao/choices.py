@@ -220,7 +220,10 @@ class SampleChoices:
                 continue
             if name.startswith(POST_PREFIX):
                 tail = name[len(POST_PREFIX):]
-                if name != MODULATE and "/" not in tail:
+                # a filter renders the output; a pass between a technique and
+                # a filter (SSAO/Post/Temporal writes the occlusion back) is none
+                if name != MODULATE and "/" not in tail \
+                        and _renders_output(catalog.compositors[name]):
                     filters.append(tail)
             elif name.startswith(DEBUG_PREFIX):
                 tail = name[len(PREFIX):]
@@ -249,6 +252,13 @@ class SampleChoices:
     def usable(self) -> bool:
         """Whether the scripts hold the sample (a G-buffer, a technique, a filter)."""
         return self.has_gbuffer and bool(self.techniques) and bool(self.filters)
+
+
+def _renders_output(comp: object) -> bool:
+    """Whether a compositor definition may draw to the output: false only for
+    one whose first technique has no output target with passes."""
+    techniques = getattr(comp, "techniques", None) or []
+    return not techniques or any(t.is_output and t.passes for t in techniques[0].targets)
 
 
 def chain_name(technique: str, filter: str, modulate: bool = False,

@@ -88,7 +88,7 @@ def test_ignored_features_fail_unless_asked(tmp_path):
     from compositor.resource_groups import data_root
     res = Resources.from_paths(tmp_path, data_root() / "materials", data_root() / "shaders")
     with pytest.raises(GraphError, match=r"t.compositor:6:9: error: .*unknown compositor_logic "
-                                         r"'MyLogic' \(registered: GaussianBlur, HDR; register "
+                                         r"'MyLogic' \(registered: GaussianBlur, HDR, Temporal; register "
                                          r"it with compositor.logic.register or --logic FILE.py\)"
                                          r".*allow_ignored=True"):
         res.plan(["WithLogic"], (8, 8))

@@ -199,3 +199,9 @@ def test_generic_sliders_for_unknown_uniforms():
     assert (generic_spec("cMine", 5.0).hi, generic_spec("cMine", -2.0).lo) == (20.0, -8.0)
     assert (generic_spec("cMine", 0.0).lo, generic_spec("cMine", 0.0).hi) == (0.0, 1.0)
     assert generic_spec("v", (2.0, 0.0)).hi == 8.0
+
+
+def test_a_pass_that_renders_no_output_is_no_filter(catalog):
+    # SSAO/Post/Temporal writes the chain's occlusion back for the filter after it
+    assert "SSAO/Post/Temporal" in catalog.compositors
+    assert "Temporal" not in SampleChoices.from_catalog(catalog).filters
