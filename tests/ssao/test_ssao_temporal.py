@@ -61,6 +61,21 @@ def test_tile_noise_cycles_through_sixteen_frames(res, cornell):
     assert all(not np.array_equal(frames[k], frames[0]) for k in range(1, 16))
 
 
+def test_the_frame_index_reaches_a_variant_set_param_swaps_in(res, cornell):
+    # cSliceCount is compiled in (a program variant per value): the logic's
+    # cFrameIndex must follow the pass to the new program
+    with _graph(res, PLAIN) as g:
+        g.render(cornell)
+        g.render(cornell)
+        g.set_param("cSliceCount", 1.0)
+        swapped = [_ao(g.render(cornell)) for _ in range(3)]
+    with _graph(res, PLAIN, cSliceCount=1.0) as g:
+        fresh = [_ao(g.render(cornell)) for _ in range(5)]
+    for k in range(3):
+        assert np.array_equal(swapped[k], fresh[k + 2])
+    assert not np.array_equal(swapped[1], swapped[0])
+
+
 def test_still_camera_accumulates_the_mean_of_its_frames(res, cornell):
     n = 6
     with _graph(res, PLAIN) as g:
