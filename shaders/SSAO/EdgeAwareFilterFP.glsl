@@ -60,6 +60,11 @@
 // radius edge (q clamped to 1e6); the centre has weight 1 so the sum
 // never vanishes; a NaN occlusion tap gives 1; output clamped to [0, 1].
 
+// the G-buffer and occlusion read as 2x2 gathers (core from GLSL 4.00)
+#extension GL_ARB_texture_gather : require
+#extension GL_ARB_gpu_shader5 : require
+#define SSAO_GBUFFER_GATHER
+
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
 #include "SSAOBilateral.glsl"
@@ -91,10 +96,10 @@ void main()
     // times the offsets: the weighted least-squares plane a + b x + c y
     float mx = 0.0, my = 0.0, mxx = 0.0, myy = 0.0, mxy = 0.0, ax = 0.0, ay = 0.0;
     float lo = 1.0e30, hi = -1.0e30;
-    // tap (dx, dy) with box weight wb: the plane distance of its point, the
-    // edge weight, and the tap
-#define TAP(dx, dy, wb) { vec2 o = vec2(dx, dy); vec2 uv = uv0 + o * gInvViewport; \
-        float zs = gbufferViewDepth(uv); \
+    // tap (dx, dy): its depth zs, unnormalised normal ns and occlusion a
+    // (from the quads' gathers below); the box weight folds to a constant
+#define TAP(dx, dy, zs, ns, a) { const vec2 o = vec2(dx, dy); \
+        float wb = (abs(o.x) > 1.5 ? 0.5 : 1.0) * (abs(o.y) > 1.5 ? 0.5 : 1.0); \
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
@@ -102,20 +107,41 @@ void main()
         if (useRadius) { float wr = clamp(1.25 - length(viewRay(gl_FragCoord.xy + o) * zs - pc) \
                                           * invQR, 0.0, 1.0); \
             w *= isnan(wr) ? 0.0 : wr; } \
-        if (useNormals) { vec3 ns = gbufferNormal(uv); \
-            float n2 = dot(ns, ns); \
-            float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
-                             0.0, 1.0); \
-            w *= (n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; } \
-        float a = textureLod(sOcclusion, uv, 0.0).r; \
+        if (useNormals) { float n2 = dot(ns, ns); \
+            float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(n2)) * invNTol, 0.0, 1.0); \
+            w *= (n2 > 0.1 && !isnan(wn)) ? wn : 1.0; } \
         sum += w * a; wsum += w; \
         mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
         mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
-#define ROW(dy, wy) TAP(-2.0, dy, 0.5 * wy) TAP(-1.0, dy, wy) TAP(0.0, dy, wy) \
-        TAP(1.0, dy, wy) TAP(2.0, dy, 0.5 * wy)
-    ROW(-2.0, 0.5) ROW(-1.0, 1.0) ROW(0.0, 1.0) ROW(1.0, 1.0) ROW(2.0, 0.5)
-#undef ROW
+    // The 5x5 window as 2x2 quads of texels (x0, y0) .. (x0 + 1, y0 + 1),
+    // each one gather of depth, occlusion and the normal's two channels at
+    // the texels' shared corner: 9 x 4 gathers for 75 fetches, the same
+    // texels (NEAREST, border and clamp addressing as a fetch reads them).
+    // Columns and rows of textureGather's order: (x0, y0 + 1), (x0 + 1,
+    // y0 + 1), (x0 + 1, y0), (x0, y0).
+#define GATHER(x0, y0) vec2 uvq = (gl_FragCoord.xy + vec2(x0 + 0.5, y0 + 0.5)) * gInvViewport; \
+        vec4 z4 = gbufferViewDepthGather(uvq); mat4x3 n4 = gbufferNormalsGather(uvq); \
+        vec4 a4 = textureGather(sOcclusion, uvq);
+#define LL(x0, y0) TAP(x0, y0, z4.w, n4[3], a4.w)
+#define LR(x0, y0) TAP(x0 + 1.0, y0, z4.z, n4[2], a4.z)
+#define UL(x0, y0) TAP(x0, y0 + 1.0, z4.x, n4[0], a4.x)
+#define UR(x0, y0) TAP(x0 + 1.0, y0 + 1.0, z4.y, n4[1], a4.y)
+    // the window's last column and row use half of their quads
+    { GATHER(-2.0, -2.0) LL(-2.0, -2.0) LR(-2.0, -2.0) UL(-2.0, -2.0) UR(-2.0, -2.0) }
+    { GATHER(0.0, -2.0) LL(0.0, -2.0) LR(0.0, -2.0) UL(0.0, -2.0) UR(0.0, -2.0) }
+    { GATHER(2.0, -2.0) LL(2.0, -2.0) UL(2.0, -2.0) }
+    { GATHER(-2.0, 0.0) LL(-2.0, 0.0) LR(-2.0, 0.0) UL(-2.0, 0.0) UR(-2.0, 0.0) }
+    { GATHER(0.0, 0.0) LL(0.0, 0.0) LR(0.0, 0.0) UL(0.0, 0.0) UR(0.0, 0.0) }
+    { GATHER(2.0, 0.0) LL(2.0, 0.0) UL(2.0, 0.0) }
+    { GATHER(-2.0, 2.0) LL(-2.0, 2.0) LR(-2.0, 2.0) }
+    { GATHER(0.0, 2.0) LL(0.0, 2.0) LR(0.0, 2.0) }
+    { GATHER(2.0, 2.0) LL(2.0, 2.0) }
+#undef UR
+#undef UL
+#undef LR
+#undef LL
+#undef GATHER
 #undef TAP
     float ao = validDepth(zc) && wsum > 0.0 ? sum / wsum : centreAO;
     // Gradient correction: where an edge cuts the window, the taps left lie

@@ -39,16 +39,32 @@ vec2 octEncode(vec3 n)
     return n.z >= 0.0 ? e : (1.0 - abs(e.yx)) * octSignNotZero(e);
 }
 
-vec3 octDecode(vec2 e)
+// The point of the octahedron that e (finite or Inf, not NaN) encodes:
+// length in [1/sqrt(3), 1], the normal's direction.
+vec3 octUnfold(vec2 e)
 {
-    bool broken = isnan(e.x) || isnan(e.y);
     e = clamp(e, -1.0, 1.0);
     vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
     // the lower half: a corner folds back over its edge of the diamond
     float t = max(-n.z, 0.0);
     n.xy -= t * octSignNotZero(n.xy);
+    return n;
+}
+
+vec3 octDecode(vec2 e)
+{
+    bool broken = isnan(e.x) || isnan(e.y);
+    vec3 n = octUnfold(e);
     // |n| >= 1/sqrt(3) on the octahedron: no zero to divide by
     return broken ? vec3(0.0) : n * inversesqrt(dot(n, n));
+}
+
+// octDecode before its normalisation (octUnfold), the zero vector for NaN:
+// for a reader that only compares its direction with a unit vector, whose
+// one inversesqrt then serves both (the edge-aware filters).
+vec3 octDecodeUnnormalised(vec2 e)
+{
+    return (isnan(e.x) || isnan(e.y)) ? vec3(0.0) : octUnfold(e);
 }
 
 #endif

@@ -32,6 +32,28 @@ uniform sampler2D sNormalDepth;      // G-buffer surface 0: the octahedron-encod
 // (facingNormal, setupBilateral).
 vec3 gbufferNormal(vec2 uv) { return octDecode(textureLod(sNormalDepth, uv, 0.0).rg); }
 
+// The same normal before its normalisation: its direction, length in
+// [1/sqrt(3), 1], and zero where the stored pair is NaN (octDecodeUnnormalised).
+vec3 gbufferNormalUnnormalised(vec2 uv)
+{
+    return octDecodeUnnormalised(textureLod(sNormalDepth, uv, 0.0).rg);
+}
+
+#ifdef SSAO_GBUFFER_GATHER
+// gbufferNormalUnnormalised of the 2x2 texels around the texel corner uv,
+// in textureGather's order (columns: (x0, y1), (x1, y1), (x1, y0), (x0, y0)):
+// two gathers for four fetches. A reader defines SSAO_GBUFFER_GATHER and
+// enables GL_ARB_texture_gather and GL_ARB_gpu_shader5 (a gather's
+// component: core from GLSL 4.00).
+mat4x3 gbufferNormalsGather(vec2 uv)
+{
+    vec4 ex = textureGather(sNormalDepth, uv, 0);
+    vec4 ey = textureGather(sNormalDepth, uv, 1);
+    return mat4x3(octDecodeUnnormalised(vec2(ex.x, ey.x)), octDecodeUnnormalised(vec2(ex.y, ey.y)),
+                  octDecodeUnnormalised(vec2(ex.z, ey.z)), octDecodeUnnormalised(vec2(ex.w, ey.w)));
+}
+#endif
+
 // ---- the point under the fragment --------------------------------------
 // (a compute shader, SSAO_COMPUTE, has no fragment: it uses the API above)
 #ifndef SSAO_COMPUTE

@@ -14,6 +14,13 @@ uniform sampler2D sDepth;            // G-buffer surface 2: view depth -z, 0 = b
 // the border's 0 off screen on units with border addressing).
 float gbufferViewDepth(vec2 uv) { return textureLod(sDepth, uv, 0.0).r; }
 
+#ifdef SSAO_GBUFFER_GATHER
+// gbufferViewDepth of the 2x2 texels around the texel corner uv, in
+// textureGather's order ((x0, y1), (x1, y1), (x1, y0), (x0, y0)); off
+// screen the border's 0 as a fetch reads it. Needs GL_ARB_texture_gather.
+vec4 gbufferViewDepthGather(vec2 uv) { return textureGather(sDepth, uv); }
+#endif
+
 // The G-buffer's size in texels: a half-resolution pass reads the
 // full-resolution G-buffer, whose texel centres are not its fragments'.
 vec2 gbufferSize() { return vec2(textureSize(sDepth, 0)); }

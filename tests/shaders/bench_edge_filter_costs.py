@@ -55,17 +55,22 @@ from ssao_techniques import (FILTER_DEFAULTS, material_params, material_vector, 
                              run_technique)
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$', re.M)
-_OWN = ("SSAOEdgeAware.glsl", "SSAOBilateral.glsl", "SSAOOctahedral.glsl")
+_OWN = ("SSAOEdgeAware.glsl", "SSAOBilateral.glsl", "SSAOOctahedral.glsl", "SSAOSurface.glsl",
+        "SSAOSurfaceDepth.glsl")
 
 #: ablation -> the (old, new) replacements in the expanded source; every
 #: ``old`` must occur in the shader's text (the tap's macro) for it to run
 ABLATIONS: dict[str, list[tuple[str, str]]] = {
-    "no depth fetch": [("float zs = gbufferViewDepth(uv);", "float zs = 5.0 + uv.x;")],
-    "no occlusion fetch": [("float a = textureLod(sOcclusion, uv, 0.0).r;",
-                            "float a = uv.y;")],
-    "no normal fetch": [("vec3 ns = gbufferNormal(uv);", "vec3 ns = vec3(uv, 0.7);")],
-    "no octahedral decode": [("vec3 ns = gbufferNormal(uv);",
-                              "vec3 ns = vec3(textureLod(sNormalDepth, uv, 0.0).rg, 0.7);")],
+    "no depth fetch": [("float zs = gbufferViewDepth(uv);", "float zs = 5.0 + uv.x;"),
+                       ("vec4 z4 = gbufferViewDepthGather(uvq);", "vec4 z4 = 5.0 + uvq.xyxy;")],
+    "no occlusion fetch": [("float a = textureLod(sOcclusion, uv, 0.0).r;", "float a = uv.y;"),
+                           ("vec4 a4 = textureGather(sOcclusion, uvq);", "vec4 a4 = uvq.yxyx;")],
+    "no normal fetch": [("vec3 ns = gbufferNormal(uv);", "vec3 ns = vec3(uv, 0.7);"),
+                        ("mat4x3 n4 = gbufferNormalsGather(uvq);",
+                         "mat4x3 n4 = mat4x3(uvq.xyx, uvq.yxy, uvq.xxy, uvq.yyx);")],
+    # the decode's arithmetic: the stored pair taken as the normal's x and y
+    "no octahedral decode": [("return octDecode(", "return vec3(0.7, "),
+                             ("octDecodeUnnormalised(vec2(", "vec3(0.7, vec2(")],
     "no plane distance": [("clamp(1.25 - dz * invTol, 0.0, 1.0)", "1.0")],
     "no radius edge": [("if (useRadius)", "if (false)"), ("w *= useRadius ?", "w *= false ?")],
     "no normal edge": [("if (useNormals)", "if (false)"), ("(useNormals && n2", "(false && n2")],
@@ -128,8 +133,14 @@ def source_at(rev: str, file: str) -> str:
                             text)
     now = shader_source(file)
     head = now[:now.index("\n") + 1]
-    defines = "".join(line + "\n" for line in now.splitlines() if line.startswith("#define ")
-                      and line.split()[1] not in text)
+    # the loader's defines: the #define lines right after #version (the
+    # shader's own macros come later and are the revision's)
+    inserted = []
+    for line in now.splitlines()[1:]:
+        if not line.startswith("#define "):
+            break
+        inserted.append(line)
+    defines = "".join(line + "\n" for line in inserted if line.split()[1] not in text)
     return head + defines + text[text.index("\n") + 1:]
 
 
