@@ -71,11 +71,10 @@ void main()
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
-        vec3 ns = gbufferNormal(uv); \
+        vec3 ns = gbufferNormalUnnormalised(uv); \
         float n2 = dot(ns, ns); \
-        float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
-                         0.0, 1.0); \
-        w *= (useNormals && n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; \
+        float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(n2)) * invNTol, 0.0, 1.0); \
+        w *= (useNormals && n2 > 0.1 && !isnan(wn)) ? wn : 1.0; \
         float wr = clamp(1.25 - length(viewRay(gl_FragCoord.xy + o) * zs - pc) * invQR, \
                          0.0, 1.0); \
         w *= useRadius ? (isnan(wr) ? 0.0 : wr) : 1.0; \

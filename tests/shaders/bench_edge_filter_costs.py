@@ -21,7 +21,8 @@ room with a sphere (``bench_gtao_costs.py``'s scene) filtering GTAO 2 x 8
   normal's fetch goes with it);
 - ``no moments``: the gradient fit's sums left out (and the fit);
 - ``no guards``: the taps' NaN selects left out;
-- ``fetch floor``: the three fetches of every tap and a sum of them.
+- ``fetch floor``: the fetches (or the 2D filter's gathers) of every tap
+  and a sum of them.
 
 ``--before REV`` adds the shader (and SSAOEdgeAware.glsl, SSAOBilateral.glsl,
 SSAOOctahedral.glsl) of git revision REV, the other includes as they are now.
@@ -66,10 +67,12 @@ ABLATIONS: dict[str, list[tuple[str, str]]] = {
     "no occlusion fetch": [("float a = textureLod(sOcclusion, uv, 0.0).r;", "float a = uv.y;"),
                            ("vec4 a4 = textureGather(sOcclusion, uvq);", "vec4 a4 = uvq.yxyx;")],
     "no normal fetch": [("vec3 ns = gbufferNormal(uv);", "vec3 ns = vec3(uv, 0.7);"),
+                        ("vec3 ns = gbufferNormalUnnormalised(uv);", "vec3 ns = vec3(uv, 0.7);"),
                         ("mat4x3 n4 = gbufferNormalsGather(uvq);",
                          "mat4x3 n4 = mat4x3(uvq.xyx, uvq.yxy, uvq.xxy, uvq.yyx);")],
     # the decode's arithmetic: the stored pair taken as the normal's x and y
     "no octahedral decode": [("return octDecode(", "return vec3(0.7, "),
+                             ("return octDecodeUnnormalised(", "return vec3(0.7, "),
                              ("octDecodeUnnormalised(vec2(", "vec3(0.7, vec2(")],
     "no plane distance": [("clamp(1.25 - dz * invTol, 0.0, 1.0)", "1.0")],
     "no radius edge": [("if (useRadius)", "if (false)"), ("w *= useRadius ?", "w *= false ?")],
@@ -84,13 +87,15 @@ ABLATIONS: dict[str, list[tuple[str, str]]] = {
                   ("&& !isnan(wn)", ""), ("a = isnan(a) ? 1.0 : a;", ""),
                   ("(isnan(wr) ? 0.0 : wr)", "wr")],
 }
-#: the fetch floor's tap: the three fetches at the tap's uv and a sum of them
-_FLOOR_TAP = """#define TAP(ARGS, wb) { vec2 o = OFFSET; vec2 uv = uv0 + o * gInvViewport; \\
-        float zs = gbufferViewDepth(uv); vec3 ns = gbufferNormal(uv); \\
-        float a = textureLod(sOcclusion, uv, 0.0).r; \\
-        sum += a + 1.0e-9 * (zs + ns.x + ns.y + ns.z); wsum += wb; }
+#: the fetch floor's tap: the fetches of the tap (the 2D filter's come from
+#: its quads' gathers, which stay) and a sum of them
+_FLOOR_TAP = """#define TAP(ARGS) { FETCHES \\
+        sum += a + 1.0e-9 * (zs + ns.x + ns.y + ns.z); wsum += 1.0; }
 """
-_TAP = re.compile(r"^#define TAP\((.*?), wb\)(?:.*\\\n)*.*\n", re.M)
+_FLOOR_FETCHES = ("vec2 o = dir * (t); vec2 uv = uv0 + o * gInvViewport; "
+                  "float zs = gbufferViewDepth(uv); vec3 ns = gbufferNormalUnnormalised(uv); "
+                  "float a = textureLod(sOcclusion, uv, 0.0).r;")
+_TAP = re.compile(r"^#define TAP\((.*?)\) \{(?:.*\\\n)*.*\n", re.M)
 
 
 def ablate(src: str, edits: list[tuple[str, str]]) -> str | None:
@@ -114,8 +119,8 @@ def variants(src: str) -> dict[str, str]:
     m = _TAP.search(src)
     if m:
         args = m.group(1)
-        offset = "vec2(dx, dy)" if args == "dx, dy" else "dir * (t)"
-        floor = _FLOOR_TAP.replace("ARGS", args).replace("OFFSET", offset)
+        fetches = "" if "zs" in args else _FLOOR_FETCHES
+        floor = _FLOOR_TAP.replace("ARGS", args).replace("FETCHES", fetches)
         out["fetch floor"] = src[:m.start()] + floor + src[m.end():]
     return out
 
