@@ -81,10 +81,16 @@ out vec4 fragColour;
 void main()
 {
     setupCamera();
-    vec2 uv0 = gl_FragCoord.xy * gInvViewport;
-    float zc = gbufferViewDepth(uv0);
-    float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
-    vec3 ncRaw = gbufferNormal(uv0);
+    // the centre is texel (0, 0) of the quad gathered at offset (0.5, 0.5):
+    // its values are those the centre's own fetches would read
+    vec2 uvc = (gl_FragCoord.xy + 0.5) * gInvViewport;
+    vec4 zc4 = gbufferViewDepthGather(uvc), ac4 = textureGather(sOcclusion, uvc);
+    mat4x3 nc4 = gbufferNormalsGather(uvc);
+    float zc = zc4.w;
+    float centreAO = ac4.w;
+    // gbufferNormal's unit normal (zero where the stored pair is broken)
+    float mc2 = dot(nc4[3], nc4[3]);
+    vec3 ncRaw = mc2 > 0.0 ? nc4[3] * inversesqrt(mc2) : vec3(0.0);
     setupBilateral(zc, ncRaw);
     EdgeCentre ec = edgeCentre(zc, ncRaw, cNormalTolerance, cRadiusTolerance, cEdgeTolerance);
     vec3 nc = ec.nc, pc = ec.pc;
@@ -132,7 +138,7 @@ void main()
     { GATHER(0.0, -2.0) LL(0.0, -2.0) LR(0.0, -2.0) UL(0.0, -2.0) UR(0.0, -2.0) }
     { GATHER(2.0, -2.0) LL(2.0, -2.0) UL(2.0, -2.0) }
     { GATHER(-2.0, 0.0) LL(-2.0, 0.0) LR(-2.0, 0.0) UL(-2.0, 0.0) UR(-2.0, 0.0) }
-    { GATHER(0.0, 0.0) LL(0.0, 0.0) LR(0.0, 0.0) UL(0.0, 0.0) UR(0.0, 0.0) }
+    { vec4 z4 = zc4, a4 = ac4; mat4x3 n4 = nc4; LL(0.0, 0.0) LR(0.0, 0.0) UL(0.0, 0.0) UR(0.0, 0.0) }
     { GATHER(2.0, 0.0) LL(2.0, 0.0) UL(2.0, 0.0) }
     { GATHER(-2.0, 2.0) LL(-2.0, 2.0) LR(-2.0, 2.0) }
     { GATHER(0.0, 2.0) LL(0.0, 2.0) LR(0.0, 2.0) }
