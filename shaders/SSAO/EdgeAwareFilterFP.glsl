@@ -96,11 +96,11 @@ void main()
     vec3 nc = ec.nc, pc = ec.pc;
     bool useNormals = ec.useNormals, useRadius = ec.useRadius;
     float invNTol = ec.invNTol, invQR = ec.invQR, invTol = ec.invTol;
-    float sum = 0.0;
-    float wsum = 0.0;
     // first and second moments of the taps' offsets, and of the occlusion
     // times the offsets: the weighted least-squares plane a + b x + c y
-    float mx = 0.0, my = 0.0, mxx = 0.0, myy = 0.0, mxy = 0.0, ax = 0.0, ay = 0.0;
+    // (from per-column and per-row sums of w and w a: the offsets are constants)
+    float mxy = 0.0;
+    float cw[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0), cwa[5] = cw, rw[5] = cw, rwa[5] = cw;
     float lo = 1.0e30, hi = -1.0e30;
     // tap (dx, dy): its depth zs, unnormalised normal ns and occlusion a
     // (from the quads' gathers below); the box weight folds to a constant
@@ -116,9 +116,9 @@ void main()
         if (useNormals) { float n2 = dot(ns, ns); \
             float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(n2)) * invNTol, 0.0, 1.0); \
             w *= (n2 > 0.1 && !isnan(wn)) ? wn : 1.0; } \
-        sum += w * a; wsum += w; \
-        mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
-        mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \
+        float wa = w * a; \
+        cw[int(dx) + 2] += w; cwa[int(dx) + 2] += wa; rw[int(dy) + 2] += w; rwa[int(dy) + 2] += wa; \
+        mxy += w * o.x * o.y; \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
     // The 5x5 window as 2x2 quads of texels (x0, y0) .. (x0 + 1, y0 + 1),
     // each one gather of depth, occlusion and the normal's two channels at
@@ -149,6 +149,12 @@ void main()
 #undef LL
 #undef GATHER
 #undef TAP
+    float wsum = cw[0] + cw[1] + cw[2] + cw[3] + cw[4];
+    float sum = cwa[0] + cwa[1] + cwa[2] + cwa[3] + cwa[4];
+    float mx = (cw[3] - cw[1]) + 2.0 * (cw[4] - cw[0]), mxx = (cw[1] + cw[3]) + 4.0 * (cw[0] + cw[4]);
+    float my = (rw[3] - rw[1]) + 2.0 * (rw[4] - rw[0]), myy = (rw[1] + rw[3]) + 4.0 * (rw[0] + rw[4]);
+    float ax = (cwa[3] - cwa[1]) + 2.0 * (cwa[4] - cwa[0]);
+    float ay = (rwa[3] - rwa[1]) + 2.0 * (rwa[4] - rwa[0]);
     float ao = validDepth(zc) && wsum > 0.0 ? sum / wsum : centreAO;
     // Gradient correction: where an edge cuts the window, the taps left lie
     // on one side of the centre, and their mean is the occlusion some way
