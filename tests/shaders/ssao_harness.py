@@ -195,11 +195,14 @@ class ShaderRunner:
         """The linked program of ``shaders/SSAO/<fragment>`` (cached).
 
         ``vertex`` is a file of shaders/SSAO/ (default: the quad stand-in).
+        A ``fragment`` of several lines is a tiny test shader's text (its
+        includes expanded, no defines).
         """
         key = (fragment, tuple(sorted((defines or {}).items())), vertex)
         prog = self._programs.get(key)
         if prog is None:
-            fs = shader_source(fragment, defines)
+            fs = expand_includes(fragment) if "\n" in fragment else \
+                shader_source(fragment, defines)
             vs = QUAD_VS if vertex is None else shader_source(vertex, defines)
             try:
                 prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)

@@ -196,3 +196,56 @@ def test_the_frozen_inputs_hold_what_the_filters_guard(runner):
     # the filter's output is a number everywhere, the NaN taps' pixels 1
     out = filter_2d(runner, data)
     assert np.all(np.isfinite(out))
+
+
+#: A probe of the decode API's gathers: 1 where a gather at the corner
+#: gl_FragCoord + 0.5 (the texels (0, 0) .. (1, 1) from the fragment's) reads
+#: another value than the fetch of the texel its order names (NaN = NaN),
+#: 0 where all four agree; ORDER is the order the probe expects.
+GATHER_PROBE = """
+#version 330 core
+#extension GL_ARB_texture_gather : require
+#extension GL_ARB_gpu_shader5 : require
+#define SSAO_GBUFFER_GATHER
+#include "SSAOCommon.glsl"
+#include "SSAOSurface.glsl"
+out vec4 fragColour;
+bool same(float a, float b) { return a == b || (isnan(a) && isnan(b)); }
+void main()
+{
+    setupCamera();
+    vec2 uvq = (gl_FragCoord.xy + 0.5) * gInvViewport;
+    vec4 z4 = gbufferViewDepthGather(uvq);
+    mat4x3 n4 = gbufferNormalsGather(uvq);
+    const vec2 ORDER[4] = vec2[4](ORDER_LIST);
+    float bad = 0.0;
+    for (int i = 0; i < 4; ++i) {
+        vec2 uv = (gl_FragCoord.xy + ORDER[i]) * gInvViewport;
+        vec3 n = gbufferNormalUnnormalised(uv);
+        bool ok = same(z4[i], gbufferViewDepth(uv)) && same(n4[i].x, n.x) && same(n4[i].y, n.y)
+                  && same(n4[i].z, n.z);
+        bad = ok ? bad : 1.0;
+    }
+    fragColour = vec4(bad, 0.0, 0.0, 1.0);
+}
+"""
+#: textureGather's order: (x0, y1), (x1, y1), (x1, y0), (x0, y0)
+GATHER_ORDER = "vec2(0.0, 1.0), vec2(1.0, 1.0), vec2(1.0, 0.0), vec2(0.0, 0.0)"
+
+
+def test_the_gathers_read_the_texels_the_fetches_read(runner):
+    """In textureGather's order, on the broken room (NaN, Inf, zero depths
+    and normals) and at the border, where the quad's far texels are off
+    screen (the depth's border 0, the normal's clamp); the probe itself
+    fails on the order turned by one."""
+    data = _inputs(runner, "broken")
+    h, w = data["depth"].shape
+    cam = {k[4:]: (tuple(float(x) for x in v.reshape(-1)) if v.ndim else float(v))
+           for k, v in data.items() if k.startswith("cam_")}
+    tex = {"sNormalDepth": Texture(data["normal"], address="clamp"),
+           "sDepth": depth_texture(data["depth"])}
+    good = runner.run(GATHER_PROBE.replace("ORDER_LIST", GATHER_ORDER), (w, h), tex, cam)
+    np.testing.assert_array_equal(good[..., 0], 0.0)
+    turned = "vec2(0.0, 0.0), vec2(0.0, 1.0), vec2(1.0, 1.0), vec2(1.0, 0.0)"
+    wrong = runner.run(GATHER_PROBE.replace("ORDER_LIST", turned), (w, h), tex, cam)
+    assert wrong[..., 0].mean() > 0.5

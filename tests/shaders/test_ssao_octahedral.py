@@ -150,3 +150,35 @@ def test_half_float_surface_error_bound(gl_ctx, target):
     assert err.max() < 2.1e-3, err.max()
     assert err.mean() < 7e-4, err.mean()
     np.testing.assert_allclose(np.linalg.norm(got, axis=-1), 1.0, atol=3e-7)
+
+
+UNNORMALISED_FS = """
+#version 330 core
+#include "SSAOOctahedral.glsl"
+uniform sampler2D sIn;
+out vec4 fragColour;
+void main() {
+    vec3 m = octDecodeUnnormalised(texelFetch(sIn, ivec2(gl_FragCoord.xy), 0).xy);
+    fragColour = vec4(m, dot(m, m));
+}
+"""
+
+
+def test_the_unnormalised_decode_is_the_decode_before_its_normalisation(gl_ctx):
+    """The edge-aware filters compare octDecodeUnnormalised's point with a
+    unit normal and normalise once: its direction must be octDecode's, its
+    length within the octahedron's [1/sqrt(3), 1], and NaN the zero vector
+    (the broken normal the filters' guard turns into no normal edge)."""
+    nan, inf = np.nan, np.inf
+    pairs = np.array([(0, 0), (1, 1), (-1, 1), (1, 0), (0.5, 0.5), (-0.3, 0.7), (1e-7, 1.0),
+                      (1.5, -2.0), (inf, 0.0), (-inf, inf)]
+                     + [tuple(v) for v in np.random.default_rng(5).uniform(-1, 1, (300, 2))],
+                     dtype=np.float32)
+    got = _run(gl_ctx, UNNORMALISED_FS, pairs)
+    m, m2 = got[:, :3], got[:, 3]
+    assert np.all(m2 >= 1.0 / 3.0 - 1e-6) and np.all(m2 <= 1.0 + 1e-6)
+    unit = _run(gl_ctx, DECODE_FS, pairs)[:, :3]
+    np.testing.assert_allclose(m / np.sqrt(m2)[:, None], unit, atol=3e-7)
+    broken = _run(gl_ctx, UNNORMALISED_FS,
+                  np.array([(nan, 0), (0, nan), (nan, nan), (nan, inf)], np.float32))
+    np.testing.assert_array_equal(broken, 0.0)
