@@ -80,6 +80,10 @@ ABLATIONS: dict[str, list[tuple[str, str]]] = {
     "no moments": [("mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; "
                     "\\\n        mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y;", ""),
                    ("if (gc > 0.0 && validDepth(zc) && wsum > 0.0)", "if (false)"),
+                   # the column and row sums: only the mean's kept
+                   ("cw[int(dx) + 2] += w; cwa[int(dx) + 2] += wa; rw[int(dy) + 2] += w; "
+                    "rwa[int(dy) + 2] += wa;", "cw[2] += w; cwa[2] += wa;"),
+                   ("mxy += w * o.x * o.y;", ""),
                    # the separable form's
                    ("mx += w * (t); mxx += w * (t) * (t); ax += w * a * (t);", ""),
                    ("ao = fits ?", "ao = false ?")],
@@ -121,6 +125,9 @@ def variants(src: str) -> dict[str, str]:
         args = m.group(1)
         fetches = "" if "zs" in args else _FLOOR_FETCHES
         floor = _FLOOR_TAP.replace("ARGS", args).replace("FETCHES", fetches)
+        if "cw[int(dx) + 2]" in src:
+            # the 2D filter's sums are its column sums
+            floor = floor.replace("wsum += ", "cw[2] += ").replace(" sum += ", " cwa[2] += ")
         out["fetch floor"] = src[:m.start()] + floor + src[m.end():]
     return out
 
