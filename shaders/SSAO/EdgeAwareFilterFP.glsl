@@ -32,7 +32,7 @@
 // 31.58); with the correction it is better everywhere measured: GTAO 2x8
 // against the reference (400x300, 256 rays) on the Cornell box +0.81,
 // +0.65, +0.16 dB at r = 0.5, 1, 2 and on the nave +0.59, +0.65, +0.40;
-// t from 0.05 to 0.2 within 0.02 dB. 25 more fetches (the taps' normals).
+// t from 0.05 to 0.2 within 0.02 dB. The taps' normals are read as well.
 //
 // cRadiusTolerance q (beyond XeGTAO; 0 = off, the material's 0.5): an edge
 // where the tap's surface point lies far from the centre's in world
@@ -52,6 +52,25 @@
 // (400x300, 256 rays; tools/ao_gap_points.py, README issue 13): GTAO 8x16
 // on the Cornell box +1.19, +0.26, -0.04 dB at r = 0.5, 1, 2 and on the
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
+//
+// Speed (llvmpipe; tests/shaders/bench_edge_filter_costs.py, CPU time,
+// 400x300, GTAO 2x8): the pass 0.70x its time as 75 fetches a pixel
+// (12.0 against 17.2 ms), at the same picture (tests/shaders/
+// test_ssao_edge_filter_golden.py: every pixel within 1e-6 of it; 7.7e-7
+// measured, float sums in another order). The window is read as 9 quads
+// of 2x2 texels, each one gather of depth, occlusion and the normal's two
+// channels (36 gathers; a gather of 4 used texels costs less than 2
+// fetches here), the centre's values from its quad; the stored normals
+// are compared unnormalised, with one inversesqrt where the decode and the
+// edge took one each (the decode's point has length 1/sqrt(3) to 1, never
+// 0, so the broken normal is still told by its length); the fit's moments
+// come from per-column and per-row sums of w and w a (the offsets are
+// constants). What it costs now, by ablation: the gathers and their decode
+// 0.70 of the pass, the normal edge (its gathers included) 0.39, the fit's
+// sums 0.08, the radius edge 0.07, the plane distance 0.03, the NaN guards
+// nothing measurable. Measured and not kept: the radius edge from
+// (z_s - z_c) r_c + z_s (o g, 0), which is shorter and more exact, moved
+// pixels by more than 1e-6 (a grazing wall at r = 0.5) for no time.
 //
 // Guards: background centre -> its own occlusion; background, NaN or Inf
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre

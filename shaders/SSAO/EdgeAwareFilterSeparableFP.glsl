@@ -1,9 +1,11 @@
 #version 330 core
 // SSAO/Post/EdgeAwareFilterSeparable_fp: EdgeAwareFilterFP.glsl's filter as
 // two 1D passes (cDirection (1, 0), then (0, 1)), for its cost: the 2D
-// filter reads 25 taps x (depth, RGBA32F normal, occlusion) = 75 fetches a
-// pixel, about 12 ms of GTAO's 39 ms frame (CPU time, Cornell 400x300); two
-// passes of 5 taps read 30 and write one float more.
+// filter read 25 taps x (depth, RGBA32F normal, occlusion) = 75 fetches a
+// pixel, about 12 ms of GTAO's 39 ms frame (CPU time, Cornell 400x300; it
+// reads 36 gathers now, see its header); two passes of 5 taps read 30 and
+// write one float more. A row has no 2x2 quads to gather (a gather of 2
+// used texels is dearer than a fetch of each), so the taps are fetched.
 //
 // What it computes, per pass: the 5 taps along cDirection with box weights
 // (1/2, 1, 1, 1, 1/2) -- the two passes' product is the 2D filter's 5x5
@@ -25,6 +27,11 @@
 // (full weight in both forms) the two are equal; where the window spans a
 // large share of r -- walls at a grazing angle -- a diagonal tap's weight
 // is the product of two 1D radius tests, not its own distance's.
+//
+// Speed: the stored normals are compared unnormalised, with one
+// inversesqrt for the decode's and the edge's two (as the 2D filter):
+// the pass 0.89x its time before, pixels within 1e-6
+// (tests/shaders/bench_edge_filter_costs.py --separable, CPU time).
 //
 // Guards: as EdgeAwareFilterFP.glsl: background centre -> its own
 // occlusion; background, NaN or Inf taps and taps off screen (border 0)
