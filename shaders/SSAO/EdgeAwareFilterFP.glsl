@@ -54,23 +54,25 @@
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
 // Speed (llvmpipe; tests/shaders/bench_edge_filter_costs.py, CPU time,
-// 400x300, GTAO 2x8): the pass 0.70x its time as 75 fetches a pixel
-// (12.0 against 17.2 ms), at the same picture (tests/shaders/
-// test_ssao_edge_filter_golden.py: every pixel within 1e-6 of it; 7.7e-7
-// measured, float sums in another order). The window is read as 9 quads
-// of 2x2 texels, each one gather of depth, occlusion and the normal's two
-// channels (36 gathers; a gather of 4 used texels costs less than 2
-// fetches here), the centre's values from its quad; the stored normals
-// are compared unnormalised, with one inversesqrt where the decode and the
-// edge took one each (the decode's point has length 1/sqrt(3) to 1, never
-// 0, so the broken normal is still told by its length); the fit's moments
-// come from per-column and per-row sums of w and w a (the offsets are
-// constants). What it costs now, by ablation: the gathers and their decode
+// 400x300, GTAO 2x8): the pass about 0.72x its time as 75 fetches a pixel,
+// at the same picture (tests/shaders/test_ssao_edge_filter_golden.py: every
+// pixel within 1e-6 of it; up to 9.5e-7 measured on the nave, through the
+// gradient fit's rounding). The window is read as 9 quads of 2x2 texels,
+// each one gather of depth, occlusion and the normal's two channels (36
+// gathers; a gather of 4 used texels costs less than 2 fetches here), the
+// centre's values from its quad; the stored normals are compared
+// unnormalised, with one inversesqrt where the decode and the edge took one
+// each (the decode's point has length 1/sqrt(3) to 1, never 0, so the
+// broken normal is still told by its length). On a target of another size
+// than the G-buffer's the taps' texels are not neighbours: there the
+// G-buffer is fetched (SSAO_EDGE_FILTER_FETCH, SSAO/Post/EdgeAwareFilter/
+// AnySize). What it costs now, by ablation: the gathers and their decode
 // 0.70 of the pass, the normal edge (its gathers included) 0.39, the fit's
 // sums 0.08, the radius edge 0.07, the plane distance 0.03, the NaN guards
 // nothing measurable. Measured and not kept: the radius edge from
-// (z_s - z_c) r_c + z_s (o g, 0), which is shorter and more exact, moved
-// pixels by more than 1e-6 (a grazing wall at r = 0.5) for no time.
+// (z_s - z_c) r_c + z_s (o g, 0), shorter and more exact, moved pixels by
+// more than 1e-6 (a grazing wall at r = 0.5) for no time; the fit's moments
+// from per-column and per-row sums (0.97x) moved a nave pixel by 1.01e-6.
 //
 // Guards: background centre -> its own occlusion; background, NaN or Inf
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre
@@ -83,6 +85,12 @@
 #extension GL_ARB_texture_gather : require
 #extension GL_ARB_gpu_shader5 : require
 #define SSAO_GBUFFER_GATHER
+// 1: the G-buffer's taps fetched, not gathered, for a target of another size
+// than the G-buffer's (SSAO/Post/EdgeAwareFilter/AnySize, at half resolution),
+// where a tap's texel and its neighbour's are not neighbours
+#ifndef SSAO_EDGE_FILTER_FETCH
+#define SSAO_EDGE_FILTER_FETCH 0
+#endif
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -100,11 +108,36 @@ out vec4 fragColour;
 void main()
 {
     setupCamera();
-    // the centre is texel (0, 0) of the quad gathered at offset (0.5, 0.5):
-    // its values are those the centre's own fetches would read
-    vec2 uvc = (gl_FragCoord.xy + 0.5) * gInvViewport;
-    vec4 zc4 = gbufferViewDepthGather(uvc), ac4 = textureGather(sOcclusion, uvc);
-    mat4x3 nc4 = gbufferNormalsGather(uvc);
+    // The 5x5 window as 2x2 quads of texels (x0, y0) .. (x0 + 1, y0 + 1),
+    // each one gather of depth, occlusion and the normal's two channels at
+    // the texels' shared corner: 9 x 4 gathers for 75 fetches, the same
+    // texels (NEAREST, border and clamp addressing as a fetch reads them).
+    // Components in textureGather's order: (x0, y0 + 1), (x0 + 1, y0 + 1),
+    // (x0 + 1, y0), (x0, y0). The fetching form reads the G-buffer's texels
+    // at the taps' own uv, as the filter did before its gathers.
+    vec2 uv0 = gl_FragCoord.xy * gInvViewport;
+    // the corner of the quad's texels
+#define CORNER(x0, y0) ((gl_FragCoord.xy + vec2(x0 + 0.5, y0 + 0.5)) * gInvViewport)
+#if SSAO_EDGE_FILTER_FETCH
+#define GBUFFER_QUAD(x0, y0, z4, n4) vec4 z4; mat4x3 n4; { \
+        vec2 t00 = uv0 + vec2(x0, y0) * gInvViewport; \
+        vec2 t10 = uv0 + vec2(x0 + 1.0, y0) * gInvViewport; \
+        vec2 t01 = uv0 + vec2(x0, y0 + 1.0) * gInvViewport; \
+        vec2 t11 = uv0 + vec2(x0 + 1.0, y0 + 1.0) * gInvViewport; \
+        z4 = vec4(gbufferViewDepth(t01), gbufferViewDepth(t11), gbufferViewDepth(t10), \
+                  gbufferViewDepth(t00)); \
+        n4 = mat4x3(gbufferNormalUnnormalised(t01), gbufferNormalUnnormalised(t11), \
+                    gbufferNormalUnnormalised(t10), gbufferNormalUnnormalised(t00)); }
+#else
+#define GBUFFER_QUAD(x0, y0, z4, n4) vec4 z4 = gbufferViewDepthGather(CORNER(x0, y0)); \
+        mat4x3 n4 = gbufferNormalsGather(CORNER(x0, y0));
+#endif
+#define GATHER(x0, y0) GBUFFER_QUAD(x0, y0, z4, n4) \
+        vec4 a4 = textureGather(sOcclusion, CORNER(x0, y0));
+    // the centre is texel (0, 0) of the quad at offset (0, 0): its values
+    // are those the centre's own fetches would read
+    GBUFFER_QUAD(0.0, 0.0, zc4, nc4)
+    vec4 ac4 = textureGather(sOcclusion, CORNER(0.0, 0.0));
     float zc = zc4.w;
     float centreAO = ac4.w;
     // gbufferNormal's unit normal (zero where the stored pair is broken)
@@ -115,11 +148,11 @@ void main()
     vec3 nc = ec.nc, pc = ec.pc;
     bool useNormals = ec.useNormals, useRadius = ec.useRadius;
     float invNTol = ec.invNTol, invQR = ec.invQR, invTol = ec.invTol;
+    float sum = 0.0;
+    float wsum = 0.0;
     // first and second moments of the taps' offsets, and of the occlusion
     // times the offsets: the weighted least-squares plane a + b x + c y
-    // (from per-column and per-row sums of w and w a: the offsets are constants)
-    float mxy = 0.0;
-    float cw[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0), cwa[5] = cw, rw[5] = cw, rwa[5] = cw;
+    float mx = 0.0, my = 0.0, mxx = 0.0, myy = 0.0, mxy = 0.0, ax = 0.0, ay = 0.0;
     float lo = 1.0e30, hi = -1.0e30;
     // tap (dx, dy): its depth zs, unnormalised normal ns and occlusion a
     // (from the quads' gathers below); the box weight folds to a constant
@@ -135,19 +168,10 @@ void main()
         if (useNormals) { float n2 = dot(ns, ns); \
             float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(n2)) * invNTol, 0.0, 1.0); \
             w *= (n2 > 0.1 && !isnan(wn)) ? wn : 1.0; } \
-        float wa = w * a; \
-        cw[int(dx) + 2] += w; cwa[int(dx) + 2] += wa; rw[int(dy) + 2] += w; rwa[int(dy) + 2] += wa; \
-        mxy += w * o.x * o.y; \
+        sum += w * a; wsum += w; \
+        mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
+        mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
-    // The 5x5 window as 2x2 quads of texels (x0, y0) .. (x0 + 1, y0 + 1),
-    // each one gather of depth, occlusion and the normal's two channels at
-    // the texels' shared corner: 9 x 4 gathers for 75 fetches, the same
-    // texels (NEAREST, border and clamp addressing as a fetch reads them).
-    // Columns and rows of textureGather's order: (x0, y0 + 1), (x0 + 1,
-    // y0 + 1), (x0 + 1, y0), (x0, y0).
-#define GATHER(x0, y0) vec2 uvq = (gl_FragCoord.xy + vec2(x0 + 0.5, y0 + 0.5)) * gInvViewport; \
-        vec4 z4 = gbufferViewDepthGather(uvq); mat4x3 n4 = gbufferNormalsGather(uvq); \
-        vec4 a4 = textureGather(sOcclusion, uvq);
 #define LL(x0, y0) TAP(x0, y0, z4.w, n4[3], a4.w)
 #define LR(x0, y0) TAP(x0 + 1.0, y0, z4.z, n4[2], a4.z)
 #define UL(x0, y0) TAP(x0, y0 + 1.0, z4.x, n4[0], a4.x)
@@ -167,13 +191,9 @@ void main()
 #undef LR
 #undef LL
 #undef GATHER
+#undef GBUFFER_QUAD
+#undef CORNER
 #undef TAP
-    float wsum = cw[0] + cw[1] + cw[2] + cw[3] + cw[4];
-    float sum = cwa[0] + cwa[1] + cwa[2] + cwa[3] + cwa[4];
-    float mx = (cw[3] - cw[1]) + 2.0 * (cw[4] - cw[0]), mxx = (cw[1] + cw[3]) + 4.0 * (cw[0] + cw[4]);
-    float my = (rw[3] - rw[1]) + 2.0 * (rw[4] - rw[0]), myy = (rw[1] + rw[3]) + 4.0 * (rw[0] + rw[4]);
-    float ax = (cwa[3] - cwa[1]) + 2.0 * (cwa[4] - cwa[0]);
-    float ay = (rwa[3] - rwa[1]) + 2.0 * (rwa[4] - rwa[0]);
     float ao = validDepth(zc) && wsum > 0.0 ? sum / wsum : centreAO;
     // Gradient correction: where an edge cuts the window, the taps left lie
     // on one side of the centre, and their mean is the occlusion some way

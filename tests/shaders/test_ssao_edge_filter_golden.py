@@ -10,7 +10,7 @@ branch's march, a new output channel) does not read as a change of the
 filter: the cases are GTAO 2 x 8 (shared sequence) on the scenes of the GTAO
 tests (the corner, the room with a sphere), a ramp and the 4x4 pattern on a
 slanted wall cut by a board, the Cornell box through the executor at
-r = 0.5, 1, 2, and a room whose inputs carry every broken value the filters
+r = 0.5, 1, 2 and the nave at r = 1, 2, and a room whose inputs carry every broken value the filters
 guard (NaN, Inf and zero depth, NaN normal pairs, NaN and Inf occlusion).
 The goldens were written by the filters of 3f5a39b (before the rewrite);
 1e-6 is the bound the rewrite was held to (float32 rounding of the same
@@ -97,7 +97,7 @@ def _broken(runner):
     return data
 
 
-def _cornell(r: float):
+def _sample(name: str, r: float):
     def make(runner):
         from compositor.api import Resources
         from compositor.gl.context import shared_context
@@ -107,7 +107,7 @@ def _cornell(r: float):
         sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "ssao"))
         from ssao_run import GBUFFER, render as render_chain
 
-        scene = load_sample("cornell")
+        scene = load_sample(name)
         res = Resources.from_cfg(context=shared_context())
         try:
             size = (200, 150)
@@ -128,7 +128,9 @@ def _cornell(r: float):
 CASES = {
     "corner": _corner, "room_r05": _room_sphere(0.5), "room_r1": _room_sphere(1.0),
     "slanted_ramp": _slanted(False), "slanted_pattern": _slanted(True), "broken": _broken,
-    "cornell_r05": _cornell(0.5), "cornell_r1": _cornell(1.0), "cornell_r2": _cornell(2.0),
+    "cornell_r05": _sample("cornell", 0.5), "cornell_r1": _sample("cornell", 1.0),
+    "cornell_r2": _sample("cornell", 2.0), "nave_r1": _sample("nave", 1.0),
+    "nave_r2": _sample("nave", 2.0),
 }
 
 
@@ -144,20 +146,25 @@ def _inputs(runner, case: str) -> dict[str, np.ndarray]:
         return {k: data[k] for k in data.files}
 
 
-def _run(runner, shader: str, data: dict, occlusion: np.ndarray, params: dict) -> np.ndarray:
-    h, w = data["depth"].shape
+def _run(runner, shader: str, data: dict, occlusion: np.ndarray, params: dict,
+         defines: dict | None = None) -> np.ndarray:
+    """The filter over the occlusion's size (the G-buffer's, or half of it)."""
+    h, w = occlusion.shape
     cam = {k[4:]: (tuple(float(x) for x in v.reshape(-1)) if v.ndim else float(v))
            for k, v in data.items() if k.startswith("cam_")}
+    cam["cViewportSize"] = (float(w), float(h), 1.0 / w, 1.0 / h)
     tex = {"sOcclusion": Texture(np.ascontiguousarray(occlusion), address="clamp"),
            "sNormalDepth": Texture(data["normal"], address="clamp"),
            "sDepth": depth_texture(data["depth"])}
-    return runner.run(shader, (w, h), tex, {**cam, **params})[..., 0]
+    return runner.run(shader, (w, h), tex, {**cam, **params}, defines)[..., 0]
 
 
-def filter_2d(runner, data: dict, **options) -> np.ndarray:
+def filter_2d(runner, data: dict, occlusion: np.ndarray | None = None,
+              defines: dict | None = None, **options) -> np.ndarray:
     params = {**FILTER_DEFAULTS["EdgeAwareFilter"],
               "cSampleLengthWorldSpace": float(data["radius"]), **options}
-    return _run(runner, "EdgeAwareFilterFP.glsl", data, data["occlusion"], params)
+    occ = data["occlusion"] if occlusion is None else occlusion
+    return _run(runner, "EdgeAwareFilterFP.glsl", data, occ, params, defines)
 
 
 def filter_separable(runner, data: dict, **options) -> np.ndarray:
@@ -175,6 +182,24 @@ def test_the_2d_filter_keeps_its_picture(runner, golden_image, case, options):
     out = filter_2d(runner, _inputs(runner, case), **OPTIONS[options])
     assert np.all(np.isfinite(out)) and out.min() >= 0.0 and out.max() <= 1.0
     golden_image.check(out, max_error=1e-6)
+
+
+@pytest.mark.parametrize("case", ["cornell_r1", "cornell_r05", "nave_r1", "broken"])
+def test_the_2d_filter_keeps_its_picture_at_half_resolution(runner, golden_image, case):
+    """SSAO/HalfResFiltered/<T> runs the filter on a half-resolution target
+    over the full-resolution G-buffer (SSAO/Post/EdgeAwareFilter/AnySize):
+    there a tap's G-buffer texel and its neighbour's are two texels apart,
+    which a 2x2 gather does not read, so that variant fetches them
+    (SSAO_EDGE_FILTER_FETCH) and keeps the picture; the gathering form would
+    not (it differs there by far more than rounding)."""
+    data = _inputs(runner, case)
+    half = np.ascontiguousarray(data["occlusion"][::2, ::2])
+    out = filter_2d(runner, data, occlusion=half, defines={"SSAO_EDGE_FILTER_FETCH": 1})
+    assert out.shape == half.shape
+    assert np.all(np.isfinite(out)) and out.min() >= 0.0 and out.max() <= 1.0
+    golden_image.check(out, max_error=1e-6)
+    gathered = filter_2d(runner, data, occlusion=half)
+    assert np.abs(gathered - out).max() > 1e-3
 
 
 @pytest.mark.parametrize("options", ["default", "xegtao"])
@@ -249,3 +274,24 @@ def test_the_gathers_read_the_texels_the_fetches_read(runner):
     turned = "vec2(0.0, 0.0), vec2(0.0, 1.0), vec2(1.0, 1.0), vec2(1.0, 0.0)"
     wrong = runner.run(GATHER_PROBE.replace("ORDER_LIST", turned), (w, h), tex, cam)
     assert wrong[..., 0].mean() > 0.5
+
+
+def test_the_any_size_variant_is_the_filter_with_fetches():
+    """SSAO/Post/EdgeAwareFilter/AnySize (SSAO/HalfResFiltered/<T>'s filter)
+    is SSAO/Post/EdgeAwareFilter's shader, parameters and units, its
+    G-buffer taps fetched; the half-resolution chains use it."""
+    from ssao_techniques import _library
+
+    lib = _library()
+    assert material_params("SSAO/Post/EdgeAwareFilter/AnySize") == \
+        material_params("SSAO/Post/EdgeAwareFilter")
+    full, any_size = (lib.materials[m].techniques[0].passes[0] for m in
+                      ("SSAO/Post/EdgeAwareFilter", "SSAO/Post/EdgeAwareFilter/AnySize"))
+    assert [t.name for t in any_size.texture_units] == [t.name for t in full.texture_units]
+    prog = lib.programs[any_size.programs["fragment"].name]
+    assert prog.source == lib.programs[full.programs["fragment"].name].source
+    assert dict(prog.defines).get("SSAO_EDGE_FILTER_FETCH") == "1", prog.defines
+    compositor = (Path(__file__).resolve().parents[2] / "materials" / "SSAO" /
+                  "HalfResSlices.compositor").read_text()
+    assert "material SSAO/Post/EdgeAwareFilter/AnySize" in compositor
+    assert "material SSAO/Post/EdgeAwareFilter\n" not in compositor
