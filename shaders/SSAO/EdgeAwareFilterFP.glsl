@@ -54,7 +54,7 @@
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
 // Speed (llvmpipe; tests/shaders/bench_edge_filter_costs.py, CPU time,
-// 400x300, GTAO 2x8): the pass about 0.72x its time as 75 fetches a pixel,
+// 400x300, GTAO 2x8): the pass 0.71x its time as 75 fetches a pixel,
 // at the same picture (tests/shaders/test_ssao_edge_filter_golden.py: every
 // pixel within 1e-6 of it; up to 9.5e-7 measured on the nave, through the
 // gradient fit's rounding). The window is read as 9 quads of 2x2 texels,
@@ -66,10 +66,11 @@
 // broken normal is still told by its length). On a target of another size
 // than the G-buffer's the taps' texels are not neighbours: there the
 // G-buffer is fetched (SSAO_EDGE_FILTER_FETCH, SSAO/Post/EdgeAwareFilter/
-// AnySize). What it costs now, by ablation: the gathers and their decode
-// 0.70 of the pass, the normal edge (its gathers included) 0.39, the fit's
-// sums 0.08, the radius edge 0.07, the plane distance 0.03, the NaN guards
-// nothing measurable. Measured and not kept: the radius edge from
+// AnySize). What it costs now, by ablation: the centre, setup and write
+// 0.16 of the pass, the taps' gathers and decode 0.53 (the normal's 0.38:
+// nearly all the normal edge's cost), the fit's sums and range 0.11, the
+// radius edge 0.07, the plane distance 0.04, the NaN guards nothing
+// measurable. Measured and not kept: the radius edge from
 // (z_s - z_c) r_c + z_s (o g, 0), shorter and more exact, moved pixels by
 // more than 1e-6 (a grazing wall at r = 0.5) for no time; the fit's moments
 // from per-column and per-row sums (0.97x) moved a nave pixel by 1.01e-6.

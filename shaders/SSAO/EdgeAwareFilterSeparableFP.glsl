@@ -30,7 +30,7 @@
 //
 // Speed: the stored normals are compared unnormalised, with one
 // inversesqrt for the decode's and the edge's two (as the 2D filter):
-// the pass 0.89x its time before, pixels within 1e-6
+// the pass 0.89-0.92x its time before, pixels within 1e-6
 // (tests/shaders/bench_edge_filter_costs.py --separable, CPU time).
 //
 // Guards: as EdgeAwareFilterFP.glsl: background centre -> its own

@@ -42,7 +42,8 @@ vec3 gbufferNormalUnnormalised(vec2 uv)
 #ifdef SSAO_GBUFFER_GATHER
 // gbufferNormalUnnormalised of the 2x2 texels around the texel corner uv,
 // in textureGather's order (columns: (x0, y1), (x1, y1), (x1, y0), (x0, y0)):
-// two gathers for four fetches. A reader defines SSAO_GBUFFER_GATHER and
+// two gathers for four fetches (a pass of the G-buffer's size, as
+// gbufferViewDepthGather). A reader defines SSAO_GBUFFER_GATHER and
 // enables GL_ARB_texture_gather and GL_ARB_gpu_shader5 (a gather's
 // component: core from GLSL 4.00).
 mat4x3 gbufferNormalsGather(vec2 uv)

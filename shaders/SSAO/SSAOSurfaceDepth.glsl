@@ -17,7 +17,9 @@ float gbufferViewDepth(vec2 uv) { return textureLod(sDepth, uv, 0.0).r; }
 #ifdef SSAO_GBUFFER_GATHER
 // gbufferViewDepth of the 2x2 texels around the texel corner uv, in
 // textureGather's order ((x0, y1), (x1, y1), (x1, y0), (x0, y0)); off
-// screen the border's 0 as a fetch reads it. Needs GL_ARB_texture_gather.
+// screen the border's 0 as a fetch reads it. uv is a corner of the
+// G-buffer's own texel grid: a pass of the G-buffer's size only (at another
+// size its taps' texels are not neighbours). Needs GL_ARB_texture_gather.
 vec4 gbufferViewDepthGather(vec2 uv) { return textureGather(sDepth, uv); }
 #endif
 

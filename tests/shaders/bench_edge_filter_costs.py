@@ -63,13 +63,16 @@ _OWN = ("SSAOEdgeAware.glsl", "SSAOBilateral.glsl", "SSAOOctahedral.glsl", "SSAO
 #: ``old`` must occur in the shader's text (the tap's macro) for it to run
 ABLATIONS: dict[str, list[tuple[str, str]]] = {
     "no depth fetch": [("float zs = gbufferViewDepth(uv);", "float zs = 5.0 + uv.x;"),
-                       ("vec4 z4 = gbufferViewDepthGather(uvq);", "vec4 z4 = 5.0 + uvq.xyxy;")],
+                       ("vec4 z4 = gbufferViewDepthGather(CORNER(x0, y0));",
+                        "vec4 z4 = 5.0 + CORNER(x0, y0).xyxy;")],
     "no occlusion fetch": [("float a = textureLod(sOcclusion, uv, 0.0).r;", "float a = uv.y;"),
-                           ("vec4 a4 = textureGather(sOcclusion, uvq);", "vec4 a4 = uvq.yxyx;")],
+                           ("vec4 a4 = textureGather(sOcclusion, CORNER(x0, y0));",
+                            "vec4 a4 = CORNER(x0, y0).yxyx;")],
     "no normal fetch": [("vec3 ns = gbufferNormal(uv);", "vec3 ns = vec3(uv, 0.7);"),
                         ("vec3 ns = gbufferNormalUnnormalised(uv);", "vec3 ns = vec3(uv, 0.7);"),
-                        ("mat4x3 n4 = gbufferNormalsGather(uvq);",
-                         "mat4x3 n4 = mat4x3(uvq.xyx, uvq.yxy, uvq.xxy, uvq.yyx);")],
+                        ("mat4x3 n4 = gbufferNormalsGather(CORNER(x0, y0));",
+                         "vec2 q4 = CORNER(x0, y0); "
+                         "mat4x3 n4 = mat4x3(q4.xyx, q4.yxy, q4.xxy, q4.yyx);")],
     # the decode's arithmetic: the stored pair taken as the normal's x and y
     "no octahedral decode": [("return octDecode(", "return vec3(0.7, "),
                              ("return octDecodeUnnormalised(", "return vec3(0.7, "),
