@@ -18,6 +18,7 @@ sums in another order is about 1e-7 here).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -278,8 +279,8 @@ def test_the_gathers_read_the_texels_the_fetches_read(runner):
 
 def test_the_any_size_variant_is_the_filter_with_fetches():
     """SSAO/Post/EdgeAwareFilter/AnySize (SSAO/HalfResFiltered/<T>'s filter)
-    is SSAO/Post/EdgeAwareFilter's shader, parameters and units, its
-    G-buffer taps fetched; the half-resolution chains use it."""
+    is SSAO/Post/EdgeAwareFilter's shader, parameters, sliders and units,
+    its G-buffer taps fetched; the half-resolution chains use it."""
     from ssao_techniques import _library
 
     lib = _library()
@@ -288,6 +289,10 @@ def test_the_any_size_variant_is_the_filter_with_fetches():
     full, any_size = (lib.materials[m].techniques[0].passes[0] for m in
                       ("SSAO/Post/EdgeAwareFilter", "SSAO/Post/EdgeAwareFilter/AnySize"))
     assert [t.name for t in any_size.texture_units] == [t.name for t in full.texture_units]
+    # the same sliders: the half-resolution chains' filter is tuned as the filter
+    sliders = [{p.name: p.slider and dataclasses.replace(p.slider, loc=None)
+                for p in ps.programs["fragment"].params} for ps in (full, any_size)]
+    assert sliders[0] == sliders[1] and sum(v is not None for v in sliders[0].values()) == 4
     prog = lib.programs[any_size.programs["fragment"].name]
     assert prog.source == lib.programs[full.programs["fragment"].name].source
     assert dict(prog.defines).get("SSAO_EDGE_FILTER_FETCH") == "1", prog.defines
