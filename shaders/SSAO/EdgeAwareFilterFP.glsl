@@ -54,7 +54,7 @@
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
 // Speed (llvmpipe; tests/shaders/bench_edge_filter_costs.py, CPU time,
-// 400x300, GTAO 2x8): the pass 0.71x its time as 75 fetches a pixel,
+// 400x300, GTAO 2x8): the pass 0.71-0.74x its time as 75 fetches a pixel,
 // at the same picture (tests/shaders/test_ssao_edge_filter_golden.py: every
 // pixel within 1e-6 of it; up to 9.5e-7 measured on the nave, through the
 // gradient fit's rounding). The window is read as 9 quads of 2x2 texels,
