@@ -32,7 +32,7 @@
 // 31.58); with the correction it is better everywhere measured: GTAO 2x8
 // against the reference (400x300, 256 rays) on the Cornell box +0.81,
 // +0.65, +0.16 dB at r = 0.5, 1, 2 and on the nave +0.59, +0.65, +0.40;
-// t from 0.05 to 0.2 within 0.02 dB. 25 more fetches (the taps' normals).
+// t from 0.05 to 0.2 within 0.02 dB. The taps' normals are read as well.
 //
 // cRadiusTolerance q (beyond XeGTAO; 0 = off, the material's 0.5): an edge
 // where the tap's surface point lies far from the centre's in world
@@ -53,12 +53,45 @@
 // on the Cornell box +1.19, +0.26, -0.04 dB at r = 0.5, 1, 2 and on the
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
+// Speed (llvmpipe; tests/shaders/bench_edge_filter_costs.py, CPU time,
+// 400x300, GTAO 2x8): the pass 0.71-0.74x its time as 75 fetches a pixel,
+// at the same picture (tests/shaders/test_ssao_edge_filter_golden.py: every
+// pixel within 1e-6 of it; up to 9.5e-7 measured on the nave, through the
+// gradient fit's rounding). The window is read as 9 quads of 2x2 texels,
+// each one gather of depth, occlusion and the normal's two channels (36
+// gathers; a gather of 4 used texels costs less than 2 fetches here), the
+// centre's values from its quad; the stored normals are compared
+// unnormalised, with one inversesqrt where the decode and the edge took one
+// each (the decode's point has length 1/sqrt(3) to 1, never 0, so the
+// broken normal is still told by its length). On a target of another size
+// than the G-buffer's the taps' texels are not neighbours: there the
+// G-buffer is fetched (SSAO_EDGE_FILTER_FETCH, SSAO/Post/EdgeAwareFilter/
+// AnySize). What it costs now, by ablation: the centre, setup and write
+// 0.16 of the pass, the taps' gathers and decode 0.53 (the normal's 0.38:
+// nearly all the normal edge's cost), the fit's sums and range 0.11, the
+// radius edge 0.07, the plane distance 0.04, the NaN guards nothing
+// measurable. Measured and not kept: the radius edge from
+// (z_s - z_c) r_c + z_s (o g, 0), shorter and more exact, moved pixels by
+// more than 1e-6 (a grazing wall at r = 0.5) for no time; the fit's moments
+// from per-column and per-row sums (0.97x) moved a nave pixel by 1.01e-6.
+//
 // Guards: background centre -> its own occlusion; background, NaN or Inf
 // taps and taps off screen (border 0) get weight 0; a zero or broken centre
 // normal falls back to the depth difference; k NaN -> 0.02, clamped to
 // [1e-4, 10]; q NaN or <= 0, or a radius that is zero, NaN or Inf -> no
 // radius edge (q clamped to 1e6); the centre has weight 1 so the sum
 // never vanishes; a NaN occlusion tap gives 1; output clamped to [0, 1].
+
+// the G-buffer and occlusion read as 2x2 gathers (core from GLSL 4.00)
+#extension GL_ARB_texture_gather : require
+#extension GL_ARB_gpu_shader5 : require
+#define SSAO_GBUFFER_GATHER
+// 1: the G-buffer's taps fetched, not gathered, for a target of another size
+// than the G-buffer's (SSAO/Post/EdgeAwareFilter/AnySize, at half resolution),
+// where a tap's texel and its neighbour's are not neighbours
+#ifndef SSAO_EDGE_FILTER_FETCH
+#define SSAO_EDGE_FILTER_FETCH 0
+#endif
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -76,10 +109,41 @@ out vec4 fragColour;
 void main()
 {
     setupCamera();
+    // The 5x5 window as 2x2 quads of texels (x0, y0) .. (x0 + 1, y0 + 1),
+    // each one gather of depth, occlusion and the normal's two channels at
+    // the texels' shared corner: 9 x 4 gathers for 75 fetches, the same
+    // texels (NEAREST, border and clamp addressing as a fetch reads them).
+    // Components in textureGather's order: (x0, y0 + 1), (x0 + 1, y0 + 1),
+    // (x0 + 1, y0), (x0, y0). The fetching form reads the G-buffer's texels
+    // at the taps' own uv, as the filter did before its gathers.
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
-    float zc = gbufferViewDepth(uv0);
-    float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
-    vec3 ncRaw = gbufferNormal(uv0);
+    // the corner of the quad's texels
+#define CORNER(x0, y0) ((gl_FragCoord.xy + vec2(x0 + 0.5, y0 + 0.5)) * gInvViewport)
+#if SSAO_EDGE_FILTER_FETCH
+#define GBUFFER_QUAD(x0, y0, z4, n4) vec4 z4; mat4x3 n4; { \
+        vec2 t00 = uv0 + vec2(x0, y0) * gInvViewport; \
+        vec2 t10 = uv0 + vec2(x0 + 1.0, y0) * gInvViewport; \
+        vec2 t01 = uv0 + vec2(x0, y0 + 1.0) * gInvViewport; \
+        vec2 t11 = uv0 + vec2(x0 + 1.0, y0 + 1.0) * gInvViewport; \
+        z4 = vec4(gbufferViewDepth(t01), gbufferViewDepth(t11), gbufferViewDepth(t10), \
+                  gbufferViewDepth(t00)); \
+        n4 = mat4x3(gbufferNormalUnnormalised(t01), gbufferNormalUnnormalised(t11), \
+                    gbufferNormalUnnormalised(t10), gbufferNormalUnnormalised(t00)); }
+#else
+#define GBUFFER_QUAD(x0, y0, z4, n4) vec4 z4 = gbufferViewDepthGather(CORNER(x0, y0)); \
+        mat4x3 n4 = gbufferNormalsGather(CORNER(x0, y0));
+#endif
+#define GATHER(x0, y0) GBUFFER_QUAD(x0, y0, z4, n4) \
+        vec4 a4 = textureGather(sOcclusion, CORNER(x0, y0));
+    // the centre is texel (0, 0) of the quad at offset (0, 0): its values
+    // are those the centre's own fetches would read
+    GBUFFER_QUAD(0.0, 0.0, zc4, nc4)
+    vec4 ac4 = textureGather(sOcclusion, CORNER(0.0, 0.0));
+    float zc = zc4.w;
+    float centreAO = ac4.w;
+    // gbufferNormal's unit normal (zero where the stored pair is broken)
+    float mc2 = dot(nc4[3], nc4[3]);
+    vec3 ncRaw = mc2 > 0.0 ? nc4[3] * inversesqrt(mc2) : vec3(0.0);
     setupBilateral(zc, ncRaw);
     EdgeCentre ec = edgeCentre(zc, ncRaw, cNormalTolerance, cRadiusTolerance, cEdgeTolerance);
     vec3 nc = ec.nc, pc = ec.pc;
@@ -91,10 +155,10 @@ void main()
     // times the offsets: the weighted least-squares plane a + b x + c y
     float mx = 0.0, my = 0.0, mxx = 0.0, myy = 0.0, mxy = 0.0, ax = 0.0, ay = 0.0;
     float lo = 1.0e30, hi = -1.0e30;
-    // tap (dx, dy) with box weight wb: the plane distance of its point, the
-    // edge weight, and the tap
-#define TAP(dx, dy, wb) { vec2 o = vec2(dx, dy); vec2 uv = uv0 + o * gInvViewport; \
-        float zs = gbufferViewDepth(uv); \
+    // tap (dx, dy): its depth zs, unnormalised normal ns and occlusion a
+    // (from the quads' gathers below); the box weight folds to a constant
+#define TAP(dx, dy, zs, ns, a) { const vec2 o = vec2(dx, dy); \
+        float wb = (abs(o.x) > 1.5 ? 0.5 : 1.0) * (abs(o.y) > 1.5 ? 0.5 : 1.0); \
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
@@ -102,20 +166,34 @@ void main()
         if (useRadius) { float wr = clamp(1.25 - length(viewRay(gl_FragCoord.xy + o) * zs - pc) \
                                           * invQR, 0.0, 1.0); \
             w *= isnan(wr) ? 0.0 : wr; } \
-        if (useNormals) { vec3 ns = gbufferNormal(uv); \
-            float n2 = dot(ns, ns); \
-            float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
-                             0.0, 1.0); \
-            w *= (n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; } \
-        float a = textureLod(sOcclusion, uv, 0.0).r; \
+        if (useNormals) { float n2 = dot(ns, ns); \
+            float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(n2)) * invNTol, 0.0, 1.0); \
+            w *= (n2 > 0.1 && !isnan(wn)) ? wn : 1.0; } \
         sum += w * a; wsum += w; \
         mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
         mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
-#define ROW(dy, wy) TAP(-2.0, dy, 0.5 * wy) TAP(-1.0, dy, wy) TAP(0.0, dy, wy) \
-        TAP(1.0, dy, wy) TAP(2.0, dy, 0.5 * wy)
-    ROW(-2.0, 0.5) ROW(-1.0, 1.0) ROW(0.0, 1.0) ROW(1.0, 1.0) ROW(2.0, 0.5)
-#undef ROW
+#define LL(x0, y0) TAP(x0, y0, z4.w, n4[3], a4.w)
+#define LR(x0, y0) TAP(x0 + 1.0, y0, z4.z, n4[2], a4.z)
+#define UL(x0, y0) TAP(x0, y0 + 1.0, z4.x, n4[0], a4.x)
+#define UR(x0, y0) TAP(x0 + 1.0, y0 + 1.0, z4.y, n4[1], a4.y)
+    // the window's last column and row use half of their quads
+    { GATHER(-2.0, -2.0) LL(-2.0, -2.0) LR(-2.0, -2.0) UL(-2.0, -2.0) UR(-2.0, -2.0) }
+    { GATHER(0.0, -2.0) LL(0.0, -2.0) LR(0.0, -2.0) UL(0.0, -2.0) UR(0.0, -2.0) }
+    { GATHER(2.0, -2.0) LL(2.0, -2.0) UL(2.0, -2.0) }
+    { GATHER(-2.0, 0.0) LL(-2.0, 0.0) LR(-2.0, 0.0) UL(-2.0, 0.0) UR(-2.0, 0.0) }
+    { vec4 z4 = zc4, a4 = ac4; mat4x3 n4 = nc4; LL(0.0, 0.0) LR(0.0, 0.0) UL(0.0, 0.0) UR(0.0, 0.0) }
+    { GATHER(2.0, 0.0) LL(2.0, 0.0) UL(2.0, 0.0) }
+    { GATHER(-2.0, 2.0) LL(-2.0, 2.0) LR(-2.0, 2.0) }
+    { GATHER(0.0, 2.0) LL(0.0, 2.0) LR(0.0, 2.0) }
+    { GATHER(2.0, 2.0) LL(2.0, 2.0) }
+#undef UR
+#undef UL
+#undef LR
+#undef LL
+#undef GATHER
+#undef GBUFFER_QUAD
+#undef CORNER
 #undef TAP
     float ao = validDepth(zc) && wsum > 0.0 ? sum / wsum : centreAO;
     // Gradient correction: where an edge cuts the window, the taps left lie
