@@ -1,9 +1,11 @@
 #version 330 core
 // SSAO/Post/EdgeAwareFilterSeparable_fp: EdgeAwareFilterFP.glsl's filter as
 // two 1D passes (cDirection (1, 0), then (0, 1)), for its cost: the 2D
-// filter reads 25 taps x (depth, RGBA32F normal, occlusion) = 75 fetches a
-// pixel, about 12 ms of GTAO's 39 ms frame (CPU time, Cornell 400x300); two
-// passes of 5 taps read 30 and write one float more.
+// filter read 25 taps x (depth, RGBA32F normal, occlusion) = 75 fetches a
+// pixel, about 12 ms of GTAO's 39 ms frame (CPU time, Cornell 400x300; it
+// reads 36 gathers now, see its header); two passes of 5 taps read 30 and
+// write one float more. A row has no 2x2 quads to gather (a gather of 2
+// used texels is dearer than a fetch of each), so the taps are fetched.
 //
 // What it computes, per pass: the 5 taps along cDirection with box weights
 // (1/2, 1, 1, 1, 1/2) -- the two passes' product is the 2D filter's 5x5
@@ -33,7 +35,12 @@
 // pass weighting its taps by that forms the ratio of the window's sums with
 // this filter's own weights (its rows texture needs two channels:
 // SSAO/Post/EdgeAwareFilter/Separable/RatioOfSums). On one-channel textures
-// both passes are exactly the filter without the option.
+// both passes weigh every tap 1: the sample's filter, to the compiler's rounding.
+//
+// Speed: the stored normals are compared unnormalised, with one
+// inversesqrt for the decode's and the edge's two (as the 2D filter):
+// the pass 0.89-0.92x its time before, pixels within 1e-6
+// (tests/shaders/bench_edge_filter_costs.py --separable, CPU time).
 //
 // Guards: as EdgeAwareFilterFP.glsl: background centre -> its own
 // occlusion; background, NaN or Inf taps and taps off screen (border 0)
@@ -85,11 +92,10 @@ void main()
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
                        - gCentreNP); \
         float w = validDepth(zs) ? wb * clamp(1.25 - dz * invTol, 0.0, 1.0) : 0.0; \
-        vec3 ns = gbufferNormal(uv); \
+        vec3 ns = gbufferNormalUnnormalised(uv); \
         float n2 = dot(ns, ns); \
-        float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(max(n2, 1.0e-30))) * invNTol, \
-                         0.0, 1.0); \
-        w *= (useNormals && n2 > 0.25 && n2 < 4.0 && !isnan(wn)) ? wn : 1.0; \
+        float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(n2)) * invNTol, 0.0, 1.0); \
+        w *= (useNormals && n2 > 0.1 && !isnan(wn)) ? wn : 1.0; \
         float wr = clamp(1.25 - length(viewRay(gl_FragCoord.xy + o) * zs - pc) * invQR, \
                          0.0, 1.0); \
         w *= useRadius ? (isnan(wr) ? 0.0 : wr) : 1.0; \

@@ -59,8 +59,12 @@ float openWeight(bool on, float open)
 #define SSAO_RATIO_OF_SUMS 0
 #endif
 // a tap's factor, in main(), where `ros` is the centre's ratioOfSums()
+// and the gather of four texels' open weights (the 2D filter reads its
+// window as gathers; the occlusion's second channel is component 1)
 #if SSAO_RATIO_OF_SUMS
 #define OPEN_WEIGHT(open) openWeight(ros, open)
+#define OPEN_GATHER(uv) textureGather(sOcclusion, uv, 1)
 #else
 #define OPEN_WEIGHT(open) 1.0
+#define OPEN_GATHER(uv) vec4(0.0)
 #endif

@@ -10,7 +10,8 @@ filtered sums. Held here: w is 1 on a plane facing the camera and varies
 with the slice direction on a slanted one (one slice a pixel, far less
 with two: the weight's second harmonic in the slice angle cancels over two
 slices a quarter turn apart); the filter compiled with the option, on a
-one-channel occlusion, is bit for bit the sample's filter; on a window no edge cuts it is
+one-channel occlusion, is the sample's filter but for the compiler's rounding
+(two float ulps); on a window no edge cuts it is
 the box-weighted ratio of sums; broken weights count 0.
 """
 from __future__ import annotations
@@ -27,6 +28,9 @@ from ssao_techniques import TECHNIQUES, material_params, run_filter
 
 #: the programs of RatioOfSums.material
 ROS = {"SSAO_RATIO_OF_SUMS": 1}
+#: two float ulps near 1: where the option is off, the program compiled with
+#: it and the sample's (without it) differ by the compiler's rounding only
+MAX_ROUNDING = 2.5e-7
 
 
 def ros_filter(runner, occlusion, gbuf, **overrides) -> np.ndarray:
@@ -99,16 +103,20 @@ def test_the_open_weight_follows_the_slice_direction_on_a_slanted_wall(runner):
     assert two.std() / two.mean() < 0.2 * one.std() / one.mean(), (two.std(), one.std())
 
 
-def test_a_one_channel_occlusion_filters_exactly_as_without_the_option(runner):
+def test_a_one_channel_occlusion_filters_as_the_samples_filter(runner):
     cam = CORNELL_CAMERA
     gbuf = render(cam, 80, 60, room())
     occ = gtao_rgba(runner, gbuf, cSliceCount=1.0)[..., 0]
     off = run_filter(runner, "EdgeAwareFilter", occ, gbuf)        # the sample's program
-    assert np.array_equal(ros_filter(runner, occ, gbuf, cRatioOfSums=1.0), off)
-    assert np.array_equal(ros_filter(runner, occ, gbuf, cRatioOfSums=0.0), off)
-    # and a second channel of zeros (no weight at the centre) is the same
+    on = ros_filter(runner, occ, gbuf, cRatioOfSums=1.0)
+    # no weighting: one program gives the same bits with the option on or off
+    assert np.array_equal(on, ros_filter(runner, occ, gbuf, cRatioOfSums=0.0))
+    # and a second channel of zeros (no weight at the centre) the same
     zeros = np.stack([occ, np.zeros_like(occ)], axis=-1)
-    assert np.array_equal(ros_filter(runner, zeros, gbuf, cRatioOfSums=1.0), off)
+    assert np.array_equal(ros_filter(runner, zeros, gbuf, cRatioOfSums=1.0), on)
+    # the sample's program, compiled without the option, rounds a few pixels
+    # otherwise (measured: 8 of 4800 by one float ulp, 1.2e-7)
+    assert np.abs(on - off).max() <= MAX_ROUNDING
 
 
 def test_the_filter_forms_the_ratio_of_the_windows_sums(runner):
@@ -205,12 +213,12 @@ def run_separable(runner, occlusion: np.ndarray, gbuf, rows_channels: int, ros: 
     return out
 
 
-def test_the_separable_form_on_one_channel_is_exactly_as_without_the_option(runner):
+def test_the_separable_form_on_one_channel_is_the_samples_filter(runner):
     gbuf = render(CORNELL_CAMERA, 80, 60, room())
     occ = gtao_rgba(runner, gbuf, cSliceCount=1.0)[..., 0]
     on = run_separable(runner, occ, gbuf, 1, True)
     off = run_separable(runner, occ, gbuf, 1, False)
-    assert np.array_equal(on, off)
+    assert np.abs(on - off).max() <= MAX_ROUNDING
     # the vertical pass writes the filters' (A, A, A, 1)
     assert np.array_equal(on[..., 1], on[..., 0]) and np.all(on[..., 3] == 1.0)
 

@@ -1,9 +1,10 @@
 """SSAO/GTAO/EdgeAwareFilter/RatioOfSums through the executor
 (materials/SSAO/RatioOfSums.compositor): GTAO's ratio and open-slice weight
 in a two-channel texture, the edge-aware filter weighting its taps by the
-weight. Without the weighting it is SSAO/GTAO/EdgeAwareFilter's picture bit
-for bit, any other filter gets GTAO's ratio through the chain's occlusion,
-the copy for them is left out where no filter reads it, and with one slice
+weight. Without the weighting it is SSAO/GTAO/EdgeAwareFilter's picture but
+for the rounding of another compiled program (two float ulps), any other
+filter gets GTAO's ratio through the chain's occlusion, the copy for them is
+left out where no filter reads it, and with one slice
 a pixel the weighting brings the picture nearer converged GTAO (measured at
 400x300 on the Cornell box, r = 1: RMSE against unfiltered GTAO 16x32 0.0162
 weighted, 0.0209 without; at the default 2 slices 0.0115 and 0.0116. At
@@ -20,12 +21,16 @@ from ssao_run import render
 SIZE = (160, 120)
 CHAIN = "SSAO/GTAO/EdgeAwareFilter/RatioOfSums"
 RADIUS = {"cSampleInScreenspace": 0.0, "cSampleLengthWorldSpace": 1.0}
+#: two float ulps near 1: the filters compiled with the option and without
+MAX_ROUNDING = 2.5e-7
 
 
 def test_without_the_weighting_it_is_the_edge_aware_picture(res, cornell):
     ros, _ = render(res, CHAIN, SIZE, cornell, params={"cRatioOfSums": 0.0})
     plain, _ = render(res, "SSAO/GTAO/EdgeAwareFilter", SIZE, cornell)
-    assert np.array_equal(ros[..., 0], plain[..., 0])
+    # another program (the option compiled in): its rounding differs in a few
+    # pixels (measured: 50 of 19200, at most 1.8e-7)
+    assert np.abs(ros[..., 0] - plain[..., 0]).max() <= MAX_ROUNDING
 
 
 def test_other_filters_read_the_ratio(res, cornell):
@@ -73,7 +78,7 @@ def test_the_separable_form_without_the_weighting_is_the_separable_picture(res, 
     ros, _ = render(res, SEPARABLE, SIZE, cornell, params={"cRatioOfSums": 0.0})
     plain, _ = render(res, "SSAO/GBuffer,SSAO/GTAO,SSAO/Post/EdgeAwareFilter/Separable", SIZE,
                       cornell)
-    assert np.array_equal(ros[..., 0], plain[..., 0])
+    assert np.abs(ros[..., 0] - plain[..., 0]).max() <= MAX_ROUNDING
 
 
 def test_the_separable_form_with_one_slice_nears_converged_gtao(res, cornell):
