@@ -2,7 +2,7 @@
 (materials/SSAO/RatioOfSums.compositor): GTAO's ratio and open-slice weight
 in a two-channel texture, the edge-aware filter weighting its taps by the
 weight. Without the weighting it is SSAO/GTAO/EdgeAwareFilter's picture but
-for the rounding of another compiled program (two float ulps), any other
+for the ratio's half precision (PF_FLOAT16_GR: within 1e-3), any other
 filter gets GTAO's ratio through the chain's occlusion, the copy for them is
 left out where no filter reads it, and with one slice
 a pixel the weighting brings the picture nearer converged GTAO (measured at
@@ -21,23 +21,28 @@ from ssao_run import render
 SIZE = (160, 120)
 CHAIN = "SSAO/GTAO/EdgeAwareFilter/RatioOfSums"
 RADIUS = {"cSampleInScreenspace": 0.0, "cSampleLengthWorldSpace": 1.0}
-#: two float ulps near 1: the filters compiled with the option and without
-MAX_ROUNDING = 2.5e-7
+#: GTAO's ratio in the variant's PF_FLOAT16_GR texture: one half-float ulp
+#: at 1 is 4.9e-4 (llvmpipe's conversion may truncate), which the gradient
+#: fit's extrapolation can enlarge (measured: at most 4.8e-4, mean 5e-5)
+MAX_ROUNDING = 1e-3
 
 
 def test_without_the_weighting_it_is_the_edge_aware_picture(res, cornell):
     ros, _ = render(res, CHAIN, SIZE, cornell, params={"cRatioOfSums": 0.0})
     plain, _ = render(res, "SSAO/GTAO/EdgeAwareFilter", SIZE, cornell)
-    # another program (the option compiled in): its rounding differs in a few
-    # pixels (measured: 50 of 19200, at most 1.8e-7)
-    assert np.abs(ros[..., 0] - plain[..., 0]).max() <= MAX_ROUNDING
+    # the ratio in half precision, and another program (the option compiled
+    # in; alone it moved 50 of 19200 pixels by at most 1.8e-7)
+    diff = np.abs(ros[..., 0] - plain[..., 0])
+    assert diff.max() <= MAX_ROUNDING and float(diff.mean()) < 1e-4, (diff.max(), diff.mean())
 
 
 def test_other_filters_read_the_ratio(res, cornell):
     chain = "SSAO/GBuffer,SSAO/GTAO/OpenWeight,SSAO/Post/BoxFilter"
     box, _ = render(res, chain, SIZE, cornell)
     plain, _ = render(res, "SSAO/GTAO/BoxFilter", SIZE, cornell)
-    assert np.array_equal(box[..., 0], plain[..., 0])
+    # the same program on the ratio rounded to half precision and back
+    assert np.abs(box[..., 0] - plain[..., 0]).max() <= MAX_ROUNDING
+    assert not np.array_equal(box[..., 0], np.ones_like(box[..., 0]))
 
 
 def test_the_copy_for_other_filters_is_left_out_where_none_reads_it(res):
