@@ -53,6 +53,24 @@
 // on the Cornell box +1.19, +0.26, -0.04 dB at r = 0.5, 1, 2 and on the
 // nave +0.25, +0.12, +0.01; q from 0.35 to 1 within 0.3 dB of 0.5.
 //
+// cRatioOfSums (compiled in with SSAO_RATIO_OF_SUMS=1, RatioOfSums.material;
+// 0 = off, its material's 1; nothing changes on a one-channel occlusion,
+// which reads .g = 0 at the centre): each tap weighted by its occlusion's .g,
+// GTAO's open visibility (GTAOFP.glsl's output, kept where the texture has
+// two channels: SSAO/GTAO/EdgeAwareFilter/RatioOfSums), so that the filter
+// forms sum w vis / sum w open over its taps' slices, not the mean of their
+// ratios. With one slice a pixel a ratio is one direction's, and its open
+// visibility varies with the direction on a slanted surface: the mean of
+// ratios weighs a direction that sees little of the hemisphere as much as
+// one that sees most of it. Measured against the reference (400x300, 256
+// rays, docs/ssao.md "Slices or steps"): GTAO 1 x 8 to 1 x 16 +0.3 to +2.1
+// dB on the Cornell box, 0.0 to +0.2 on the nave; at 2 slices within 0.16
+// dB (the weight's variation with the slice angle is an even harmonic, which
+// two slices a quarter turn apart cancel to first order), at 4 the same to
+// 0.01 dB. With one slice the gradient correction costs 0.04 to 1.6 dB
+// (a plane fitted to one-sided taps of one direction each extrapolates
+// their spread): cGradientCorrection 0 there.
+//
 // Speed (llvmpipe; tests/shaders/bench_edge_filter_costs.py, CPU time,
 // 400x300, GTAO 2x8): the pass 0.71-0.74x its time as 75 fetches a pixel,
 // at the same picture (tests/shaders/test_ssao_edge_filter_golden.py: every
@@ -80,7 +98,10 @@
 // normal falls back to the depth difference; k NaN -> 0.02, clamped to
 // [1e-4, 10]; q NaN or <= 0, or a radius that is zero, NaN or Inf -> no
 // radius edge (q clamped to 1e6); the centre has weight 1 so the sum
-// never vanishes; a NaN occlusion tap gives 1; output clamped to [0, 1].
+// never vanishes (with cRatioOfSums its open weight, which must be
+// positive and finite, else no tap is weighted by it); a tap's open weight
+// NaN, Inf or <= 0 -> weight 0; a NaN occlusion tap gives 1; output
+// clamped to [0, 1].
 
 // the G-buffer and occlusion read as 2x2 gathers (core from GLSL 4.00)
 #extension GL_ARB_texture_gather : require
@@ -103,6 +124,7 @@ uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit (the material's)
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
 uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
+uniform float cRatioOfSums;          // with SSAO_RATIO_OF_SUMS, 1: taps weighted by the occlusion's .g
 
 out vec4 fragColour;
 
@@ -134,13 +156,16 @@ void main()
         mat4x3 n4 = gbufferNormalsGather(CORNER(x0, y0));
 #endif
 #define GATHER(x0, y0) GBUFFER_QUAD(x0, y0, z4, n4) \
-        vec4 a4 = textureGather(sOcclusion, CORNER(x0, y0));
+        vec4 a4 = textureGather(sOcclusion, CORNER(x0, y0)); \
+        vec4 g4 = OPEN_GATHER(CORNER(x0, y0));
     // the centre is texel (0, 0) of the quad at offset (0, 0): its values
     // are those the centre's own fetches would read
     GBUFFER_QUAD(0.0, 0.0, zc4, nc4)
     vec4 ac4 = textureGather(sOcclusion, CORNER(0.0, 0.0));
+    vec4 gc4 = OPEN_GATHER(CORNER(0.0, 0.0));
     float zc = zc4.w;
     float centreAO = ac4.w;
+    bool ros = ratioOfSums(cRatioOfSums, gc4.w);
     // gbufferNormal's unit normal (zero where the stored pair is broken)
     float mc2 = dot(nc4[3], nc4[3]);
     vec3 ncRaw = mc2 > 0.0 ? nc4[3] * inversesqrt(mc2) : vec3(0.0);
@@ -157,7 +182,7 @@ void main()
     float lo = 1.0e30, hi = -1.0e30;
     // tap (dx, dy): its depth zs, unnormalised normal ns and occlusion a
     // (from the quads' gathers below); the box weight folds to a constant
-#define TAP(dx, dy, zs, ns, a) { const vec2 o = vec2(dx, dy); \
+#define TAP(dx, dy, zs, ns, a, g) { const vec2 o = vec2(dx, dy); \
         float wb = (abs(o.x) > 1.5 ? 0.5 : 1.0) * (abs(o.y) > 1.5 ? 0.5 : 1.0); \
         float dz = abs(zs * (gBilateral.x + o.x * gBilateral.y + o.y * gBilateral.z) \
                        - gCentreNP); \
@@ -169,20 +194,21 @@ void main()
         if (useNormals) { float n2 = dot(ns, ns); \
             float wn = clamp(1.25 - (1.0 - dot(nc, ns) * inversesqrt(n2)) * invNTol, 0.0, 1.0); \
             w *= (n2 > 0.1 && !isnan(wn)) ? wn : 1.0; } \
+        w *= OPEN_WEIGHT(g); \
         sum += w * a; wsum += w; \
         mx += w * o.x; my += w * o.y; mxx += w * o.x * o.x; myy += w * o.y * o.y; \
         mxy += w * o.x * o.y; ax += w * a * o.x; ay += w * a * o.y; \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
-#define LL(x0, y0) TAP(x0, y0, z4.w, n4[3], a4.w)
-#define LR(x0, y0) TAP(x0 + 1.0, y0, z4.z, n4[2], a4.z)
-#define UL(x0, y0) TAP(x0, y0 + 1.0, z4.x, n4[0], a4.x)
-#define UR(x0, y0) TAP(x0 + 1.0, y0 + 1.0, z4.y, n4[1], a4.y)
+#define LL(x0, y0) TAP(x0, y0, z4.w, n4[3], a4.w, g4.w)
+#define LR(x0, y0) TAP(x0 + 1.0, y0, z4.z, n4[2], a4.z, g4.z)
+#define UL(x0, y0) TAP(x0, y0 + 1.0, z4.x, n4[0], a4.x, g4.x)
+#define UR(x0, y0) TAP(x0 + 1.0, y0 + 1.0, z4.y, n4[1], a4.y, g4.y)
     // the window's last column and row use half of their quads
     { GATHER(-2.0, -2.0) LL(-2.0, -2.0) LR(-2.0, -2.0) UL(-2.0, -2.0) UR(-2.0, -2.0) }
     { GATHER(0.0, -2.0) LL(0.0, -2.0) LR(0.0, -2.0) UL(0.0, -2.0) UR(0.0, -2.0) }
     { GATHER(2.0, -2.0) LL(2.0, -2.0) UL(2.0, -2.0) }
     { GATHER(-2.0, 0.0) LL(-2.0, 0.0) LR(-2.0, 0.0) UL(-2.0, 0.0) UR(-2.0, 0.0) }
-    { vec4 z4 = zc4, a4 = ac4; mat4x3 n4 = nc4; LL(0.0, 0.0) LR(0.0, 0.0) UL(0.0, 0.0) UR(0.0, 0.0) }
+    { vec4 z4 = zc4, a4 = ac4, g4 = gc4; mat4x3 n4 = nc4; LL(0.0, 0.0) LR(0.0, 0.0) UL(0.0, 0.0) UR(0.0, 0.0) }
     { GATHER(2.0, 0.0) LL(2.0, 0.0) UL(2.0, 0.0) }
     { GATHER(-2.0, 2.0) LL(-2.0, 2.0) LR(-2.0, 2.0) }
     { GATHER(0.0, 2.0) LL(0.0, 2.0) LR(0.0, 2.0) }

@@ -28,6 +28,15 @@
 // large share of r -- walls at a grazing angle -- a diagonal tap's weight
 // is the product of two 1D radius tests, not its own distance's.
 //
+// cRatioOfSums, as EdgeAwareFilterFP.glsl's (compiled in with
+// SSAO_RATIO_OF_SUMS=1, RatioOfSums.material): the horizontal pass weights its
+// taps by the occlusion's .g and writes, in its own .g (cOpenOutput 1), the
+// row's open weight per unit of edge weight, sum w g / sum w; the vertical
+// pass weighting its taps by that forms the ratio of the window's sums with
+// this filter's own weights (its rows texture needs two channels:
+// SSAO/Post/EdgeAwareFilter/Separable/RatioOfSums). On one-channel textures
+// both passes weigh every tap 1: the sample's filter, to the compiler's rounding.
+//
 // Speed: the stored normals are compared unnormalised, with one
 // inversesqrt for the decode's and the edge's two (as the 2D filter):
 // the pass 0.89-0.92x its time before, pixels within 1e-6
@@ -53,6 +62,8 @@ uniform float cEdgeTolerance;        // relative depth tolerance, default 0.02
 uniform float cGradientCorrection;   // 0: the weighted mean, 1: the local linear fit
 uniform float cNormalTolerance;      // 1 - cos of the normal edge, 0.1; 0: no normal test
 uniform float cRadiusTolerance;      // of r: the world-distance edge, 0.5; 0: none
+uniform float cRatioOfSums;          // with SSAO_RATIO_OF_SUMS, 1: taps weighted by the occlusion's .g
+uniform float cOpenOutput;           // with SSAO_RATIO_OF_SUMS, 1: the open weight in .g (horizontal pass)
 
 out vec4 fragColour;
 
@@ -61,7 +72,10 @@ void main()
     setupCamera();
     vec2 uv0 = gl_FragCoord.xy * gInvViewport;
     float zc = gbufferViewDepth(uv0);
-    float centreAO = textureLod(sOcclusion, uv0, 0.0).r;
+    vec2 centreOcc = textureLod(sOcclusion, uv0, 0.0).rg;
+    float centreAO = centreOcc.x;
+    bool ros = ratioOfSums(cRatioOfSums, centreOcc.y);
+    float esum = 0.0;                // the edge weights alone, for the open weight written
     vec3 ncRaw = gbufferNormal(uv0);
     setupBilateral(zc, ncRaw);
     EdgeCentre ec = edgeCentre(zc, ncRaw, cNormalTolerance, cRadiusTolerance, cEdgeTolerance);
@@ -86,7 +100,8 @@ void main()
                          0.0, 1.0); \
         w *= useRadius ? (isnan(wr) ? 0.0 : wr) : 1.0; \
         w = isnan(w) ? 0.0 : w; \
-        float a = textureLod(sOcclusion, uv, 0.0).r; \
+        vec2 ag = textureLod(sOcclusion, uv, 0.0).rg; float a = ag.x; \
+        esum += w; w *= OPEN_WEIGHT(ag.y); \
         a = isnan(a) ? 1.0 : a; \
         sum += w * a; wsum += w; mx += w * (t); mxx += w * (t) * (t); ax += w * a * (t); \
         lo = w > 0.0 ? min(lo, a) : lo; hi = w > 0.0 ? max(hi, a) : hi; }
@@ -102,5 +117,16 @@ void main()
     bool fits = ok && det > 1.0e-3 * wsum * mxx && mxx > 0.0 && !isnan(fit) && !isinf(fit);
     ao = fits ? mix(ao, clamp(fit, lo, hi), gc) : ao;
     ao = saneAO(ao);
+    // .g: the taps' open weight per unit of edge weight, so that a vertical
+    // pass weighting its taps by it forms the ratio of the sums over the
+    // window with this filter's own weights (sum over rows of w_y / W_y times
+    // each row's sums, W_y = the row's edge weights); 0 without the option.
+    // The vertical pass writes the filters' (A, A, A, 1).
+#if SSAO_RATIO_OF_SUMS
+    float open = ros && esum > 0.0 ? wsum / esum : 0.0;
+    open = isnan(open) || isinf(open) ? 0.0 : open;
+    fragColour = vec4(ao, cOpenOutput > 0.5 ? open : ao, ao, 1.0);
+#else
     fragColour = vec4(ao, ao, ao, 1.0);
+#endif
 }

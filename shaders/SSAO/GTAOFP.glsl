@@ -23,7 +23,7 @@
 // ratio reads exactly 1 wherever nothing occludes and tends to the same
 // limit as the slice count grows (a ratio of two consistent estimates).
 // Horizons are clamped to the hemisphere: h0 >= n - pi/2, h1 <= n + pi/2.
-// Output A (1 = open).
+// Output A (1 = open) in .r, its open weight in .g (below, after the guards).
 //
 // Samples: step j of N_t at s = u (1 - q + q u) * R_px + 1.3 px along +-d,
 // u = (j + jitter) / N_t, q = cSampleDistribution (1 is XeGTAO's quadratic
@@ -71,6 +71,14 @@
 // occluder to [0, 10]; counts clamped (slices 1..16, steps 1..32, 0 =
 // unset -> the defaults), distribution to [0, 1]; output NaN -> 1, else
 // clamped to [0, 1].
+// Output (A, w, A, 1): w = sum over slices of |n_s| (cos n + n sin n), the
+// denominator of the ratio above (N_s on average over slice angles on an open
+// plane). One slice a pixel makes A one slice's ratio, and a filter that
+// averages such ratios weighs a slice whose open visibility is small (a
+// slanted surface seen along the slice) as much as a large one; weighting
+// each tap by its w gives sum w A / sum w = sum vis / sum open over the
+// window's slices, the ratio estimator over all of them (EdgeAwareFilter's
+// cRatioOfSums; measured in docs/ssao.md "Slices or steps").
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
@@ -466,5 +474,10 @@ void main()
 #endif
     // the ratio to the same slices' open visibility (see the header)
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
-    fragColour = vec4(result, result, result, 1.0);
+    // .g: the slices' open visibility, the weight of this ratio in a
+    // filter that forms the ratio of its taps' sums (EdgeAwareFilter's
+    // cRatioOfSums; a one-channel occlusion texture drops it); 0 where the
+    // ratio above fell back to 1 or the sum is not finite
+    float open = sum.y > 1.0e-6 && sum.y < 1.0e30 ? sum.y : 0.0;
+    fragColour = vec4(result, open, result, 1.0);
 }
