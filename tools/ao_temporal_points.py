@@ -44,7 +44,10 @@ DEFAULT_CONFIGS = [
 
 
 def is_temporal(chain: str) -> bool:
-    return "SSAO/Post/Temporal" in chain.split(",")
+    """A chain with a temporal pass: SSAO/Post/Temporal (or a variant of it,
+    SSAO/Post/Temporal/RatioOfSums) in its list, or a declared chain named
+    for one (SSAO/GTAO/Temporal/EdgeAwareFilter/RatioOfSums)."""
+    return any("Temporal" in c.split("/") for c in chain.split(","))
 
 
 def parse_frames(text: str) -> list[int]:

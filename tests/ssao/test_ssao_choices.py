@@ -140,7 +140,11 @@ def test_sliders_have_the_ogre_samples_ranges_and_defaults(SPECS):
 
 #: Defaults a filter variant changes, being what makes it the variant: the
 #: 7-tap cross-bilateral kernel's narrower Gaussian.
-VARIANT_DEFAULTS = {("SSAO/Post/CrossBilateralFilter7", "cSpatialSigma"): 2.0}
+VARIANT_DEFAULTS = {("SSAO/Post/CrossBilateralFilter7", "cSpatialSigma"): 2.0,
+                    # spatio-temporal GTAO: one slice a frame, R2, turned every frame
+                    ("SSAO/GTAO/OpenWeight/Temporal", "cSliceCount"): 1.0,
+                    ("SSAO/GTAO/OpenWeight/Temporal", "cSequence"): 1.0,
+                    ("SSAO/GTAO/OpenWeight/Temporal", "cTemporalNoise"): 1.0}
 
 
 def test_the_scripts_defaults_are_the_ogre_samples(catalog, SPECS):
@@ -153,7 +157,8 @@ def test_the_scripts_defaults_are_the_ogre_samples(catalog, SPECS):
         for tech in material.techniques:
             for p in tech.passes:
                 for ref in p.programs.values():
-                    for param in ref.params:
+                    # a derived material's line after its base's: the last one binds
+                    for param in {q.name: q for q in ref.params}.values():
                         spec = SPECS.get(param.name)
                         if spec is None or param.kind != "named":
                             continue

@@ -23,6 +23,8 @@ def test_arguments_parse_or_say_what_they_expect():
     with pytest.raises(UsageError, match="DEGREES:FRAMES"):
         parse_orbit("0.5")
     assert is_temporal(TEMPORAL_EAF) and not is_temporal("SSAO/GTAO/EdgeAwareFilter")
+    assert is_temporal("SSAO/GTAO/Temporal/EdgeAwareFilter/RatioOfSums")
+    assert not is_temporal("SSAO/GTAO/EdgeAwareFilter/RatioOfSums")
 
 
 def test_an_orbit_turns_about_the_target_at_its_distance():
