@@ -89,6 +89,20 @@ def test_the_filter_reads_the_accumulated_ratio_and_weight(res, cornell):
     assert np.mean(np.abs(later[3][0] - later[0][0])[geo]) > 1e-3
 
 
+def test_one_channel_filters_after_it_read_the_accumulation(res, cornell):
+    chain = ("SSAO/GBuffer,SSAO/GTAO/OpenWeight/Temporal,SSAO/Post/Temporal/RatioOfSums,"
+             "SSAO/Post/NoFilter")
+    frames = _frames(res, chain, 4, cornell, keep=(ACCUM,))
+    for img, (acc,) in frames:
+        geo = acc[..., 2] > 0.0
+        assert np.max(np.abs(img - acc[..., 0])[geo]) < 1e-6
+    # the copy into the chain's occlusion is left out where no filter reads it
+    live = [p.name for p in res.plan(CHAIN, SIZE).live_passes]
+    assert not any(n.startswith("SSAO/Post/Temporal/RatioOfSums:occlusion#") for n in live)
+    live = [p.name for p in res.plan(chain, SIZE).live_passes]
+    assert any(n.startswith("SSAO/Post/Temporal/RatioOfSums:occlusion#") for n in live), live
+
+
 def test_the_temporal_pass_needs_its_technique(res):
     chain = ("SSAO/GBuffer,SSAO/GTAO/OpenWeight,SSAO/Post/Temporal/RatioOfSums,"
              "SSAO/Post/EdgeAwareFilter/RatioOfSums")
