@@ -221,14 +221,15 @@ float sideHorizon(SliceFrame f, float side, float lowCos, int steps)
 // tests/shaders/bench_gtao_costs.py --forms): up to 2 slices (no slice
 // loop: 1 x 8 0.87x the loop path, 2 x 8 0.98x), more in a loop of
 // constant count (3 written-out slices cost 1.07-1.13x: code size); the
-// steps a loop of constant count, since written out they cost 1.10-1.30x
-// (each step inlines two texture fetches' code) and break even only at
-// 1 x 4.
+// steps written out (on the Cornell box, the nave and the cathedral the
+// whole frame 0.76-0.83x a loop of constant count, 0.74x the run-time
+// loops; only bench_gtao_costs.py's analytic room with a sphere reads them
+// 1.10-1.30x dearer, so the real scenes decide).
 #ifndef GTAO_MAX_WRITTEN_SLICES
 #define GTAO_MAX_WRITTEN_SLICES 2
 #endif
 #ifndef GTAO_MAX_WRITTEN_STEPS
-#define GTAO_MAX_WRITTEN_STEPS 0
+#define GTAO_MAX_WRITTEN_STEPS 32
 #endif
 
 float sideHorizonFixed(SliceFrame f, float side, float lowCos)

@@ -211,39 +211,13 @@ uint stepBits(SliceFrame f, float side, float s, float f0, float invTotal,
     return bits;
 }
 
-// (visibility, open visibility) of one slice.
-vec2 sliceOf(float phi, int steps)
-{
-    SliceFrame f = sliceFrame(fastCosSin(phi).xy);
-    float total = f.cosN + f.n * f.sinN;              // F_total, > 0 for |n| < pi/2
-    float invTotal = total > 1.0e-6 ? 1.0 / total : 0.0;
-    float f0 = innerArc(f, f.n - SLICE_HALF_PI);      // F(0): the share below theta = 0
-    uint bits = 0u;
-    SideMarch m0 = SideMarch(vec3(0.0), vec3(0.0), 0.0, false);
-    SideMarch m1 = m0;
-    for (int j = 0; j < steps; ++j) {
-        float t = (float(j) + gJitter) / float(steps);
-        float s = t * (1.0 - gQuad + gQuad * t);
-        bits |= stepBits(f, -1.0, s, f0, invTotal, m0);
-        bits |= stepBits(f, 1.0, s, f0, invTotal, m1);
-    }
-    float open = openVisibility(f);
-    return vec2(open * (1.0 - float(popCount(bits)) * (1.0 / 32.0)), open);
-}
-
-// Slice k of slices spacing apart: (visibility, open visibility).
-vec2 bitmaskSlice(int k, float spacing, int steps)
-{
-    vec2 noise = sliceNoise(k);
-    gJitter = noise.y;
-    return sliceOf((float(k) + noise.x) * spacing, steps);
-}
-
 // Both counts compiled in (the executor's specialisation constants, as
 // SSAO/GTAO's; docs/ssao.md): the counts constants, one or two slices
 // written out (no slice loop; GTAO measured 3 written out dearer than a
-// loop: code size), more in a loop of constant count; the steps stay a loop
-// (GTAO's written out cost 1.10-1.30x). Clamped as the loop path clamps.
+// loop: code size), more in a loop of constant count; the steps written
+// out too (VB_MAX_WRITTEN_STEPS; on the real scenes GTAO's written-out
+// steps cost 0.76-0.83x their loop, docs/ssao.md). Clamped as the loop
+// path clamps.
 #if defined(COMPOSITOR_SPEC_cSliceCount_INT) && defined(COMPOSITOR_SPEC_cStepsPerSide_INT)
 #if COMPOSITOR_SPEC_cSliceCount_INT < 1
 #define VB_SLICES DEFAULT_SLICES
@@ -261,6 +235,141 @@ vec2 bitmaskSlice(int k, float spacing, int steps)
 #endif
 #define VB_COMPILED_COUNTS 1
 #endif
+#ifndef VB_MAX_WRITTEN_STEPS
+#define VB_MAX_WRITTEN_STEPS 32
+#endif
+
+// (visibility, open visibility) of one slice.
+vec2 sliceOf(float phi, int steps)
+{
+    SliceFrame f = sliceFrame(fastCosSin(phi).xy);
+    float total = f.cosN + f.n * f.sinN;              // F_total, > 0 for |n| < pi/2
+    float invTotal = total > 1.0e-6 ? 1.0 / total : 0.0;
+    float f0 = innerArc(f, f.n - SLICE_HALF_PI);      // F(0): the share below theta = 0
+    uint bits = 0u;
+    SideMarch m0 = SideMarch(vec3(0.0), vec3(0.0), 0.0, false);
+    SideMarch m1 = m0;
+#if defined(VB_COMPILED_COUNTS) && VB_STEPS <= VB_MAX_WRITTEN_STEPS
+    // the loop below with its count a constant, written out
+#define VB_STEP(j) { float t = (float(j) + gJitter) / float(VB_STEPS); \
+        float s = t * (1.0 - gQuad + gQuad * t); \
+        bits |= stepBits(f, -1.0, s, f0, invTotal, m0); \
+        bits |= stepBits(f, 1.0, s, f0, invTotal, m1); }
+    VB_STEP(0)
+#if VB_STEPS > 1
+    VB_STEP(1)
+#endif
+#if VB_STEPS > 2
+    VB_STEP(2)
+#endif
+#if VB_STEPS > 3
+    VB_STEP(3)
+#endif
+#if VB_STEPS > 4
+    VB_STEP(4)
+#endif
+#if VB_STEPS > 5
+    VB_STEP(5)
+#endif
+#if VB_STEPS > 6
+    VB_STEP(6)
+#endif
+#if VB_STEPS > 7
+    VB_STEP(7)
+#endif
+#if VB_STEPS > 8
+    VB_STEP(8)
+#endif
+#if VB_STEPS > 9
+    VB_STEP(9)
+#endif
+#if VB_STEPS > 10
+    VB_STEP(10)
+#endif
+#if VB_STEPS > 11
+    VB_STEP(11)
+#endif
+#if VB_STEPS > 12
+    VB_STEP(12)
+#endif
+#if VB_STEPS > 13
+    VB_STEP(13)
+#endif
+#if VB_STEPS > 14
+    VB_STEP(14)
+#endif
+#if VB_STEPS > 15
+    VB_STEP(15)
+#endif
+#if VB_STEPS > 16
+    VB_STEP(16)
+#endif
+#if VB_STEPS > 17
+    VB_STEP(17)
+#endif
+#if VB_STEPS > 18
+    VB_STEP(18)
+#endif
+#if VB_STEPS > 19
+    VB_STEP(19)
+#endif
+#if VB_STEPS > 20
+    VB_STEP(20)
+#endif
+#if VB_STEPS > 21
+    VB_STEP(21)
+#endif
+#if VB_STEPS > 22
+    VB_STEP(22)
+#endif
+#if VB_STEPS > 23
+    VB_STEP(23)
+#endif
+#if VB_STEPS > 24
+    VB_STEP(24)
+#endif
+#if VB_STEPS > 25
+    VB_STEP(25)
+#endif
+#if VB_STEPS > 26
+    VB_STEP(26)
+#endif
+#if VB_STEPS > 27
+    VB_STEP(27)
+#endif
+#if VB_STEPS > 28
+    VB_STEP(28)
+#endif
+#if VB_STEPS > 29
+    VB_STEP(29)
+#endif
+#if VB_STEPS > 30
+    VB_STEP(30)
+#endif
+#if VB_STEPS > 31
+    VB_STEP(31)
+#endif
+#undef VB_STEP
+#else
+    for (int j = 0; j < steps; ++j) {
+        float t = (float(j) + gJitter) / float(steps);
+        float s = t * (1.0 - gQuad + gQuad * t);
+        bits |= stepBits(f, -1.0, s, f0, invTotal, m0);
+        bits |= stepBits(f, 1.0, s, f0, invTotal, m1);
+    }
+#endif
+    float open = openVisibility(f);
+    return vec2(open * (1.0 - float(popCount(bits)) * (1.0 / 32.0)), open);
+}
+
+// Slice k of slices spacing apart: (visibility, open visibility).
+vec2 bitmaskSlice(int k, float spacing, int steps)
+{
+    vec2 noise = sliceNoise(k);
+    gJitter = noise.y;
+    return sliceOf((float(k) + noise.x) * spacing, steps);
+}
+
 
 void main()
 {
