@@ -103,6 +103,27 @@ def test_one_channel_filters_after_it_read_the_accumulation(res, cornell):
     assert any(n.startswith("SSAO/Post/Temporal/RatioOfSums:occlusion#") for n in live), live
 
 
+def test_a_cut_restarts_the_history_and_the_technique_keeps_turning(res, cornell):
+    # a cut the application declares (a teleport), on a still camera, so that
+    # every pixel of geometry has a history to drop
+    with res.compile(CHAIN, SIZE, timing="off", keep=[ACCUM]) as g:
+        for k, v in RADIUS.items():
+            g.set_param(k, v)
+        for _ in range(3):
+            before = g.render(cornell).texture(ACCUM).copy()
+        run = g.executor.before_pass.__self__
+        temporal = run.listeners["SSAO/Post/Temporal/RatioOfSums"][1]
+        technique = run.listeners["SSAO/GTAO/OpenWeight/Temporal"][1]
+        temporal.cut()
+        acc = g.render(cornell).texture(ACCUM)
+        assert temporal.resets == [0, 3]
+        # the technique's frame index goes on: its slices keep turning
+        assert technique.frame_index == 3
+    geo = acc[..., 2] > 0.0
+    assert geo.sum() > 0.3 * geo.size
+    assert np.all(before[..., 1][geo] == 3.0) and np.all(acc[..., 1][geo] == 1.0)
+
+
 def test_the_temporal_pass_needs_its_technique(res):
     chain = ("SSAO/GBuffer,SSAO/GTAO/OpenWeight,SSAO/Post/Temporal/RatioOfSums,"
              "SSAO/Post/EdgeAwareFilter/RatioOfSums")
