@@ -112,8 +112,10 @@ def test_the_cap_turns_the_mean_into_an_exponential_average(res, cornell):
 
 
 def test_first_frame_and_cuts_restart_the_history(res, cornell):
+    # 35 degrees: past the logic's 30-degree cut, and the box still in view (a
+    # wider turn shows only background, where the check below holds vacuously)
     turned = cornell.camera.with_(target=tuple(np.add(cornell.camera.target,
-                                                      _sideways(cornell.camera, 1.5))))
+                                                      _sideways(cornell.camera, 0.7))))
     with _graph(res, PLAIN) as g:
         first = _ao(g.render(cornell))
         g.render(cornell)
@@ -129,7 +131,9 @@ def test_first_frame_and_cuts_restart_the_history(res, cornell):
         assert listener.resets == [0, 3]
         assert np.array_equal(_ao(cut), cut_single)
         acc = cut.texture(ACCUM)
-        assert np.all(acc[..., 1][acc[..., 2] > 0.0] == 1.0)
+        geometry = acc[..., 2] > 0.0
+        assert geometry.sum() > 1000, geometry.sum()
+        assert np.all(acc[..., 1][geometry] == 1.0)
     # a new graph on the same resources starts again: no history of the old one
     with _graph(res, TEMPORAL) as g:
         assert np.array_equal(_ao(g.render(cornell)), first)
