@@ -31,11 +31,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from compositor.bench.clock import finished_ms  # noqa: E402
 from compositor.bench.runs import interleave, medians  # noqa: E402
 
-from bench_gtao_costs import _INCLUDE, _cpu_ms  # noqa: E402
+from bench_gtao_costs import _INCLUDE  # noqa: E402
 from bench_ssao_shaders import Pass  # noqa: E402
 from ssao_harness import (QUAD_VS, REPO, SHADER_DIR, Texture,  # noqa: E402
-                          camera_uniforms, depth_texture, normal_texture, shader_source,
-                          spec_defines)
+                          camera_uniforms, cpu_ms, depth_texture, normal_texture,
+                          shader_source, spec_defines, with_loader_defines)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import BACK_FACE_SLAB, TECHNIQUES  # noqa: E402
 
@@ -50,16 +50,8 @@ def source_at(fragment: str, rev: str) -> str:
     for _ in range(4):
         text = _INCLUDE.sub(lambda m: old if m.group(1) == BODY
                             else (SHADER_DIR / m.group(1)).read_text(), text)
-    # the defines as today's loader inserts them: after the #version line
-    now = shader_source(fragment)
-    head = now[:now.index("\n") + 1]
-    inserted = []
-    for line in now.splitlines()[1:]:
-        if not line.startswith("#define "):
-            break                   # the shader's own defines follow
-        inserted.append(line)
-    defines = "".join(line + "\n" for line in inserted if line.split()[1] not in text)
-    return head + defines + text[text.index("\n") + 1:]
+    # the defines as today's loader inserts them
+    return with_loader_defines(text, shader_source(fragment))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -98,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
                                 spec_defines(cSliceCount=n, cStepsPerSide=8))
             for label, src in {"now": now, f"at {args.before}": old}.items():
                 passes[(name, n, label)] = Pass(ctx, QUAD_VS, src, (w, h), tex, uniforms)
-    clock = (lambda p: finished_ms(ctx, p)) if args.wall else (lambda p: _cpu_ms(ctx, p))
+    clock = (lambda p: finished_ms(ctx, p)) if args.wall else (lambda p: cpu_ms(ctx, p))
     # two warm-up rounds (llvmpipe compiles a program on its first draws)
     ms = medians(interleave({k: (lambda p=p: clock(p)) for k, p in passes.items()},
                             args.repeat, warmup=2))

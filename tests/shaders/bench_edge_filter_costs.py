@@ -40,7 +40,6 @@ import argparse
 import re
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -50,7 +49,8 @@ from compositor.bench.clock import finished_ms  # noqa: E402
 
 from bench_ssao_shaders import Pass  # noqa: E402
 from ssao_harness import (QUAD_VS, REPO, SHADER_DIR, Texture, camera_uniforms,  # noqa: E402
-                          depth_texture, normal_texture, shader_source)
+                          cpu_ms, depth_texture, normal_texture, shader_source,
+                          with_loader_defines)
 from ssao_scenes import CORNELL_CAMERA, Sphere, render, room  # noqa: E402
 from ssao_techniques import (FILTER_DEFAULTS, material_params, material_vector,  # noqa: E402
                              run_technique)
@@ -146,25 +146,8 @@ def source_at(rev: str, file: str) -> str:
     for _ in range(4):
         text = _INCLUDE.sub(lambda m: old.get(m.group(1)) or (SHADER_DIR / m.group(1)).read_text(),
                             text)
-    now = shader_source(file)
-    head = now[:now.index("\n") + 1]
-    # the loader's defines: the #define lines right after #version (the
-    # shader's own macros come later and are the revision's)
-    inserted = []
-    for line in now.splitlines()[1:]:
-        if not line.startswith("#define "):
-            break
-        inserted.append(line)
-    defines = "".join(line + "\n" for line in inserted if line.split()[1] not in text)
-    return head + defines + text[text.index("\n") + 1:]
-
-
-def _cpu_ms(ctx, fn) -> float:
-    ctx.finish()
-    t0 = time.process_time()
-    fn()
-    ctx.finish()
-    return (time.process_time() - t0) * 1e3
+    # the defines as today's loader inserts them
+    return with_loader_defines(text, shader_source(file))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -208,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
         keep = args.only.split(",")
         sources = {n: s for n, s in sources.items() if n in keep or n.startswith("at ")}
     passes = {n: Pass(ctx, QUAD_VS, s, (w, h), tex, uniforms) for n, s in sources.items()}
-    clock = (lambda p: finished_ms(ctx, p)) if args.wall else (lambda p: _cpu_ms(ctx, p))
+    clock = (lambda p: finished_ms(ctx, p)) if args.wall else (lambda p: cpu_ms(ctx, p))
     # two warm-up rounds (llvmpipe compiles a variant on its first draws)
     ms = medians(interleave({n: (lambda p=p: clock(p)) for n, p in passes.items()},
                             args.repeat, warmup=2))

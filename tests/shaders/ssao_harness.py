@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import functools
 import math
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -111,6 +112,31 @@ def shader_source(file: str, defines: Mapping[str, object] | None = None) -> str
     rp = ResolvedProgram(stage=stage, defn=defn, ref_name=name, source=defn.source,
                          group=catalog.group_of_program(name))
     return load_source(catalog, rp, {k: str(v) for k, v in (defines or {}).items()}).text
+
+
+def with_loader_defines(text: str, now: str) -> str:
+    """A revision's shader ``text`` (includes expanded) given the ``#define``
+    lines today's loader inserts after ``#version`` in ``now`` (the shader
+    as :func:`shader_source` builds it), less those the revision defines
+    itself: benchmarks time an old shader as the executor would compile it."""
+    head = now[:now.index("\n") + 1]
+    inserted = []
+    for line in now.splitlines()[1:]:
+        if not line.startswith("#define "):
+            break                   # the shader's own defines follow
+        inserted.append(line)
+    defines = "".join(line + "\n" for line in inserted if line.split()[1] not in text)
+    return head + defines + text[text.index("\n") + 1:]
+
+
+def cpu_ms(ctx: moderngl.Context, fn) -> float:
+    """The process's CPU time around ``fn`` and a finish, in ms (with
+    ``LP_NUM_THREADS=0`` llvmpipe's work runs on this thread)."""
+    ctx.finish()
+    t0 = time.process_time()
+    fn()
+    ctx.finish()
+    return (time.process_time() - t0) * 1e3
 
 
 def expand_includes(text: str, name: str = "<test shader>") -> str:
