@@ -9,7 +9,9 @@ def _shared() -> Path:
     repo = Path(__file__).resolve().parents[1]
     for base in (repo.parent, repo.parent.parent):
         if (base / "shared").is_dir():
-            return base / "shared"
+            # resolved as the resource loader resolves its locations: a
+            # ../shared that is a symlink must name the same files
+            return (base / "shared").resolve()
     return repo.parent / "shared"
 
 
