@@ -16,6 +16,7 @@ The encoding is the SSAO G-buffer's (docs/ssao.md):
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -217,3 +218,16 @@ def quad_mesh(quad: Quad, divisions: int = 4, flip_winding: bool = False,
     n = np.cross(u, v)
     n = n / np.linalg.norm(n) * normal_scale
     return verts, np.tile(n, (len(verts), 1)), faces
+
+
+def slanted_wall_and_board() -> tuple[GBuffer, np.ndarray]:
+    """A wall at 60 degrees to the view with a small facing board 5 units in
+    front of it (the edge-aware filters' edge cases), 64x48; and the board's
+    pixels."""
+    cam = Camera(position=(0.0, 0.0, 10.0), target=(0.0, 0.0, 0.0))
+    a = math.radians(60.0)
+    wall = Quad((0.0, 0.0, 0.0), (30.0 * math.cos(a), 0.0, -30.0 * math.sin(a)),
+                (0.0, 30.0, 0.0))
+    board = Quad((0.0, 0.0, 5.0), (0.6, 0.0, 0.0), (0.0, 0.6, 0.0))
+    gbuf = render(cam, 64, 48, [wall, board])
+    return gbuf, gbuf.hit & (gbuf.normal_depth[..., 2] > 0.999)

@@ -18,13 +18,12 @@ whole image's (0.0047 against 0.0080).
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
 
 from compositor.scene.camera import Camera
-from ssao_scenes import CORNELL_CAMERA, Plane, Quad, render, room
+from ssao_scenes import CORNELL_CAMERA, Plane, render, room, slanted_wall_and_board
 from ssao_techniques import material_params, run_filter, run_technique
 
 OPTIONS = dict(cNormalTolerance=0.1, cGradientCorrection=1.0, cRadiusTolerance=0.5)
@@ -79,13 +78,7 @@ def test_normal_edge_and_correction_keep_a_crease(runner):
 
 
 def _wall_and_board():
-    cam = Camera(position=(0.0, 0.0, 10.0), target=(0.0, 0.0, 0.0))
-    a = math.radians(60.0)
-    wall = Quad((0.0, 0.0, 0.0), (30.0 * math.cos(a), 0.0, -30.0 * math.sin(a)),
-                (0.0, 30.0, 0.0))
-    board = Quad((0.0, 0.0, 5.0), (0.6, 0.0, 0.0), (0.0, 0.6, 0.0))
-    gbuf = render(cam, 64, 48, [wall, board])
-    board_px = gbuf.hit & (gbuf.normal_depth[..., 2] > 0.999)
+    gbuf, board_px = slanted_wall_and_board()
     return gbuf, board_px, gbuf.hit & ~board_px
 
 

@@ -19,7 +19,6 @@ sums in another order is about 1e-7 here).
 from __future__ import annotations
 
 import dataclasses
-import math
 import sys
 from pathlib import Path
 
@@ -28,7 +27,8 @@ import pytest
 
 from compositor.scene.camera import Camera
 from ssao_harness import Texture, camera_uniforms, depth_texture, normal_texture
-from ssao_scenes import CORNELL_CAMERA, Plane, Quad, Sphere, render, room
+from ssao_scenes import (CORNELL_CAMERA, Plane, Sphere, render, room,
+                         slanted_wall_and_board)
 from ssao_techniques import FILTER_DEFAULTS, material_params, material_vector, run_technique
 
 DATA = Path(__file__).with_suffix("")
@@ -69,13 +69,7 @@ def _room_sphere(r: float):
 
 def _slanted(pattern: bool):
     def make(runner):
-        cam = Camera(position=(0.0, 0.0, 10.0), target=(0.0, 0.0, 0.0))
-        a = math.radians(60.0)
-        wall = Quad((0.0, 0.0, 0.0), (30.0 * math.cos(a), 0.0, -30.0 * math.sin(a)),
-                    (0.0, 30.0, 0.0))
-        board = Quad((0.0, 0.0, 5.0), (0.6, 0.0, 0.0), (0.0, 0.6, 0.0))
-        gbuf = render(cam, 64, 48, [wall, board])
-        board_px = gbuf.hit & (gbuf.normal_depth[..., 2] > 0.999)
+        gbuf, board_px = slanted_wall_and_board()
         yy, xx = np.mgrid[0:48, 0:64]
         occ = ((xx & 3) + 4 * (yy & 3)) / 15.0 if pattern else 0.3 + 0.008 * xx + 0.004 * yy
         return _frozen(gbuf, np.where(board_px, 0.0, occ), 8.0)

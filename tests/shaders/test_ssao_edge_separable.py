@@ -13,14 +13,13 @@ it, 0.0227 without; the 2D filter's 0.0152 and 0.0228; the two forms' mean
 difference 0.0011, 160x120)."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 import pytest
 
 from ssao_harness import Texture, camera_uniforms, depth_texture, normal_texture
-from ssao_scenes import Quad, render
+from ssao_scenes import Quad, render, slanted_wall_and_board
 from ssao_techniques import material_params, material_vector, run_filter
 from test_ssao_edge_filter import RADIUS, _crease_pixels, _room_gtao
 
@@ -46,16 +45,6 @@ def run_separable(runner, occlusion: np.ndarray, gbuf, **overrides) -> np.ndarra
                          {**cam, **params, "cDirection": direction})
         out = res[..., 0]
     return out
-
-
-def _slanted_wall_and_board():
-    cam = Camera(position=(0.0, 0.0, 10.0), target=(0.0, 0.0, 0.0))
-    a = math.radians(60.0)
-    wall = Quad((0.0, 0.0, 0.0), (30.0 * math.cos(a), 0.0, -30.0 * math.sin(a)), (0.0, 30.0, 0.0))
-    board = Quad((0.0, 0.0, 5.0), (0.6, 0.0, 0.0), (0.0, 0.6, 0.0))
-    gbuf = render(cam, 64, 48, [wall, board])
-    board_px = gbuf.hit & (gbuf.normal_depth[..., 2] > 0.999)
-    return gbuf, board_px
 
 
 def _away_from(mask: np.ndarray, d: int = 2) -> np.ndarray:
@@ -86,7 +75,7 @@ def test_the_radius_edge_is_the_2d_filters():
 
 
 def test_it_equals_the_2d_filter_away_from_edges_and_cancels_the_tile(runner):
-    gbuf, board_px = _slanted_wall_and_board()
+    gbuf, board_px = slanted_wall_and_board()
     yy, xx = np.mgrid[0:48, 0:64]
     pattern = ((xx & 3) + 4 * (yy & 3)) / 15.0
     occ = np.where(board_px, 0.0, pattern).astype(np.float32)
