@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -96,6 +97,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "MRT index or 'depth') instead of the output")
     p.add_argument("--frames", type=int, default=1, metavar="N",
                    help="render N frames, write and report the last (default 1)")
+    p.add_argument("--time", type=float, default=None, metavar="SECONDS",
+                   help="the scene time of every frame, for the time auto constants "
+                        "(time, time_0_x, sintime_0_x, ...); default: seconds since the "
+                        "graph was built. --time 0 is the time ../shared/ogre-renders froze")
     p.add_argument("--stats", action="store_true", help="print per-pass times and memory")
     p.add_argument("--json", action="store_true", help="print the frame stats as JSON")
     p.add_argument("--allow-ignored", action="store_true",
@@ -118,6 +123,8 @@ def run(args: argparse.Namespace) -> int:
     from compositor.gl.readback import save_image
     if args.frames < 1:
         raise UsageError("--frames must be at least 1")
+    if args.time is not None and not math.isfinite(args.time):
+        raise UsageError(f"--time {args.time}: expected a finite number of seconds")
     from compositor.commands._output import check, refuse_inputs, script_files
     check(args.output, (".png", ".npy"))
     res = resources_from_args(args)
@@ -145,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
             print(str(w), file=sys.stderr)
         frame = None
         for _ in range(args.frames):
-            frame = graph.render(scene)
+            frame = graph.render(scene, time=args.time)
         assert frame is not None
         for w in graph.executor.scene_warnings:
             print(f"warning: {w}", file=sys.stderr)

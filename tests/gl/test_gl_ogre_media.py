@@ -165,3 +165,23 @@ def test_render_cli_mesh_material_override(media, tmp_path, capsys):
     assert own[head][:, 1].astype(int).sum() > 1.3 * own[head][:, 0].astype(int).sum()
     grey = white[head].astype(int)
     assert np.abs(grey[:, 1] - grey[:, 0]).max() <= 1
+
+
+def test_render_cli_time_freezes_the_time_constants(media, tmp_path, capsys):
+    # Old TV reads time_0_x and sintime_0_x: with --time its frames are one
+    # picture whatever the wall clock, and another time is another picture
+    from compositor.cli import main
+    from PIL import Image
+    base = ["render", "--resources", str(media / "resources.cfg"), "--chain", "Old TV",
+            "--mesh", str(media / "models" / "cornell.mesh"), "--size", "80x60", "-q"]
+
+    def image(name: str, *extra: str) -> np.ndarray:
+        out = tmp_path / name
+        assert main(base + list(extra) + ["-o", str(out)]) == 0
+        return np.asarray(Image.open(out).convert("RGB"), dtype=int)
+
+    at0 = image("a.png", "--time", "0")
+    assert np.array_equal(image("b.png", "--time", "0", "--frames", "3"), at0)
+    assert np.abs(image("c.png", "--time", "7.3") - at0).max() > 10
+    assert main(base + ["--time", "inf", "-o", str(tmp_path / "d.png")]) == 2
+    assert "--time inf: expected a finite number of seconds" in capsys.readouterr().err
