@@ -16,15 +16,28 @@
 //
 // Guards: NaN, Inf or non-positive depth is background (nothing to compute:
 // the technique writes 1 there anyway).
+//
+// With SSAO_HALF_PHASE (a half-resolution target of temporally upsampled
+// half resolution, SSAOHalfPhase.glsl) the mask is that of the
+// full-resolution pixel the technique evaluates this frame: the block's
+// texel the plain fetch reads is another pixel, background or not.
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurfaceDepth.glsl"
+#ifdef SSAO_HALF_PHASE
+// the mask of the full-resolution pixel the technique evaluates this frame
+#include "SSAOHalfPhase.glsl"
+#endif
 
 out vec4 fragColour;
 
 void main()
 {
+#ifdef SSAO_HALF_PHASE
+    float z = gbufferViewDepth(halfPhaseFragCoord(gl_FragCoord.xy) / gbufferSize());
+#else
     float z = gbufferViewDepth(gl_FragCoord.xy * cViewportSize.zw);
+#endif
     fragColour = vec4(1.0);
     gl_FragDepth = (z > 0.0 && z < 1.0e30) ? 1.0 : 0.0;
 }

@@ -72,9 +72,8 @@ float gFootprint;    // a pixel's size at view depth 1
 // Everything here runs per pixel (a software rasteriser has no per-draw
 // constants), so it avoids trigonometry: tan(fov/2) comes from the
 // projection matrix, 1/size from viewport_size.
-void setupCamera()
+void setupCameraFor(vec4 vp)
 {
-    vec4 vp = cViewportSize;
     bool vpOk = vp.x >= 1.0 && vp.y >= 1.0 && vp.x < 1.0e30 && vp.y < 1.0e30 && vp.z > 0.0
                 && vp.w > 0.0;
     gViewport = vpOk ? vp.xy : vec2(1.0);
@@ -89,6 +88,11 @@ void setupCamera()
     gFar = (farClipDistance > 0.0 && !isinf(farClipDistance)) ? farClipDistance : 1.0;
     gFootprint = gRayScale.y;
 }
+
+// The camera of this pass's viewport; setupCameraFor takes another one (a
+// half-resolution pass that evaluates full-resolution pixels,
+// SSAOHalfPhase.glsl, works in the G-buffer's).
+void setupCamera() { setupCameraFor(cViewportSize); }
 
 // A depth of surface 2 that is geometry: finite and > 0 (background is 0),
 // below the format's saturation (SSAO_DEPTH_MAX).

@@ -34,6 +34,12 @@
 #define SSAO_SLICES_GLSL
 
 #include "SSAOSequence.glsl"
+#include "SSAOFrame.glsl"
+
+// the pixel the fragment evaluates (SSAOSurface.glsl; gl_FragCoord without it)
+#ifndef SSAO_FRAG_COORD
+#define SSAO_FRAG_COORD gl_FragCoord.xy
+#endif
 
 const float SLICE_PI = 3.14159265;
 const float SLICE_HALF_PI = 1.57079633;
@@ -120,7 +126,7 @@ SliceFrame sliceFrame(vec2 dir)
 // leaving (0.5, 2) times the pixel's depth keep the pixel's point.
 vec4 slicePoint(vec2 offsetPx, out vec3 ns)
 {
-    vec2 pos = gl_FragCoord.xy + offsetPx;
+    vec2 pos = SSAO_FRAG_COORD + offsetPx;
     vec2 uv = (floor(pos) + 0.5) * gInvViewport;
     float zq = gbufferViewDepth(uv);
     ns = gbufferNormal(uv);
@@ -197,7 +203,7 @@ vec2 sliceTileNoise(int frame)
     // spacing: any 2^k consecutive frames from 0 are stratified. The cycle
     // is 16 frames: the tile has 16 pairs, no more.
     int rf = ((frame & 1) << 3) | ((frame & 2) << 1) | ((frame & 4) >> 1) | ((frame & 8) >> 3);
-    int b = SLICE_BAYER[tileIndex(gl_FragCoord.xy)] ^ rf;
+    int b = SLICE_BAYER[tileIndex(SSAO_FRAG_COORD)] ^ rf;
     int rb = ((b & 1) << 3) | ((b & 2) << 1) | ((b & 4) >> 1) | ((b & 8) >> 3);
     return vec2((float(b) + 0.5) * (1.0 / 16.0), float(rb) * (1.0 / 16.0) + (1.0 / 32.0));
 }
@@ -219,7 +225,6 @@ vec2 sliceTileNoise(int frame)
 // by default, and frame 0 is the still picture either way. NaN, negative or
 // Inf frame indices read as frame 0.
 uniform float cTemporalNoise;    // 0: the same noise every frame (default), 1: it advances
-uniform float cFrameIndex;       // the frame number (compositor_logic Temporal)
 
 bool gSliceShared;
 vec2 gSliceTile;     // the tile's pair
@@ -228,10 +233,13 @@ vec2 gSliceOffset;   // the pixel's offset of the shared sequence
 void setupSliceNoise(float sequence)
 {
     gSliceShared = sequence >= 0.5;
-    float frame = cTemporalNoise >= 0.5 && cFrameIndex > 0.0 && cFrameIndex < 1.0e9
-                  ? floor(cFrameIndex) : 0.0;
+    float frame = cTemporalNoise >= 0.5 ? frameNumber() : 0.0;
+#ifdef SSAO_HALF_PHASE
+    // a pixel's samples come every 4th frame: its noise advances per sample
+    frame = halfPhaseSample(frame);
+#endif
     gSliceTile = sliceTileNoise(int(mod(frame, 16.0)));
-    gSliceOffset = seqFrameOffset(seqPixelOffset(gl_FragCoord.xy), frame);
+    gSliceOffset = seqFrameOffset(seqPixelOffset(SSAO_FRAG_COORD), frame);
 }
 
 // (rotation, jitter) of slice k, both in [0, 1).

@@ -59,6 +59,19 @@ mat4x3 gbufferNormalsGather(vec2 uv)
 // (a compute shader, SSAO_COMPUTE, has no fragment: it uses the API above)
 #ifndef SSAO_COMPUTE
 
+// The fragment's pixel in the camera's viewport: gl_FragCoord, or with
+// SSAO_HALF_PHASE (a half-resolution pass of temporally upsampled half
+// resolution, SSAOHalfPhase.glsl) the full-resolution pixel the fragment
+// evaluates this frame, in the G-buffer's viewport (surfacePoint sets the
+// camera so), so that every sample is full-resolution GTAO's at that pixel.
+#ifdef SSAO_HALF_PHASE
+#include "SSAOHalfPhase.glsl"
+vec2 gFragCoord;
+#define SSAO_FRAG_COORD gFragCoord
+#else
+#define SSAO_FRAG_COORD gl_FragCoord.xy
+#endif
+
 struct SurfacePoint {
     vec2 uv;         // the fragment's texture coordinate
     float z;         // view depth -z; not validDepth(z) = background
@@ -70,11 +83,18 @@ struct SurfacePoint {
 SurfacePoint surfacePoint()
 {
     setupCamera();
+#ifdef SSAO_HALF_PHASE
+    vec2 texels = gbufferSize();
+    setupCameraFor(vec4(texels, 1.0 / texels));
+    gFragCoord = halfPhaseFragCoord(gl_FragCoord.xy);
+#endif
     SurfacePoint s;
-    s.uv = gl_FragCoord.xy * gInvViewport;
+    s.uv = SSAO_FRAG_COORD * gInvViewport;
     s.z = gbufferViewDepth(s.uv);
     s.stored = gbufferNormal(s.uv);
-    s.p = viewRay(gl_FragCoord.xy) * s.z;
+    s.p = viewRay(SSAO_FRAG_COORD) * s.z;
+    // (with SSAO_HALF_PHASE the derivatives span 2 pixels: only the face
+    // normal's direction is used, where the stored normal is broken)
     s.face = cross(dFdx(s.p), dFdy(s.p));
     return s;
 }
