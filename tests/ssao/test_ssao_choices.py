@@ -144,7 +144,11 @@ VARIANT_DEFAULTS = {("SSAO/Post/CrossBilateralFilter7", "cSpatialSigma"): 2.0,
                     # spatio-temporal GTAO: one slice a frame, R2, turned every frame
                     ("SSAO/GTAO/OpenWeight/Temporal", "cSliceCount"): 1.0,
                     ("SSAO/GTAO/OpenWeight/Temporal", "cSequence"): 1.0,
-                    ("SSAO/GTAO/OpenWeight/Temporal", "cTemporalNoise"): 1.0}
+                    ("SSAO/GTAO/OpenWeight/Temporal", "cTemporalNoise"): 1.0,
+                    # its half-resolution form: the same, on the frame's phase
+                    ("SSAO/GTAO/HalfPhase", "cSliceCount"): 1.0,
+                    ("SSAO/GTAO/HalfPhase", "cSequence"): 1.0,
+                    ("SSAO/GTAO/HalfPhase", "cTemporalNoise"): 1.0}
 
 
 def test_the_scripts_defaults_are_the_ogre_samples(catalog, SPECS):
