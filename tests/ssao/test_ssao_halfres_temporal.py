@@ -19,7 +19,8 @@ import pytest
 
 SIZE = (160, 120)
 CHAIN = "SSAO/GTAO/HalfRes/Temporal/RatioOfSums"
-CHAINS = (CHAIN, "SSAO/GTAO/HalfRes/Temporal/EdgeAwareFilter/RatioOfSums",
+FILL = "SSAO/GTAO/HalfRes/Temporal/Fill/RatioOfSums"
+CHAINS = (CHAIN, FILL, "SSAO/GTAO/HalfRes/Temporal/EdgeAwareFilter/RatioOfSums",
           "SSAO/GTAO/HalfRes/Temporal/EdgeAwareFilter/Separable/RatioOfSums")
 HALF = "SSAO/GTAO/HalfRes/Phased:occlusionHalf"
 ACCUM = "SSAO/Post/Temporal/HalfRes/RatioOfSums:accum"
@@ -251,3 +252,61 @@ def test_a_slow_orbit_keeps_the_history_and_stays_in_range(res, cornell):
     assert np.all(acc[..., 1][geo] <= 4.0)
     for img, _ in frames:
         assert np.all(np.isfinite(img)) and img.min() >= 0.0 and img.max() <= 1.0
+
+
+def test_the_fill_reads_the_accumulation_and_leaves_the_resolve_out(res):
+    live = [p.name for p in res.plan(FILL, SIZE).live_passes]
+    assert any(n.startswith("SSAO/Post/Temporal/HalfRes/Fill:") for n in live), live
+    assert not any(n.startswith("SSAO/Post/Temporal/HalfRes/RatioOfSums:occlusion")
+                   for n in live), live
+
+
+def _fill_expected(acc: np.ndarray, prior: float = 1.0) -> np.ndarray:
+    """The fill's ratio of sums over 3x3 with tent x samples x W weights, as
+    where every tap lies on the pixel's plane (plane weight 1)."""
+    a, n, w = acc[..., 0], acc[..., 1], acc[..., 3]
+    c = np.where(n >= 1.0, n, prior) * w
+    num = np.zeros_like(a, dtype=np.float64)
+    den = np.zeros_like(a, dtype=np.float64)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            k = (2 - abs(dx)) * (2 - abs(dy))
+            cs = np.roll(np.roll(c, -dy, 0), -dx, 1)
+            as_ = np.roll(np.roll(a, -dy, 0), -dx, 1)
+            num += k * cs * as_
+            den += k * cs
+    return num / den
+
+
+def test_the_fill_is_the_sample_weighted_ratio_of_its_taps_sums(res, cornell):
+    frames = _frames(res, FILL, 6, cornell, keep=(ACCUM,))
+    for img, (acc,) in frames:
+        assert np.all(np.isfinite(img)) and img.min() >= 0.0 and img.max() <= 1.0
+        geo = acc[..., 2] > 0.0
+        assert np.all(img[~geo] == 1.0)
+    img, (acc,) = frames[-1]
+    z = acc[..., 2].astype(np.float64)
+    geo = z > 0.0
+    # windows of one plane: every tap's depth within 1e-4 z of the
+    # neighbours' linear prediction (the plane weight is then > 0.9999)
+    flat = geo.copy()
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        ahead = np.roll(np.roll(z, -dy, 0), -dx, 1)
+        behind = np.roll(np.roll(z, dy, 0), dx, 1)
+        flat &= np.abs(ahead + behind - 2.0 * z) < 1e-5 * z
+    ring = np.ones_like(geo)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            ring &= np.roll(np.roll(flat, dy, 0), dx, 1)
+    ring[:2], ring[-2:], ring[:, :2], ring[:, -2:] = False, False, False, False
+    assert ring.sum() > 500
+    expect = _fill_expected(acc)
+    assert np.max(np.abs(img - expect)[ring]) < 1e-3
+    # and it filters: not the accumulation itself
+    assert np.mean(np.abs(img - acc[..., 0])[ring]) > 1e-3
+
+
+def test_a_large_centre_weight_shows_the_accumulation(res, cornell):
+    img, (acc,) = _frames(res, FILL, 5, cornell, keep=(ACCUM,), cFillCentre=1e6)[-1]
+    geo = acc[..., 2] > 0.0
+    assert np.max(np.abs(img - acc[..., 0])[geo]) < 1e-4
