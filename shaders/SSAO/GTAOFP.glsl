@@ -389,7 +389,9 @@ void main()
     float z = sp.z;
     float radiusPx = min(r / (z * gFootprint), length(gViewport));
     // p on the ray of the G-buffer texel its depth came from (at half
-    // resolution not the fragment's centre: slicePoint places samples so)
+    // resolution not the fragment's centre: slicePoint places samples so;
+    // with SSAO_HALF_PHASE the camera is the G-buffer's and the texel the
+    // full-resolution pixel the fragment evaluates, SSAOHalfPhase.glsl)
     vec2 texels = gbufferSize();
     vec3 p = viewRay((floor(sp.uv * texels) + 0.5) * (gViewport / texels)) * z;
     setupSlices(p, n, radiusPx);
