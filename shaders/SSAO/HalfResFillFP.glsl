@@ -17,9 +17,9 @@
 // worse at every N (docs/ssao.md, "Temporally upsampled half resolution"),
 // default 0. Reads the accumulation's depth: no G-buffer depth fetch per tap.
 //
-// Guards: background -> 1; taps on background, off screen, NaN, A outside
-// [0, 1] or W not in (0, 1e30) -> weight 0; no weight left -> the pixel's
-// own A; cFillPrior and cFillCentre NaN or negative -> 0; cPlaneTolerance
+// Guards: background -> 1; taps on background, NaN or W not in (0, 1e30)
+// -> weight 0 (off screen, clamp addressing repeats the edge: taps of the
+// window again); no weight left -> the pixel's own A; cFillPrior and cFillCentre NaN or negative -> 0; cPlaneTolerance
 // as HalfResTemporalFP.glsl's.
 
 #include "SSAOCommon.glsl"
@@ -32,13 +32,22 @@ uniform float cPlaneTolerance;       // of the depth
 
 out vec4 fragColour;
 
-vec2 tap(vec2 px, float k, vec3 p, vec3 n, float invTol)
+float gPrior;        // cFillPrior, guarded
+vec2 gFrag;          // this pixel's centre
+// the plane distance of a tap at offset o with depth zt, over the tolerance:
+// zt (n . viewRay(frag + o)) - n . p, the ray's dot linear in o
+float gNRay, gNx, gNy, gNp;
+
+// One tap at offset o (pixels) with weight k: (w A, w).
+vec2 tap(vec2 o, float k)
 {
-    vec4 h = textureLod(sAccum, px * gInvViewport, 0.0);
-    bool ok = validDepth(h.b) && h.a > 0.0 && h.a < 1.0e30 && h.r >= 0.0 && h.r <= 1.0
-              && px.x > 0.0 && px.y > 0.0 && px.x < gViewport.x && px.y < gViewport.y;
-    float d = dot(n, viewRay(px) * h.b - p) * invTol;
-    float c = h.g >= 1.0 ? h.g : (cFillPrior > 0.0 ? cFillPrior : 0.0);
+    vec4 h = textureLod(sAccum, (gFrag + o) * gInvViewport, 0.0);
+    // the accumulation pass guards what it writes; W > 0 also fails NaN.
+    // Off screen, clamp addressing repeats the edge's texels: taps of the
+    // window, weighted twice (no test per tap)
+    bool ok = validDepth(h.b) && h.a > 0.0 && h.a < 1.0e30;
+    float d = h.b * (gNRay + o.x * gNx + o.y * gNy) - gNp;
+    float c = h.g >= 1.0 ? h.g : gPrior;
     float w = ok ? k * c * h.a / (1.0 + d * d) : 0.0;
     return vec2(w * h.r, w);
 }
@@ -53,19 +62,27 @@ void main()
         fragColour = vec4(1.0);
         return;
     }
-    vec3 p = viewRay(gl_FragCoord.xy) * z;
+    gFrag = gl_FragCoord.xy;
+    vec3 ray = viewRay(gFrag);
+    vec3 p = ray * z;
     vec3 n = gbufferNormal(uv);
     n = dot(n, n) > 0.25 ? n : -p / length(p);
     float tolRel = cPlaneTolerance > 0.0 ? min(cPlaneTolerance, 1.0e3) : 0.01;
     float invTol = 1.0 / (tolRel * z);
+    gNRay = dot(n, ray) * invTol;
+    gNx = n.x * gRayScale.x * invTol;
+    gNy = n.y * gRayScale.y * invTol;
+    gNp = dot(n, p) * invTol;
+    gPrior = cFillPrior > 0.0 ? cFillPrior : 0.0;
+    // the centre from its own fetch: on its plane (d = 0)
     float centre = 4.0 * (1.0 + (cFillCentre > 0.0 ? cFillCentre : 0.0) * c.g * c.g);
+    float wc = c.a > 0.0 && c.a < 1.0e30 ? centre * (c.g >= 1.0 ? c.g : gPrior) * c.a : 0.0;
     // written out (a loop's body costs about 2x on llvmpipe, SSAOCommon.glsl)
-    vec2 f = gl_FragCoord.xy;
-    vec2 sum = tap(f, centre, p, n, invTol)
-             + tap(f + vec2(-1.0, 0.0), 2.0, p, n, invTol) + tap(f + vec2(1.0, 0.0), 2.0, p, n, invTol)
-             + tap(f + vec2(0.0, -1.0), 2.0, p, n, invTol) + tap(f + vec2(0.0, 1.0), 2.0, p, n, invTol)
-             + tap(f + vec2(-1.0, -1.0), 1.0, p, n, invTol) + tap(f + vec2(1.0, -1.0), 1.0, p, n, invTol)
-             + tap(f + vec2(-1.0, 1.0), 1.0, p, n, invTol) + tap(f + vec2(1.0, 1.0), 1.0, p, n, invTol);
+    vec2 sum = vec2(wc * c.r, wc)
+             + tap(vec2(-1.0, 0.0), 2.0) + tap(vec2(1.0, 0.0), 2.0)
+             + tap(vec2(0.0, -1.0), 2.0) + tap(vec2(0.0, 1.0), 2.0)
+             + tap(vec2(-1.0, -1.0), 1.0) + tap(vec2(1.0, -1.0), 1.0)
+             + tap(vec2(-1.0, 1.0), 1.0) + tap(vec2(1.0, 1.0), 1.0);
     float a = sum.y > 1.0e-12 ? sum.x / sum.y : c.r;
     fragColour = vec4(saneAO(a));
 }
