@@ -44,6 +44,7 @@
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
+#include "SSAOFrame.glsl"
 #include "SSAOHalfPhase.glsl"
 
 uniform sampler2D sOcclusionHalf;    // this frame's phase: (A, w) at half resolution
