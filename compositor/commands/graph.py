@@ -79,7 +79,7 @@ def format_graph(d: dict) -> str:
              f"{' -> '.join(d['chain']) or '(no compositor)'}, {d['size'][0]}x{d['size'][1]}",
              "", "passes:"]
     for p in d["passes"]:
-        mark = "culled" if p["culled"] else "run"
+        mark = "elided" if p.get("elided") else "culled" if p["culled"] else "run"
         what = f" [{p['material']}]" if p.get("material") else ""
         if p.get("mrt_mask") is not None and p["type"] == "render_scene" and not p["culled"]:
             what += f" [scheme {p['scheme']}, MRT mask {p['mrt_mask']:#x}]"

@@ -64,6 +64,17 @@ class BuildOptions:
     #: Names of the registered compositor logics (``compositor.logic``): a
     #: technique naming one of them builds; any other is unknown.
     logics: frozenset[str] = frozenset()
+    #: Leave out copies into histories and swap the textures at frame end
+    #: instead (:mod:`compositor.graph.elide`); off with the environment's
+    #: ``COMPOSITOR_COPY_ELISION=0``, the copying path, for comparisons.
+    elide_copies: bool = field(default_factory=lambda: copy_elision_default())
+
+
+def copy_elision_default() -> bool:
+    """Whether copy elision is on unless a caller says otherwise: the
+    environment's ``COMPOSITOR_COPY_ELISION`` (``0`` turns it off)."""
+    import os
+    return os.environ.get("COMPOSITOR_COPY_ELISION", "1").strip() not in ("0", "off", "no")
 
 
 def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
@@ -80,7 +91,10 @@ def build_graph(catalog: Catalog, chain: ChainLike, size: tuple[int, int],
         raise GraphError(f"viewport {w}x{h} is larger than this GL's maximum size {lim}")
     graph = _Emitter(catalog, chain, (w, h), options).run()
     wire(graph)
-    return finish(graph, options.keep)
+    if options.elide_copies:
+        from compositor.frontend.copies import mark_copies
+        mark_copies(catalog, graph)
+    return finish(graph, options.keep, elide=options.elide_copies)
 
 
 class _Emitter:

@@ -99,12 +99,38 @@ class Executor:
                                    self.ogre_v, self.scene)
             self.scene.bind(self._pc)
             self.records = [recorder_for(p)(p, self._pc) for p in graph.live_passes]
-            self._timer = PassTimer(self.timing, self.ctx, self.records, caches.take_query)
+            #: The records of each parity of a graph with swaps (even frames,
+            #: odd frames): a pass touching a swapped surface has a record of
+            #: each, made against each assignment of textures to its slots.
+            self._parities = (self.records, self._swapped_records())
+            everything = self.records + [r for r in self._parities[1] if r not in self.records]
+            self._timer = PassTimer(self.timing, self.ctx, everything, caches.take_query)
         except BaseException:
             self.release()
             raise
         glctx.go_home()
         glctx.check(f"making graph '{graph.chain_name}' ready")
+
+    def _swapped_records(self) -> list[Record]:
+        """The records of odd frames: where the graph elided a copy into a
+        history (:mod:`compositor.graph.elide`), the history and the surface
+        copied into it trade textures at every frame's end, so the passes that
+        touch either are recorded a second time with the textures traded; the
+        others are the same records. Two sets made once, rather than new
+        framebuffers and samplers each frame: a frame then only picks its set."""
+        fb = self.framebuffers
+        if not self.graph.swaps:
+            return self.records
+        fb.swapped = True
+        try:
+            return [recorder_for(r.node)(r.node, self._pc) if self._touches_swap(r.node) else r
+                    for r in self.records]
+        finally:
+            fb.swapped = False
+
+    def _touches_swap(self, p: PassNode) -> bool:
+        fb = self.framebuffers
+        return any(fb.swaps_slot(v) for v in p.reads + p.writes)
 
     # ------------------------------------------------------------------
     # what a Frame reads (compositor.gl.frame.FrameSource)
@@ -200,8 +226,9 @@ class Executor:
         fs.state = None
         self.framebuffers.begin_frame()
         number = fs.frame_number
-        records = self.records if number == 0 else [r for r in self.records
-                                                     if not r.node.only_initial]
+        fbs = self.framebuffers
+        mine = self._parities[1 if fbs.swapped else 0]
+        records = mine if number == 0 else [r for r in mine if not r.node.only_initial]
         t_start = time.perf_counter()
         hook = self.before_pass
         self._timer.run(records, None if hook is None else
@@ -212,6 +239,9 @@ class Executor:
         frame_ms = (time.perf_counter() - t_start) * 1e3
         self.ctx.clear_samplers(0, self.glctx.limits.max_texture_units)
         self.glctx.go_home()
+        if self.graph.swaps:
+            # the copies elided: what each source holds is its history's next frame
+            fbs.swapped = not fbs.swapped
         frame = Frame(self, number, self._timer.times(records), frame_ms)
         fs.frame_number = number + 1
         return frame

@@ -88,6 +88,15 @@ class Framebuffers:
         self.flip_output = flip_output
         #: The output texture is stored top row first (its framebuffers flip y).
         self.output_top_first = False
+        #: Slot -> the slot whose texture it has while :attr:`swapped` (the
+        #: graph's swaps, both ways: a history and the surface copied into it
+        #: trade textures every frame).
+        self._partner: dict[int, int] = {}
+        for w in graph.swaps:
+            a, b = w.slots
+            self._partner[a], self._partner[b] = b, a
+        #: Odd frames of a graph with swaps: each swapped slot has its partner's texture.
+        self.swapped = False
         try:
             self._lease(borrow_from)
         except BaseException:
@@ -130,13 +139,20 @@ class Framebuffers:
             return self.output_depth if s.index == DEPTH else self.output_texture
         if v.segment is None or v.segment.slot < 0:
             return None
-        return self.slot_textures[v.segment.slot]
+        return self.slot_textures[self._physical(v.segment.slot)]
 
     def segment_texture(self, seg: Segment) -> moderngl.Texture | None:
         """The physical texture of a segment (the output's own for the output)."""
         if seg.surface.texture.is_output:
             return self.output_depth if seg.surface.is_depth else self.output_texture
-        return self.slot_textures[seg.slot] if seg.slot >= 0 else None
+        return self.slot_textures[self._physical(seg.slot)] if seg.slot >= 0 else None
+
+    def _physical(self, slot: int) -> int:
+        return self._partner.get(slot, slot) if self.swapped else slot
+
+    def swaps_slot(self, v: Version) -> bool:
+        """Whether ``v`` lives in a slot whose texture changes with :attr:`swapped`."""
+        return v.segment is not None and v.segment.slot in self._partner
 
     @staticmethod
     def attachments(p: PassNode) -> Attachments:

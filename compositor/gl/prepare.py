@@ -36,7 +36,7 @@ from typing import Callable
 import moderngl
 
 from compositor.defs.model import ParamDef
-from compositor.errors import GraphError, SourceLoc
+from compositor.errors import GraphError, ShaderError, SourceLoc
 from compositor.gl import autoparams
 from compositor.gl.autoparams import FrameValues, ResolvedAuto
 from compositor.gl.programs import (CachedProgram, ProgramCache, StageSource, load_source,
@@ -49,6 +49,7 @@ from compositor.gl.textures import make_sampler
 from compositor.gl.tracker import ObjectTracker
 from compositor.gl.uniforms import PackError, is_sampler, pack, writer
 from compositor.frontend.catalog import Catalog
+from compositor.frontend.copies import find_copy
 from compositor.frontend.payloads import ResolvedPass
 from compositor.graph.model import GraphWarning
 
@@ -302,6 +303,9 @@ class Preparer:
                         rp: ResolvedPass) -> Specialisation | None:
         types: dict[str, str] = {}
         stages_of: dict[str, set[str]] = {}
+        frag = stages.get("fragment")
+        if frag is not None:
+            _check_copy(frag, rp.material.name)
         for stage, src in stages.items():
             if not src.pragmas:
                 continue
@@ -453,6 +457,22 @@ class Preparer:
             return pack(u, value, truncate=truncate)
         except (PackError, ValueError, TypeError) as exc:
             raise GraphError(f"parameter '{name}': {exc}", loc) from None
+
+
+def _check_copy(src: StageSource, material: str) -> None:
+    """A ``#pragma compositor copy`` must name a sampler the source declares
+    (the front end trusts the name: :mod:`compositor.frontend.copies`)."""
+    pragma = find_copy(src.lines, src.program)
+    if pragma is None:
+        return
+    t = src.uniform_types.get(pragma.sampler, "")
+    if not t.startswith(("sampler", "isampler", "usampler")):
+        have = ", ".join(sorted(n for n, x in src.uniform_types.items()
+                                if x.startswith(("sampler", "isampler", "usampler")))) or "none"
+        what = f"declares it as a {t}" if t else "declares no uniform of that name"
+        raise ShaderError(f"#pragma compositor copy {pragma.sampler}: the program {what} "
+                          f"(expected one of its samplers: {have})", program=src.program,
+                          source_file=pragma.file, source_line=pragma.line, material=material)
 
 
 #: GL sampler type -> its GLSL name, for messages.

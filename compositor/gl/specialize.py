@@ -68,9 +68,13 @@ def find_pragmas(lines: list[tuple[str, str, int]], program: str) -> list[Pragma
         if m is None:
             continue
         words = m.group(1).split("//")[0].split()
+        if words and words[0] == "copy":
+            # the front end's (frontend/copies.py: a copy the graph may elide)
+            continue
         if not words or words[0] != "specialize" or len(words) < 2:
             raise ShaderError(f"'{text.strip()}': expected '#pragma compositor specialize "
-                              f"NAME [NAME ...]' (uniforms whose values are compiled in)",
+                              f"NAME [NAME ...]' (uniforms whose values are compiled in) or "
+                              f"'#pragma compositor copy SAMPLER'",
                               program=program, source_file=file, source_line=lineno)
         for name in words[1:]:
             if not _IDENT.match(name):

@@ -28,6 +28,8 @@ def describe(graph: RenderGraph) -> dict[str, Any]:
         }
         if p.only_initial:
             d["only_initial"] = True
+        if p.elided:
+            d["elided"] = True
         if p.payload is not None:
             d.update(p.payload.describe(p))
         passes.append(d)
@@ -52,6 +54,8 @@ def describe(graph: RenderGraph) -> dict[str, Any]:
             "physical_textures": len(graph.slots),
             "output_bytes": out.desc.nbytes,
         },
+        "swaps": [{"source": w.source.name, "history": w.history.name, "copy": w.copy.name,
+                   "slots": list(w.slots)} for w in graph.swaps],
         "culled_passes": sum(1 for p in passes if p["culled"]),
         "live_passes": sum(1 for p in passes if not p["culled"]),
         "warnings": [str(w) for w in graph.warnings],
@@ -92,7 +96,7 @@ def to_dot(graph: RenderGraph) -> str:
         style = ', style=dashed, color=grey, fontcolor=grey' if p.culled else ""
         label = p.name + (f"\\n{p.label}" if p.label else "")
         if p.culled:
-            label += f"\\n(culled: {p.reason})"
+            label += f"\\n({p.reason})" if p.elided else f"\\n(culled: {p.reason})"
         lines.append(f"  p{p.index} [shape=box, label={_q(label)}{style}];")
         for v in p.reads:
             lines.append(f"  s{v.surface.id} -> p{p.index}"

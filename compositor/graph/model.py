@@ -83,6 +83,9 @@ class Persistence(enum.Enum):
     READ_BEFORE_WRITE = "read before it is written in the frame: keeps the previous frame's content"
     #: Written only on the first frame (OGRE's ``only_initial``).
     ONLY_INITIAL = "written only on the first frame (only_initial)"
+    #: Its final content becomes a READ_BEFORE_WRITE surface's at frame end,
+    #: the copy into that surface elided (:mod:`compositor.graph.elide`).
+    SWAPPED = "handed to the history it was copied into, at frame end (copy elided)"
 
     @property
     def message(self) -> str:
@@ -313,9 +316,16 @@ class PassNode:
     label: str = ""
     uses_depth: bool = False            # the target has a depth surface this pass tests/writes
     deps: Dependencies = field(default_factory=Dependencies)
+    #: A front end's fact: the pass writes this version's texel at every texel
+    #: of its one colour surface, unchanged (same size, no blending): a copy,
+    #: which :mod:`compositor.graph.elide` may turn into a swap. None: not known
+    #: to be one.
+    copy_of: "Version | None" = None
     # -- set by cull --
     culled: bool = False
     reason: str = ""
+    #: Culled because its copy became a swap at frame end (the graph's ``swaps``).
+    elided: bool = False
 
     @property
     def type(self) -> str:
@@ -350,6 +360,25 @@ class CulledDeclaration:
     loc: SourceLoc | None = None
 
 
+@dataclass(eq=False)
+class Swap:
+    """A copy elided: ``source``'s final content is ``history``'s at the next
+    frame's start, so at frame end the two surfaces trade physical textures
+    instead of ``copy`` running (Filament's history ping-pong)."""
+
+    source: Surface
+    history: Surface
+    #: The copy pass left out (culled, ``elided``).
+    copy: PassNode
+
+    @property
+    def slots(self) -> tuple[int, int]:
+        return self.source.segments[0].slot, self.history.segments[0].slot
+
+    def describe(self) -> str:
+        return (f"copy elided: {self.source.name} -> {self.history.name} swapped at frame end")
+
+
 @dataclass
 class GraphWarning:
     message: str
@@ -381,6 +410,8 @@ class RenderGraph:
     persistent_slots: set[int] = field(default_factory=set)
     #: Surfaces kept for readback (names as given to ``keep``).
     kept: set[str] = field(default_factory=set)
+    #: Copies elided into swaps of physical textures at frame end.
+    swaps: list[Swap] = field(default_factory=list)
     #: What the whole graph was built from beyond its passes (the chain, its
     #: compositors); each pass has its own :attr:`PassNode.deps`.
     deps: Dependencies = field(default_factory=Dependencies)

@@ -19,11 +19,22 @@ class _PassMaterial:
     def __init__(self, name: str, prepared: list[PreparedPass]) -> None:
         self.name = name
         self._prepared = prepared
+        #: The same passes recorded again for odd frames (a graph whose copies
+        #: became swaps: Executor._swapped_records); set alike, so whichever
+        #: runs has the listener's values.
+        self._others: list[list[PreparedPass]] = []
+
+    def holds(self, prepared: list[PreparedPass]) -> bool:
+        return any(lst[0] is prepared[0] for lst in [self._prepared, *self._others])
+
+    def also(self, prepared: list[PreparedPass]) -> None:
+        self._others.append(prepared)
 
     def set(self, uniform: str, value: Any, pass_index: int | None = None) -> None:
-        targets = self._prepared if pass_index is None else [self._prepared[pass_index]]
-        for pp in targets:
-            pp.set_uniform(uniform, value)
+        for lst in (self._prepared, *self._others):
+            targets = lst if pass_index is None else [lst[pass_index]]
+            for pp in targets:
+                pp.set_uniform(uniform, value)
 
     def uniforms(self) -> list[str]:
         from compositor.gl.uniforms import is_sampler
@@ -68,6 +79,8 @@ class LogicRun:
             self._told[node.compositor] = frame.number
             _call(logic, node, "notify_frame_started", listener.notify_frame_started, frame)
         mat = self._materials.get(node.index)
+        if mat is not None and not mat.holds(prepared):
+            mat.also(prepared)
         if mat is None:
             mat = self._materials[node.index] = _PassMaterial(quad.material, prepared)
             _call(logic, node, "notify_material_setup", listener.notify_material_setup,
