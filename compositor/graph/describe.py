@@ -105,6 +105,9 @@ def to_dot(graph: RenderGraph) -> str:
             dash = p.culled or not v.needed
             lines.append(f"  p{p.index} -> s{v.surface.id}"
                          f"{' [style=dashed, color=grey]' if dash else ''};")
+    for w in graph.swaps:
+        lines.append(f"  s{w.source.id} -> s{w.history.id} "
+                     f"[style=dotted, label={_q('swapped at frame end')}];")
     for i, c in enumerate(graph.never_emitted):
         lines.append(f"  n{i} [shape=box, style=dashed, color=grey, fontcolor=grey, "
                      f"label={_q(c.name + chr(92) + 'n(culled: ' + c.reason + ')')}];")

@@ -9,7 +9,7 @@ from graph_defs import (LOCATIONS, BlendDef, compositor, library, material, name
 
 from compositor.errors import ShaderError
 from compositor.frontend import BuildOptions, Catalog, build_graph
-from compositor.graph import describe
+from compositor.graph import describe, to_dot
 from compositor.graph.model import Persistence
 from compositor.resource_groups import ResourceConfig
 
@@ -94,6 +94,11 @@ def test_a_declared_copy_into_a_history_becomes_a_swap(shaders):
     assert d["swaps"] == [{"source": "A:acc", "history": "A:hist", "copy": copy.name,
                            "slots": [a, b]}]
     assert next(p for p in d["passes"] if p["name"] == copy.name)["elided"] is True
+    assert f's{acc.id} -> s{hist.id} [style=dotted, label="swapped at frame end"]' in to_dot(g)
+    from compositor.commands.graph import format_graph
+    text = format_graph(d)
+    assert f"  elided {copy.name} [T/PCopy]" in text
+    assert "why: copy elided: A:acc -> A:hist swapped at frame end" in text
 
 
 def test_the_switch_keeps_the_copy(shaders):
