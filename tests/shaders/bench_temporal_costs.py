@@ -14,6 +14,11 @@ medians of the frames' process CPU time (with ``LP_NUM_THREADS=0`` llvmpipe
 rasterises on the calling thread: the frame's work, which other processes'
 load moves less than a wall clock) and the wall clock. A figure script, not
 a test.
+
+With ``--chains 'A;B;...'`` it times those chains instead, as declared (no
+parameters set), each at this tree and at ``--before``, all interleaved, and
+prints each one's CPU time against the first (a baseline such as
+HemisphereMC/CrossBilateralFilter's chain) at both revisions.
 """
 from __future__ import annotations
 
@@ -40,6 +45,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sample", default="cornell")
     ap.add_argument("--size", default="400x300")
     ap.add_argument("--frames", type=int, default=21)
+    ap.add_argument("--chains", default="", metavar="CHAIN;CHAIN",
+                    help="whole chains (';'-separated) rendered as they are declared, "
+                         "this tree's and --before's side by side, each frame against the "
+                         "first's (the issue's declared temporal chains, a baseline first)")
     args = ap.parse_args(argv)
     w, h = (int(v) for v in args.size.split("x"))
 
@@ -57,11 +66,17 @@ def main(argv: list[str] | None = None) -> int:
             export_revision(args.before, Path(tmp))
             old = Resources.from_cfg(Path(tmp) / "resources.cfg", context=new.context)
             sources.append((f"+ Temporal at {args.before}", old, TEMPORAL))
+        declared = [c for c in args.chains.split(";") if c]
+        if declared:
+            sources = [(c, new, c) for c in declared]
+            if old is not None:
+                sources += [(f"{c} at {args.before}", old, c) for c in declared]
         graphs = []
         for _, res, chain in sources:
             g = res.compile(chain, (w, h), timing="off", output_format="PF_BYTE_RGBA")
-            for k, v in PARAMS.items():
-                g.set_param(k, v)
+            if not declared:
+                for k, v in PARAMS.items():
+                    g.set_param(k, v)
             graphs.append(g)
         cpu: list[list[float]] = [[] for _ in graphs]
         wall: list[list[float]] = [[] for _ in graphs]
@@ -88,6 +103,15 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'chain':40s} {'cpu ms':>8s} {'wall ms':>8s} {'cpu - #1':>9s}")
     for (label, _, _), c, m in zip(sources, med_cpu, med_wall):
         print(f"{label:40s} {c:8.2f} {m:8.2f} {c - med_cpu[0]:9.2f}")
+    if declared:
+        n = len(declared)
+        for i, c in enumerate(declared):
+            line = f"{c}: {med_cpu[i] / med_cpu[0]:.2f}x the first (CPU)"
+            if old is not None:
+                line += (f"; at {args.before} {med_cpu[n + i] / med_cpu[n]:.2f}x; now / at "
+                         f"{args.before} {med_cpu[i] / med_cpu[n + i]:.2f}")
+            print(line)
+        return 0
     if args.before:
         print(f"temporal passes now / at {args.before}: "
               f"{(med_cpu[1] - med_cpu[0]) / (med_cpu[2] - med_cpu[0]):.2f} (CPU)")
