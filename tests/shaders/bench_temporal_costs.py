@@ -18,11 +18,14 @@ a test.
 With ``--chains 'A;B;...'`` it times those chains instead, as declared (no
 parameters set), each at this tree and at ``--before``, all interleaved, and
 prints each one's CPU time against the first (a baseline such as
-HemisphereMC/CrossBilateralFilter's chain) at both revisions.
+HemisphereMC/CrossBilateralFilter's chain) at both revisions; with
+``--copying`` beside the same chains compiled with their history copies run
+(``COMPOSITOR_COPY_ELISION=0``) instead: what copy elision alone buys.
 """
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import tempfile
@@ -49,6 +52,10 @@ def main(argv: list[str] | None = None) -> int:
                     help="whole chains (';'-separated) rendered as they are declared, "
                          "this tree's and --before's side by side, each frame against the "
                          "first's (the issue's declared temporal chains, a baseline first)")
+    ap.add_argument("--copying", action="store_true",
+                    help="with --chains: each chain also compiled with its history copies "
+                         "run (COMPOSITOR_COPY_ELISION=0) beside the elided one, instead of "
+                         "--before's")
     args = ap.parse_args(argv)
     w, h = (int(v) for v in args.size.split("x"))
 
@@ -69,10 +76,14 @@ def main(argv: list[str] | None = None) -> int:
         declared = [c for c in args.chains.split(";") if c]
         if declared:
             sources = [(c, new, c) for c in declared]
-            if old is not None:
+            if args.copying:
+                sources += [(f"{c} copying", new, c) for c in declared]
+            elif old is not None:
                 sources += [(f"{c} at {args.before}", old, c) for c in declared]
         graphs = []
-        for _, res, chain in sources:
+        for label, res, chain in sources:
+            copying = declared and args.copying and label.endswith(" copying")
+            os.environ["COMPOSITOR_COPY_ELISION"] = "0" if copying else "1"
             g = res.compile(chain, (w, h), timing="off", output_format="PF_BYTE_RGBA")
             if not declared:
                 for k, v in PARAMS.items():
@@ -107,9 +118,10 @@ def main(argv: list[str] | None = None) -> int:
         n = len(declared)
         for i, c in enumerate(declared):
             line = f"{c}: {med_cpu[i] / med_cpu[0]:.2f}x the first (CPU)"
-            if old is not None:
-                line += (f"; at {args.before} {med_cpu[n + i] / med_cpu[n]:.2f}x; now / at "
-                         f"{args.before} {med_cpu[i] / med_cpu[n + i]:.2f}")
+            if old is not None or args.copying:
+                what = "copying" if args.copying else f"at {args.before}"
+                line += (f"; {what} {med_cpu[n + i] / med_cpu[n]:.2f}x; now / {what} "
+                         f"{med_cpu[i] / med_cpu[n + i]:.2f}")
             print(line)
         return 0
     if args.before:
