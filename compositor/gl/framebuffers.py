@@ -92,9 +92,13 @@ class Framebuffers:
         #: graph's swaps, both ways: a history and the surface copied into it
         #: trade textures every frame).
         self._partner: dict[int, int] = {}
+        #: Source slot -> its history's: between frames (read back) a source's
+        #: content is in the texture its history has taken at frame end.
+        self._handed: dict[int, int] = {}
         for w in graph.swaps:
             a, b = w.slots
             self._partner[a], self._partner[b] = b, a
+            self._handed[a] = b
         #: Odd frames of a graph with swaps: each swapped slot has its partner's texture.
         self.swapped = False
         try:
@@ -142,10 +146,13 @@ class Framebuffers:
         return self.slot_textures[self._physical(v.segment.slot)]
 
     def segment_texture(self, seg: Segment) -> moderngl.Texture | None:
-        """The physical texture of a segment (the output's own for the output)."""
+        """The physical texture of a segment as the last frame left it (the
+        output's own for the output)."""
         if seg.surface.texture.is_output:
             return self.output_depth if seg.surface.is_depth else self.output_texture
-        return self.slot_textures[self._physical(seg.slot)] if seg.slot >= 0 else None
+        if seg.slot < 0:
+            return None
+        return self.slot_textures[self._physical(self._handed.get(seg.slot, seg.slot))]
 
     def _physical(self, slot: int) -> int:
         return self._partner.get(slot, slot) if self.swapped else slot

@@ -89,6 +89,28 @@ def test_every_frame_is_the_copying_paths_bit_for_bit(res, cornell, monkeypatch,
     assert np.max(np.abs(on[-1] - on[0])) > 1e-3
 
 
+def test_the_swapped_textures_read_back_as_the_copying_paths(res, cornell, monkeypatch):
+    # after a frame both hold this frame's accumulation (the copy's result),
+    # though the copy never ran: each is read from the texture it has now
+    cams = _cameras(cornell, 4, True)
+    got = {}
+    for elide in (True, False):
+        monkeypatch.setenv("COMPOSITOR_COPY_ELISION", "1" if elide else "0")
+        with res.compile(PLAIN, SIZE, timing="off") as g:
+            for k, v in PLAIN_PARAMS.items():
+                g.set_param(k, v)
+            assert bool(g.plan.swaps) == elide
+            frames = []
+            for cam in cams:
+                f = g.render(cornell, cam)
+                frames.append([f.texture(t).copy() for t in
+                               ("SSAO/Post/Temporal:accum", "SSAO/Post/Temporal:history")])
+            got[elide] = frames
+    for k, (on, off) in enumerate(zip(got[True], got[False])):
+        assert np.array_equal(on[0], off[0]) and np.array_equal(on[1], off[1]), k
+        assert np.array_equal(on[0], on[1]), k
+
+
 @pytest.mark.parametrize("at", ["resize", "rebuild"])
 def test_a_rebuild_or_resize_midway_is_the_copying_paths_too(res, cornell, monkeypatch, at):
     cams = _cameras(cornell, 6, True)
