@@ -71,10 +71,7 @@ out vec4 fragColour;
 // history of q's surface, else 0; then k S (S = A W), k N and k W.
 vec4 historyTap(vec2 texel, float w, vec3 q, vec3 nq, float tol)
 {
-    // the texel itself, clamped to the edge as the unit's clamp addressing
-    // reads it: an outside tap's weight is 0 whatever it holds
-    ivec2 at = clamp(ivec2(texel), ivec2(0), ivec2(gViewport) - 1);
-    vec4 h = texelFetch(sHistory, at, 0);
+    vec4 h = textureLod(sHistory, (texel + 0.5) * gInvViewport, 0.0);
     bool inside = texel.x >= 0.0 && texel.y >= 0.0 && texel.x < gViewport.x
                   && texel.y < gViewport.y;
     bool held = h.r >= 0.0 && h.r <= 1.0 && h.g >= 1.0 && h.g <= 1.0e6 && validDepth(h.b)
