@@ -89,6 +89,21 @@ def test_every_frame_is_the_copying_paths_bit_for_bit(res, cornell, monkeypatch,
     assert np.max(np.abs(on[-1] - on[0])) > 1e-3
 
 
+@pytest.mark.parametrize("timing", ["fenced", "query"])
+def test_timed_frames_time_each_parity_and_list_no_copy(res, cornell, monkeypatch, timing):
+    # each parity's records have their own timer slots: every frame's stats
+    # name the passes that ran, the copy not among them
+    monkeypatch.setenv("COMPOSITOR_COPY_ELISION", "1")
+    with res.compile(SEPARABLE, SIZE, timing=timing) as g:
+        live = {p.name for p in g.plan.live_passes}
+        for _ in range(3):
+            stats = g.render(cornell).stats
+            assert set(stats["passes"]) == live
+            assert not any(n.startswith(COPIES[SEPARABLE]) for n in stats["passes"])
+            assert any(c["name"].startswith(COPIES[SEPARABLE])
+                       and "swapped at frame end" in c["reason"] for c in stats["culled"])
+
+
 def test_the_swapped_textures_read_back_as_the_copying_paths(res, cornell, monkeypatch):
     # after a frame both hold this frame's accumulation (the copy's result),
     # though the copy never ran: each is read from the texture it has now

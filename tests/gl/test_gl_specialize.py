@@ -209,6 +209,12 @@ def test_a_uniform_the_pass_does_not_set_is_not_specialised(make_resources, tmp_
      r"probe_fp.glsl:2\).*expected '#pragma compositor specialize NAME"),
     ("#pragma compositor specialize cLevel cMatrix",
      r"probe_fp.glsl:2\).*'cMatrix' is a mat4; only scalar and vector uniforms"),
+    # the copy declaration (copy elision) names a sampler of the program
+    ("#pragma compositor copy cLevel",
+     r"probe_fp.glsl:2\).*copy cLevel: the program declares it as a float \(expected one of "
+     r"its samplers: none\)"),
+    ("#pragma compositor copy sNowhere",
+     r"probe_fp.glsl:2\).*copy sNowhere: the program declares no uniform of that name"),
 ])
 def test_a_bad_pragma_is_an_error_at_its_line(make_resources, tmp_path, pragma, message):
     source = PROBE.replace("#pragma compositor specialize cLevel", pragma).replace(
