@@ -54,11 +54,13 @@ def _frames(res, chain, n, scene, keep=(), size=SIZE, cameras=None, **params):
 
 @pytest.mark.parametrize("chain", CHAINS)
 def test_the_chains_resolve(res, chain):
-    live = [p.name for p in res.plan(chain, SIZE).live_passes]
-    for name in (HALF, ACCUM, HISTORY):
-        assert any(n.startswith(name + "#") for n in live), (name, live)
-    # the half-resolution target is a quarter of the pixels
     plan = res.plan(chain, SIZE)
+    live = [p.name for p in plan.live_passes]
+    for name in (HALF, ACCUM):
+        assert any(n.startswith(name + "#") for n in live), (name, live)
+    # the history's copy (SSAO/Post/Temporal's Copy material) is a swap
+    assert [(w.source.name, w.history.name) for w in plan.swaps] == [(ACCUM, HISTORY)]
+    # the half-resolution target is a quarter of the pixels
     t = plan.texture(HALF)
     w, h = t.width, t.height
     assert (w, h) == (SIZE[0] // 2, SIZE[1] // 2)
