@@ -21,11 +21,24 @@ SSAO/UnsharpMask           blur 19 (the vertical blur), depth 1
 SSAO/Post/NoFilter         occlusion 1
 SSAO/Post/BoxFilter        occlusion 25
 SSAO/Post/SmartBoxFilter   normal 1, depth 26, occlusion 26
+SSAO/Post/EdgeAwareFilter  gathers over the 5x5 window's 9 quads of 2x2 texels: depth 9,
+                           normal 18 (its two stored channels), occlusion 9 (36 reads)
+EdgeAwareFilter/AnySize    depth 25, normal 25 (fetched: the G-buffer is another size),
+                           occlusion 9 gathers (59 reads)
 CrossBilateralFilter X, Y  normal 1, depth 14, occlusion (or the X result) 14
 CrossBilateralFilter7 X, Y normal 1, depth 8, occlusion (or the X result) 8
 SSAO/BackgroundMask        depth 1
 SSAO/Post/Modulate         two RGBA8 fetches
 =========================  ==========================================================
+
+A *read* is one texture instruction: a fetch of one texel, or a gather
+(``textureGather``) of one channel of the 2x2 texels around a corner. The
+floor makes a gather as a gather, so that what it costs is what llvmpipe
+charges for it, measured, not a count of fetches it stands for (the
+edge-aware filter's 36 gathers replace 75 fetches of the same texels, and
+take 0.71-0.74x the pass's time as those fetches:
+``tests/shaders/bench_edge_filter_costs.py``). :attr:`PassFetches.total`
+counts reads, :attr:`PassFetches.texels` the texels they touch.
 
 Every technique but UnsharpMask, and the bilateral filter's X pass, first
 draw SSAO/BackgroundMask (one depth fetch) and then run on geometry only.
@@ -59,8 +72,10 @@ FORMATS = {
     "scene": "PF_BYTE_RGBA",
 }
 
-#: Footprint patterns the fetch-floor shader knows (FetchFloorFP.glsl).
-PATTERNS = ("point", "disk", "rays", "diamond", "line_x", "line_y", "box", "tile")
+#: Footprint patterns the fetch-floor shader knows (FetchFloorFP.glsl);
+#: ``quads``: the 3x3 quads of 2x2 texels that tile a 5x5 window (its last
+#: row and column half used), one gather each.
+PATTERNS = ("point", "disk", "rays", "diamond", "line_x", "line_y", "box", "tile", "quads")
 
 #: CreaseShadingFP.glsl's ``#define CREASE_RINGS`` when no material sets it: a
 #: compile-time define of the shader, not a material parameter.
@@ -89,19 +104,31 @@ def _value(params: Mapping[str, float], name: str) -> float:
 
 @dataclass(frozen=True)
 class Fetch:
-    """``count`` fetches per pixel from the texture of ``role`` over a footprint."""
+    """``count`` reads per pixel from the texture of ``role`` over a footprint:
+    fetches, or with ``gather`` set gathers of that channel (0..3)."""
 
     role: str
     count: int
     pattern: str = "point"
     spread_px: float = 0.0          # footprint radius (or half length) in pixels
     interleaved: bool = False       # the pattern turns per pixel of the 4x4 tile
+    gather: int | None = None       # textureGather's component; None: a fetch
 
     def __post_init__(self) -> None:
         if self.role not in FORMATS:
             raise ValueError(f"unknown texture role '{self.role}'")
         if self.pattern not in PATTERNS:
             raise ValueError(f"unknown footprint pattern '{self.pattern}'")
+        if self.gather is not None and (self.gather not in (0, 1, 2, 3)
+                                        or self.pattern != "quads"):
+            raise ValueError("a gather reads channel 0..3 of the quads pattern")
+        if self.pattern == "quads" and self.gather is None:
+            raise ValueError("the quads pattern is read by gathers")
+
+    @property
+    def texels(self) -> int:
+        """Texels the reads touch: four per gather."""
+        return self.count * (4 if self.gather is not None else 1)
 
     @property
     def format(self) -> str:
@@ -144,7 +171,12 @@ class PassFetches:
 
     @property
     def total(self) -> int:
+        """Reads per pixel (a gather is one)."""
         return sum(f.count for f in self.fetches)
+
+    @property
+    def texels(self) -> int:
+        return sum(f.texels for f in self.fetches)
 
     def count(self, role: str) -> int:
         return sum(f.count for f in self.fetches if f.role == role)
@@ -271,13 +303,7 @@ def filter_fetches(filter: str, catalog: Catalog,
                              Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)],
                             None, comp)]
     if filter == "EdgeAwareFilter":
-        f = [Fetch("normal", 1), Fetch("depth", 1), Fetch("occlusion", 1),
-             Fetch("depth", 25, "box", 2.0), Fetch("occlusion", 25, "box", 2.0)]
-        # the normal edge (on by default) reads every tap's normal too
-        p = {**declared_defaults(catalog, (comp,)), **(params or {})}
-        if _value(p, "cNormalTolerance") > 0.0:
-            f.append(Fetch("normal", 25, "box", 2.0))
-        return [PassFetches("SSAO/Post/EdgeAwareFilter", f, None, comp)]
+        return [PassFetches("SSAO/Post/EdgeAwareFilter", edge_filter_reads(), None, comp)]
     if filter in ("CrossBilateralFilter", "CrossBilateralFilter7"):
         out = [_mask(comp)]
         wide = filter == "CrossBilateralFilter"
@@ -292,6 +318,22 @@ def filter_fetches(filter: str, catalog: Catalog,
                                    masked=axis == "X"))
         return out
     raise UsageError(f"no fetch declaration for filter '{filter}'; known: " + ", ".join(FILTERS))
+
+
+def edge_filter_reads(any_size: bool = False) -> list[Fetch]:
+    """EdgeAwareFilterFP.glsl's reads: the 5x5 window as 9 quads of 2x2
+    texels, each one gather of depth, of the stored normal's two channels and
+    of the occlusion, the centre's values from its quad (the normal is read
+    whatever cNormalTolerance: the centre's is the tangent plane's, and a
+    uniform's value removes no read). ``any_size``: its /AnySize form
+    (SSAO_EDGE_FILTER_FETCH), which fetches the G-buffer's 25 texels of the
+    window instead (the quads' unused texels are dead code) and still
+    gathers the occlusion, of its own target's size."""
+    occlusion = Fetch("occlusion", 9, "quads", 2.0, gather=0)
+    if any_size:
+        return [Fetch("depth", 25, "box", 2.0), Fetch("normal", 25, "box", 2.0), occlusion]
+    return [Fetch("depth", 9, "quads", 2.0, gather=0), Fetch("normal", 9, "quads", 2.0, gather=0),
+            Fetch("normal", 9, "quads", 2.0, gather=1), occlusion]
 
 
 MODULATE = PassFetches("SSAO/Post/Modulate", [Fetch("scene", 2)], None, "SSAO/Post/Modulate")

@@ -29,7 +29,7 @@ from compositor.ssao.fetches import Fetch, PassFetches
 
 #: Footprint pattern -> FetchFloorFP.glsl's FLOOR<K>_PATTERN.
 _PATTERN = {"point": 0, "disk": 1, "diamond": 1, "rays": 2, "line_x": 3, "line_y": 4,
-            "box": 5}
+            "box": 5, "quads": 8}
 #: Roles of small wrap-addressed images: their "point" fetches are per tile
 #: texel (rotation) or per kernel texel (kernel).
 _IMAGE_PATTERN = {"rotation": 6, "kernel": 7}
@@ -88,6 +88,10 @@ def floor_defines(pf: PassFetches) -> dict[str, str]:
         out[f"FLOOR{k}_SPREAD"] = f"{float(f.spread_px):.6g}"
         out[f"FLOOR{k}_INTERLEAVED"] = "1" if f.interleaved else "0"
         out[f"FLOOR{k}_CHANNELS"] = "1" if f.format.endswith("_R") else "4"
+        if f.gather is not None:
+            # a gather returns one channel of four texels: all four summed
+            out[f"FLOOR{k}_GATHER"] = str(int(f.gather))
+            out["FLOOR_GATHERS"] = "1"
     return out
 
 

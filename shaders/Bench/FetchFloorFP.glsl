@@ -1,4 +1,10 @@
 #version 330 core
+#if defined(FLOOR_GATHERS)
+// textureGather and its component argument (core from GLSL 4.00), as the
+// passes whose gathers a floor repeats enable them
+#extension GL_ARB_texture_gather : require
+#extension GL_ARB_gpu_shader5 : require
+#endif
 // Bench/FetchFloor_fp: the fetch floor of a pass, for `compositor bench`.
 //
 // What it computes: nothing useful, on purpose. It makes the texture fetches
@@ -18,7 +24,11 @@
 //   FLOOR<K>_PATTERN      0 point, 1 disk (sunflower), 2 rays (4 directions),
 //                         3 line along x, 4 line along y, 5 box 5x5, 6 tile
 //                         (a 4x4 wrap texture at the pixel's tile texel),
-//                         7 kernel (texel i of a 32-wide kernel texture)
+//                         7 kernel (texel i of a 32-wide kernel texture),
+//                         8 quads (gather i % 9 of the 3x3 quads of 2x2
+//                         texels that tile a 5x5 window, as the edge-aware
+//                         filter reads it)
+//   FLOOR<K>_GATHER       with pattern 8: the channel each textureGather reads
 //   FLOOR<K>_SPREAD       footprint radius (half length) in pixels
 //   FLOOR<K>_INTERLEAVED  1: turn the pattern per pixel of the 4x4 tile
 //   FLOOR<K>_CHANNELS     1 or 4: channels summed (all a pass reads)
@@ -90,9 +100,21 @@ vec4 fetchStream(sampler2D s, int pattern, int i, int n, float spread, bool inte
 
 float channels(vec4 t, int n) { return n == 1 ? t.r : dot(t, vec4(1.0)); }
 
+// the texel corner shared by quad i's 2x2 texels (x0, y0) .. (x0 + 1, y0 + 1),
+// x0 and y0 in -2, 0, 2
+vec2 quadCorner(int i)
+{
+    vec2 q = vec2(float(i % 3), float((i / 3) % 3)) * 2.0 - 2.0;
+    return (gl_FragCoord.xy + q + 0.5) * gInv;
+}
+
+// a gather's channel must be a constant expression: the stream's define
 #define STREAM(S, COUNT, PATTERN, SPREAD, INTERLEAVED, CHANNELS) \
     for (int i = 0; i < COUNT; ++i) \
         acc += channels(fetchStream(S, PATTERN, i, COUNT, float(SPREAD), INTERLEAVED != 0), CHANNELS);
+#define GATHER_STREAM(S, COUNT, COMPONENT) \
+    for (int i = 0; i < COUNT; ++i) \
+        acc += dot(textureGather(S, quadCorner(i), COMPONENT), vec4(1.0));
 
 void main()
 {
@@ -101,22 +123,34 @@ void main()
     ivec2 t = ivec2(gl_FragCoord.xy) & 3;
     gRot = TILE_ROTATION[t.x + 4 * t.y];
     float acc = 0.0;
-#if defined(FLOOR0_COUNT) && FLOOR0_COUNT > 0
+#if defined(FLOOR0_GATHER)
+    GATHER_STREAM(sFloor0, FLOOR0_COUNT, FLOOR0_GATHER)
+#elif defined(FLOOR0_COUNT) && FLOOR0_COUNT > 0
     STREAM(sFloor0, FLOOR0_COUNT, FLOOR0_PATTERN, FLOOR0_SPREAD, FLOOR0_INTERLEAVED, FLOOR0_CHANNELS)
 #endif
-#if defined(FLOOR1_COUNT) && FLOOR1_COUNT > 0
+#if defined(FLOOR1_GATHER)
+    GATHER_STREAM(sFloor1, FLOOR1_COUNT, FLOOR1_GATHER)
+#elif defined(FLOOR1_COUNT) && FLOOR1_COUNT > 0
     STREAM(sFloor1, FLOOR1_COUNT, FLOOR1_PATTERN, FLOOR1_SPREAD, FLOOR1_INTERLEAVED, FLOOR1_CHANNELS)
 #endif
-#if defined(FLOOR2_COUNT) && FLOOR2_COUNT > 0
+#if defined(FLOOR2_GATHER)
+    GATHER_STREAM(sFloor2, FLOOR2_COUNT, FLOOR2_GATHER)
+#elif defined(FLOOR2_COUNT) && FLOOR2_COUNT > 0
     STREAM(sFloor2, FLOOR2_COUNT, FLOOR2_PATTERN, FLOOR2_SPREAD, FLOOR2_INTERLEAVED, FLOOR2_CHANNELS)
 #endif
-#if defined(FLOOR3_COUNT) && FLOOR3_COUNT > 0
+#if defined(FLOOR3_GATHER)
+    GATHER_STREAM(sFloor3, FLOOR3_COUNT, FLOOR3_GATHER)
+#elif defined(FLOOR3_COUNT) && FLOOR3_COUNT > 0
     STREAM(sFloor3, FLOOR3_COUNT, FLOOR3_PATTERN, FLOOR3_SPREAD, FLOOR3_INTERLEAVED, FLOOR3_CHANNELS)
 #endif
-#if defined(FLOOR4_COUNT) && FLOOR4_COUNT > 0
+#if defined(FLOOR4_GATHER)
+    GATHER_STREAM(sFloor4, FLOOR4_COUNT, FLOOR4_GATHER)
+#elif defined(FLOOR4_COUNT) && FLOOR4_COUNT > 0
     STREAM(sFloor4, FLOOR4_COUNT, FLOOR4_PATTERN, FLOOR4_SPREAD, FLOOR4_INTERLEAVED, FLOOR4_CHANNELS)
 #endif
-#if defined(FLOOR5_COUNT) && FLOOR5_COUNT > 0
+#if defined(FLOOR5_GATHER)
+    GATHER_STREAM(sFloor5, FLOOR5_COUNT, FLOOR5_GATHER)
+#elif defined(FLOOR5_COUNT) && FLOOR5_COUNT > 0
     STREAM(sFloor5, FLOOR5_COUNT, FLOOR5_PATTERN, FLOOR5_SPREAD, FLOOR5_INTERLEAVED, FLOOR5_CHANNELS)
 #endif
     fragColour = vec4(acc);

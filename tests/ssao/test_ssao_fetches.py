@@ -166,3 +166,72 @@ def test_every_declared_pass_has_a_working_floor(glctx, technique):
                 checked += 1
         bench.ctx_home()
     assert checked >= 1
+
+
+def _shader_text(name: str) -> str:
+    from compositor.resource_groups import data_root
+    return (data_root() / "shaders" / "SSAO" / name).read_text()
+
+
+def test_edge_filter_declares_the_gathers_its_shader_reads():
+    """EdgeAwareFilterFP.glsl reads its 5x5 window as 2x2 quads, one gather
+    each of depth, the normal's two channels and the occlusion: the
+    declaration says so (36 reads), not the 75 fetches of the same texels."""
+    text = _shader_text("EdgeAwareFilterFP.glsl")
+    # the window's quads besides the centre's, which GBUFFER_QUAD(0, 0) reads once
+    quads = text.count("{ GATHER(") + text.count("GBUFFER_QUAD(0.0, 0.0, zc4, nc4)")
+    assert quads == 9
+    # a quad: one depth gather and two of the normal (SSAOSurface*.glsl), one of occlusion
+    surface = _shader_text("SSAOSurface.glsl")
+    body = surface[surface.index("mat4x3 gbufferNormalsGather"):]
+    assert body[:body.index("}")].count("textureGather(") == 2
+    assert "textureGather(sOcclusion, CORNER(x0, y0))" in text
+    (pf,) = filter_fetches("EdgeAwareFilter", CATALOG)
+    assert all(f.gather is not None and f.pattern == "quads" for f in pf.fetches)
+    assert (pf.count("depth"), pf.count("normal"), pf.count("occlusion")) == \
+        (quads, 2 * quads, quads)
+    assert pf.total == 36 and pf.texels == 144
+    # the normal edge's tolerance changes arithmetic, not what is read
+    (off,) = filter_fetches("EdgeAwareFilter", CATALOG, {"cNormalTolerance": 0.0})
+    assert off.fetches == pf.fetches
+
+
+def test_edge_filter_any_size_fetches_the_gbuffer():
+    from compositor.ssao.fetches import edge_filter_reads
+    reads = edge_filter_reads(any_size=True)
+    by = {(f.role, f.gather is not None): f.count for f in reads}
+    # the window's 25 texels fetched from each G-buffer surface, the occlusion gathered
+    assert by == {("depth", False): 25, ("normal", False): 25, ("occlusion", True): 9}
+    assert "SSAO_EDGE_FILTER_FETCH" in _shader_text("EdgeAwareFilterFP.glsl")
+
+
+def test_a_gather_must_read_the_quads():
+    from compositor.ssao.fetches import Fetch
+    with pytest.raises(ValueError):
+        Fetch("depth", 9, "box", 2.0, gather=0)
+    with pytest.raises(ValueError):
+        Fetch("depth", 9, "quads", 2.0)
+    with pytest.raises(ValueError):
+        Fetch("depth", 9, "quads", 2.0, gather=4)
+
+
+def test_edge_filter_floor_gathers_four_texels_a_read(glctx):
+    """The floor makes the declared gathers: on constant images an interior
+    pixel sums four texels of the gathered channel per gather."""
+    w, h = 32, 24
+    normal = np.zeros((h, w, 4), np.float32)
+    normal[..., 0], normal[..., 1], normal[..., 2:] = 0.25, 0.125, 7.0
+    images = {"normal": normal, "depth": np.full((h, w), 2.0, np.float32),
+              "occlusion": np.full((h, w), 0.5, np.float32)}
+    (pf,) = filter_fetches("EdgeAwareFilter", CATALOG)
+    d = floor_defines(pf)
+    assert d["FLOOR_GATHERS"] == "1"
+    assert sorted(v for k, v in d.items() if k.endswith("_GATHER")) == ["0", "0", "0", "1"]
+    with FloorBench(glctx, (w, h), images) as bench:
+        fp = bench.floor(pf, "PF_FLOAT32_R")
+        fp.run()
+        raw = np.frombuffer(fp.target.read(), dtype=np.float32).reshape(h, w)
+        bench.ctx_home()
+    # 9 gathers each: depth 2, normal x 0.25 and y 0.125 (not its z, w), occlusion 0.5
+    expected = 9 * 4 * (2.0 + 0.25 + 0.125 + 0.5)
+    assert raw[h // 2, w // 2] == pytest.approx(expected, rel=1e-6)
