@@ -1,9 +1,20 @@
-"""``compositor stability``: every technique x filter on the numerical extremes.
+"""``compositor stability``: every technique x filter, and issue 13's chains, on the
+numerical extremes.
 
     compositor stability --quick                  the tests' sweep (about 25 cases, 64x48)
     compositor stability                          the full sweep (about 70 cases, 160x120)
     compositor stability --json > cases.json      one record per case and chain
     compositor stability --techniques Crytek --filters NoFilter --group crytek-scaling
+    compositor stability --no-chains              the technique x filter cells only
+    compositor stability --techniques GTAO --chain SSAO/GTAO/Temporal/EdgeAwareFilter/RatioOfSums
+
+Besides the sample's technique x filter cells, the sweep runs the chains of
+:data:`compositor.eval.stability_cases.CHAINS` (issue 13's ratio-of-sums and
+temporal chains, the half-resolution edge-aware filter) unless
+``--techniques``, ``--filters`` or ``--no-chains`` narrow it; ``--chain``
+names others (repeatable). A chain with a history (a temporal accumulation)
+runs several frames per case, a still camera and a moved one among them
+(:mod:`compositor.eval.stability`).
 
 Each case renders one frame of each chain it applies to and counts NaN,
 Inf and values outside [0, 1] in the output (each must be 0), and, where a
@@ -14,7 +25,11 @@ bound is set). The exit status is 1 when any case fails.
 ``--json`` prints ``{"cases": [...], "viewport": ..., "failed": N}`` with one
 record per case x chain: ``technique``, ``filter``, ``case``, ``nan``,
 ``inf``, ``out_of_range``, ``error`` (null where no reference is defined),
-and ``group``, ``bound``, ``passed``, ``size``, ``reference``, ``note``.
+and ``group``, ``bound``, ``passed``, ``size``, ``reference``, ``note``,
+``frames`` (frames rendered) and ``history`` (non-finite values in the
+chain's history surfaces over those frames, which must be 0). A chain's
+records name it (and the parameters it sets) in ``technique``, with an empty
+``filter``.
 
 ``--scheduler ADDRESS`` (or ``$DASK_SCHEDULER_ADDRESS``) runs one task per
 case on a Dask cluster; the records are judged here in case order, so they
@@ -48,6 +63,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="SSAO techniques (default: all)")
     p.add_argument("--filters", metavar="A,B", default=None,
                    help="SSAO/Post filters (default: all)")
+    p.add_argument("--chain", metavar="CHAIN", action="append", default=None,
+                   help="also sweep this chain (a declared chain's name or compositors "
+                        "separated by commas; repeatable; default: issue 13's chains, "
+                        "unless --techniques or --filters is given)")
+    p.add_argument("--no-chains", action="store_true",
+                   help="sweep the technique x filter cells only")
     p.add_argument("--quick", action="store_true",
                    help="the extremes of every group only, at 64x48 (what the tests run)")
     p.add_argument("--group", metavar="G", action="append", default=None,
@@ -83,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
     from compositor.errors import UsageError
     from compositor.eval.stability import (SweepSettings, format_table, markdown_summary,
                                            run_sweep)
-    from compositor.eval.stability_cases import cases, select
+    from compositor.eval.stability_cases import CHAINS, SweptChain, cases, select
     from compositor.ssao.choices import SampleChoices
 
     all_cases = cases()
@@ -139,10 +160,21 @@ def run(args: argparse.Namespace) -> int:
         choices = SampleChoices.from_catalog(res.catalog)
         techniques = parse_names(args.techniques, "--techniques") or list(choices.techniques)
         filters = parse_names(args.filters, "--filters") or choices.picture_filters
+        if args.no_chains:
+            if args.chain:
+                raise UsageError("--chain and --no-chains: give one of them")
+            chains: list[SweptChain] = []
+        elif args.chain:
+            chains = [SweptChain(c) for c in args.chain]
+        else:
+            chains = [] if args.techniques or args.filters else list(CHAINS)
+        for c in chains:
+            res.chain(c.chain)           # an unknown chain is a usage error, before the sweep
         with open_runner(args.scheduler) as runner:
             result = run_sweep(res, chosen, techniques, filters, settings,
                                log=log if progress else None, runner=runner,
-                               spec=ResourceSpec.from_args(args), progress=progress)
+                               spec=ResourceSpec.from_args(args), progress=progress,
+                               chains=chains)
     failed = result.failed
     if args.json:
         out = {"cases": [r.to_json() for r in result.records],
@@ -172,7 +204,9 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(summary, file=sys.stderr if args.json else sys.stdout)
     for r in failed:
-        print(f"FAILED: {r.case}: {r.technique} / {r.filter}: nan {r.nan}, inf {r.inf}, "
-              f"out of range {r.out_of_range}, error {r.error}, bound {r.bound}"
+        what = f"{r.technique} / {r.filter}" if r.filter else r.technique
+        print(f"FAILED: {r.case}: {what}: nan {r.nan}, inf {r.inf}, "
+              f"out of range {r.out_of_range}, history {r.history}, error {r.error}, "
+              f"bound {r.bound}"
               + (f" ({r.note})" if r.note else ""), file=sys.stderr)
     return 1 if failed else 0

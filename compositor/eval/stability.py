@@ -42,6 +42,19 @@ ERROR_MARGIN``), as have the sphere in the void and the empty scene. Comparison 
 viewports smaller than the 4x4 tile report their error unbounded (no
 screen-space kernel has anything to resolve there: they test addressing).
 
+**Chains with a history.** A chain that keeps a surface from frame to frame
+(one it reads before writing it: SSAO/Post/Temporal's accumulation) runs
+:data:`TEMPORAL_FRAMES` frames on each case, its graph compiled afresh per
+case so that no case inherits another's history: the case's camera (no
+history), the same camera again (a still frame 2), the camera moved
+sideways by a tenth of the view (:func:`moved_camera`: reprojection,
+disocclusion) and back to the case's camera (the history reprojected
+twice). NaN, Inf and out-of-range values are counted over every frame's
+output, and non-finite values in the history surfaces after every frame
+(``history``, which must be 0 too: a NaN written into a history stays there
+for every later frame, even where this frame's output hides it); the error is
+the last frame's, against the case's reference.
+
 The table of errors across a group (radius 1e-4 .. 1e4, say) is what makes
 error growth at the extremes visible; :func:`format_table` prints it.
 """
@@ -56,8 +69,9 @@ import numpy as np
 
 from compositor.errors import CompositorError, UsageError
 from compositor.eval.radius import bake_matching_reference
-from compositor.eval.stability_cases import Case, scene_builders
+from compositor.eval.stability_cases import Case, SweptChain, scene_builders
 from compositor.eval.stability_scenes import wide_camera
+from compositor.scene.camera import Camera
 from compositor.scene.model import Scene
 
 if TYPE_CHECKING:
@@ -66,6 +80,7 @@ if TYPE_CHECKING:
     from compositor.eval.evaluate import Target
     from compositor.eval.worker import ResourceSpec
     from compositor.frontend.chain import ChainLike
+    from compositor.graph.model import RenderGraph
 
 #: How far above "no occlusion at all" a case's RMSE may go (see the module docstring).
 ERROR_MARGIN = 0.1
@@ -88,6 +103,12 @@ FULL_MAX_BYTES = 2 << 30
 #: the bake's batch buffers). So 64 for the host side of rendering and
 #: metrics and 256 for the reference.
 HOST_BYTES_PER_PIXEL = 64 + 256
+#: Frames a chain with a history runs per case (the module docstring says which).
+TEMPORAL_FRAMES = 4
+#: How far the moved frame's camera goes sideways: this fraction of the
+#: view's height at the target (at most this fraction of the distance to it,
+#: for the widest fields of view).
+MOVE_FRACTION = 0.1
 
 
 @dataclass
@@ -106,6 +127,8 @@ class StabilityRecord:
     reference: str = ""          # "ray-traced", "compare: CASE", "" (none)
     note: str = ""
     trivial: float | None = None  # RMSE of the constant 1 (no occlusion) image
+    frames: int = 1              # frames rendered (a chain with a history: TEMPORAL_FRAMES)
+    history: int = 0             # non-finite values in its history surfaces, every frame
 
     def to_json(self) -> dict[str, Any]:
         d = asdict(self)
@@ -251,6 +274,8 @@ class Measured:
     error: float | None = None       # RMSE against the case's reference
     ao: np.ndarray | None = None     # kept only for the cases others compare with
     failure: str = ""                # the chain did not build or render
+    frames: int = 1
+    history: int = 0
 
 
 @dataclass
@@ -335,21 +360,23 @@ def measure_task(spec: "ResourceSpec", case: Case, targets: Sequence["Target"],
 def run_sweep(res: "Resources", cases: Sequence[Case], techniques: Sequence[str],
               filters: Sequence[str], settings: SweepSettings | None = None,
               log: Callable[[str], None] | None = None, runner: "Runner | None" = None,
-              spec: "ResourceSpec | None" = None, progress: bool | None = False
-              ) -> SweepResult:
-    """Render every applicable (case, technique, filter) once and check it.
+              spec: "ResourceSpec | None" = None, progress: bool | None = False,
+              chains: Sequence[SweptChain] = ()) -> SweepResult:
+    """Render every applicable (case, technique, filter) and each of ``chains``
+    on every case it applies to, and check it.
 
     ``runner`` (:mod:`compositor.eval.cluster`, default in-process) runs one
     task per case (:func:`measure_task`, opening the scripts of ``spec``, a
     :class:`~compositor.eval.worker.ResourceSpec`); the records are then
     judged here, in case order, so they are the same wherever cases ran.
     """
-    from compositor.eval.evaluate import sample_targets
+    from compositor.eval.evaluate import Target, sample_targets
     from compositor.eval.variants import variant_resources
 
     settings = settings or SweepSettings.quick()
     start = time.perf_counter()
     targets = sample_targets(res.catalog, list(techniques), list(filters))
+    targets += [Target(c.label, "", c.chain, settings=c.params) for c in chains]
     compared = {c.compare_to for c in cases if c.compare_to}
     missing = [c.name for c in cases if c.baseline and c.baseline not in
                [d.name for d in cases[:list(cases).index(c)]]]
@@ -460,25 +487,67 @@ def _measure_one(res: "Resources", case: Case, target: "Target", scene: Scene,
 
     if case.only and target.technique not in case.only:
         return None
+    nan = inf = oor = history_bad = 0
     try:
         with res.compile(target.chain, size, timing="off") as graph:
             known = set(graph.params)
             if not case.applies(target.technique, known):
                 return None
+            for name, value in target.settings:
+                graph.set_param(name, value)
             for name, value in case.radius.technique_params().items():
                 if name in known:
                     graph.set_param(name, value)
             for name, value in case.params:
                 if name in known:
                     graph.set_param(name, float(value))
-            image = np.array(graph.render(scene).image, dtype=np.float32)
+            history = history_textures(graph.plan)
+            cameras = frame_cameras(scene.camera) if history else [scene.camera]
+            for camera in cameras:
+                frame = graph.render(scene, camera)
+                image = np.array(frame.image, dtype=np.float32)
+                bad = count_bad(image)
+                nan, inf, oor = nan + bad[0], inf + bad[1], oor + bad[2]
+                history_bad += history_nonfinite(frame, history)
     except (CompositorError, moderngl.Error) as exc:
         return Measured(target.technique, target.filter, failure=f"{type(exc).__name__}: {exc}")
-    nan, inf, oor = count_bad(image)
     ao = image[..., 0] if image.ndim == 3 else image
     error = masked_rmse(ao, ref) if ref is not None and not case.compare_to else None
     return Measured(target.technique, target.filter, nan, inf, oor, error,
-                    np.ascontiguousarray(ao) if keep_image else None)
+                    np.ascontiguousarray(ao) if keep_image else None,
+                    frames=len(cameras), history=history_bad)
+
+
+def history_textures(plan: "RenderGraph") -> list[str]:
+    """The textures of ``plan`` whose content one frame leaves to the next
+    (read before they are written): a chain's history."""
+    from compositor.graph.model import Persistence
+
+    keys = [s.texture.key for s in plan.surfaces
+            if s.persistence is Persistence.READ_BEFORE_WRITE and not s.is_depth]
+    return list(dict.fromkeys(keys))
+
+
+def history_nonfinite(frame: Any, keys: Sequence[str]) -> int:
+    """NaN and Inf values in the textures ``keys`` of ``frame`` (every channel)."""
+    return sum(int((~np.isfinite(frame.texture(k))).sum()) for k in keys)
+
+
+def moved_camera(camera: Camera, fraction: float = MOVE_FRACTION) -> Camera:
+    """``camera`` moved sideways, same orientation, by ``fraction`` of the
+    view's height at its target (at most ``fraction`` of the distance to it)."""
+    right, _, _ = camera.basis()
+    dist = float(np.linalg.norm(np.subtract(camera.target, camera.position)))
+    height = 2.0 * dist * math.tan(math.radians(camera.fovy) / 2.0)
+    shift = np.asarray(right, dtype=np.float64) * fraction * min(height, dist)
+    return camera.with_(position=tuple(np.add(camera.position, shift)),
+                        target=tuple(np.add(camera.target, shift)))
+
+
+def frame_cameras(camera: Camera) -> list[Camera]:
+    """The cameras of a chain with a history, frame by frame (TEMPORAL_FRAMES)."""
+    moved = moved_camera(camera)
+    return [camera, camera, moved, camera]
 
 
 def _judge_one(case: Case, m: Measured, size: tuple[int, int], allowance: float | None,
@@ -488,7 +557,8 @@ def _judge_one(case: Case, m: Measured, size: tuple[int, int], allowance: float 
     def record(nan=0, inf=0, oor=0, error=None, bound=None, passed=True, note="",
                reference="") -> StabilityRecord:
         return StabilityRecord(m.technique, m.filter, case.name, case.group,
-                               nan, inf, oor, error, bound, passed, size, reference, note)
+                               nan, inf, oor, error, bound, passed and m.history == 0, size,
+                               reference, note, frames=m.frames, history=m.history)
 
     if m.failure:
         return record(passed=False, note=m.failure)
@@ -541,13 +611,18 @@ def _num(v: float | None, digits: int = 4) -> str:
 
 def format_table(records: Sequence[StabilityRecord]) -> str:
     """One line per record, grouped by case, for people."""
-    head = (f"{'case':<36} {'technique':<14} {'filter':<21} {'nan':>4} {'inf':>4} "
+    # a chain's records name the chain in the technique column, and no filter
+    tw = max([14] + [len(r.technique) for r in records if not r.filter])
+    head = (f"{'case':<36} {'technique':<{tw}} {'filter':<21} {'nan':>4} {'inf':>4} "
             f"{'oor':>4} {'error':>8} {'bound':>7}  ok")
     lines = [head, "-" * len(head)]
     for r in records:
-        lines.append(f"{r.case:<36} {r.technique:<14} {r.filter:<21} {r.nan:>4} {r.inf:>4} "
+        extra = [r.note] if r.note else []
+        if r.frames > 1:
+            extra.append(f"{r.frames} frames, {r.history} non-finite in history")
+        lines.append(f"{r.case:<36} {r.technique:<{tw}} {r.filter:<21} {r.nan:>4} {r.inf:>4} "
                      f"{r.out_of_range:>4} {_num(r.error):>8} {_num(r.bound, 3):>7}  "
-                     f"{'ok' if r.passed else 'FAIL'}" + (f"  {r.note}" if r.note else ""))
+                     f"{'ok' if r.passed else 'FAIL'}" + "".join(f"  {e}" for e in extra))
     return "\n".join(lines)
 
 

@@ -37,6 +37,9 @@ Groups (issue 5, "Numerical stability"):
 - ``crytek-scaling``: Crytek at 256 samples, closed-form and iterative
   (``cIterativeScaling`` 1) sample lengths, s0 = 0.01 and 1e-6, and the
   largest difference between the two.
+
+Besides the technique x filter cells every case applies to :data:`CHAINS`
+(issue 13's declared chains that are no cell), on the same rules.
 """
 from __future__ import annotations
 
@@ -316,6 +319,36 @@ def cases() -> list[Case]:
                       f"(< {SCALING_MEAN_TOLERANCE:g})"),
         ]
     return out
+
+
+@dataclass(frozen=True)
+class SweptChain:
+    """A chain the sweep runs besides the sample's technique x filter cells:
+    a declared chain's name or an ``A,B,C`` list, with the parameters it
+    needs set before every case's own (a chain's records name it by
+    :attr:`label`)."""
+
+    chain: str
+    params: tuple[tuple[str, float], ...] = ()
+
+    @property
+    def label(self) -> str:
+        return self.chain + "".join(f" {k} {v:g}" for k, v in self.params)
+
+
+#: Issue 13's chains that are no technique x filter cell of the sample: the
+#: ratio-of-sums filters (RatioOfSums.chain), the temporal accumulations (run
+#: for several frames each, :data:`compositor.eval.stability.TEMPORAL_FRAMES`)
+#: and the edge-aware filter's /AnySize form at half resolution.
+CHAINS: tuple[SweptChain, ...] = (
+    SweptChain("SSAO/GTAO/EdgeAwareFilter/RatioOfSums"),
+    SweptChain("SSAO/GTAO/EdgeAwareFilter/Separable/RatioOfSums"),
+    SweptChain("SSAO/GTAO/Temporal/EdgeAwareFilter/RatioOfSums"),
+    SweptChain("SSAO/GTAO/Temporal/EdgeAwareFilter/Separable/RatioOfSums"),
+    SweptChain("SSAO/GBuffer,SSAO/GTAO,SSAO/Post/Temporal,SSAO/Post/EdgeAwareFilter",
+               (("cTemporalNoise", 1.0),)),
+    SweptChain("SSAO/GBuffer,SSAO/HalfResFiltered/GTAO,SSAO/Post/NoFilter"),
+)
 
 
 def select(all_cases: list[Case], quick: bool = False, names: list[str] | None = None,

@@ -207,12 +207,15 @@ def test_stability_on_the_cluster_gives_the_same_records(cluster, capsys):
     args = ["stability", "--quick", "--json", "--no-progress", "--no-cache",
             "--techniques", "Crytek,HemisphereMC", "--filters", "NoFilter",
             "--group", "nominal", "--group", "radius", "--group", "float16",
-            "--group", "crytek-scaling"]
+            "--group", "crytek-scaling",
+            # a chain with a history: its frames run on the worker as here
+            "--chain", "SSAO/GTAO/Temporal/EdgeAwareFilter/RatioOfSums"]
     assert main(args) == 0
     here = json.loads(capsys.readouterr().out)
     assert main([*args, "--scheduler", c.scheduler_address]) == 0
     there = json.loads(capsys.readouterr().out)
     assert len(here["cases"]) >= 8 and here["cases"] == there["cases"]
+    assert any(r["frames"] > 1 for r in here["cases"])
     assert any(r["reference"].startswith("compare:") for r in here["cases"])
 
 

@@ -17,10 +17,13 @@ from compositor.cli import main
 from compositor.eval import stability_scenes as ss
 from compositor.eval.params import chain_params
 from compositor.eval.radius import RadiusSpec
-from compositor.eval.stability import (ERROR_MARGIN, StabilityRecord, SweepSettings,
-                                       _allowance, count_bad, format_table, markdown_summary,
-                                       masked_rmse, max_viewport, run_sweep)
-from compositor.eval.stability_cases import NOMINAL, Case, cases, scene_builders, select
+from compositor.eval.stability import (ERROR_MARGIN, MOVE_FRACTION, TEMPORAL_FRAMES,
+                                       StabilityRecord, SweepSettings, _allowance, count_bad,
+                                       format_table, frame_cameras, history_nonfinite,
+                                       history_textures, markdown_summary, masked_rmse,
+                                       max_viewport, moved_camera, run_sweep)
+from compositor.eval.stability_cases import (CHAINS, NOMINAL, Case, cases, scene_builders,
+                                             select)
 from compositor.ssao.choices import FILTERS, TECHNIQUES
 
 
@@ -33,12 +36,12 @@ def res():
 
 @pytest.fixture(scope="module")
 def quick(res):
-    """The quick sweep over every technique and filter (no disk cache: the
-    module-scoped run must not write into the user's cache)."""
+    """The quick sweep over every technique and filter and issue 13's chains
+    (no disk cache: the module-scoped run must not write into the user's cache)."""
     chosen = select(cases(), quick=True)
     settings = SweepSettings.quick()
     settings.cache = False
-    return chosen, run_sweep(res, chosen, TECHNIQUES, FILTERS, settings)
+    return chosen, run_sweep(res, chosen, TECHNIQUES, FILTERS, settings, chains=CHAINS)
 
 
 def _show(records) -> str:
@@ -63,7 +66,8 @@ def test_every_chain_ran_every_case_that_applies(quick, res):
     chosen, result = quick
     got: dict[str, set] = {}
     for r in result.records:
-        got.setdefault(r.case, set()).add((r.technique, r.filter))
+        if r.filter:
+            got.setdefault(r.case, set()).add((r.technique, r.filter))
     # a case applies where the whole chain has its uniforms (a filter's too)
     params = {(t, f): set(chain_params(res.plan(f"SSAO/{t}/{f}", (64, 48))))
               for t in TECHNIQUES for f in FILTERS}
@@ -397,6 +401,9 @@ def test_the_new_options_are_in_the_sweep(quick):
     edge = [n for n in names if n.startswith("edge filter:")]
     assert shared and edge
     for r in result.records:
+        if not r.filter:                  # issue 13's chains: GTAO's, most with the edge filter
+            assert r.technique in {c.label for c in CHAINS}, r
+            continue
         if r.case in shared:
             assert r.technique in ("GTAO", "VisibilityBitmask", "VisibilityBitmaskBackFaces")
         if r.case in edge:
@@ -404,3 +411,118 @@ def test_the_new_options_are_in_the_sweep(quick):
     mine = [r for r in result.records if r.case in shared + edge]
     assert len(mine) >= 2 * 3 * 5 + 2 * 9
     assert all(r.passed and not (r.nan or r.inf or r.out_of_range) for r in mine), _show(mine)
+
+
+# -- issue 13's chains ------------------------------------------------------------
+
+TEMPORAL = [c for c in CHAINS if "Temporal" in c.chain]
+
+
+def test_the_chains_ran_every_case_that_applies(quick, res):
+    """Each of issue 13's chains ran on every quick case whose uniforms it
+    has (the Crytek-only and CreaseShading-only cases apart), and passed."""
+    chosen, result = quick
+    assert len(TEMPORAL) == 3
+    assert any("HalfResFiltered" in c.chain for c in CHAINS)      # the /AnySize filter
+    for c in CHAINS:
+        recs = {r.case: r for r in result.records if r.technique == c.label}
+        params = set(chain_params(res.plan(c.chain, (64, 48))))
+        expected = {k.name for k in chosen
+                    if not k.only and set(k.requires) <= params}
+        assert set(recs) == expected, c.label
+        assert {"nominal", "near 1e-3 far 1e3", "zero normals", "float16 scale 1e4",
+                "viewport 1x1", "viewport max width", "grazing 89.9 deg"} <= set(recs)
+        bad = [r for r in recs.values() if not r.passed or r.nan or r.inf or r.out_of_range
+               or r.history]
+        assert not bad, _show(bad)
+
+
+def test_chains_with_a_history_run_several_frames(quick):
+    _, result = quick
+    for c in CHAINS:
+        recs = [r for r in result.records if r.technique == c.label]
+        frames = {r.frames for r in recs}
+        assert frames == ({TEMPORAL_FRAMES} if c in TEMPORAL else {1}), c.label
+    assert all(r.frames == 1 for r in result.records if r.filter)
+
+
+def test_the_temporal_chains_bounds_are_their_own_nominal_error(quick):
+    """A temporal chain's error is its last frame's, after the move and back;
+    its bound allows its own error on the nominal case, as for the cells."""
+    _, result = quick
+    error = {(r.case, r.technique): r.error for r in result.records if not r.filter}
+    for c in TEMPORAL:
+        nominal = error[("nominal", c.label)]
+        assert nominal is not None and 0.0 < nominal < 0.3
+        for r in result.records:
+            if r.technique == c.label and r.case == "zero normals":
+                assert r.bound == pytest.approx(max(r.trivial, nominal) + ERROR_MARGIN)
+
+
+def test_history_textures_are_the_surfaces_read_before_written(res):
+    assert history_textures(res.plan(TEMPORAL[0].chain, (64, 48))) == \
+        ["SSAO/Post/Temporal/RatioOfSums:history"]
+    assert history_textures(res.plan(TEMPORAL[2].chain, (64, 48))) == \
+        ["SSAO/Post/Temporal:history"]
+    assert history_textures(res.plan("SSAO/GTAO/EdgeAwareFilter", (64, 48))) == []
+
+
+def test_the_frames_move_the_camera_and_come_back():
+    cam = ss.cornell().camera
+    cams = frame_cameras(cam)
+    assert len(cams) == TEMPORAL_FRAMES
+    assert cams[0] == cams[1] == cams[3] == cam and cams[2] != cam
+    moved = cams[2]
+    shift = np.subtract(moved.position, cam.position)
+    np.testing.assert_allclose(np.subtract(moved.target, cam.target), shift)
+    dist = np.linalg.norm(np.subtract(cam.target, cam.position))
+    height = 2 * dist * np.tan(np.radians(cam.fovy) / 2)
+    assert np.linalg.norm(shift) == pytest.approx(MOVE_FRACTION * height)
+    assert abs(np.dot(shift, cam.basis()[2])) < 1e-9        # sideways: no dolly
+    # the widest field of view moves at most a tenth of the distance
+    wide = cam.with_(fovy=170.0)
+    assert np.linalg.norm(np.subtract(moved_camera(wide).position, wide.position)) == \
+        pytest.approx(MOVE_FRACTION * dist)
+
+
+@pytest.mark.parametrize("chain", [c.chain for c in TEMPORAL[::2]])
+def test_a_nan_in_the_history_is_counted_and_not_carried(res, chain):
+    """What the sweep counts is the history texture itself; and the temporal
+    passes drop a broken history (the pixel restarts), so a NaN written into
+    it once is gone from the next frame's history and output."""
+    scene = ss.cornell()
+    with res.compile(chain, (64, 48), timing="off") as g:
+        keys = history_textures(g.plan)
+        g.render(scene)
+        frame = g.render(scene)
+        assert history_nonfinite(frame, keys) == 0
+        tex = g.executor.segment_texture(g.plan.texture(keys[0]).surfaces[0].segments[-1])
+        w, h = tex.size
+        tex.write(np.full((h, w, tex.components), np.nan, np.float32).tobytes())
+        assert history_nonfinite(frame, keys) == h * w * tex.components
+        after = g.render(scene)
+        assert history_nonfinite(after, keys) == 0
+        assert count_bad(np.asarray(after.image)) == (0, 0, 0)
+
+
+def test_stability_command_chains_options(capsys):
+    rc = main(["stability", "--quick", "--json", "--no-progress", "--no-cache",
+               "--techniques", "GTAO", "--filters", "NoFilter", "--case", "viewport 3x2",
+               "--chain", TEMPORAL[0].chain])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["failed"] == 0
+    chain = {r["case"]: r for r in out["cases"] if r["technique"] == TEMPORAL[0].chain}
+    assert set(chain) == {"viewport 3x2", "nominal"}          # with its baseline case
+    for r in chain.values():
+        assert r["filter"] == "" and r["frames"] == TEMPORAL_FRAMES and r["history"] == 0
+    # --techniques alone leaves the default chains out
+    assert main(["stability", "--quick", "--json", "--no-progress", "--no-cache",
+                 "--techniques", "GTAO", "--filters", "NoFilter",
+                 "--case", "viewport 3x2"]) == 0
+    assert all(r["filter"] for r in json.loads(capsys.readouterr().out)["cases"])
+    # a chain that does not build is refused before the sweep, as evaluate's --chain
+    assert main(["stability", "--quick", "--case", "nominal", "--chain", "SSAO/Nope"]) == 1
+    err = capsys.readouterr().err
+    assert "unknown compositor 'SSAO/Nope'" in err and len(err.strip().splitlines()) == 1
+    assert main(["stability", "--quick", "--no-chains", "--chain", TEMPORAL[0].chain]) == 2
+    assert "--chain and --no-chains" in capsys.readouterr().err
