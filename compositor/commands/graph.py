@@ -7,8 +7,13 @@
 Every pass and texture surface, culled ones marked with the reason; the
 memory line compares the bytes of GPU textures the graph allocates (after
 culling and sharing) with what allocating every declared texture would
-cost. No GL context is needed (limits default to 16384-texel textures and 8
-render targets).
+cost. A pass whose program compiles uniforms in (``#pragma compositor
+specialize``: GTAO's cSliceCount and cStepsPerSide) says which and at which
+values (``compiled in:``; in ``--json`` each pass's ``specialised`` list:
+``uniform``, ``type``, ``program``, ``stages``, ``compiled_in``, ``value``,
+the literal, ``values``, ``defines``, ``why``), as the executor compiles it
+at the scripts' values. No GL context is needed (limits default to
+16384-texel textures and 8 render targets).
 """
 from __future__ import annotations
 
@@ -53,17 +58,28 @@ def run(args: argparse.Namespace) -> int:
     refuse_inputs(args.output, [res.config.path, *resource_files(res.groups.values())])
     graph = res.plan(args.chain, size_from_args(args), keep=args.keep,
                      allow_ignored=args.allow_ignored)
-    if args.json:
-        text = json.dumps(describe(graph), indent=2) + "\n"
-    elif args.dot:
+    if args.dot:
         text = to_dot(graph)
     else:
-        text = format_graph(describe(graph))
+        d = with_compiled_in(describe(graph), graph, res.catalog)
+        text = json.dumps(d, indent=2) + "\n" if args.json else format_graph(d)
     if args.output is not None:
         write_text(args.output, text)
     else:
         sys.stdout.write(text)
     return 0
+
+
+def with_compiled_in(d: dict, graph, catalog) -> dict:
+    """:func:`describe`'s dict with each pass's specialisation constants
+    (:mod:`compositor.gl.compiled_in`); passes without any get an empty list."""
+    from compositor.gl.compiled_in import graph_compiled_in
+
+    found, problems = graph_compiled_in(graph, catalog)
+    for p in d["passes"]:
+        p["specialised"] = found.get(p["name"], [])
+    d["warnings"] = list(d["warnings"]) + problems
+    return d
 
 
 def _size(n: int) -> str:
@@ -86,6 +102,13 @@ def format_graph(d: dict) -> str:
         lines.append(f"  {mark:<6} {p['name']}{what}")
         if p["culled"]:
             lines.append(f"         why: {p['reason']}")
+        by_program: dict[str, list[str]] = {}
+        for c in p.get("specialised", []):
+            text = (f"{c['uniform']} = {c['value']}" if c["compiled_in"]
+                    else f"{c['uniform']} uniform ({c['why']})")
+            by_program.setdefault(f"{c['program']}", []).append(text)
+        for program, consts in by_program.items():
+            lines.append(f"         compiled in ({program}): {', '.join(consts)}")
     lines += ["", "textures:"]
     for t in d["textures"]:
         if t["scope"] == "output":
