@@ -526,3 +526,23 @@ def test_stability_command_chains_options(capsys):
     assert "unknown compositor 'SSAO/Nope'" in err and len(err.strip().splitlines()) == 1
     assert main(["stability", "--quick", "--no-chains", "--chain", TEMPORAL[0].chain]) == 2
     assert "--chain and --no-chains" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("chain, accum", [
+    (TEMPORAL[0].chain, "SSAO/Post/Temporal/RatioOfSums:accum"),
+    (TEMPORAL[2].chain, "SSAO/Post/Temporal:accum")])
+def test_the_moved_frame_reprojects_the_history(res, chain, accum):
+    """The sweep's frames exercise the history: a still frame 2 accumulates
+    every pixel, the move keeps most pixels' history (reprojected) and
+    restarts the uncovered ones, and the way back reprojects again."""
+    scene = ss.cornell()
+    counts = []
+    with res.compile(chain, (64, 48), timing="off", keep=[accum]) as g:
+        for cam in frame_cameras(scene.camera):
+            a = g.render(scene, cam).texture(accum)
+            geo = a[..., 2] > 0.0
+            counts.append(a[..., 1][geo])
+    assert np.all(counts[0] == 1.0) and np.all(counts[1] == 2.0)
+    moved = counts[2]
+    assert np.mean(moved == 3.0) > 0.9 and np.any(moved == 1.0)      # kept and uncovered
+    assert np.mean(counts[3] >= 3.0) > 0.9

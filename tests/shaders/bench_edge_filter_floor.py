@@ -39,7 +39,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     w, h = (int(v) for v in args.size.split("x"))
     rng = np.random.default_rng(0)
-    images = {"normal": rng.random((h, w, 4), dtype=np.float32),
+    # the G-buffer normal as `compositor bench` reads it back: two channels
+    images = {"normal": rng.random((h, w, 2), dtype=np.float32),
               "depth": (1.0 + 10.0 * rng.random((h, w))).astype(np.float32),
               "occlusion": rng.random((h, w), dtype=np.float32)}
     forms = {"gathers (now)": edge_filter_reads(),
