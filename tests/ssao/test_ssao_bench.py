@@ -257,3 +257,15 @@ def test_the_ogre_plain_scene_baselines_load(scene):
     base = load_baseline(path)
     assert base.scene == scene and base.size == (800, 600)
     assert base.frames == {} and base.scene_only_ms is not None and base.scene_only_ms > 0
+
+
+def test_the_edge_filter_is_floored_by_its_gathers(res, cornell):
+    """The EdgeAwareFilter chains' filter column: its pass has a floor made
+    of the 36 gathers its shader reads (compositor/ssao/fetches.py)."""
+    (r,) = run_bench(res, cornell, grid(res.catalog, "GTAO", "EdgeAwareFilter"), (64, 48),
+                     frames=2).records
+    post = {k: v for k, v in r.fetches.items() if k.startswith("SSAO/Post/EdgeAwareFilter")}
+    assert list(post.values()) == [36]
+    (name,) = post
+    assert r.floors[name] > 0 and r.filter_floor_ms == pytest.approx(r.floors[name])
+    assert r.filter_ratio == pytest.approx(r.filter_ms / r.filter_floor_ms)
