@@ -72,6 +72,7 @@ def test_filter_follows_the_materials(shipped, edited):
     def normals(catalog):
         return filter_fetches("EdgeAwareFilter", catalog)[0].count("normal")
 
-    # the normal edge reads each tap's normal only while its tolerance is on
-    assert normals(shipped) == 26
-    assert normals(edited) == 1
+    # the filter gathers every quad's normals whatever the tolerance (the
+    # centre's normal comes from its quad; a uniform's value removes no
+    # gather): 9 quads x the normal's two channels, shipped or edited
+    assert normals(shipped) == normals(edited) == 18
