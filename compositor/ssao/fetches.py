@@ -34,11 +34,13 @@ SSAO/Post/Modulate         two RGBA8 fetches
 A *read* is one texture instruction: a fetch of one texel, or a gather
 (``textureGather``) of one channel of the 2x2 texels around a corner. The
 floor makes a gather as a gather, so that what it costs is what llvmpipe
-charges for it, measured, not a count of fetches it stands for (the
-edge-aware filter's 36 gathers replace 75 fetches of the same texels, and
-take 0.71-0.74x the pass's time as those fetches:
-``tests/shaders/bench_edge_filter_costs.py``). :attr:`PassFetches.total`
-counts reads, :attr:`PassFetches.texels` the texels they touch.
+charges for it, measured, not a count of fetches it stands for: the
+edge-aware filter's 36 gathers replace 75 fetches of the same texels (its
+pass 0.71-0.74x as fast as with the fetches,
+``tests/shaders/bench_edge_filter_costs.py``), while as a bare floor they cost
+1.37x the 78 fetches the floor made before (``tests/shaders/bench_edge_filter_floor.py``).
+:attr:`PassFetches.total` counts reads, :attr:`PassFetches.texels` the
+texels they touch.
 
 Every technique but UnsharpMask, and the bilateral filter's X pass, first
 draw SSAO/BackgroundMask (one depth fetch) and then run on geometry only.
