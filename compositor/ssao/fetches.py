@@ -36,7 +36,7 @@ A *read* is one texture instruction: a fetch of one texel, or a gather
 floor makes a gather as a gather, so that what it costs is what llvmpipe
 charges for it, measured, not a count of fetches it stands for: the
 edge-aware filter's 36 gathers replace 75 fetches of the same texels (its
-pass 0.71-0.74x as fast as with the fetches,
+pass takes 0.71-0.74x the time it took with the fetches,
 ``tests/shaders/bench_edge_filter_costs.py``), while as a bare floor they cost
 1.37x the 78 fetches the floor made before (``tests/shaders/bench_edge_filter_floor.py``).
 :attr:`PassFetches.total` counts reads, :attr:`PassFetches.texels` the
