@@ -348,6 +348,10 @@ CHAINS: tuple[SweptChain, ...] = (
     SweptChain("SSAO/GBuffer,SSAO/GTAO,SSAO/Post/Temporal,SSAO/Post/EdgeAwareFilter",
                (("cTemporalNoise", 1.0),)),
     SweptChain("SSAO/GBuffer,SSAO/HalfResFiltered/GTAO,SSAO/Post/NoFilter"),
+    # temporally upsampled half resolution (HalfResTemporal.chain): the
+    # phase's half-resolution GTAO, its accumulation, and the 3x3 fill
+    SweptChain("SSAO/GTAO/HalfRes/Temporal/RatioOfSums"),
+    SweptChain("SSAO/GTAO/HalfRes/Temporal/Fill/RatioOfSums"),
 )
 
 
