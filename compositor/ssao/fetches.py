@@ -45,7 +45,7 @@ texels they touch.
 Every technique but UnsharpMask, and the bilateral filter's X pass, first
 draw SSAO/BackgroundMask (one depth fetch) and then run on geometry only.
 
-"normal" is G-buffer surface 0 (PF_FLOAT32_RGBA), "depth" surface 2
+"normal" is G-buffer surface 0 (PF_FLOAT16_GR: the octahedral normal), "depth" surface 2
 (PF_FLOAT32_R), "occlusion" the chain's occlusion texture and "blur"
 UnsharpMask's horizontal blur (PF_FLOAT32_R both), "kernel" and "rotation"
 the small 8-bit kernel textures. Footprints are in pixels: a disk
@@ -65,7 +65,7 @@ from compositor.ssao.choices import material_defaults
 
 #: Texture roles and the pixel format each has in the sample.
 FORMATS = {
-    "normal": "PF_FLOAT32_RGBA",
+    "normal": "PF_FLOAT16_GR",
     "depth": "PF_FLOAT32_R",
     "occlusion": "PF_FLOAT32_R",
     "blur": "PF_FLOAT32_R",

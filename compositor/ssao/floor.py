@@ -25,7 +25,7 @@ import numpy as np
 from compositor.bench.clock import finished_ms
 from compositor.errors import GraphError
 from compositor.resource_groups import data_root
-from compositor.ssao.fetches import Fetch, PassFetches
+from compositor.ssao.fetches import FORMATS, Fetch, PassFetches
 
 #: Footprint pattern -> FetchFloorFP.glsl's FLOOR<K>_PATTERN.
 _PATTERN = {"point": 0, "disk": 1, "diamond": 1, "rays": 2, "line_x": 3, "line_y": 4,
@@ -48,8 +48,8 @@ void main() {
 }
 """
 
-#: Output pixel formats a floor pass can write: (components, moderngl dtype).
-_TARGETS = {"PF_FLOAT32_R": (1, "f4"), "PF_FLOAT32_GR": (2, "f4"),
+#: Pixel formats a floor pass can read or write: (components, moderngl dtype).
+_TARGETS = {"PF_FLOAT32_R": (1, "f4"), "PF_FLOAT32_GR": (2, "f4"), "PF_FLOAT16_GR": (2, "f2"),
             "PF_FLOAT32_RGBA": (4, "f4"), "PF_FLOAT16_RGBA": (4, "f2"),
             "PF_FLOAT16_R": (1, "f2"), "PF_BYTE_RGBA": (4, "f1"), "PF_A8R8G8B8": (4, "f1"),
             "PF_R8G8B8A8": (4, "f1")}
@@ -87,7 +87,7 @@ def floor_defines(pf: PassFetches) -> dict[str, str]:
         out[f"FLOOR{k}_PATTERN"] = str(pattern)
         out[f"FLOOR{k}_SPREAD"] = f"{float(f.spread_px):.6g}"
         out[f"FLOOR{k}_INTERLEAVED"] = "1" if f.interleaved else "0"
-        out[f"FLOOR{k}_CHANNELS"] = "1" if f.format.endswith("_R") else "4"
+        out[f"FLOOR{k}_CHANNELS"] = str(_TARGETS.get(f.format, (4, "f4"))[0])
         if f.gather is not None:
             # a gather returns one channel of four texels: all four summed
             out[f"FLOOR{k}_GATHER"] = str(int(f.gather))
@@ -196,8 +196,14 @@ class FloorBench:
             if a.shape[:2] != (h, w):
                 raise GraphError(f"floor image '{role}' is {a.shape[1]}x{a.shape[0]}, "
                                  f"not {w}x{h}")
-            data = np.ascontiguousarray(a[::-1])
-            tex = self.ctx.texture((w, h), data.shape[2], data.tobytes(), dtype="f4")
+            # in the role's own format: a fetch of RG16F costs about 0.6x one of
+            # RGBA32F here, so a floor in another format is another floor
+            comps, dtype = _TARGETS.get(FORMATS.get(role, ""), (a.shape[2], "f4"))
+            if a.shape[2] < comps:
+                a = np.concatenate([a, np.zeros((h, w, comps - a.shape[2]), np.float32)], axis=2)
+            a = a[..., :comps]
+            data = np.ascontiguousarray(a[::-1].astype(np.float16 if dtype == "f2" else np.float32))
+            tex = self.ctx.texture((w, h), comps, data.tobytes(), dtype=dtype)
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._images[role] = _Image(tex, "border" if role == "depth" else "clamp")
         for role, file in KERNEL_IMAGES.items():

@@ -31,7 +31,7 @@
 //   FLOOR<K>_GATHER       with pattern 8: the channel each textureGather reads
 //   FLOOR<K>_SPREAD       footprint radius (half length) in pixels
 //   FLOOR<K>_INTERLEAVED  1: turn the pattern per pixel of the 4x4 tile
-//   FLOOR<K>_CHANNELS     1 or 4: channels summed (all a pass reads)
+//   FLOOR<K>_CHANNELS     1, 2 or 4: channels summed (all the texture has)
 // sampler sFloor<K> is bound to stream K's texture.
 //
 // Guards: none needed for the result (it is discarded); counts are
@@ -98,7 +98,7 @@ vec4 fetchStream(sampler2D s, int pattern, int i, int n, float spread, bool inte
     return textureLod(s, gUv0 + o * gInv, 0.0);
 }
 
-float channels(vec4 t, int n) { return n == 1 ? t.r : dot(t, vec4(1.0)); }
+float channels(vec4 t, int n) { return n == 1 ? t.r : n == 2 ? t.r + t.g : dot(t, vec4(1.0)); }
 
 // the texel corner shared by quad i's 2x2 texels (x0, y0) .. (x0 + 1, y0 + 1),
 // x0 and y0 in -2, 0, 2

@@ -65,9 +65,12 @@ def test_default_counts_are_the_shaders():
 
 def test_formats_are_the_scripts(res):
     """The floors read and write the formats the scripts declare: the
-    occlusion texture, the bilateral's intermediate and UnsharpMask's
-    horizontal blur, and the targets of the passes that write them."""
+    G-buffer's normal and depth surfaces, the occlusion texture, the
+    bilateral's intermediate and UnsharpMask's horizontal blur, and the
+    targets of the passes that write them."""
     comps = res.libraries["General"].compositors
+    mrt = next(t for t in comps["SSAO/GBuffer"].techniques[0].textures if t.name == "mrt")
+    assert (mrt.formats[0], mrt.formats[2]) == (FORMATS["normal"], FORMATS["depth"])
     formats = {(c, t.name): t.formats[0] for c in ("SSAO/GBuffer", "SSAO/UnsharpMask",
                                                    "SSAO/Post/CrossBilateralFilter")
                for t in comps[c].techniques[0].textures}
@@ -122,9 +125,10 @@ def test_floor_defines():
     streams = [k for k in d if k.endswith("_COUNT")]
     assert len(streams) == len([f for f in pf.fetches if f.count])
     assert sum(int(d[k]) for k in streams) == pf.total
-    # one-channel textures sum one channel, RGBA ones four
+    # a stream sums every channel its texture has: one, the normal's two, four
     for k, f in enumerate(x for x in pf.fetches if x.count):
-        assert d[f"FLOOR{k}_CHANNELS"] == ("1" if FORMATS[f.role].endswith("_R") else "4")
+        expected = {"_R": "1", "GR": "2"}.get(FORMATS[f.role][-2:], "4")
+        assert d[f"FLOOR{k}_CHANNELS"] == expected
     text = floor_source(d)
     assert text.splitlines()[0] == "#version 330 core"
     assert "#define FLOOR0_COUNT" in text
@@ -139,8 +143,8 @@ def test_every_declared_pass_has_a_working_floor(glctx, technique):
     images = {"normal": np.full((h, w, 4), 0.25, np.float32),
               "depth": np.full((h, w), 2.0, np.float32),
               "occlusion": np.full((h, w), 0.5, np.float32)}
-    # what one fetch sums: every channel of RGBA, red of a one-channel texture
-    per_fetch = {"normal": 1.0, "depth": 2.0, "occlusion": 0.5, "blur": 2.0}
+    # what one fetch sums: every channel the texture has (the normal's two)
+    per_fetch = {"normal": 0.5, "depth": 2.0, "occlusion": 0.5, "blur": 2.0}
     passes = list(chain_fetches(technique, "CrossBilateralFilter", CATALOG).values())
     checked = 0
     with FloorBench(glctx, (w, h), images) as bench:
@@ -235,3 +239,19 @@ def test_edge_filter_floor_gathers_four_texels_a_read(glctx):
     # 9 gathers each: depth 2, normal x 0.25 and y 0.125 (not its z, w), occlusion 0.5
     expected = 9 * 4 * (2.0 + 0.25 + 0.125 + 0.5)
     assert raw[h // 2, w // 2] == pytest.approx(expected, rel=1e-6)
+
+
+def test_floor_images_have_their_roles_formats(glctx):
+    """A floor reads each image in the format the sample's pass reads (an
+    RGBA32F normal where the G-buffer has RG16F fetched at another cost):
+    a four-channel normal image is stored as its two channels, half floats."""
+    w, h = 8, 6
+    images = {"normal": np.full((h, w, 4), 0.25, np.float32),
+              "depth": np.full((h, w), 2.0, np.float32)}
+    with FloorBench(glctx, (w, h), images) as bench:
+        normal = bench._images["normal"].texture
+        depth = bench._images["depth"].texture
+        assert (normal.components, normal.dtype) == (2, "f2")
+        assert (depth.components, depth.dtype) == (1, "f4")
+        assert np.allclose(np.frombuffer(normal.read(), np.float16), 0.25)
+        bench.ctx_home()
