@@ -352,6 +352,8 @@ CHAINS: tuple[SweptChain, ...] = (
     # phase's half-resolution GTAO, its accumulation, and the 3x3 fill
     SweptChain("SSAO/GTAO/HalfRes/Temporal/RatioOfSums"),
     SweptChain("SSAO/GTAO/HalfRes/Temporal/Fill/RatioOfSums"),
+    # the visibility bitmask phased alike: its own thickness arithmetic
+    SweptChain("SSAO/VisibilityBitmask/HalfRes/Temporal/Fill/RatioOfSums"),
 )
 
 

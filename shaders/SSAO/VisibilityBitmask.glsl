@@ -156,7 +156,7 @@ uint stepBits(SliceFrame f, float side, float s, float f0, float invTotal,
     // front, infinity's angle is within 1e-4 rad, and squares stay finite
     float back = 1.0 + min(gThick, 1.0e4 * dq) / max(dq, 1.0e-30);
 #ifdef SSAO_BACKFACE_DEPTH
-    vec2 cell = floor(gl_FragCoord.xy + offsetPx) + 0.5;
+    vec2 cell = floor(SSAO_FRAG_COORD + offsetPx) + 0.5;
     float zb = textureLod(sBackDepth, cell * gInvViewport, 0.0).r;
     float zf = -q.z;
     bool measured = validDepth(zb) && zb > zf * (1.0 + SSAO_DEPTH_EPSILON) && zf > 0.0;
@@ -416,7 +416,11 @@ void main()
     }
 #endif
     float result = saneAO(sum.y > 1.0e-6 ? sum.x / sum.y : 1.0);
-    fragColour = vec4(result, result, result, 1.0);
+    // (A, w, A, 1) as GTAO writes it: w, the slices' open visibility, is the
+    // weight a ratio-of-sums pass gives this pixel's ratio (one slice a frame
+    // accumulated over frames; a one-channel occlusion keeps A)
+    float w = sum.y > 0.0 && sum.y < 1.0e30 ? sum.y : 0.0;
+    fragColour = vec4(result, w, result, 1.0);
 }
 
 #endif

@@ -422,7 +422,7 @@ def test_the_chains_ran_every_case_that_applies(quick, res):
     """Each of issue 13's chains ran on every quick case whose uniforms it
     has (the Crytek-only and CreaseShading-only cases apart), and passed."""
     chosen, result = quick
-    assert len(TEMPORAL) == 5
+    assert len(TEMPORAL) == 6
     assert any("HalfResFiltered" in c.chain for c in CHAINS)      # the /AnySize filter
     for c in CHAINS:
         recs = {r.case: r for r in result.records if r.technique == c.label}

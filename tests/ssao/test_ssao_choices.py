@@ -148,7 +148,10 @@ VARIANT_DEFAULTS = {("SSAO/Post/CrossBilateralFilter7", "cSpatialSigma"): 2.0,
                     # its half-resolution form: the same, on the frame's phase
                     ("SSAO/GTAO/HalfPhase", "cSliceCount"): 1.0,
                     ("SSAO/GTAO/HalfPhase", "cSequence"): 1.0,
-                    ("SSAO/GTAO/HalfPhase", "cTemporalNoise"): 1.0}
+                    ("SSAO/GTAO/HalfPhase", "cTemporalNoise"): 1.0,
+                    ("SSAO/VisibilityBitmask/HalfPhase", "cSliceCount"): 1.0,
+                    ("SSAO/VisibilityBitmask/HalfPhase", "cSequence"): 1.0,
+                    ("SSAO/VisibilityBitmask/HalfPhase", "cTemporalNoise"): 1.0}
 
 
 def test_the_scripts_defaults_are_the_ogre_samples(catalog, SPECS):

@@ -41,9 +41,12 @@ HALF_FLOAT = 2e-3
 
 
 def _frames(res, chain, n, scene, keep=(), size=SIZE, cameras=None, **params):
+    """``n`` frames of ``chain`` with SETTINGS and ``params`` set (a value
+    None leaves that setting out)."""
     with res.compile(chain, size, timing="off", keep=list(keep)) as g:
         for k, v in {**SETTINGS, **params}.items():
-            g.set_param(k, v)
+            if v is not None:
+                g.set_param(k, v)
         out = []
         for i in range(n):
             f = g.render(scene) if cameras is None else g.render(scene, cameras[i])
@@ -312,3 +315,55 @@ def test_a_large_centre_weight_shows_the_accumulation(res, cornell):
     img, (acc,) = _frames(res, FILL, 5, cornell, keep=(ACCUM,), cFillCentre=1e6)[-1]
     geo = acc[..., 2] > 0.0
     assert np.max(np.abs(img - acc[..., 0])[geo]) < 1e-4
+
+
+# The visibility bitmask phased alike (SSAO/VisibilityBitmask/HalfRes/Phased).
+VB_FILL = "SSAO/VisibilityBitmask/HalfRes/Temporal/Fill/RatioOfSums"
+VB_HALF = "SSAO/VisibilityBitmask/HalfRes/Phased:occlusionHalf"
+VB_ACCUM = "SSAO/Post/Temporal/HalfRes/Bitmask/RatioOfSums:accum"
+VB_HISTORY = "SSAO/Post/Temporal/HalfRes/Bitmask/RatioOfSums:history"
+VB_FULL = "SSAO/GBuffer,SSAO/VisibilityBitmask,SSAO/Post/NoFilter"
+
+
+def test_the_bitmask_chain_resolves_with_its_own_history(res):
+    plan = res.plan(VB_FILL, SIZE)
+    live = [p.name for p in plan.live_passes]
+    for name in (VB_HALF, VB_ACCUM):
+        assert any(n.startswith(name + "#") for n in live), (name, live)
+    assert not any(n.startswith("SSAO/GTAO") for n in live)
+    assert [(w.source.name, w.history.name) for w in plan.swaps] == [(VB_ACCUM, VB_HISTORY)]
+
+
+def test_a_half_resolution_texel_is_the_full_resolution_bitmask_at_its_pixel(res, cornell):
+    """Each pixel's first sample (frames 0-3, one phase each) is the
+    full-resolution bitmask's frame 0 there (its material has no temporal
+    noise, so only the first sample has a full-resolution twin); the second
+    (frames 4-7) turns its slice."""
+    half = [f[1][0] for f in _frames(res, VB_FILL, 8, cornell, keep=(VB_HALF,))]
+    (full, _), = _frames(res, VB_FULL, 1, cornell,
+                         **{"cTemporalNoise": None})
+    assert np.mean(np.abs(half[4][..., 0] - half[0][..., 0])) > 1e-3
+    for f in range(4):
+        i, j = PHASES[f]
+        ref = full[j::2, i::2]
+        assert np.mean(ref < 0.99) > 0.05
+        assert np.max(np.abs(half[f][..., 0] - ref)) < EXACT, f
+
+
+def test_the_bitmask_writes_the_open_weight_gtao_writes(res, cornell):
+    """Its .g is the slices' open visibility, a function of the normal and
+    the slice alone: GTAO's on the same pixels and slices, so the ratio-of-sums
+    pass weighs the two techniques' frames alike."""
+    vb = [f[1][0] for f in _frames(res, VB_FILL, 4, cornell, keep=(VB_HALF,))]
+    gtao = [f[1][0] for f in _frames(res, FILL, 4, cornell, keep=(HALF,))]
+    for a, b in zip(vb, gtao):
+        geo = ~((b[..., 0] == 1.0) & (b[..., 1] == 1.0))  # background writes (1, 1)
+        assert geo.mean() > 0.3
+        assert np.all(a[..., 1][geo] > 0.0)
+        assert np.max(np.abs(a[..., 1] - b[..., 1])) < EXACT
+
+
+def test_the_bitmask_chain_stays_finite_and_in_range(res, cornell):
+    for r in (1e-4, 1.0, 1e4):
+        for img, _ in _frames(res, VB_FILL, 5, cornell, cSampleLengthWorldSpace=r):
+            assert np.all(np.isfinite(img)) and img.min() >= 0.0 and img.max() <= 1.0, r
