@@ -44,13 +44,13 @@
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
+// a history of the upsample alone (N_h in [0, 1)) is a history too
+#define HISTORY_MIN_COUNT 0.0
+#include "SSAOReprojection.glsl"
 #include "SSAOFrame.glsl"
 #include "SSAOHalfPhase.glsl"
 
 uniform sampler2D sOcclusionHalf;    // this frame's phase: (A, w) at half resolution
-uniform sampler2D sHistory;          // last frame's output: (A, N, view depth, W)
-uniform mat4 cPreviousFromCurrent;   // this frame's view space -> last frame's
-uniform float cHistoryValid;         // 0: restart every pixel (first frame, cut)
 uniform float cMaxFrames;            // the cap on N (samples), default 32
 uniform float cMovingFrames;         // the cap where the history moved, default 4
 uniform float cPlaneTolerance;       // plane distance allowed, of the depth, default 0.01
@@ -63,21 +63,6 @@ out vec4 fragColour;
 float sampleWeight(vec2 occ)
 {
     return cRatioOfSums >= 0.5 && occ.y > 0.0 && occ.y < 1.0e30 ? occ.y : 1.0;
-}
-
-// One history texel's contribution (TemporalFP.glsl's historyTap; a
-// history of the upsample alone, N_h in [0, 1), is a history too).
-vec4 historyTap(vec2 texel, float w, vec3 q, vec3 nq, float tol)
-{
-    vec4 h = textureLod(sHistory, (texel + 0.5) * gInvViewport, 0.0);
-    bool inside = texel.x >= 0.0 && texel.y >= 0.0 && texel.x < gViewport.x
-                  && texel.y < gViewport.y;
-    bool held = h.r >= 0.0 && h.r <= 1.0 && h.g >= 0.0 && h.g <= 1.0e6 && validDepth(h.b)
-                && h.a > 0.0 && h.a < 1.0e30;
-    vec3 hp = viewRay(texel + 0.5) * h.b;
-    float dist = abs(dot(nq, hp - q));
-    float k = inside && held && dist < tol ? w : 0.0;
-    return vec4(k, k * h.r * h.a, k * h.g, k * h.a);
 }
 
 // One upsample tap: low sample t (half-resolution texel), computed at the
@@ -125,26 +110,8 @@ void main()
     float wCur = sampleWeight(occ);
 
     // the history, reprojected (TemporalFP.glsl)
-    vec3 q = (cPreviousFromCurrent * vec4(p, 1.0)).xyz;
-    vec3 nq = mat3(cPreviousFromCurrent) * n;
-    float qz = -q.z;
-    bool reproject = cHistoryValid >= 0.5 && qz > 0.0 && qz < 1.0e30;
-    vec2 at = projectToUv(q) * gViewport - 0.5;
-    vec2 near = floor(at + 0.5);
-    bool still = all(lessThan(abs(at - near), vec2(1.0 / 1024.0)));
-    at = still ? near : at;
-    vec2 base = floor(at);
-    vec2 f = at - base;
-    reproject = reproject && !any(isnan(at)) && !any(isinf(at))
-                && all(lessThan(abs(at), vec2(1.0e7)));
-    float tol = tolRel * qz;
-    vec4 acc = vec4(0.0);
-    if (reproject) {
-        acc += historyTap(base, (1.0 - f.x) * (1.0 - f.y), q, nq, tol);
-        acc += historyTap(base + vec2(1.0, 0.0), f.x * (1.0 - f.y), q, nq, tol);
-        acc += historyTap(base + vec2(0.0, 1.0), (1.0 - f.x) * f.y, q, nq, tol);
-        acc += historyTap(base + vec2(1.0, 1.0), f.x * f.y, q, nq, tol);
-    }
+    bool still;
+    vec4 acc = reprojectedHistory(p, n, tolRel, still);
 
     // the upsample: the low samples around the pixel, at their own pixels
     // (low sample t sits at 2 t + phase: the pixel's place among them)

@@ -55,32 +55,15 @@
 
 #include "SSAOCommon.glsl"
 #include "SSAOSurface.glsl"
+#include "SSAOReprojection.glsl"
 
 uniform sampler2D sOcclusion;        // this frame's accessibility (.r), its weight (.g)
-uniform sampler2D sHistory;          // last frame's output: (A, N, view depth, W)
-uniform mat4 cPreviousFromCurrent;   // this frame's view space -> last frame's
-uniform float cHistoryValid;         // 0: restart every pixel (first frame, cut)
 uniform float cMaxFrames;            // the cap on N, default 32
 uniform float cMovingFrames;         // the cap where the history moved, default 4
 uniform float cPlaneTolerance;       // plane distance allowed, of the depth, default 0.01
 uniform float cRatioOfSums;          // 1: frames weighted by the occlusion's .g (GTAO's open visibility)
 
 out vec4 fragColour;
-
-// One history texel's contribution: its bilinear weight k if it holds a
-// history of q's surface, else 0; then k S (S = A W), k N and k W.
-vec4 historyTap(vec2 texel, float w, vec3 q, vec3 nq, float tol)
-{
-    vec4 h = textureLod(sHistory, (texel + 0.5) * gInvViewport, 0.0);
-    bool inside = texel.x >= 0.0 && texel.y >= 0.0 && texel.x < gViewport.x
-                  && texel.y < gViewport.y;
-    bool held = h.r >= 0.0 && h.r <= 1.0 && h.g >= 1.0 && h.g <= 1.0e6 && validDepth(h.b)
-                && h.a > 0.0 && h.a < 1.0e30;
-    vec3 hp = viewRay(texel + 0.5) * h.b;
-    float dist = abs(dot(nq, hp - q));
-    float k = inside && held && dist < tol ? w : 0.0;
-    return vec4(k, k * h.r * h.a, k * h.g, k * h.a);
-}
 
 void main()
 {
@@ -101,29 +84,8 @@ void main()
     vec3 n = gbufferNormal(uv);
     vec3 toEye = -p / length(p);
     n = dot(n, n) > 0.25 ? n : toEye;          // also false for NaN
-    vec3 q = (cPreviousFromCurrent * vec4(p, 1.0)).xyz;
-    vec3 nq = mat3(cPreviousFromCurrent) * n;
-    float qz = -q.z;
-    bool reproject = cHistoryValid >= 0.5 && qz > 0.0 && qz < 1.0e30;
-
-    // last frame's pixel coordinate of q, texel centres at integers
-    vec2 at = projectToUv(q) * gViewport - 0.5;
-    vec2 near = floor(at + 0.5);
-    bool still = all(lessThan(abs(at - near), vec2(1.0 / 1024.0)));
-    at = still ? near : at;
-    vec2 base = floor(at);
-    vec2 f = at - base;
-    reproject = reproject && !any(isnan(at)) && !any(isinf(at))
-                && all(lessThan(abs(at), vec2(1.0e7)));
-    float tol = tolRel * qz;
-
-    vec4 acc = vec4(0.0);
-    if (reproject) {
-        acc += historyTap(base, (1.0 - f.x) * (1.0 - f.y), q, nq, tol);
-        acc += historyTap(base + vec2(1.0, 0.0), f.x * (1.0 - f.y), q, nq, tol);
-        acc += historyTap(base + vec2(0.0, 1.0), (1.0 - f.x) * f.y, q, nq, tol);
-        acc += historyTap(base + vec2(1.0, 1.0), f.x * f.y, q, nq, tol);
-    }
+    bool still;
+    vec4 acc = reprojectedHistory(p, n, tolRel, still);
     bool kept = acc.x > 1.0e-3;
     float hN = kept ? acc.z / acc.x : 0.0;
     float hW = kept ? acc.w / acc.x : wCur;

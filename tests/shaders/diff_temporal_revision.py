@@ -31,7 +31,10 @@ CHAINS = {"SSAO/GTAO/Temporal/EdgeAwareFilter/Separable/RatioOfSums":
           "SSAO/Post/Temporal/RatioOfSums:accum",
           "SSAO/GTAO/Temporal/EdgeAwareFilter/RatioOfSums": "SSAO/Post/Temporal/RatioOfSums:accum",
           "SSAO/GBuffer,SSAO/GTAO,SSAO/Post/Temporal,SSAO/Post/EdgeAwareFilter":
-          "SSAO/Post/Temporal:accum"}
+          "SSAO/Post/Temporal:accum",
+          "SSAO/GTAO/HalfRes/Temporal/Fill/RatioOfSums": "SSAO/Post/Temporal/HalfRes/RatioOfSums:accum",
+          "SSAO/VisibilityBitmask/HalfRes/Temporal/Fill/RatioOfSums":
+          "SSAO/Post/Temporal/HalfRes/Bitmask/RatioOfSums:accum"}
 #: the plain chain's spatio-temporal noise, as README's command
 PLAIN_PARAMS = {"cSequence": 1.0, "cTemporalNoise": 1.0}
 

@@ -128,7 +128,7 @@ def test_cli_baseline(tmp_path, capsys):
     before.write_text(capsys.readouterr().out)
     assert main(argv + ["--baseline", str(before)]) == 0
     out = capsys.readouterr().out
-    assert "x base" in out and f"baseline: " in out and str(before) in out
+    assert "x base" in out and "baseline: " in out and str(before) in out
     # another size: refused before any frame is rendered
     rc = main(["bench", "--sample", "cornell", "--size", "40x30", "--frames", "1",
                "--techniques", "Crytek", "--filters", "NoFilter", "--baseline", str(before)])
